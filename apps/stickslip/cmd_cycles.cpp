@@ -6,7 +6,7 @@
 
 #include "commands.hpp"
 #include "stickslip/bifurcation/belt_cycles.hpp"
-#include "stickslip/io/results_json.hpp"
+#include "stickslip/io/integrate_json.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -93,32 +93,7 @@ void setup(CLI::App& app) {
     t.add_column("newton_iterations", "", iters);
     t.add_column("ntst", "", ntst);
 
-    nlohmann::json special = nlohmann::json::array();
-    for (const auto& sp : br.special)
-      special.push_back({{"type", to_string(sp.type)},
-                         {"param", a->param},
-                         {"value", sp.point.param},
-                         {"period", sp.point.period},
-                         {"amplitude", belt_amplitude(sp.point)},
-                         {"min_vr", sp.point.grazing_value},
-                         {"stable", sp.point.stable},
-                         {"refined", sp.refined}});
-    nlohmann::json summary;
-    summary["param"] = a->param;
-    summary["hopf"] = to_json(r.hopf);
-    summary["status"] = to_string(br.status);
-    summary["message"] = br.message;
-    summary["special_points"] = special;
-    summary["points"] = br.points.size();
-    summary["counters"] = {{"steps", br.steps},
-                           {"rejected", br.rejected},
-                           {"newton_iterations", br.newton_iterations},
-                           {"factorizations", br.factorizations},
-                           {"seconds", br.seconds}};
-    summary["options"] = {{"ntst", cyc.ntst}, {"ncol", cyc.ncol}, {"ds", cyc.ds},
-                          {"ds_min", cyc.ds_min}, {"ds_max", cyc.ds_max},
-                          {"max_steps", cyc.max_steps}, {"newton_tol", cyc.newton_tol},
-                          {"adapt_every", cyc.adapt_every}, {"to", a->to}};
+    nlohmann::json summary = cycles_json(r, a->param, cyc);
     summary["parameters"] = parameters_json(p);
     summary["metadata"] = metadata_json("cycles", p, argv());
     Outputs out;

@@ -6,8 +6,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "integrate_json.hpp"
 #include "stickslip/integrate/attractor.hpp"
+#include "stickslip/io/integrate_json.hpp"
 
 namespace stickslip::cli {
 
@@ -183,24 +183,7 @@ void setup(CLI::App& app) {
       events.add_column("z", "m", z);
     }
 
-    nlohmann::json summary;
-    summary["final_state"] = {{"t", ir.t}, {"x", ir.w[0]}, {"y", ir.w[1]}, {"z", ir.w[2]}};
-    summary["initial_state"] = {{"x", w0[0]}, {"y", w0[1]}, {"z", w0[2]}};
-    summary["status"] = status_name(ir.status);
-    summary["attractor"] = attractor_name(r.attractor);
-    summary["message"] = r.message;
-    summary["decided_at"] = r.decided_at;
-    summary["returns"] = r.returns;
-    summary["equilibrium"] = {{"x", r.equilibrium[0]}, {"y", r.equilibrium[1]}, {"z", r.equilibrium[2]}};
-    summary["equilibrium_distance"] = r.equilibrium_distance;
-    if (r.attractor == AttractorKind::cycle) summary["cycle"] = cycle_json(r.cycle);
-    summary["stats"] = stats_json(ir.stats);
-    summary["method"] = a->method;
-    summary["last_method"] = method_name(ir.last_method);
-    summary["rtol"] = a->rtol;
-    summary["stick_threshold"] = thr;
-    summary["series_rows"] = series.rows();
-    summary["series_truncated"] = ir.samples_truncated;
+    nlohmann::json summary = simulation_json(r, w0, a->method, a->rtol, thr);
     summary["parameters"] = parameters_json(p);
     summary["metadata"] = metadata_json("simulate", p, argv());
 

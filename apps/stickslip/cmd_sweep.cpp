@@ -4,8 +4,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "integrate_json.hpp"
 #include "stickslip/integrate/sweep.hpp"
+#include "stickslip/io/integrate_json.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -101,7 +101,6 @@ void setup(CLI::App& app) {
     const std::string pname(info(so.param).name);
     CsvTable t;
     std::vector<double> value, dir, kind, failed, amp, period, minvr, stick, xmin, xmax, sw, tused, steps;
-    nlohmann::json points = nlohmann::json::array();
     int n_failed = 0;
     for (const auto* list : {&res.up, &res.down})
       for (const SweepPoint& pt : *list) {
@@ -120,17 +119,6 @@ void setup(CLI::App& app) {
         tused.push_back(pt.t_end);
         steps.push_back(static_cast<double>(pt.stats.steps));
         n_failed += pt.failed ? 1 : 0;
-        nlohmann::json j = {{"value", pt.value},
-                            {"direction", pt.up ? "up" : "down"},
-                            {"attractor", attractor_name(pt.attractor)},
-                            {"failed", pt.failed},
-                            {"status", status_name(pt.status)},
-                            {"message", pt.message},
-                            {"t_used", pt.t_end},
-                            {"final_state", {{"x", pt.final_state[0]}, {"y", pt.final_state[1]}, {"z", pt.final_state[2]}}},
-                            {"stats", stats_json(pt.stats)}};
-        if (cyc) j["cycle"] = cycle_json(pt.cycle);
-        points.push_back(std::move(j));
       }
     t.add_column(pname, std::string(info(so.param).unit), value);
     t.add_column("direction", "", dir);        // +1 up, -1 down
@@ -146,15 +134,7 @@ void setup(CLI::App& app) {
     t.add_column("t_used", "s", tused);
     t.add_column("steps", "", steps);
 
-    nlohmann::json summary;
-    summary["param"] = pname;
-    summary["range"] = {{"from", a->from}, {"to", a->to}, {"n", a->n}};
-    summary["direction"] = a->direction;
-    summary["t_end"] = a->t_end;
-    summary["rtol"] = a->rtol;
-    summary["method"] = a->method;
-    summary["failed"] = n_failed;
-    summary["points"] = points;
+    nlohmann::json summary = sweep_json(res, so, a->direction, a->method);
     summary["parameters"] = parameters_json(p);
     summary["metadata"] = metadata_json("sweep", p, argv());
     Outputs out;

@@ -1,7 +1,9 @@
 """Hopf points of the sliding equilibrium against the belt speed (paper Fig. 4, Sec. 4.2).
 
 For belt speeds vb = vs .. 3 vs, every Hopf point in sigma2 on [0, 200] N s/m; then the paper's
-point S2 (vb = 1.75e-3 m/s, sigma2 = 86.76). Exit status 1 if S2 is not reproduced.
+point S2 (vb = 1.75e-3 m/s, sigma2 = 86.76) with its first Lyapunov coefficient l1 and
+criticality. The paper calls S2 supercritical; l1 > 0 (subcritical) is what this project finds with
+three independent methods (README). Exit status 1 if S2 or its criticality is not reproduced.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/python/hopf_points.py [--plot hopf.png]
 """
@@ -32,6 +34,12 @@ def main():
     print(s2)
     ok = len(s2) == 1 and abs(s2.values[0] - 86.76) < 5e-3
     print("paper S2: sigma2 = 86.76:", "ok" if ok else "WRONG")
+    if ok:
+        h = s2.points[0]
+        crit_ok = h.first_lyapunov > 0 and h.criticality == "subcritical"
+        print(f"S2: first Lyapunov coefficient l1 = {h.first_lyapunov:.6g}, {h.criticality} "
+              "(expected subcritical, l1 > 0):", "ok" if crit_ok else "WRONG")
+        ok = crit_ok
 
     if args.plot:
         import matplotlib

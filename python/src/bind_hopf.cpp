@@ -1,6 +1,7 @@
 // stickslip.hopf_points(params, param, start, stop, n, log, rel_tol) -> HopfScan: every Hopf
 // point of one parameter on [start, stop] (bifurcation/hopf.hpp: scan of Delta_(n-1), TOMS 748
 // refinement, Liu's criterion). The CLI's `stickslip hopf`.
+#include <cmath>
 #include <fmt/format.h>
 
 #include "bindings.hpp"
@@ -20,8 +21,11 @@ struct Scan {
 };
 
 std::string point_repr(const HopfPoint& h) {
-  return fmt::format("HopfPoint({}={}, omega={:.6g} rad/s, transversality={:.6g}{})",
-                     info(h.param).name, format_double(h.value), h.omega, h.transversality,
+  const std::string l1 = std::isfinite(h.first_lyapunov)
+                               ? fmt::format(", l1={:.6g} ({})", h.first_lyapunov, to_string(h.criticality))
+                               : std::string();
+  return fmt::format("HopfPoint({}={}, omega={:.6g} rad/s, transversality={:.6g}{}{})",
+                     info(h.param).name, format_double(h.value), h.omega, h.transversality, l1,
                      h.liu.hopf ? "" : ", rejected: " + h.liu.reason);
 }
 
@@ -45,6 +49,17 @@ void setup(py::module_& m) {
       .def_property_readonly("conditions", [](const HopfPoint& h) {
         return conditions_list(h.liu.conditions);
       })
+      .def_readonly("first_lyapunov", &HopfPoint::first_lyapunov,
+                    "first Lyapunov coefficient l1 (Kuznetsov's formula, <q, q> = 1, raw state "
+                    "units; lyapunov.hpp); NaN when it could not be computed")
+      .def_property_readonly("criticality", [](const HopfPoint& h) -> py::object {
+        // As in the JSON (results_json.cpp): None when l1 is not finite.
+        if (!std::isfinite(h.first_lyapunov)) return py::none();
+        return py::str(to_string(h.criticality));
+      }, "'supercritical' (l1 < 0), 'subcritical' (l1 > 0), 'degenerate' or None")
+      .def_property_readonly("lyapunov_status", [](const HopfPoint& h) {
+        return to_string(h.lyapunov_status);
+      }, "why first_lyapunov is NaN, if it is")
       .def("to_json", [](const HopfPoint& h) { return to_python(to_json(h)); })
       .def("__repr__", &point_repr);
 

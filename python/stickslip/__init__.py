@@ -8,6 +8,7 @@ objects whose arrays are read-only numpy views into the C++ results. See docs/py
     >>> p = ss.Parameters(vb=1.75e-3)
     >>> ss.hopf_points(p, "sigma2", 0, 200).values      # the paper's S2: sigma2 = 86.76...
     >>> ss.analyze(p.replace(sigma2=50)).stable         # S3: False
+    >>> ss.simulate(p.replace(sigma2=50), t_end=50).attractor   # 'cycle' (stick-slip)
 
 Bad input raises stickslip.InputError, a ValueError, with the command line's message.
 """
@@ -18,24 +19,32 @@ from ._core import (  # noqa: F401  (the public API)
     Boundary,
     Chart,
     Condition,
+    CycleBranch,
+    CycleMeasures,
     EigenTrack,
     HopfPoint,
     HopfScan,
     InputError,
     Parameters,
+    Simulation,
+    Sweep,
     analyze,
     chart,
+    cycles,
     eigenvalues,
     hopf_points,
     label_name,
     parameter_table,
     region_map,
+    simulate,
+    sweep,
 )
 
 __all__ = [
-    "Analysis", "Boundary", "Chart", "Condition", "EigenTrack", "HopfPoint", "HopfScan",
-    "InputError", "Parameters", "analyze", "chart", "eigenvalues", "hopf_points", "label_name",
-    "parameter_table", "region_map",
+    "Analysis", "Boundary", "Chart", "Condition", "CycleBranch", "CycleMeasures", "EigenTrack",
+    "HopfPoint", "HopfScan", "InputError", "Parameters", "Simulation", "Sweep", "analyze", "chart",
+    "cycles", "eigenvalues", "hopf_points", "label_name", "parameter_table", "region_map",
+    "simulate", "sweep",
 ]
 
 # Tracebacks and reprs say stickslip.InputError, not stickslip._core.InputError.

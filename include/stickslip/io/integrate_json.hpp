@@ -1,0 +1,39 @@
+// JSON forms of the simulation results (docs/json.md): the summaries of `stickslip simulate`,
+// `sweep` and `cycles` without their `parameters` and `metadata` blocks. The CLI and the Python
+// bindings (python/src/bind_simulate.cpp, bind_sweep.cpp, bind_cycles.cpp) both build their --json
+// / to_json() from these functions, so the two agree key for key and digit for digit.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string_view>
+
+#include "stickslip/bifurcation/belt_cycles.hpp"
+#include "stickslip/integrate/attractor.hpp"
+#include "stickslip/integrate/sweep.hpp"
+
+namespace stickslip {
+
+/// Step, evaluation and event counters of one integration.
+nlohmann::json stats_json(const IntegrationStats& s);
+/// Measures of a converged cycle (period [s], amplitude [m], extremes, min v_r [m/s], ...).
+nlohmann::json cycle_json(const CycleMeasures& c);
+
+/// simulate: initial_state, final_state {t, x, y, z}, status, attractor, message, decided_at,
+/// returns, equilibrium, equilibrium_distance, cycle (only for a cycle), stats, method (the text
+/// the caller gave), last_method, rtol, stick_threshold [m/s] (the one used), series_rows (=
+/// samples), series_truncated.
+nlohmann::json simulation_json(const SimulationResult& r, const State<double>& w0,
+                               std::string_view method, double rtol, double stick_threshold);
+
+/// sweep: param, range {from, to, n}, direction and method (the caller's texts), t_end (=
+/// options.duration), rtol, failed (count), points [{value, direction, attractor, failed, status,
+/// message, t_used, final_state, stats, cycle (only for a cycle)}], up points first.
+nlohmann::json sweep_json(const SweepResult& r, const SweepOptions& options,
+                          std::string_view direction, std::string_view method);
+
+/// cycles: param (the caller's text), hopf (to_json(HopfPoint)), status, message, special_points
+/// [{type, param, value, period, amplitude, min_vr, stable, refined}], points (count), counters,
+/// options {ntst, ncol, ds, ds_min, ds_max, max_steps, newton_tol, adapt_every, to = param_end}.
+nlohmann::json cycles_json(const BeltCycles& r, std::string_view param, const CycleOptions& options);
+
+}  // namespace stickslip

@@ -1,0 +1,138 @@
+// stickslip.cycles(params, param, from_hopf, to, ntst, ...) -> CycleBranchResult: the branch of
+// periodic orbits born at the Hopf point nearest from_hopf, by orthogonal collocation
+// (bifurcation/periodic.hpp, belt_cycles.hpp), with Floquet multipliers and special points. The
+// CLI's `stickslip cycles`.
+#include <cmath>
+#include <complex>
+#include <cstdint>
+#include <fmt/format.h>
+
+#include "bindings.hpp"
+#include "stickslip/bifurcation/belt_cycles.hpp"
+#include "stickslip/io/integrate_json.hpp"
+#include "stickslip/io/output.hpp"
+
+namespace stickslip::python {
+namespace {
+
+struct Cycles {
+  Parameters params;
+  std::string param;  ///< as the caller spelled it (the CLI writes its --param text)
+  CycleOptions options;
+  BeltCycles result;
+  std::vector<double> mu, period, amplitude, min_vr;
+  std::vector<std::uint8_t> stable;
+  std::vector<std::complex<double>> multipliers;  ///< (N, 3), NaN-padded
+};
+
+template <class T>
+py::array vec_view(py::object self, const std::vector<T>& v) {
+  return readonly_view(self, {static_cast<py::ssize_t>(v.size())}, v.data());
+}
+
+void setup(py::module_& m) {
+  py::class_<Cycles>(m, "CycleBranch",
+                     "Branch of periodic orbits from a Hopf point. Arrays (one entry per branch "
+                     "point) are read-only views into this object.")
+      .def_readonly("params", &Cycles::params)
+      .def_readonly("param_name", &Cycles::param)
+      .def_property_readonly("param", [](py::object self) { return vec_view(self, self.cast<const Cycles&>().mu); },
+                             "continuation parameter at each point")
+      .def_property_readonly("period", [](py::object self) { return vec_view(self, self.cast<const Cycles&>().period); },
+                             "[s]")
+      .def_property_readonly("amplitude", [](py::object self) { return vec_view(self, self.cast<const Cycles&>().amplitude); },
+                             "(x_max - x_min) / 2 [m]")
+      .def_property_readonly("min_vr", [](py::object self) { return vec_view(self, self.cast<const Cycles&>().min_vr); },
+                             "min v_r = v_b - max y over the orbit [m/s] (< 0: the orbit would stick)")
+      .def_property_readonly("stable", [](py::object self) {
+        const auto& c = self.cast<const Cycles&>();
+        return readonly_view(self, {static_cast<py::ssize_t>(c.stable.size())},
+                             reinterpret_cast<const bool*>(c.stable.data()));
+      }, "bool: every nontrivial Floquet multiplier inside the unit circle")
+      .def_property_readonly("multipliers", [](py::object self) {
+        const auto& c = self.cast<const Cycles&>();
+        return readonly_view(self, {static_cast<py::ssize_t>(c.mu.size()), 3}, c.multipliers.data());
+      }, "Floquet multipliers, complex128 (N, 3), decreasing modulus")
+      .def_property_readonly("hopf", [](const Cycles& c) { return c.result.hopf; },
+                             "the HopfPoint the branch starts from")
+      .def_property_readonly("status", [](const Cycles& c) { return std::string(to_string(c.result.branch.status)); })
+      .def_property_readonly("message", [](const Cycles& c) { return c.result.branch.message; })
+      .def_property_readonly("special_points", [](const Cycles& c) {
+        return to_python(cycles_json(c.result, c.param, c.options).at("special_points"));
+      }, "list of dicts {type, param, value, period, amplitude, min_vr, stable, refined}")
+      .def_property_readonly("counters", [](const Cycles& c) {
+        return to_python(cycles_json(c.result, c.param, c.options).at("counters"));
+      })
+      .def("__len__", [](const Cycles& c) { return c.mu.size(); })
+      .def("to_json", [](const Cycles& c) {
+        nlohmann::json j = cycles_json(c.result, c.param, c.options);
+        j["parameters"] = parameters_json(c.params);
+        j["metadata"] = python_metadata("cycles", c.params);
+        return to_python(j);
+      }, "The CLI's `cycles --json` summary as a dict.")
+      .def("__repr__", [](const Cycles& c) {
+        const auto& br = c.result.branch;
+        std::string t = fmt::format("<stickslip.CycleBranch: from the Hopf point {} = {} to {}: {} "
+                                    "points, status {} ({})",
+                                    c.param, format_double(c.result.hopf.value),
+                                    format_double(c.options.param_end), br.points.size(),
+                                    to_string(br.status), br.message);
+        for (const auto& sp : br.special)
+          t += fmt::format("\n  {}: {} = {:.8g}, T = {:.6g} s, amplitude = {:.6g} m{}",
+                           to_string(sp.type), c.param, sp.point.param, sp.point.period,
+                           belt_amplitude(sp.point), sp.refined ? "" : " (not refined)");
+        return t + ">";
+      });
+
+  const CycleOptions d;
+  m.def("cycles",
+        [](const Parameters& p, const std::string& param, double from_hopf, double to, int ntst,
+           int ncol, double ds, double ds_min, double ds_max, int max_steps, double newton_tol,
+           int adapt_every, double min_cos) {
+          const Param which = param_arg(param);
+          // The CLI's check (apps/stickslip/cmd_cycles.cpp), same message.
+          if (!std::isfinite(to)) throw InputError("--to must be a finite number");
+          Cycles c;
+          c.params = p;
+          c.param = param;
+          CycleOptions& o = c.options;
+          o.ntst = ntst;
+          o.ncol = ncol;
+          o.ds = ds;
+          o.ds_min = ds_min;
+          o.ds_max = ds_max;
+          o.max_steps = max_steps;
+          o.newton_tol = newton_tol;
+          o.adapt_every = adapt_every;
+          o.min_cos = min_cos;
+          o.param_end = to;
+          {
+            py::gil_scoped_release nogil;
+            c.result = belt_cycles(p, which, from_hopf, o);
+          }
+          for (const auto& pt : c.result.branch.points) {
+            c.mu.push_back(pt.param);
+            c.period.push_back(pt.period);
+            c.amplitude.push_back(belt_amplitude(pt));
+            c.min_vr.push_back(pt.grazing_value);
+            c.stable.push_back(pt.stable ? 1 : 0);
+            for (std::size_t i = 0; i < 3; ++i)
+              c.multipliers.push_back(i < pt.multipliers.size() ? pt.multipliers[i]
+                                                                : std::complex<double>(NAN, NAN));
+          }
+          return c;
+        },
+        py::arg("params") = Parameters(), py::arg("param") = "sigma2", py::arg("from_hopf"),
+        py::arg("to"), py::arg("ntst") = 200, py::arg("ncol") = d.ncol, py::arg("ds") = d.ds,
+        py::arg("ds_min") = d.ds_min, py::arg("ds_max") = d.ds_max,
+        py::arg("max_steps") = d.max_steps, py::arg("newton_tol") = d.newton_tol,
+        py::arg("adapt_every") = d.adapt_every, py::arg("min_cos") = d.min_cos,
+        "The branch of periodic orbits from the Hopf point of `param` nearest from_hopf up to "
+        "`to` (the CLI's `cycles`, same defaults). Raises InputError (ValueError) if no Hopf point "
+        "is found or for bad options.");
+}
+
+STICKSLIP_PY_BINDING(70, setup);
+
+}  // namespace
+}  // namespace stickslip::python

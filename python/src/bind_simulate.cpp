@@ -1,0 +1,194 @@
+// stickslip.simulate(params, x0, y0, z0, t_end, ...) -> Simulation: one trajectory (adaptive
+// dopri5 / rodas4 landing on v_r = 0, integrate/integrator.hpp) and the attractor it settles on
+// (integrate/attractor.hpp: return map on x = x_e). The CLI's `stickslip simulate`.
+#include <cmath>
+#include <fmt/format.h>
+#include <optional>
+
+#include "bindings.hpp"
+#include "stickslip/integrate/attractor.hpp"
+#include "stickslip/io/integrate_json.hpp"
+#include "stickslip/io/output.hpp"
+
+namespace stickslip::python {
+namespace {
+
+struct Simulation {
+  Parameters params;
+  State<double> w0{};
+  std::string method;
+  double rtol = 0, stick_threshold = 0;
+  SimulationResult result;
+};
+
+const double* samples_base(const std::vector<Sample>& s, std::size_t field) {
+  // An empty series still needs a valid pointer for its (0,) / (0, 3) views.
+  static const double empty[4] = {0, 0, 0, 0};
+  if (s.empty()) return empty;
+  return field == 0 ? &s[0].t : s[0].w.data() + (field - 1);
+}
+
+py::array sample_view(py::object self, std::size_t field, bool matrix) {
+  const auto& s = self.cast<const Simulation&>().result.integration.samples;
+  const auto n = static_cast<py::ssize_t>(s.size());
+  const auto stride = static_cast<py::ssize_t>(sizeof(Sample));
+  if (matrix)
+    return readonly_view(self, {n, 3}, samples_base(s, 1),
+                         {stride, static_cast<py::ssize_t>(sizeof(double))});
+  return readonly_view(self, {n}, samples_base(s, field), {stride});
+}
+
+void setup(py::module_& m) {
+  py::class_<CycleMeasures>(m, "CycleMeasures", "Measures of a converged cycle over one period.")
+      .def_readonly("period", &CycleMeasures::period, "[s]")
+      .def_readonly("amplitude", &CycleMeasures::amplitude, "(x_max - x_min) / 2 [m]")
+      .def_readonly("x_min", &CycleMeasures::x_min)
+      .def_readonly("x_max", &CycleMeasures::x_max)
+      .def_readonly("y_min", &CycleMeasures::y_min)
+      .def_readonly("y_max", &CycleMeasures::y_max)
+      .def_readonly("z_min", &CycleMeasures::z_min)
+      .def_readonly("z_max", &CycleMeasures::z_max)
+      .def_readonly("min_vr", &CycleMeasures::min_vr, "min v_r over the period [m/s]")
+      .def_readonly("stick_fraction", &CycleMeasures::stick_fraction)
+      .def_readonly("switchings", &CycleMeasures::switchings, "v_r = 0 crossings per period")
+      .def_readonly("multiplicity", &CycleMeasures::multiplicity)
+      .def_readonly("return_gap", &CycleMeasures::return_gap)
+      .def("to_json", [](const CycleMeasures& c) { return to_python(cycle_json(c)); })
+      .def("__repr__", [](const CycleMeasures& c) {
+        return fmt::format("CycleMeasures(period={:.6g} s, amplitude={:.6g} m, min_vr={:.6g} m/s, "
+                           "stick_fraction={:.6g}, switchings={})",
+                           c.period, c.amplitude, c.min_vr, c.stick_fraction, c.switchings);
+      });
+
+  py::class_<Simulation>(m, "Simulation",
+                         "One trajectory and its attractor. t, state, x, y, z are read-only "
+                         "strided views of the samples (no copy).")
+      .def_readonly("params", &Simulation::params)
+      .def_property_readonly("t", [](py::object self) { return sample_view(self, 0, false); },
+                             "sample times [s], shape (N,)")
+      .def_property_readonly("state", [](py::object self) { return sample_view(self, 1, true); },
+                             "samples (x [m], y [m/s], z [m]), shape (N, 3)")
+      .def_property_readonly("x", [](py::object self) { return sample_view(self, 1, false); })
+      .def_property_readonly("y", [](py::object self) { return sample_view(self, 2, false); })
+      .def_property_readonly("z", [](py::object self) { return sample_view(self, 3, false); })
+      .def_property_readonly("initial_state", [](py::object self) {
+        return readonly_view(self, {3}, self.cast<const Simulation&>().w0.data());
+      })
+      .def_property_readonly("final_state", [](py::object self) {
+        return readonly_view(self, {3}, self.cast<const Simulation&>().result.integration.w.data());
+      })
+      .def_property_readonly("t_final", [](const Simulation& s) { return s.result.integration.t; })
+      .def_property_readonly("equilibrium", [](py::object self) {
+        return readonly_view(self, {3}, self.cast<const Simulation&>().result.equilibrium.data());
+      }, "the sliding equilibrium (MODEL.md Eq. 4, 5)")
+      .def_property_readonly("equilibrium_distance",
+                             [](const Simulation& s) { return s.result.equilibrium_distance; })
+      .def_property_readonly("status", [](const Simulation& s) {
+        return std::string(status_name(s.result.integration.status));
+      }, "integration status: success, stopped, ... (numerical trouble is a status)")
+      .def_property_readonly("attractor", [](const Simulation& s) {
+        return std::string(attractor_name(s.result.attractor));
+      }, "equilibrium, cycle or undecided")
+      .def_property_readonly("message", [](const Simulation& s) { return s.result.message; })
+      .def_property_readonly("decided_at", [](const Simulation& s) { return s.result.decided_at; })
+      .def_property_readonly("returns", [](const Simulation& s) { return s.result.returns; })
+      .def_property_readonly("cycle", [](const Simulation& s) -> py::object {
+        if (s.result.attractor != AttractorKind::cycle) return py::none();
+        return py::cast(s.result.cycle);
+      }, "CycleMeasures of the converged cycle, None unless attractor == 'cycle'")
+      .def_property_readonly("stats", [](const Simulation& s) {
+        return to_python(stats_json(s.result.integration.stats));
+      }, "step, evaluation and event counters (dict)")
+      .def_property_readonly("last_method", [](const Simulation& s) {
+        return std::string(method_name(s.result.integration.last_method));
+      })
+      .def_property_readonly("stick_threshold", [](const Simulation& s) { return s.stick_threshold; })
+      .def_property_readonly("truncated", [](const Simulation& s) {
+        return s.result.integration.samples_truncated;
+      })
+      .def("__len__", [](const Simulation& s) { return s.result.integration.samples.size(); })
+      .def("to_json", [](const Simulation& s) {
+        nlohmann::json j = simulation_json(s.result, s.w0, s.method, s.rtol, s.stick_threshold);
+        j["parameters"] = parameters_json(s.params);
+        j["metadata"] = python_metadata("simulate", s.params);
+        return to_python(j);
+      }, "The CLI's `simulate --json` summary as a dict.")
+      .def("__repr__", [](const Simulation& s) {
+        const auto& ir = s.result.integration;
+        std::string t = fmt::format("<stickslip.Simulation: status {} at t = {:.6g} s, attractor {} "
+                                    "({}), {} samples, {} steps",
+                                    status_name(ir.status), ir.t, attractor_name(s.result.attractor),
+                                    s.result.message, ir.samples.size(), ir.stats.steps);
+        if (s.result.attractor == AttractorKind::cycle)
+          t += fmt::format("\n  cycle: period {:.6g} s, amplitude {:.6g} m, min v_r {:.6g} m/s",
+                           s.result.cycle.period, s.result.cycle.amplitude, s.result.cycle.min_vr);
+        return t + ">";
+      });
+
+  m.def("simulate",
+        [](const Parameters& p, std::optional<double> x0, std::optional<double> y0,
+           std::optional<double> z0, double t_end, double rtol, const std::string& method,
+           double output_step, std::size_t max_rows, double cycle_tol,
+           std::optional<double> stick_threshold, double transient, bool stop_when_converged,
+           long long max_steps) {
+          // The CLI's checks (apps/stickslip/cmd_simulate.cpp), same messages.
+          const State<double> paper = paper_initial_state(p);
+          const State<double> w0{x0.value_or(paper[0]), y0.value_or(paper[1]), z0.value_or(paper[2])};
+          for (int i = 0; i < 3; ++i)
+            if (!std::isfinite(w0[i]))
+              throw InputError(fmt::format("--{}0 {} is not finite", "xyz"[i], w0[i]));
+          if (!(t_end > 0) || !std::isfinite(t_end))
+            throw InputError(fmt::format("--t-end {} is out of range (allowed: finite, > 0)", t_end));
+          if (!(rtol >= 1e-14 && rtol <= 1e-2))
+            throw InputError(fmt::format("--rtol {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", rtol));
+          if (!(output_step >= 0) || !std::isfinite(output_step))
+            throw InputError(fmt::format(
+                "--output-step {} is out of range (allowed: >= 0, 0 = every step)", output_step));
+          if (max_rows < 1)
+            throw InputError(fmt::format("--max-rows {} is out of range (allowed: >= 1)", max_rows));
+          if (output_step > 0) {
+            const double rows = std::floor(t_end / output_step) + 1;
+            if (rows > static_cast<double>(max_rows))
+              throw InputError(fmt::format(
+                  "--output-step {} would write {} rows, more than --max-rows {} (raise --max-rows "
+                  "to allow it)",
+                  output_step, rows, max_rows));
+          }
+          IntegrateOptions io;
+          io.method = method_from_name(method);
+          io.rtol = rtol;
+          io.output = output_step > 0 ? OutputMode::uniform : OutputMode::every_step;
+          io.output_step = output_step;
+          io.max_samples = max_rows;
+          if (max_steps < 1)
+            throw InputError(fmt::format("--max-steps {} is out of range (allowed: >= 1)", max_steps));
+          io.max_steps = max_steps;
+          AttractorOptions ao;
+          ao.cycle_tol = cycle_tol;
+          ao.equilibrium_tol = cycle_tol;
+          ao.stick_threshold = stick_threshold.value_or(std::nan(""));
+          ao.transient = transient;
+          ao.stop_when_converged = stop_when_converged;
+          Simulation s{p, w0, method, rtol,
+                       stick_threshold ? *stick_threshold : 1e-2 * std::abs(p[Param::vb]), {}};
+          {
+            py::gil_scoped_release nogil;
+            s.result = simulate(p, w0, 0.0, t_end, io, ao);
+          }
+          return s;
+        },
+        py::arg("params") = Parameters(), py::arg("x0") = py::none(), py::arg("y0") = py::none(),
+        py::arg("z0") = py::none(), py::arg("t_end") = 100.0, py::arg("rtol") = 1e-8,
+        py::arg("method") = "auto", py::arg("output_step") = 0.0,
+        py::arg("max_rows") = std::size_t{1'000'000}, py::arg("cycle_tol") = 1e-6,
+        py::arg("stick_threshold") = py::none(), py::arg("transient") = 0.0,
+        py::arg("stop_when_converged") = false, py::arg("max_steps") = 50'000'000LL,
+        "One trajectory from (x0, y0, z0) (default: the paper's initial state) to t_end and its "
+        "attractor (the CLI's `simulate`, same defaults). Raises InputError (ValueError) for bad "
+        "input.");
+}
+
+STICKSLIP_PY_BINDING(50, setup);
+
+}  // namespace
+}  // namespace stickslip::python

@@ -1,0 +1,160 @@
+// stickslip.sweep(params, param, start, stop, n, direction, ...) -> Sweep: brute-force
+// bifurcation diagram by simulation with continuation of attractors (integrate/sweep.hpp). The
+// CLI's `stickslip sweep`.
+#include <cmath>
+#include <cstdint>
+#include <fmt/format.h>
+#include <optional>
+
+#include "bindings.hpp"
+#include "stickslip/integrate/sweep.hpp"
+#include "stickslip/io/integrate_json.hpp"
+#include "stickslip/io/output.hpp"
+
+namespace stickslip::python {
+namespace {
+
+struct Sweep {
+  Parameters params;
+  SweepOptions options;
+  std::string direction, method;
+  SweepResult result;
+  // Per point (up points first, then down, as in the CLI's sweep.csv and JSON):
+  std::vector<double> value, amplitude, period, min_vr;
+  std::vector<std::int8_t> attractor, dir;  ///< 0 equilibrium, 1 cycle, 2 undecided; +1 / -1
+  std::vector<std::uint8_t> failed;
+};
+
+template <class T>
+py::array vec_view(py::object self, const std::vector<T>& v) {
+  return readonly_view(self, {static_cast<py::ssize_t>(v.size())}, v.data());
+}
+
+void setup(py::module_& m) {
+  py::class_<Sweep>(m, "Sweep",
+                    "Attractor at each value of one parameter (up points first, then down). "
+                    "Arrays are read-only views into this object.")
+      .def_readonly("params", &Sweep::params)
+      .def_property_readonly("param", [](const Sweep& s) { return std::string(info(s.options.param).name); })
+      .def_readonly("direction", &Sweep::direction)
+      .def_property_readonly("value", [](py::object self) { return vec_view(self, self.cast<const Sweep&>().value); },
+                             "parameter value of each point")
+      .def_property_readonly("amplitude", [](py::object self) { return vec_view(self, self.cast<const Sweep&>().amplitude); },
+                             "cycle amplitude [m] (0 for an equilibrium or undecided point)")
+      .def_property_readonly("period", [](py::object self) { return vec_view(self, self.cast<const Sweep&>().period); },
+                             "cycle period [s] (NaN if not a cycle)")
+      .def_property_readonly("min_vr", [](py::object self) { return vec_view(self, self.cast<const Sweep&>().min_vr); },
+                             "min v_r over the cycle [m/s] (NaN if not a cycle)")
+      .def_property_readonly("attractor", [](py::object self) { return vec_view(self, self.cast<const Sweep&>().attractor); },
+                             "int8: 0 equilibrium, 1 cycle, 2 undecided")
+      .def_property_readonly("up", [](py::object self) {
+        return vec_view(self, self.cast<const Sweep&>().dir);
+      }, "int8: +1 for a point of the sweep up, -1 down")
+      .def_property_readonly("failed", [](py::object self) {
+        const auto& s = self.cast<const Sweep&>();
+        return readonly_view(self, {static_cast<py::ssize_t>(s.failed.size())},
+                             reinterpret_cast<const bool*>(s.failed.data()));
+      }, "bool: the integration of the point failed")
+      .def_property_readonly("n_failed", [](const Sweep& s) {
+        std::size_t k = 0;
+        for (auto f : s.failed) k += f;
+        return k;
+      })
+      .def("__len__", [](const Sweep& s) { return s.value.size(); })
+      .def("to_json", [](const Sweep& s) {
+        nlohmann::json j = sweep_json(s.result, s.options, s.direction, s.method);
+        j["parameters"] = parameters_json(s.params);
+        j["metadata"] = python_metadata("sweep", s.params);
+        return to_python(j);
+      }, "The CLI's `sweep --json` summary as a dict.")
+      .def("__repr__", [](const Sweep& s) {
+        int c[3] = {0, 0, 0};
+        for (auto a : s.attractor) ++c[static_cast<int>(a)];
+        std::size_t nf = 0;
+        for (auto f : s.failed) nf += f;
+        return fmt::format("<stickslip.Sweep: {} from {} to {} ({}), {} points: {} cycle, {} "
+                           "equilibrium, {} undecided, {} failed>",
+                           info(s.options.param).name, format_double(s.options.from),
+                           format_double(s.options.to), s.direction, s.value.size(), c[1], c[0],
+                           c[2], nf);
+      });
+
+  static_assert(sizeof(bool) == sizeof(std::uint8_t));
+  m.def("sweep",
+        [](const Parameters& p, const std::string& param, double start, double stop,
+           std::size_t n, const std::string& direction, double t_end, double rtol,
+           const std::string& method, double cycle_tol, std::optional<double> stick_threshold,
+           double transient, int threads, std::optional<double> x0, std::optional<double> y0,
+           std::optional<double> z0, long long max_steps) {
+          // The CLI's checks (apps/stickslip/cmd_sweep.cpp), same messages.
+          Sweep s;
+          s.params = p;
+          s.direction = direction;
+          s.method = method;
+          SweepOptions& so = s.options;
+          so.param = param_arg(param);
+          so.from = start;
+          so.to = stop;
+          if (n < 2) throw InputError(fmt::format("--n {} is out of range (allowed: >= 2)", n));
+          if (!std::isfinite(start) || !std::isfinite(stop) || start == stop)
+            throw InputError(fmt::format("--from {} --to {}: need finite values with from != to", start, stop));
+          so.n = n;
+          so.direction = direction_from_name(direction);
+          if (!(t_end > 0) || !std::isfinite(t_end))
+            throw InputError(fmt::format("--t-end {} is out of range (allowed: finite, > 0)", t_end));
+          if (!(rtol >= 1e-14 && rtol <= 1e-2))
+            throw InputError(fmt::format("--rtol {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", rtol));
+          if (threads < 1 || threads > 2)
+            throw InputError(fmt::format("--threads {} is out of range (allowed: 1, 2)", threads));
+          so.duration = t_end;
+          so.integrate.rtol = rtol;
+          so.integrate.method = method_from_name(method);
+          so.integrate.record_switching = false;
+          so.attractor.cycle_tol = cycle_tol;
+          so.attractor.equilibrium_tol = cycle_tol;
+          so.attractor.stick_threshold = stick_threshold.value_or(std::nan(""));
+          so.attractor.transient = transient;
+          so.attractor.stop_when_converged = true;
+          so.threads = threads;
+          if (max_steps < 1)
+            throw InputError(fmt::format("--max-steps {} is out of range (allowed: >= 1)", max_steps));
+          so.integrate.max_steps = max_steps;
+          if (x0 || y0 || z0) {
+            const State<double> paper = paper_initial_state(p);
+            so.w0 = State<double>{x0.value_or(paper[0]), y0.value_or(paper[1]), z0.value_or(paper[2])};
+            for (int i = 0; i < 3; ++i)
+              if (!std::isfinite((*so.w0)[i]))
+                throw InputError(fmt::format("--{}0 {} is not finite", "xyz"[i], (*so.w0)[i]));
+          }
+          {
+            py::gil_scoped_release nogil;
+            s.result = sweep(p, so);
+          }
+          for (const auto* list : {&s.result.up, &s.result.down})
+            for (const SweepPoint& pt : *list) {
+              const bool cyc = pt.attractor == AttractorKind::cycle;
+              s.value.push_back(pt.value);
+              s.dir.push_back(pt.up ? 1 : -1);
+              s.attractor.push_back(pt.attractor == AttractorKind::equilibrium ? 0 : (cyc ? 1 : 2));
+              s.failed.push_back(pt.failed ? 1 : 0);
+              s.amplitude.push_back(cyc ? pt.cycle.amplitude : 0.0);
+              s.period.push_back(cyc ? pt.cycle.period : std::nan(""));
+              s.min_vr.push_back(cyc ? pt.cycle.min_vr : std::nan(""));
+            }
+          return s;
+        },
+        py::arg("params") = Parameters(), py::arg("param") = "sigma2", py::arg("start") = 40.0,
+        py::arg("stop") = 120.0, py::arg("n") = 200, py::arg("direction") = "up",
+        py::arg("t_end") = 200.0, py::arg("rtol") = 1e-8, py::arg("method") = "auto",
+        py::arg("cycle_tol") = 1e-6, py::arg("stick_threshold") = py::none(),
+        py::arg("transient") = 0.0, py::arg("threads") = 2, py::arg("x0") = py::none(),
+        py::arg("y0") = py::none(), py::arg("z0") = py::none(),
+        py::arg("max_steps") = 50'000'000LL,
+        "The attractor at n values of `param` on [start, stop], each point starting from the "
+        "previous attractor (the CLI's `sweep`, same defaults). Raises InputError (ValueError).");
+}
+
+STICKSLIP_PY_BINDING(60, setup);
+
+}  // namespace
+}  // namespace stickslip::python

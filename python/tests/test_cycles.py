@@ -1,0 +1,74 @@
+"""stickslip.cycles: the branch from the paper's Hopf point S2, a short way (to sigma2 = 86.85, the
+side where the subcritical branch lives; coarse mesh so that it is fast), first_lyapunov and
+criticality, exceptions, parity with the CLI's `cycles --json`."""
+import numpy as np
+import pytest
+
+import stickslip as ss
+from conftest import cli_error, cli_json, without_run_metadata
+
+S2 = 86.76  # paper Sec. 4.2: Hopf point in sigma2 at vb = 1.75e-3
+
+
+def short_branch():
+    return ss.cycles(ss.Parameters(), "sigma2", from_hopf=S2, to=86.85, ntst=20, ds=1e-3)
+
+
+def without_timing(summary):
+    s = without_run_metadata(summary)
+    s["counters"].pop("seconds")
+    return s
+
+
+def test_branch_starts_at_the_hopf_point():
+    b = short_branch()
+    assert b.status == "reached_end" and len(b) >= 3, b
+    h = b.hopf
+    assert abs(h.value - S2) < 5e-3 and b.param_name == "sigma2"
+    n = len(b)
+    for a, dt in ((b.param, np.float64), (b.period, np.float64), (b.amplitude, np.float64),
+                  (b.min_vr, np.float64), (b.stable, np.bool_)):
+        assert a.shape == (n,) and a.dtype == dt and not a.flags.writeable
+    assert b.multipliers.shape == (n, 3) and b.multipliers.dtype == np.complex128
+    assert b.param[-1] == 86.85
+    # Hopf theorem: the period tends to 2 pi / omega at the Hopf point (omega from hopf_points,
+    # a different computation: eigenvalues of the Jacobian), and the amplitude grows like
+    # sqrt(|mu - mu_H|), so amplitude^2 / |mu - mu_H| tends to a constant.
+    # With ds = 1e-3 the first cycle is 5.5e-4 from the Hopf point and its period 6e-4 relative
+    # longer (the period grows about linearly in mu - mu_H, at 0.82 s per unit sigma2).
+    assert abs(b.period[0] - 2 * np.pi / h.omega) < 2e-3 * b.period[0]
+    near = np.abs(b.param - h.value) < 5e-3  # the square-root law holds close to mu_H only
+    assert near.sum() >= 3
+    ratio = b.amplitude[near] ** 2 / np.abs(b.param[near] - h.value)
+    assert abs(ratio[-1] / ratio[0] - 1) < 0.05, ratio
+    # One multiplier of a cycle is 1 (the flow direction).
+    assert np.min(np.abs(b.multipliers - 1), axis=1).max() < 1e-3
+
+
+def test_criticality_matches_the_branch():
+    b = short_branch()
+    h = b.hopf
+    assert np.isfinite(h.first_lyapunov) and h.criticality in ("supercritical", "subcritical")
+    assert h.criticality == ("supercritical" if h.first_lyapunov < 0 else "subcritical")
+    # Supercritical: stable small cycles; subcritical: unstable ones (Kuznetsov Thm. 3.3).
+    assert bool(b.stable[1]) == (h.criticality == "supercritical")
+    assert h.to_json()["criticality"] == h.criticality
+
+
+def test_parity_with_cli():
+    py = short_branch().to_json()
+    cli = cli_json("cycles", "--from-hopf", "86.76", "--to", "86.85", "--ntst", "20",
+                   "--ds", "1e-3")
+    assert without_timing(py) == without_timing(cli)
+    assert py["special_points"] == short_branch().special_points
+
+
+@pytest.mark.parametrize("args,cli", [
+    (dict(from_hopf=10, to=20), ["--from-hopf", "10", "--to", "20"]),
+    (dict(param="nope", from_hopf=S2, to=86), ["--param", "nope", "--from-hopf", "86.76", "--to", "86"]),
+    (dict(from_hopf=S2, to=86, ntst=1), ["--from-hopf", "86.76", "--to", "86", "--ntst", "1"]),
+])
+def test_bad_input_raises_the_cli_message(args, cli):
+    with pytest.raises(ValueError) as e:
+        ss.cycles(ss.Parameters(), **args)
+    assert str(e.value) == cli_error("cycles", *cli)

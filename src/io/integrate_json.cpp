@@ -1,0 +1,122 @@
+#include "stickslip/io/integrate_json.hpp"
+
+#include <string>
+
+#include "stickslip/io/results_json.hpp"
+
+namespace stickslip {
+
+namespace {
+nlohmann::json xyz(const State<double>& w) { return {{"x", w[0]}, {"y", w[1]}, {"z", w[2]}}; }
+}  // namespace
+
+nlohmann::json stats_json(const IntegrationStats& s) {
+  return {{"steps", s.steps},
+          {"rejected", s.rejected},
+          {"landings", s.landings},
+          {"f_evals", s.f_evals},
+          {"jacobian_evals", s.jacobian_evals},
+          {"lu_decompositions", s.lu_decompositions},
+          {"events", s.events},
+          {"method_switches", s.method_switches},
+          {"steps_explicit", s.steps_explicit},
+          {"steps_implicit", s.steps_implicit}};
+}
+
+nlohmann::json cycle_json(const CycleMeasures& c) {
+  return {{"period", c.period},         {"amplitude", c.amplitude},
+          {"min_vr", c.min_vr},         {"stick_fraction", c.stick_fraction},
+          {"x_min", c.x_min},           {"x_max", c.x_max},
+          {"y_min", c.y_min},           {"y_max", c.y_max},
+          {"z_min", c.z_min},           {"z_max", c.z_max},
+          {"switchings_per_period", c.switchings},
+          {"multiplicity", c.multiplicity}, {"return_gap", c.return_gap}};
+}
+
+nlohmann::json simulation_json(const SimulationResult& r, const State<double>& w0,
+                               std::string_view method, double rtol, double stick_threshold) {
+  const IntegrationResult& ir = r.integration;
+  nlohmann::json s;
+  s["final_state"] = {{"t", ir.t}, {"x", ir.w[0]}, {"y", ir.w[1]}, {"z", ir.w[2]}};
+  s["initial_state"] = xyz(w0);
+  s["status"] = status_name(ir.status);
+  s["attractor"] = attractor_name(r.attractor);
+  s["message"] = r.message;
+  s["decided_at"] = r.decided_at;
+  s["returns"] = r.returns;
+  s["equilibrium"] = xyz(r.equilibrium);
+  s["equilibrium_distance"] = r.equilibrium_distance;
+  if (r.attractor == AttractorKind::cycle) s["cycle"] = cycle_json(r.cycle);
+  s["stats"] = stats_json(ir.stats);
+  s["method"] = std::string(method);
+  s["last_method"] = method_name(ir.last_method);
+  s["rtol"] = rtol;
+  s["stick_threshold"] = stick_threshold;
+  s["series_rows"] = ir.samples.size();
+  s["series_truncated"] = ir.samples_truncated;
+  return s;
+}
+
+nlohmann::json sweep_json(const SweepResult& r, const SweepOptions& o, std::string_view direction,
+                          std::string_view method) {
+  nlohmann::json points = nlohmann::json::array();
+  int n_failed = 0;
+  for (const auto* list : {&r.up, &r.down})
+    for (const SweepPoint& pt : *list) {
+      n_failed += pt.failed ? 1 : 0;
+      nlohmann::json j = {{"value", pt.value},
+                          {"direction", pt.up ? "up" : "down"},
+                          {"attractor", attractor_name(pt.attractor)},
+                          {"failed", pt.failed},
+                          {"status", status_name(pt.status)},
+                          {"message", pt.message},
+                          {"t_used", pt.t_end},
+                          {"final_state", xyz(pt.final_state)},
+                          {"stats", stats_json(pt.stats)}};
+      if (pt.attractor == AttractorKind::cycle) j["cycle"] = cycle_json(pt.cycle);
+      points.push_back(std::move(j));
+    }
+  nlohmann::json s;
+  s["param"] = std::string(info(o.param).name);
+  s["range"] = {{"from", o.from}, {"to", o.to}, {"n", o.n}};
+  s["direction"] = std::string(direction);
+  s["t_end"] = o.duration;
+  s["rtol"] = o.integrate.rtol;
+  s["method"] = std::string(method);
+  s["failed"] = n_failed;
+  s["points"] = points;
+  return s;
+}
+
+nlohmann::json cycles_json(const BeltCycles& r, std::string_view param, const CycleOptions& cyc) {
+  const CycleBranch& br = r.branch;
+  nlohmann::json special = nlohmann::json::array();
+  for (const auto& sp : br.special)
+    special.push_back({{"type", to_string(sp.type)},
+                       {"param", std::string(param)},
+                       {"value", sp.point.param},
+                       {"period", sp.point.period},
+                       {"amplitude", belt_amplitude(sp.point)},
+                       {"min_vr", sp.point.grazing_value},
+                       {"stable", sp.point.stable},
+                       {"refined", sp.refined}});
+  nlohmann::json s;
+  s["param"] = std::string(param);
+  s["hopf"] = to_json(r.hopf);
+  s["status"] = to_string(br.status);
+  s["message"] = br.message;
+  s["special_points"] = special;
+  s["points"] = br.points.size();
+  s["counters"] = {{"steps", br.steps},
+                   {"rejected", br.rejected},
+                   {"newton_iterations", br.newton_iterations},
+                   {"factorizations", br.factorizations},
+                   {"seconds", br.seconds}};
+  s["options"] = {{"ntst", cyc.ntst}, {"ncol", cyc.ncol}, {"ds", cyc.ds},
+                  {"ds_min", cyc.ds_min}, {"ds_max", cyc.ds_max},
+                  {"max_steps", cyc.max_steps}, {"newton_tol", cyc.newton_tol},
+                  {"adapt_every", cyc.adapt_every}, {"to", cyc.param_end}};
+  return s;
+}
+
+}  // namespace stickslip
