@@ -217,6 +217,7 @@ TEST(Periodic, BeltSmallCyclesNearS2) {
   opt.ds = 1e-4;
   opt.ds_max = 1e-3;
   opt.max_steps = 4;
+  opt.newton_tol = 1e-11;  // Newton's error well below the 1e-10 mesh-doubling check below
   const BeltCycles r = belt_cycles(Parameters(), Param::sigma2, 86.76, opt);
   ASSERT_GE(r.branch.points.size(), 2u) << r.branch.message;
   const double t_hopf = 2 * pi / r.hopf.omega;

@@ -43,6 +43,7 @@ void validate(const CycleOptions& o, int dim) {
   require(o.max_steps >= 1, "max_steps", o.max_steps, ">= 1");
   require(o.newton_tol > 0 && o.newton_tol < 1e-2, "newton_tol", o.newton_tol, "0 < tol < 1e-2");
   require(o.newton_max_iter >= 1, "newton_max_iter", o.newton_max_iter, ">= 1");
+  require(o.chord_below >= 0 && o.chord_below < 1, "chord_below", o.chord_below, "0 <= value < 1");
   require(o.refine_tol > 0 && o.refine_tol < 1, "refine_tol", o.refine_tol, "0 < tol < 1");
   require(o.trivial_tol > 0, "trivial_tol", o.trivial_tol, "> 0");
   require(o.fold_noise >= 0, "fold_noise", o.fold_noise, ">= 0");

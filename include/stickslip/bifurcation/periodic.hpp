@@ -18,8 +18,8 @@
 // Equations: N m dim collocation equations (each multiplied by h_j), dim boundary conditions, the
 // phase and the arclength condition. Newton's method; the Jacobian of f with respect to (w, mu)
 // comes from one evaluation of the templated vector field with Dual<double, dim + 1> (autodiff.hpp).
-// The bordered sparse system is solved with Eigen::SparseLU (COLAMD ordering; the pattern is
-// analysed once per mesh size).
+// The condensed bordered system (cyclic block-bidiagonal in the mesh values, plus T and mu) is
+// solved by sequential Householder elimination (cyclic_solver.hpp), in O(N dim^3).
 //
 // Floquet multipliers: AUTO's condensation. With T and mu fixed, the linearised collocation
 // equations of interval j relate its m + 1 node values; eliminating the m interior-and-end nodes
@@ -50,8 +50,6 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -62,6 +60,7 @@
 #include <string>
 #include <vector>
 
+#include "stickslip/bifurcation/cyclic_solver.hpp"
 #include "stickslip/bifurcation/collocation.hpp"
 #include "stickslip/linear/autodiff.hpp"
 #include "stickslip/model/parameters.hpp"
@@ -113,6 +112,9 @@ struct CycleOptions {
   double period_max = std::numeric_limits<double>::infinity();  ///< stop beyond this period
   double newton_tol = 1e-10;      ///< max-norm of the scaled Newton update
   int newton_max_iter = 10;
+  /// Chord iterations: once the scaled update is below chord_below and still contracting fast,
+  /// Newton reuses the last factorised Jacobian (only the residual is evaluated); 0: never.
+  double chord_below = 1e-3;
   double min_cos = 0.95;          ///< smallest cosine between successive tangents (turn control)
   int adapt_every = 3;            ///< adapt the mesh every this many steps (0: never)
   double adapt_floor = 0.05;      ///< density floor of the mesh adaptation (collocation.hpp)
@@ -198,6 +200,17 @@ class CollocationProblem {
  public:
   using Vec = Eigen::VectorXd;
   using D = Dual<double, N + 1>;
+  // Per-interval matrices have at most kMaxCol N rows (validate() bounds ncol): fixed capacity,
+  // so the condensation allocates nothing per interval (it is the inner loop of every Newton step).
+  static constexpr int kMaxCol = 7, kOuter = 2 * N + 2;
+  using IntervalMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxCol * N,
+                                    (kMaxCol + 1) * N>;
+  using InteriorMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxCol * N,
+                                    (kMaxCol - 1) * N>;
+  using OuterMat = Eigen::Matrix<double, Eigen::Dynamic, kOuter, Eigen::ColMajor, kMaxCol * N, kOuter>;
+  using ElimMat = Eigen::Matrix<double, Eigen::Dynamic, kOuter, Eigen::ColMajor, (kMaxCol - 1) * N, kOuter>;
+  using IntervalVec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxCol * N, 1>;
+  using InteriorVec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, (kMaxCol - 1) * N, 1>;
 
   CollocationProblem(const F& field, const CycleOptions& opt, const std::array<double, N>& scale,
                      double period_scale, int ntst)
@@ -215,7 +228,6 @@ class CollocationProblem {
   int factorizations() const { return factorizations_; }
 
   void set_mesh(std::vector<double> mesh) {
-    if (int(mesh.size()) != int(mesh_.size())) pattern_ready_ = false;
     mesh_ = std::move(mesh);
     weights_ = node_integration_weights(mesh_, tab_);
   }
@@ -306,8 +318,8 @@ class CollocationProblem {
   /// eliminated by a Householder QR of their collocation columns, leaving dim equations that couple
   /// the interval's two mesh points, T and mu; the phase and constraint rows are reduced the same
   /// way. The reduced bordered system ((N+1) dim + 2 unknowns: cyclic block-bidiagonal plus two
-  /// dense rows and columns) is factorised by Eigen::SparseLU. Returns false on non-finite values
-  /// or a singular system.
+  /// dense rows and columns) is factorised by CyclicBorderedSolver. Returns false on non-finite
+  /// values or a singular system.
   bool linearize(const Vec& x, const Vec& phase, const Vec& a, double b, Vec& res,
                  Eigen::MatrixXd* /*unused*/ = nullptr) {
     const int n = nv(), nt = ntst();
@@ -319,12 +331,12 @@ class CollocationProblem {
     ecoef_.resize(nt);
     phase_ = phase;
     arc_ = a;
-    Eigen::MatrixXd ci(m_ * N, ni), co(m_ * N, no);
+    InteriorMat ci(m_ * N, ni);
+    OuterMat co(m_ * N, no);
     Eigen::Matrix<double, N, 1> f, jmu;
     Eigen::Matrix<double, N, N> jv;
     const int red = reduced_size();
-    triplets_.clear();
-    triplets_.reserve(std::size_t(nt) * N * no + 2 * std::size_t(red) + 2 * N);
+    blocks_.resize(std::size_t(nt));
     Vec rphase = Vec::Zero(red), rarc = Vec::Zero(red);
     for (int j = 0; j < nt; ++j) {
       const double h = mesh_[j + 1] - mesh_[j];
@@ -350,21 +362,16 @@ class CollocationProblem {
         co.col(2 * N + 1).template segment<N>(k * N) = -h * period * jmu;
       }
       qr_[j].compute(ci);
-      const Eigen::MatrixXd qco = qr_[j].householderQ().transpose() * co;
+      const OuterMat qco = qr_[j].householderQ().transpose() * co;
       // Interior nodes: dI = R^-1 (Q^T r)_top - E dO with E = R^-1 (Q^T C_O)_top.
       ecoef_[j] = qr_[j].matrixQR().topLeftCorner(ni, ni).template triangularView<Eigen::Upper>().solve(
           qco.topRows(ni));
-      const Eigen::MatrixXd cond = qco.bottomRows(N);
+      // Condensed rows of interval j: columns v_j, v_(j+1), T, mu.
+      blocks_[std::size_t(j)] = qco.bottomRows(N);
       const int cols[4] = {j * N, (j + 1) * N, red - 2, red - 1};
-      for (int r = 0; r < N; ++r) {
-        for (int c = 0; c < 2 * N; ++c)
-          triplets_.emplace_back(j * N + r, cols[c / N] + c % N, cond(r, c));
-        triplets_.emplace_back(j * N + r, red - 2, cond(r, 2 * N));
-        triplets_.emplace_back(j * N + r, red - 1, cond(r, 2 * N + 1));
-      }
       // Phase and constraint rows: the interior part folded onto the outer unknowns.
-      const Vec pi = phase.segment((j * m_ + 1) * N, ni), ai = a.segment((j * m_ + 1) * N, ni);
-      const Vec pe = -(ecoef_[j].transpose() * pi), ae = -(ecoef_[j].transpose() * ai);
+      const Eigen::Matrix<double, kOuter, 1> pe = -(ecoef_[j].transpose() * phase.segment((j * m_ + 1) * N, ni));
+      const Eigen::Matrix<double, kOuter, 1> ae = -(ecoef_[j].transpose() * a.segment((j * m_ + 1) * N, ni));
       for (int c = 0; c < 2 * N; ++c) {
         rphase(cols[c / N] + c % N) += pe(c);
         rarc(cols[c / N] + c % N) += ae(c);
@@ -384,27 +391,18 @@ class CollocationProblem {
     rarc(red - 1) += a(imu());
     // Boundary conditions v(0) - v(1) = 0.
     const int bc = nt * m_ * N;
-    for (int c = 0; c < N; ++c) {
-      res(bc + c) = x(c) - x((nodes() - 1) * N + c);
-      triplets_.emplace_back(nt * N + c, c, 1.0);
-      triplets_.emplace_back(nt * N + c, nt * N + c, -1.0);
-    }
+    for (int c = 0; c < N; ++c) res(bc + c) = x(c) - x((nodes() - 1) * N + c);
     res(bc + N) = phase.dot(x);
     res(bc + N + 1) = a.dot(x) - b;
-    for (int q = 0; q < red; ++q) {
-      triplets_.emplace_back(red - 2, q, rphase(q));
-      triplets_.emplace_back(red - 1, q, rarc(q));
-    }
     if (!res.allFinite() || !rphase.allFinite() || !rarc.allFinite()) return false;
-    jac_.resize(red, red);
-    jac_.setFromTriplets(triplets_.begin(), triplets_.end());
-    if (!pattern_ready_) {
-      lu_.analyzePattern(jac_);
-      pattern_ready_ = true;
-    }
-    lu_.factorize(jac_);
+    typename Solver::Block closing = Solver::Block::Zero();
+    closing.template leftCols<N>().setIdentity();
+    closing.template middleCols<N>(N) = -Eigen::Matrix<double, N, N>::Identity();
+    typename Solver::Border border(2, red);
+    border.row(0) = rphase.transpose();
+    border.row(1) = rarc.transpose();
     ++factorizations_;
-    return lu_.info() == Eigen::Success;
+    return solver_.factorize(blocks_, closing, border);
   }
 
   int reduced_size() const { return (ntst() + 1) * N + 2; }
@@ -414,10 +412,10 @@ class CollocationProblem {
     const int nt = ntst(), ni = (m_ - 1) * N, red = reduced_size();
     const int bc = nt * m_ * N;
     Vec rr(red);
-    std::vector<Vec> top(nt);
+    std::vector<InteriorVec> top(static_cast<std::size_t>(nt));
     double phase_rhs = rhs(bc + N), arc_rhs = rhs(bc + N + 1);
     for (int j = 0; j < nt; ++j) {
-      const Vec t = qr_[j].householderQ().transpose() * rhs.segment(j * m_ * N, m_ * N);
+      const IntervalVec t = qr_[j].householderQ().transpose() * rhs.segment(j * m_ * N, m_ * N);
       top[j] = qr_[j].matrixQR().topLeftCorner(ni, ni).template triangularView<Eigen::Upper>().solve(
           t.head(ni));
       rr.template segment<N>(j * N) = t.tail(N);
@@ -427,12 +425,12 @@ class CollocationProblem {
     rr.template segment<N>(nt * N) = rhs.segment(bc, N);
     rr(red - 2) = phase_rhs;
     rr(red - 1) = arc_rhs;
-    const Vec d = lu_.solve(rr);
+    const Vec d = solver_.solve(rr);
     Vec dx(nv());
     for (int jm = 0; jm <= nt; ++jm) dx.template segment<N>(jm * m_ * N) = d.template segment<N>(jm * N);
     dx(it()) = d(red - 2);
     dx(imu()) = d(red - 1);
-    Vec outer(2 * N + 2);
+    Eigen::Matrix<double, kOuter, 1> outer;
     for (int j = 0; j < nt; ++j) {
       outer << d.template segment<N>(j * N), d.template segment<N>((j + 1) * N), d(red - 2), d(red - 1);
       dx.segment((j * m_ + 1) * N, ni) = top[j] - ecoef_[j] * outer;
@@ -446,8 +444,8 @@ class CollocationProblem {
     double ld = 0, sg = 1;
     const double period = x(it()), mu = x(imu());
     const auto v = nodes_of(x);
-    Eigen::MatrixXd mono = Eigen::MatrixXd::Identity(N, N);
-    Eigen::MatrixXd block(m_ * N, (m_ + 1) * N);
+    Eigen::Matrix<double, N, N> mono = Eigen::Matrix<double, N, N>::Identity();
+    IntervalMat block(m_ * N, (m_ + 1) * N);
     Eigen::Matrix<double, N, 1> f, jmu;
     Eigen::Matrix<double, N, N> jv;
     for (int j = 0; j < ntst(); ++j) {
@@ -461,8 +459,8 @@ class CollocationProblem {
               tab_.lder(k, i) * Eigen::Matrix<double, N, N>::Identity() -
               (h * period * tab_.lval(k, i)) * jv;
       }
-      const Eigen::MatrixXd g = -block.rightCols(m_ * N).partialPivLu().solve(block.leftCols(N));
-      const Eigen::MatrixXd gj = g.bottomRows(N);
+      const Eigen::PartialPivLU<IntervalMat> lu(IntervalMat(block.rightCols(m_ * N)));
+      const Eigen::Matrix<double, N, N> gj = -lu.solve(IntervalMat(block.leftCols(N))).bottomRows(N);
       const double dj = gj.determinant();
       ld += std::log(std::abs(dj));
       if (dj < 0) sg = -sg;
@@ -473,20 +471,60 @@ class CollocationProblem {
     return mono;
   }
 
+  /// Residual only (the rows of linearize, without the Jacobian): for chord iterations.
+  bool residual(const Vec& x, const Vec& phase, const Vec& a, double b, Vec& res) const {
+    const int nt = ntst();
+    res.resize(nv());
+    const double period = x(it()), mu = x(imu());
+    const auto v = nodes_of(x);
+    for (int j = 0; j < nt; ++j) {
+      const double h = mesh_[j + 1] - mesh_[j];
+      const auto vj = v.middleCols(j * m_, m_ + 1);
+      for (int k = 0; k < m_; ++k) {
+        const Eigen::Matrix<double, N, 1> vk = vj * tab_.lval.row(k).transpose();
+        const Eigen::Matrix<double, N, 1> dk = vj * tab_.lder.row(k).transpose();
+        std::array<double, N> u;
+        for (int c = 0; c < N; ++c) u[c] = scale_[c] * vk(c);
+        const std::array<double, N> r = field_(u, mu);
+        for (int c = 0; c < N; ++c) res((j * m_ + k) * N + c) = dk(c) - h * period * r[c] / scale_[c];
+      }
+    }
+    const int bc = nt * m_ * N;
+    for (int c = 0; c < N; ++c) res(bc + c) = x(c) - x((nodes() - 1) * N + c);
+    res(bc + N) = phase.dot(x);
+    res(bc + N + 1) = a.dot(x) - b;
+    return res.allFinite();
+  }
+
   /// Newton on the bordered system from x; on success x is the solution and, if `tangent` is
-  /// given, *tangent solves J t = e_last (so a.t = 1: the orientation of the previous tangent).
+  /// given, *tangent solves J t = e_last (so a.t = 1: the orientation of the previous tangent)
+  /// with J factorised at most one update away from the solution. Chord iterations (see
+  /// CycleOptions::chord_below) replace the factorisation by a residual evaluation once the
+  /// iterate is close; a chord update that contracts slowly brings the full Jacobian back.
   bool newton(Vec& x, const Vec& phase, const Vec& a, double b, int& iterations, Vec* tangent) {
     Vec res;
     double previous = INFINITY;
+    bool reuse = false;  // use the last factorisation for this iteration
+    bool fresh = false;  // the factorisation is at the iterate before the last update
     for (iterations = 1; iterations <= opt_.newton_max_iter; ++iterations) {
-      if (!linearize(x, phase, a, b, res, nullptr)) return false;
+      if (reuse) {
+        if (!residual(x, phase, a, b, res)) return false;
+        fresh = false;
+      } else {
+        if (!linearize(x, phase, a, b, res, nullptr)) return false;
+        fresh = true;
+      }
       const Vec dx = solve(res);
       if (!dx.allFinite()) return false;
       x -= dx;
       const double size = std::max({dx.head(it()).template lpNorm<Eigen::Infinity>(),
                                     std::abs(dx(it())) / ts_, std::abs(dx(imu())) / ms_});
-      if (size < opt_.newton_tol) {
+      // Converged when the update, or the next one predicted from the observed contraction
+      // rate (the test of SUNDIALS' Newton solvers), is below the tolerance.
+      const double rate = std::isfinite(previous) ? size / previous : 1.0;
+      if (size * std::min(1.0, rate) < opt_.newton_tol) {
         if (tangent) {
+          if (!fresh && !linearize(x, phase, a, b, res, nullptr)) return false;
           Vec e = Vec::Zero(nv());
           e(nv() - 1) = 1;
           *tangent = solve(e);
@@ -494,6 +532,7 @@ class CollocationProblem {
         return x(it()) > 0;
       }
       if (iterations > 2 && size > 2 * previous) return false;  // diverging
+      reuse = size < opt_.chord_below && size < 0.1 * previous;
       previous = size;
     }
     return false;
@@ -529,13 +568,12 @@ class CollocationProblem {
   double ts_, ms_;
   std::vector<double> mesh_;
   Eigen::VectorXd weights_;
-  std::vector<Eigen::Triplet<double>> triplets_;
-  Eigen::SparseMatrix<double> jac_;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu_;
-  std::vector<Eigen::HouseholderQR<Eigen::MatrixXd>> qr_;  // per interval, interior columns
-  std::vector<Eigen::MatrixXd> ecoef_;                     // per interval, E of the condensation
+  using Solver = CyclicBorderedSolver<N, 2>;
+  std::vector<typename Solver::Block> blocks_;  // condensed rows per interval
+  Solver solver_;
+  std::vector<Eigen::HouseholderQR<InteriorMat>> qr_;  // per interval, interior columns
+  std::vector<ElimMat> ecoef_;                         // per interval, E of the condensation
   Vec phase_, arc_;                                        // rows of the last linearize
-  bool pattern_ready_ = false;
   int factorizations_ = 0;
 };
 
