@@ -60,6 +60,23 @@ TEST(CliCycles, BadInputExitsTwoAndWritesNothing) {
   }
 }
 
+TEST(CliCycles, EndCloseToTheHopfPointIsNotOvershot) {
+  // With ds = 1e-2 the first cycle lies at sigma2 = 86.808, already past an end of 86.8: the branch
+  // must still stop exactly there (it used to run on to the canard explosion, step_too_small).
+  const fs::path d = fresh_dir("near_end");
+  const CliRun r = run("cycles --from-hopf 86.76 --to 86.8 --ntst 20 --json --quiet --out " + d.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "reached_end");
+  std::ifstream csv(d / "cycles.csv");
+  std::string line, last;
+  int rows = 0;
+  while (std::getline(csv, line))
+    if (!line.empty() && line[0] != '#') last = line, ++rows;
+  EXPECT_EQ(rows, 2);  // header + the one point at the end
+  EXPECT_EQ(std::stod(last.substr(0, last.find(','))), 86.8);
+}
+
 TEST(CliCycles, BranchFromS2AgreesWithLibrary) {
   const fs::path d = fresh_dir("s2");
   const CliRun r = run("cycles --from-hopf 86.76 --to 80 --ntst 60 --json --quiet --out " + d.string());

@@ -729,15 +729,25 @@ CycleBranch run_continuation(CollocationProblem<N, F>& prob, Eigen::VectorXd x,
     }
 
     // End of the requested range: a last point exactly at param_end (fixed-parameter Newton).
+    // Also on the first step (from the start guess: the Hopf point or the given orbit), which
+    // can pass an end close to the start.
     const double mu0 = x(prob.imu()), mu1 = xn(prob.imu());
-    if (have_point && std::isfinite(opt.param_end) && (mu0 - opt.param_end) * (mu1 - opt.param_end) <= 0 &&
+    if (std::isfinite(opt.param_end) && (mu0 - opt.param_end) * (mu1 - opt.param_end) <= 0 &&
         mu1 != mu0) {
       const double frac = (opt.param_end - mu0) / (mu1 - mu0);
       Vec xe = x + frac * (xn - x);
       Vec a = Vec::Zero(prob.nv());
       a(prob.imu()) = 1;
       int its = 0;
-      if (prob.newton(xe, prob.phase_row(x), a, opt.param_end, its, nullptr)) {
+      bool ok = prob.newton(xe, prob.phase_row(have_point ? x : xn), a, opt.param_end, its, nullptr);
+      if (!ok && !have_point) {
+        // The start guess is no cycle (at a Hopf point it is the equilibrium plus a small
+        // eigenvector ripple), so interpolating towards it can fail: start from the first cycle.
+        br.newton_iterations += its;
+        xe = xn;
+        ok = prob.newton(xe, prob.phase_row(xn), a, opt.param_end, its, nullptr);
+      }
+      if (ok) {
         br.newton_iterations += its;
         CyclePoint pe = prob.measure(xe, true);
         pe.param_rate = tn(prob.imu());
