@@ -1,13 +1,16 @@
 # Every ready configuration in configs/ must be a valid input for every command: run each command
-# (with a small problem size) on each configs/*.toml and require exit 0 (outputs go to
-# <build>/config_runs). When a command is added (simulate, sweep, cycles), add one line to the
-# list below.
+# (with a small problem size given on the command line, which wins over the config's command
+# tables) on each configs/*.toml and require exit 0 (outputs go to <build>/config_runs). When a
+# command is added, add one line to the list below.
 if(TARGET stickslip_cli)
   set(STICKSLIP_CONFIG_COMMANDS
       "analyze"
       "hopf --n 201"
       "eigen --n 21"
       "chart --nx 11 --ny 11"
+      "simulate --t-end 1"
+      "sweep --n 2 --t-end 1"
+      "cycles --ntst 20 --max-steps 5"
       "reproduce --no-figures")
   file(GLOB STICKSLIP_CONFIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/*.toml)
   foreach(cfg ${STICKSLIP_CONFIGS})

@@ -38,7 +38,7 @@ class Config : public ::testing::Test {
 };
 }  // namespace
 
-TEST_F(Config, ValidFileSetsValuesAndKeepsOtherSections) {
+TEST_F(Config, ValidFileSetsValuesAndReturnsCommandTables) {
   const fs::path p = write("ok.toml",
                            "# paper S2\n"
                            "[parameters]\n"
@@ -48,7 +48,9 @@ TEST_F(Config, ValidFileSetsValuesAndKeepsOtherSections) {
                            "k = 100      # integer accepted\n"
                            "\n"
                            "[simulate]\n"
-                           "t_end = 10.0\n");
+                           "t_end = 10.0\n"
+                           "method = \"rodas4\"\n"
+                           "x0 = 1e-2\n");
   const ConfigValues c = load_config(p);
   ASSERT_EQ(c.values.size(), 4u);
   auto find = [&](Param which) -> const ConfigValue* {
@@ -65,8 +67,15 @@ TEST_F(Config, ValidFileSetsValuesAndKeepsOtherSections) {
   ASSERT_NE(find(Param::k), nullptr);
   EXPECT_EQ(find(Param::k)->value, 100.0);
   EXPECT_EQ(find(Param::vb)->value, 1.75e-3);
-  ASSERT_EQ(c.sections.count("simulate"), 1u);
-  EXPECT_NE(c.sections.at("simulate").find("t_end"), std::string::npos);
+  // The [simulate] table, as command-line text with its lines (applied by the CLI).
+  ASSERT_EQ(c.settings.count("simulate"), 1u);
+  const auto& sim = c.settings.at("simulate");
+  ASSERT_EQ(sim.size(), 3u);
+  EXPECT_EQ(sim[0].key, "t_end");
+  EXPECT_EQ(sim[0].text, "10");  // shortest round-trip form of 10.0
+  EXPECT_EQ(sim[0].line, 9);
+  EXPECT_EQ(sim[1].text, "rodas4");
+  EXPECT_EQ(sim[2].text, "0.01");
   // Defaults, then file, then --set (later wins).
   const Parameters r = resolve_parameters(p, {"sigma2=90", "m=2"});
   EXPECT_EQ(r[Param::sigma2], 90.0);

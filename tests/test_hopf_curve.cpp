@@ -2,6 +2,8 @@
 // on a system whose Hopf curve, l1 and Bautin points are known in closed form.
 #include <gtest/gtest.h>
 
+#include "cli_run.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -155,15 +157,7 @@ TEST(HopfCurve, BeltOscillatorBautinPointTwoWays) {
   EXPECT_NEAR(cl.bautin[0].param[1], gh.param[1], 1e-9 * gh.param[1]);
 }
 
-std::string run_cli(const std::string& args) {
-  std::string out;
-  FILE* pipe = popen((std::string(STICKSLIP_CLI) + " " + args + " 2>/dev/null").c_str(), "r");
-  if (!pipe) return out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-  pclose(pipe);
-  return out;
-}
+std::string run_cli(const std::string& args) { return stickslip::testing_cli::run(args).out; }
 
 TEST(HopfCurveCli, HopfCurveAndChartJson) {
   // The CLI's JSON carries what the library computes (docs/json.md keys).

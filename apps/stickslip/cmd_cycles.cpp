@@ -26,9 +26,9 @@ void setup(CLI::App& app) {
   a->cyc.ntst = 200;
   sub->add_option("--param", a->param, "Continuation parameter (any of the ten names)")
       ->capture_default_str();
-  sub->add_option("--from-hopf", a->from_hopf, "Start at the Hopf point nearest this value")
-      ->required();
-  sub->add_option("--to", a->to, "End value of the parameter")->required();
+  // Required, but checked after the config's [cycles] table is applied (it may give them).
+  sub->add_option("--from-hopf", a->from_hopf, "Start at the Hopf point nearest this value (required)");
+  sub->add_option("--to", a->to, "End value of the parameter (required)");
   sub->add_option("--ntst", a->cyc.ntst, "Mesh intervals (AUTO's NTST)")->capture_default_str();
   sub->add_option("--ncol", a->cyc.ncol, "Collocation points per interval (AUTO's NCOL)")
       ->capture_default_str();
@@ -45,6 +45,8 @@ void setup(CLI::App& app) {
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
     const Parameters p = resolve(*opt);
+    require_given(*opt, "--from-hopf");
+    require_given(*opt, "--to");
     const Param which = param_from_name(a->param);
     if (!std::isfinite(a->to)) throw InputError("--to must be a finite number");
     CycleOptions cyc = a->cyc;

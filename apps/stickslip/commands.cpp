@@ -13,6 +13,7 @@
 namespace stickslip::cli {
 
 void add_common_options(CLI::App& sub, CommonOptions& o) {
+  o.app = &sub;
   sub.add_option("--config", o.config, "TOML file with a [parameters] table (see docs/cli.md)");
   sub.add_option("--set", o.set, "Override one parameter, NAME=VALUE (repeatable; after --config)")
       ->take_all();
@@ -21,7 +22,74 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
   sub.add_flag("--quiet", o.quiet, "No progress on stderr");
 }
 
-Parameters resolve(const CommonOptions& o) { return resolve_parameters(o.config, o.set); }
+namespace {
+// Options set from a config table, and where (for with_config_origin).
+std::vector<std::pair<std::string, std::string>>& config_origins() {
+  static std::vector<std::pair<std::string, std::string>> v;
+  return v;
+}
+
+// The [<command>] table of the config file: each key names an option of the subcommand (without
+// the leading dashes; '_' and '-' alike). Command-line values win; a key the command does not have,
+// or a value the option rejects, is an error at the key's line.
+void apply_command_table(const CommonOptions& o) {
+  if (o.config.empty() || o.app == nullptr) return;
+  const ConfigValues cfg = load_config(o.config);
+  const std::string table = o.app->get_name();
+  const auto it = cfg.settings.find(table);
+  if (it == cfg.settings.end()) return;
+  for (const ConfigSetting& s : it->second) {
+    std::string name = s.key;
+    std::replace(name.begin(), name.end(), '_', '-');
+    const std::string at = fmt::format("config file {}:{}", o.config, s.line);
+    CLI::Option* opt = (name == "config" || name == "set" || name == "help")
+                           ? nullptr
+                           : o.app->get_option_no_throw("--" + name);
+    if (opt == nullptr) {
+      std::string keys;
+      for (const CLI::Option* c : o.app->get_options()) {
+        const std::string n = c->get_name();  // e.g. --t-end
+        if (n.rfind("--", 0) != 0 || n == "--config" || n == "--set" || n == "--help") continue;
+        std::string k = n.substr(2);
+        std::replace(k.begin(), k.end(), '-', '_');
+        keys += (keys.empty() ? "" : ", ") + k;
+      }
+      throw InputError(fmt::format("{}: [{}] has no key '{}' (the options of '{}': {})", at, table,
+                                   s.key, table, keys));
+    }
+    if (opt->count() > 0) continue;  // given on the command line
+    config_origins().emplace_back("--" + name, fmt::format("{}, [{}] {}", at, table, s.key));
+    try {
+      opt->add_result(s.text);
+      opt->run_callback();
+    } catch (const CLI::Error& e) {
+      throw InputError(fmt::format("{}: [{}] {} = {}: {}", at, table, s.key, s.text, e.what()));
+    }
+  }
+}
+}  // namespace
+
+Parameters resolve(const CommonOptions& o) {
+  Parameters p = resolve_parameters(o.config, o.set);
+  apply_command_table(o);
+  return p;
+}
+
+std::string with_config_origin(const std::string& message) {
+  for (const auto& [option, where] : config_origins())
+    if (message.rfind(option + " ", 0) == 0 || message.rfind(option.substr(2) + " ", 0) == 0 ||
+        message.find(" " + option + " ") != std::string::npos)
+      return message + " (set at " + where + ")";
+  return message;
+}
+
+void require_given(const CommonOptions& o, const std::string& option) {
+  if (o.app == nullptr || o.app->get_option(option)->count() > 0) return;
+  std::string key = option.substr(2);
+  std::replace(key.begin(), key.end(), '-', '_');
+  throw InputError(fmt::format("{} is required: give it on the command line, or as {} in the [{}] "
+                               "table of --config", option, key, o.app->get_name()));
+}
 
 void Outputs::add(std::string filename, std::string text) {
   files_.emplace_back(std::move(filename), std::move(text));

@@ -16,6 +16,7 @@
 namespace stickslip::cli {
 
 struct CommonOptions {
+  CLI::App* app = nullptr;  ///< the subcommand (set by add_common_options)
   std::string config;
   std::vector<std::string> set;
   std::string out;
@@ -26,8 +27,17 @@ struct CommonOptions {
 /// Adds --config, --set, --out, --json, --quiet to a subcommand.
 void add_common_options(CLI::App& sub, CommonOptions& o);
 
-/// Defaults, then --config, then --set. @throws InputError.
+/// Defaults, then --config, then --set. Also applies the config file's table named after the
+/// subcommand ([simulate] t_end = 50 acts as --t-end 50) to every option not given on the command
+/// line. @throws InputError (file:line for a config key that is unknown or has a bad value).
 Parameters resolve(const CommonOptions& o);
+
+/// An error message, with "(set at config file F:L, [table] key)" appended when it is about an
+/// option whose value came from the config file's command table (checked later than it was read).
+std::string with_config_origin(const std::string& message);
+
+/// @throws InputError unless `option` was given on the command line or in the config table.
+void require_given(const CommonOptions& o, const std::string& option);
 
 /// Output files of one run. Nothing is written until commit(): a failed run leaves nothing behind.
 class Outputs {

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     std::cerr << "stickslip: error: " << e.what() << "\n";
     return 2;
   } catch (const stickslip::InputError& e) {
-    std::cerr << "stickslip: error: " << e.what() << "\n";
+    std::cerr << "stickslip: error: " << stickslip::cli::with_config_origin(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "stickslip: failure: " << e.what() << "\n";

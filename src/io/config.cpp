@@ -1,5 +1,6 @@
 #include "stickslip/io/config.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -10,13 +11,18 @@
 namespace stickslip {
 
 namespace {
-// Sections a command may read; anything else is a typo worth an error.
-const char* const known_sections[] = {"simulate", "sweep", "hopf", "chart", "eigen", "cycles"};
 
 std::string where(const std::filesystem::path& file, const toml::source_region& r) {
   return fmt::format("{}:{}", file.string(), r.begin.line);
 }
 }  // namespace
+
+const std::vector<std::string>& config_command_tables() {
+  // Tables a command may read; anything else is a typo worth an error.
+  static const std::vector<std::string> names = {"analyze", "hopf",     "hopf-curve", "chart",    "eigen",
+                                                 "simulate", "sweep", "cycles",     "reproduce"};
+  return names;
+}
 
 ConfigValues load_config(const std::filesystem::path& file) {
   toml::table tbl;
@@ -55,17 +61,32 @@ ConfigValues load_config(const std::filesystem::path& file) {
       }
       continue;
     }
-    bool known = false;
-    for (const char* s : known_sections) known = known || k == s;
-    if (!known || !node.is_table()) {
+    const auto& tables = config_command_tables();
+    if (std::find(tables.begin(), tables.end(), k) == tables.end() || !node.is_table()) {
       std::string allowed = "parameters";
-      for (const char* s : known_sections) allowed += std::string(", ") + s;
+      for (const std::string& s : tables) allowed += ", " + s;
       throw InputError(fmt::format("config file {}: unknown key '{}' (allowed top-level tables: {})",
                                    where(file, key.source()), k, allowed));
     }
-    std::ostringstream os;
-    os << *node.as_table();
-    out.sections[k] = os.str();
+    auto& settings = out.settings[k];
+    for (const auto& [okey, onode] : *node.as_table()) {
+      std::string text;
+      if (const auto* i = onode.as_integer())
+        text = std::to_string(i->get());
+      else if (const auto* f = onode.as_floating_point())
+        text = fmt::format("{}", f->get());
+      else if (const auto* b = onode.as_boolean())
+        text = b->get() ? "true" : "false";
+      else if (const auto* str = onode.as_string())
+        text = str->get();
+      else
+        throw InputError(fmt::format("config file {}: [{}] {} must be a number, a string or a "
+                                     "boolean", where(file, onode.source()), k, okey.str()));
+      settings.push_back({std::string(okey.str()), text, static_cast<int>(okey.source().begin.line)});
+    }
+    // toml++ iterates a table by key; report in file order.
+    std::sort(settings.begin(), settings.end(),
+              [](const ConfigSetting& a, const ConfigSetting& b) { return a.line < b.line; });
   }
   return out;
 }

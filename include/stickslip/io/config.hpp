@@ -5,9 +5,11 @@
 //     [parameters]
 //     sigma2 = 86.76
 //     vb = 1.75e-3
-// Keys are the ten parameter names (parameters.hpp; aliases accepted). Other top-level tables
-// (e.g. [simulate]) are reserved for commands and are returned untouched. Every error names the
-// file, line and key.
+// Keys are the ten parameter names (parameters.hpp; aliases accepted). A table named after a
+// command ([simulate], [sweep], [cycles], ...) holds defaults for that command's options, keyed by
+// the option name without the dashes (t_end or t-end for --t-end); they are returned as text with
+// their line, for the command line tool to apply (options given on the command line win). Every
+// error names the file, line and key.
 #pragma once
 
 #include <filesystem>
@@ -25,10 +27,20 @@ struct ConfigValue {
   double value;
   int line;  ///< 1-based line of the key in the file
 };
+/// One key of a command table: its value as command-line text (numbers in shortest round-trip
+/// form, booleans as true/false), and where it was set.
+struct ConfigSetting {
+  std::string key;
+  std::string text;
+  int line;
+};
 struct ConfigValues {
   std::vector<ConfigValue> values;
-  std::map<std::string, std::string> sections;  ///< other top-level tables, as TOML text
+  std::map<std::string, std::vector<ConfigSetting>> settings;  ///< per command table, in file order
 };
+
+/// Names of the tables a config file may have besides [parameters] (the commands).
+const std::vector<std::string>& config_command_tables();
 
 /// @throws InputError: malformed TOML, unknown table or key, non-numeric value (file:line).
 ConfigValues load_config(const std::filesystem::path& file);
