@@ -25,11 +25,6 @@ struct Cycles {
   std::vector<std::complex<double>> multipliers;  ///< (N, 3), NaN-padded
 };
 
-template <class T>
-py::array vec_view(py::object self, const std::vector<T>& v) {
-  return readonly_view(self, {static_cast<py::ssize_t>(v.size())}, v.data());
-}
-
 void setup(py::module_& m) {
   py::class_<Cycles>(m, "CycleBranch",
                      "Branch of periodic orbits from a Hopf point. Arrays (one entry per branch "

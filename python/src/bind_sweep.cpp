@@ -25,11 +25,6 @@ struct Sweep {
   std::vector<std::uint8_t> failed;
 };
 
-template <class T>
-py::array vec_view(py::object self, const std::vector<T>& v) {
-  return readonly_view(self, {static_cast<py::ssize_t>(v.size())}, v.data());
-}
-
 void setup(py::module_& m) {
   py::class_<Sweep>(m, "Sweep",
                     "Attractor at each value of one parameter (up points first, then down). "

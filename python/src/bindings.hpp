@@ -51,6 +51,12 @@ py::array readonly_view(py::handle base, std::vector<py::ssize_t> shape, const T
   return a;
 }
 
+/// A read-only 1-d view of a vector member of the object `self`.
+template <class T>
+py::array vec_view(py::object self, const std::vector<T>& v) {
+  return readonly_view(self, {static_cast<py::ssize_t>(v.size())}, v.data());
+}
+
 /// A numpy array that takes ownership of a vector (moved to the heap, freed with the array).
 template <class T>
 py::array owning_array(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
