@@ -313,6 +313,9 @@ void setup(CLI::App& app) {
       CycleOptions co;
       co.ntst = 200;
       co.param_end = paper_s3;
+      // First step 1e-3 (not the default 1e-2): the first cycle then lies 5e-4 from the Hopf
+      // point instead of 0.05, so the drawn branch visibly starts there.
+      co.ds = 1e-3;
       const BeltCycles bc = belt_cycles(at_vb, Param::sigma2, paper_s2, co);
       const CycleBranch& br = bc.branch;
       CsvTable t;

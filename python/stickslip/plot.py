@@ -174,7 +174,8 @@ def phase_portrait(ax, dx, y, t=None, v_belt=None, title=None, tail=None):
 
 
 def bifurcation_diagram(ax, sweep_up=None, sweep_down=None, hopf=None, param_range=None,
-                        branches=(), special_points=(), xlabel="sigma2 [N s/m]", title=None):
+                        branches=(), special_points=(), xlabel="sigma2 [N s/m]", title=None,
+                        legend_loc="best", legend_anchor=None):
     """Amplitude of x against a parameter.
 
     ``sweep_up`` / ``sweep_down``: (values, amplitudes) of brute-force sweeps; ``hopf``: the Hopf
@@ -209,7 +210,7 @@ def bifurcation_diagram(ax, sweep_up=None, sweep_down=None, hopf=None, param_ran
                 label="simulation, sweep down")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("amplitude of x (half peak-to-peak) [m]")
-    ax.legend(loc="best")
+    ax.legend(loc=legend_loc, bbox_to_anchor=legend_anchor)
     if title:
         ax.set_title(title)
     return ax
@@ -299,7 +300,10 @@ def reproduce(folder):
             bifurcation_diagram(ax, (c[0][up & ok], c[2][up & ok]), (c[0][~up & ok], c[2][~up & ok]),
                                 hopf=mark, param_range=rng, branches=branches,
                                 special_points=specials,
-                                title="near the Hopf point" if rng[0] > 80 else "sigma2 in [40, 120]")
+                                title="near the Hopf point" if rng[0] > 80 else "sigma2 in [40, 120]",
+                                # the full range has room under the stick-slip branch
+                                legend_loc="lower left",
+                                legend_anchor=None if rng[0] > 80 else (0.02, 0.08))
             ax.set_xlim(*rng)
         fig.suptitle("Bifurcation diagram: amplitude of x against sigma2, v_b = 1.75e-3 m/s")
         fig.tight_layout()
