@@ -8,6 +8,7 @@ if(TARGET stickslip_cli)
       "hopf --n 201"
       "eigen --n 21"
       "chart --nx 11 --ny 11"
+      "hopf-curve --max-step 0.05"
       "simulate --t-end 1"
       "sweep --n 2 --t-end 1"
       "cycles --ntst 20 --max-steps 5"

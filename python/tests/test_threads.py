@@ -59,3 +59,19 @@ def test_chart_and_analyze_from_threads():
     for m in maps[1:]:
         np.testing.assert_array_equal(m, maps[0])
     assert stable == [False, True] * 8
+
+
+def test_simulations_and_branches_in_threads_match_sequential():
+    # simulate and cycles release the GIL too: the same results from two threads as in sequence.
+    def sim(sigma2):
+        return ss.simulate(ss.Parameters(sigma2=sigma2), t_end=20).final_state.tolist()
+
+    def branch(to):
+        return ss.cycles(ss.Parameters(), "sigma2", from_hopf=86.76, to=to, ntst=20).period.tolist()
+
+    jobs = [(sim, 50.0), (sim, 100.0), (branch, 86.85), (branch, 86.88)]
+    sequential = [f(a) for f, a in jobs]
+    with cf.ThreadPoolExecutor(max_workers=2) as pool:
+        futures = [pool.submit(f, a) for f, a in jobs]
+        threaded = [fu.result(timeout=TIMEOUT) for fu in futures]
+    assert threaded == sequential
