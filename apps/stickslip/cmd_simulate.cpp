@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "stickslip/integrate/attractor.hpp"
+#include "stickslip/integrate/simulate_request.hpp"
 #include "stickslip/io/integrate_json.hpp"
 
 namespace stickslip::cli {
@@ -19,21 +20,9 @@ void setup(CLI::App& app) {
       "Integrate one trajectory (adaptive dopri5 / rodas4, landing on v_r = 0) and classify "
       "its attractor (equilibrium, cycle, undecided) by the return map on x = x_e");
   auto opt = std::make_shared<CommonOptions>();
-  struct Args {
-    std::optional<double> x0, y0, z0;
-    double t_end = 100.0;
-    double rtol = 1e-8;
-    std::string method = "auto";
-    double output_step = 0.0;
-    std::size_t max_rows = 1'000'000;
-    double cycle_tol = 1e-6;
-    double stick_threshold = std::nan("");
-    double transient = 0.0;
-    bool stop = false;
-    long long max_steps = 50'000'000;
-    std::vector<std::string> sections;
-  };
-  auto a = std::make_shared<Args>();
+  // The options fill a SimulateRequest, checked by the library (integrate/simulate_request.hpp)
+  // exactly as for Python's stickslip.simulate.
+  auto a = std::make_shared<SimulateRequest>();
   sub->add_option("--x0", a->x0, "Initial displacement [m] (default 0.01, the paper's)");
   sub->add_option("--y0", a->y0, "Initial velocity [m/s] (default v_b, the paper's)");
   sub->add_option("--z0", a->z0, "Initial bristle deflection [m] (default 1.1e-5, the paper's)");
@@ -60,7 +49,7 @@ void setup(CLI::App& app) {
                   "|v_r| below this is sticking [m/s] (default 1e-2 v_b)");
   sub->add_option("--transient", a->transient, "Returns before this time are not used [s]")
       ->capture_default_str();
-  sub->add_flag("--stop-when-converged", a->stop,
+  sub->add_flag("--stop-when-converged", a->stop_when_converged,
                 "Stop as soon as the attractor is decided (default: run to --t-end)");
   sub->add_option("--section", a->sections,
                   "User Poincare section COMPONENT:VALUE:DIRECTION, e.g. x:0.012:+1 (component x, y "
@@ -72,73 +61,12 @@ void setup(CLI::App& app) {
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
     const Parameters p = resolve(*opt);
-    const State<double> paper = paper_initial_state(p);
-    const State<double> w0{a->x0.value_or(paper[0]), a->y0.value_or(paper[1]),
-                           a->z0.value_or(paper[2])};
-    for (int i = 0; i < 3; ++i)
-      if (!std::isfinite(w0[i]))
-        throw InputError(fmt::format("--{}0 {} is not finite", "xyz"[i], w0[i]));
-    if (!(a->t_end > 0) || !std::isfinite(a->t_end))
-      throw InputError(fmt::format("--t-end {} is out of range (allowed: finite, > 0)", a->t_end));
-    if (!(a->rtol >= 1e-14 && a->rtol <= 1e-2))
-      throw InputError(fmt::format("--rtol {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", a->rtol));
-    if (!(a->output_step >= 0) || !std::isfinite(a->output_step))
-      throw InputError(fmt::format("--output-step {} is out of range (allowed: >= 0, 0 = every step)",
-                                   a->output_step));
-    if (a->max_rows < 1)
-      throw InputError(fmt::format("--max-rows {} is out of range (allowed: >= 1)", a->max_rows));
-    if (a->output_step > 0) {
-      const double rows = std::floor(a->t_end / a->output_step) + 1;
-      if (rows > static_cast<double>(a->max_rows))
-        throw InputError(fmt::format(
-            "--output-step {} would write {} rows, more than --max-rows {} (raise --max-rows to "
-            "allow it)",
-            a->output_step, rows, a->max_rows));
-    }
-    IntegrateOptions io;
-    io.method = method_from_name(a->method);
-    io.rtol = a->rtol;
-    io.output = a->output_step > 0 ? OutputMode::uniform : OutputMode::every_step;
-    io.output_step = a->output_step;
-    io.max_samples = a->max_rows;
-    if (a->max_steps < 1)
-      throw InputError(fmt::format("--max-steps {} is out of range (allowed: >= 1)", a->max_steps));
-    io.max_steps = a->max_steps;
-    for (const std::string& text : a->sections) {
-      const auto c1 = text.find(':');
-      const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
-      auto bad = [&] {
-        return InputError(fmt::format(
-            "--section '{}' is not COMPONENT:VALUE:DIRECTION (component x, y or z; a finite value; "
-            "direction +1, -1 or 0)", text));
-      };
-      if (c2 == std::string::npos) throw bad();
-      const std::string comp = text.substr(0, c1), val = text.substr(c1 + 1, c2 - c1 - 1),
-                        dir = text.substr(c2 + 1);
-      Section sec;
-      if (comp == "x") sec.component = 0;
-      else if (comp == "y") sec.component = 1;
-      else if (comp == "z") sec.component = 2;
-      else throw bad();
-      char* end = nullptr;
-      sec.value = std::strtod(val.c_str(), &end);
-      if (val.empty() || end != val.c_str() + val.size() || !std::isfinite(sec.value)) throw bad();
-      if (dir == "+1" || dir == "1") sec.direction = 1;
-      else if (dir == "-1") sec.direction = -1;
-      else if (dir == "0") sec.direction = 0;
-      else throw bad();
-      io.sections.push_back(sec);
-    }
-    const int user_sections = static_cast<int>(io.sections.size());
-    AttractorOptions ao;
-    ao.cycle_tol = a->cycle_tol;
-    ao.equilibrium_tol = a->cycle_tol;
-    ao.stick_threshold = a->stick_threshold;
-    ao.transient = a->transient;
-    ao.stop_when_converged = a->stop;
-    const SimulationResult r = simulate(p, w0, 0.0, a->t_end, io, ao);
+    const SimulateSetup setup = prepare_simulation(p, *a);
+    const State<double>& w0 = setup.w0;
+    const int user_sections = setup.user_sections;
+    const SimulationResult r = simulate(p, w0, 0.0, setup.t_end, setup.integrate, setup.attractor);
     const IntegrationResult& ir = r.integration;
-    const double thr = std::isnan(a->stick_threshold) ? 1e-2 * std::abs(p[Param::vb]) : a->stick_threshold;
+    const double thr = setup.stick_threshold;
 
     CsvTable series;
     {
@@ -167,7 +95,7 @@ void setup(CLI::App& app) {
       for (const Event& e : ir.events) {
         t.push_back(e.t);
         // 0: v_r = 0 crossing, 1: return to x = x_e upward (attractor section), 2: user section
-        kind.push_back(e.kind == EventKind::switching ? 0.0 : (e.index >= user_sections ? 1.0 : 2.0));
+        kind.push_back(event_kind(e, user_sections));
         index.push_back(e.kind == EventKind::section && e.index < user_sections ? e.index : -1);
         dir.push_back(e.direction);
         x.push_back(e.w[0]);

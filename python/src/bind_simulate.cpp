@@ -7,6 +7,7 @@
 
 #include "bindings.hpp"
 #include "stickslip/integrate/attractor.hpp"
+#include "stickslip/integrate/simulate_request.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/output.hpp"
 
@@ -18,6 +19,7 @@ struct Simulation {
   State<double> w0{};
   std::string method;
   double rtol = 0, stick_threshold = 0;
+  int user_sections = 0;
   SimulationResult result;
 };
 
@@ -103,6 +105,29 @@ void setup(py::module_& m) {
         return std::string(method_name(s.result.integration.last_method));
       })
       .def_property_readonly("stick_threshold", [](const Simulation& s) { return s.stick_threshold; })
+      .def_property_readonly("events", [](const Simulation& s) {
+        // The rows of the CLI's events.csv, as arrays (copies: events are few).
+        const auto& ev = s.result.integration.events;
+        std::vector<double> t, state;
+        std::vector<std::int8_t> kind, dir;
+        std::vector<std::int32_t> section;
+        for (const Event& e : ev) {
+          t.push_back(e.t);
+          kind.push_back(static_cast<std::int8_t>(event_kind(e, s.user_sections)));
+          section.push_back(e.kind == EventKind::section && e.index < s.user_sections ? e.index : -1);
+          dir.push_back(static_cast<std::int8_t>(e.direction));
+          state.insert(state.end(), e.w.begin(), e.w.end());
+        }
+        const auto n = static_cast<py::ssize_t>(ev.size());
+        py::dict d;
+        d["t"] = owning_array(std::move(t), {n});
+        d["kind"] = owning_array(std::move(kind), {n});
+        d["section"] = owning_array(std::move(section), {n});
+        d["direction"] = owning_array(std::move(dir), {n});
+        d["state"] = owning_array(std::move(state), {n, 3});
+        return d;
+      }, "events.csv as arrays: t [s], kind (0 v_r = 0 crossing, 1 return to x = x_e, 2 user "
+         "section), section (index in `sections`, else -1), direction (+1 / -1), state (n, 3)")
       .def_property_readonly("truncated", [](const Simulation& s) {
         return s.result.integration.samples_truncated;
       })
@@ -130,50 +155,28 @@ void setup(py::module_& m) {
            std::optional<double> z0, double t_end, double rtol, const std::string& method,
            double output_step, std::size_t max_rows, double cycle_tol,
            std::optional<double> stick_threshold, double transient, bool stop_when_converged,
-           long long max_steps) {
-          // The CLI's checks (apps/stickslip/cmd_simulate.cpp), same messages.
-          const State<double> paper = paper_initial_state(p);
-          const State<double> w0{x0.value_or(paper[0]), y0.value_or(paper[1]), z0.value_or(paper[2])};
-          for (int i = 0; i < 3; ++i)
-            if (!std::isfinite(w0[i]))
-              throw InputError(fmt::format("--{}0 {} is not finite", "xyz"[i], w0[i]));
-          if (!(t_end > 0) || !std::isfinite(t_end))
-            throw InputError(fmt::format("--t-end {} is out of range (allowed: finite, > 0)", t_end));
-          if (!(rtol >= 1e-14 && rtol <= 1e-2))
-            throw InputError(fmt::format("--rtol {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", rtol));
-          if (!(output_step >= 0) || !std::isfinite(output_step))
-            throw InputError(fmt::format(
-                "--output-step {} is out of range (allowed: >= 0, 0 = every step)", output_step));
-          if (max_rows < 1)
-            throw InputError(fmt::format("--max-rows {} is out of range (allowed: >= 1)", max_rows));
-          if (output_step > 0) {
-            const double rows = std::floor(t_end / output_step) + 1;
-            if (rows > static_cast<double>(max_rows))
-              throw InputError(fmt::format(
-                  "--output-step {} would write {} rows, more than --max-rows {} (raise --max-rows "
-                  "to allow it)",
-                  output_step, rows, max_rows));
-          }
-          IntegrateOptions io;
-          io.method = method_from_name(method);
-          io.rtol = rtol;
-          io.output = output_step > 0 ? OutputMode::uniform : OutputMode::every_step;
-          io.output_step = output_step;
-          io.max_samples = max_rows;
-          if (max_steps < 1)
-            throw InputError(fmt::format("--max-steps {} is out of range (allowed: >= 1)", max_steps));
-          io.max_steps = max_steps;
-          AttractorOptions ao;
-          ao.cycle_tol = cycle_tol;
-          ao.equilibrium_tol = cycle_tol;
-          ao.stick_threshold = stick_threshold.value_or(std::nan(""));
-          ao.transient = transient;
-          ao.stop_when_converged = stop_when_converged;
-          Simulation s{p, w0, method, rtol,
-                       stick_threshold ? *stick_threshold : 1e-2 * std::abs(p[Param::vb]), {}};
+           long long max_steps, std::vector<std::string> sections) {
+          // The CLI's request and checks (integrate/simulate_request.hpp), same messages.
+          SimulateRequest r;
+          r.x0 = x0;
+          r.y0 = y0;
+          r.z0 = z0;
+          r.t_end = t_end;
+          r.rtol = rtol;
+          r.method = method;
+          r.output_step = output_step;
+          r.max_rows = max_rows;
+          r.cycle_tol = cycle_tol;
+          r.stick_threshold = stick_threshold.value_or(std::nan(""));
+          r.transient = transient;
+          r.stop_when_converged = stop_when_converged;
+          r.max_steps = max_steps;
+          r.sections = std::move(sections);
+          const SimulateSetup setup = prepare_simulation(p, r);
+          Simulation s{p, setup.w0, method, rtol, setup.stick_threshold, setup.user_sections, {}};
           {
             py::gil_scoped_release nogil;
-            s.result = simulate(p, w0, 0.0, t_end, io, ao);
+            s.result = simulate(p, setup.w0, 0.0, setup.t_end, setup.integrate, setup.attractor);
           }
           return s;
         },
@@ -183,9 +186,11 @@ void setup(py::module_& m) {
         py::arg("max_rows") = std::size_t{1'000'000}, py::arg("cycle_tol") = 1e-6,
         py::arg("stick_threshold") = py::none(), py::arg("transient") = 0.0,
         py::arg("stop_when_converged") = false, py::arg("max_steps") = 50'000'000LL,
+        py::arg("sections") = std::vector<std::string>{},
         "One trajectory from (x0, y0, z0) (default: the paper's initial state) to t_end and its "
-        "attractor (the CLI's `simulate`, same defaults). Raises InputError (ValueError) for bad "
-        "input.");
+        "attractor (the CLI's `simulate`, same defaults). sections: user Poincare sections as the "
+        "CLI's --section texts, e.g. ['x:0.012:+1']; their crossings are in `events`. Raises "
+        "InputError (ValueError) for bad input.");
 }
 
 STICKSLIP_PY_BINDING(50, setup);

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
-from conftest import cli_error, cli_json, without_run_metadata
+from conftest import cli_error, cli_json, run_cli, without_run_metadata
 
 S1 = ss.Parameters(sigma2=100)  # paper Sec. 4.2: right of S2 = 86.76, the equilibrium is stable
 S3 = ss.Parameters(sigma2=50)   # left of S2: unstable equilibrium, stick-slip cycle (paper Fig. 7)
@@ -81,6 +81,7 @@ def test_parity_with_cli_options():
     (dict(method="rk4"), ["--method", "rk4"]),
     (dict(output_step=1e-6), ["--output-step", "1e-6"]),
     (dict(max_steps=0), ["--max-steps", "0"]),
+    (dict(sections=["q:0:+1"]), ["--section", "q:0:+1"]),
 ])
 def test_bad_input_raises_the_cli_message(args, cli):
     with pytest.raises(ValueError) as e:
@@ -96,3 +97,29 @@ def test_threaded_calls_match_sequential():
         futures = [pool.submit(ss.simulate, **k) for k in runs]
         threaded = [f.result(timeout=60).to_json()["final_state"] for f in futures]
     assert threaded == sequential
+
+
+def test_user_sections_match_the_cli_events_csv(tmp_path):
+    # Section y = 0 downward on S3: once per stick-slip period, so the last two such events are
+    # one cycle period apart (the period from the x = x_e returns: an independent measure).
+    r = ss.simulate(S3, t_end=40, sections=["y:0:-1"])
+    assert r.attractor == "cycle"
+    ev = r.events
+    n = len(ev["t"])
+    assert ev["state"].shape == (n, 3) and ev["kind"].dtype == np.int8
+    user = ev["kind"] == 2
+    assert (ev["section"][user] == 0).all() and (ev["direction"][user] == -1).all()
+    assert (ev["section"][~user] == -1).all()
+    np.testing.assert_allclose(ev["state"][user][:, 1], 0.0, atol=1e-12)
+    t = ev["t"][user]
+    assert len(t) >= 3 and abs(t[-1] - t[-2] - r.cycle.period) < 1e-6
+    # The CLI's events.csv row for row.
+    code, _, err = run_cli("simulate", "--set", "sigma2=50", "--t-end", "40", "--section", "y:0:-1",
+                           "--quiet", "--out", str(tmp_path))
+    assert code == 0, err
+    rows = np.loadtxt(tmp_path / "events.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert rows.shape == (n, 7)
+    np.testing.assert_array_equal(rows[:, 0], ev["t"])
+    np.testing.assert_array_equal(rows[:, 1], ev["kind"])
+    np.testing.assert_array_equal(rows[:, 2], ev["section"])
+    np.testing.assert_array_equal(rows[:, 4:], ev["state"])

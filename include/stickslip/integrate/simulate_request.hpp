@@ -1,0 +1,58 @@
+// A simulation as a user asks for it - the options of `stickslip simulate` and of Python's
+// stickslip.simulate - checked once, in one place, and turned into the options of simulate()
+// (attractor.hpp). The CLI and the Python bindings both use it, so bad input gets the same message
+// from either (the messages name the CLI's options, e.g. --rtol, see docs/python.md).
+//
+// Defaults: the paper's initial state (x0 = 0.01 m, y0 = v_b, z0 = 1.1e-5 m; MODEL.md), t in
+// [0, 100] s, rtol 1e-8, the automatic method choice, one output row per accepted step.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stickslip/integrate/attractor.hpp"
+#include "stickslip/model/parameters.hpp"
+
+namespace stickslip {
+
+struct SimulateRequest {
+  std::optional<double> x0, y0, z0;  ///< [m, m/s, m]; unset: the paper's initial state
+  double t_end = 100.0;              ///< [s], > 0 (the run starts at t = 0)
+  double rtol = 1e-8;                ///< 1e-14 .. 1e-2
+  std::string method = "auto";       ///< method_from_name (integrator.hpp)
+  double output_step = 0.0;          ///< [s]; 0: every accepted step
+  std::size_t max_rows = 1'000'000;  ///< limit of time-series rows
+  double cycle_tol = 1e-6;           ///< returns agree to this for a converged cycle
+  double stick_threshold = std::numeric_limits<double>::quiet_NaN();  ///< [m/s]; NaN: 1e-2 |v_b|
+  double transient = 0.0;            ///< [s] returns before this are not used
+  bool stop_when_converged = false;  ///< stop once the attractor is decided
+  long long max_steps = 50'000'000;  ///< accepted steps allowed
+  std::vector<std::string> sections; ///< user Poincare sections, COMPONENT:VALUE:DIRECTION
+};
+
+/// Everything simulate() needs, from a checked request.
+struct SimulateSetup {
+  State<double> w0{};
+  double t_end = 0.0;
+  IntegrateOptions integrate;
+  AttractorOptions attractor;
+  double stick_threshold = 0.0;  ///< the one used [m/s]
+  int user_sections = 0;         ///< events with a section index below this are the user's
+};
+
+/// Check a request and build the options. @throws InputError naming the option, its value and
+/// the allowed range (e.g. "--rtol 1 is out of range (allowed: 1e-14 <= rtol <= 1e-2)").
+SimulateSetup prepare_simulation(const Parameters& p, const SimulateRequest& r);
+
+/// Parse "COMPONENT:VALUE:DIRECTION" (component x, y or z; a finite value; direction +1, -1 or 0),
+/// e.g. "x:0.012:+1". @throws InputError naming the text.
+Section parse_section(const std::string& text);
+
+/// Kind of an event of a simulation: 0 a v_r = 0 crossing, 1 a return to the attractor's own
+/// section (x = x_e upward), 2 a user section (its index in SimulateRequest::sections).
+int event_kind(const Event& e, int user_sections);
+
+}  // namespace stickslip

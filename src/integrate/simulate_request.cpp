@@ -1,0 +1,95 @@
+#include "stickslip/integrate/simulate_request.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <fmt/format.h>
+
+namespace stickslip {
+
+Section parse_section(const std::string& text) {
+  auto bad = [&] {
+    return InputError(fmt::format(
+        "--section '{}' is not COMPONENT:VALUE:DIRECTION (component x, y or z; a finite value; "
+        "direction +1, -1 or 0)",
+        text));
+  };
+  const auto c1 = text.find(':');
+  const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
+  if (c2 == std::string::npos) throw bad();
+  const std::string comp = text.substr(0, c1), val = text.substr(c1 + 1, c2 - c1 - 1),
+                    dir = text.substr(c2 + 1);
+  Section sec;
+  if (comp == "x")
+    sec.component = 0;
+  else if (comp == "y")
+    sec.component = 1;
+  else if (comp == "z")
+    sec.component = 2;
+  else
+    throw bad();
+  char* end = nullptr;
+  sec.value = std::strtod(val.c_str(), &end);
+  if (val.empty() || end != val.c_str() + val.size() || !std::isfinite(sec.value)) throw bad();
+  if (dir == "+1" || dir == "1")
+    sec.direction = 1;
+  else if (dir == "-1")
+    sec.direction = -1;
+  else if (dir == "0")
+    sec.direction = 0;
+  else
+    throw bad();
+  return sec;
+}
+
+SimulateSetup prepare_simulation(const Parameters& p, const SimulateRequest& r) {
+  SimulateSetup s;
+  const State<double> paper = paper_initial_state(p);
+  s.w0 = {r.x0.value_or(paper[0]), r.y0.value_or(paper[1]), r.z0.value_or(paper[2])};
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(s.w0[i]))
+      throw InputError(fmt::format("--{}0 {} is not finite", "xyz"[i], s.w0[i]));
+  if (!(r.t_end > 0) || !std::isfinite(r.t_end))
+    throw InputError(fmt::format("--t-end {} is out of range (allowed: finite, > 0)", r.t_end));
+  if (!(r.rtol >= 1e-14 && r.rtol <= 1e-2))
+    throw InputError(fmt::format("--rtol {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", r.rtol));
+  if (!(r.output_step >= 0) || !std::isfinite(r.output_step))
+    throw InputError(fmt::format("--output-step {} is out of range (allowed: >= 0, 0 = every step)",
+                                 r.output_step));
+  if (r.max_rows < 1)
+    throw InputError(fmt::format("--max-rows {} is out of range (allowed: >= 1)", r.max_rows));
+  if (r.output_step > 0) {
+    const double rows = std::floor(r.t_end / r.output_step) + 1;
+    if (rows > static_cast<double>(r.max_rows))
+      throw InputError(fmt::format(
+          "--output-step {} would write {} rows, more than --max-rows {} (raise --max-rows to "
+          "allow it)",
+          r.output_step, rows, r.max_rows));
+  }
+  if (r.max_steps < 1)
+    throw InputError(fmt::format("--max-steps {} is out of range (allowed: >= 1)", r.max_steps));
+  s.t_end = r.t_end;
+  IntegrateOptions& io = s.integrate;
+  io.method = method_from_name(r.method);
+  io.rtol = r.rtol;
+  io.output = r.output_step > 0 ? OutputMode::uniform : OutputMode::every_step;
+  io.output_step = r.output_step;
+  io.max_samples = r.max_rows;
+  io.max_steps = r.max_steps;
+  for (const std::string& text : r.sections) io.sections.push_back(parse_section(text));
+  s.user_sections = static_cast<int>(io.sections.size());
+  AttractorOptions& ao = s.attractor;
+  ao.cycle_tol = r.cycle_tol;
+  ao.equilibrium_tol = r.cycle_tol;
+  ao.stick_threshold = r.stick_threshold;
+  ao.transient = r.transient;
+  ao.stop_when_converged = r.stop_when_converged;
+  s.stick_threshold = std::isnan(r.stick_threshold) ? 1e-2 * std::abs(p[Param::vb]) : r.stick_threshold;
+  return s;
+}
+
+int event_kind(const Event& e, int user_sections) {
+  if (e.kind == EventKind::switching) return 0;
+  return e.index >= user_sections ? 1 : 2;
+}
+
+}  // namespace stickslip
