@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "stickslip/integrate/simulate_request.hpp"
 #include "stickslip/integrate/sweep.hpp"
 #include "stickslip/io/integrate_json.hpp"
 
@@ -15,22 +16,9 @@ void setup(CLI::App& app) {
       "sweep", "Brute-force bifurcation diagram: the attractor at each value of one parameter, each "
                "point starting from the previous attractor (up, down or both; hysteresis)");
   auto opt = std::make_shared<CommonOptions>();
-  struct Args {
-    std::string param = "sigma2";
-    double from = 40, to = 120;
-    std::size_t n = 200;
-    std::string direction = "up";
-    double t_end = 200.0;
-    double rtol = 1e-8;
-    std::string method = "auto";
-    double cycle_tol = 1e-6;
-    double stick_threshold = std::nan("");
-    double transient = 0.0;
-    int threads = 2;
-    long long max_steps = 50'000'000;
-    std::optional<double> x0, y0, z0;
-  };
-  auto a = std::make_shared<Args>();
+  // The options fill a SweepRequest, checked by the library (integrate/simulate_request.hpp)
+  // exactly as for Python's stickslip.sweep.
+  auto a = std::make_shared<SweepRequest>();
   sub->add_option("--param", a->param, "Swept parameter (any of the ten names)")->capture_default_str();
   sub->add_option("--from", a->from, "First value")->capture_default_str();
   sub->add_option("--to", a->to, "Last value")->capture_default_str();
@@ -59,41 +47,7 @@ void setup(CLI::App& app) {
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
     const Parameters p = resolve(*opt);
-    SweepOptions so;
-    so.param = param_from_name(a->param);
-    so.from = a->from;
-    so.to = a->to;
-    if (a->n < 2) throw InputError(fmt::format("--n {} is out of range (allowed: >= 2)", a->n));
-    if (!std::isfinite(a->from) || !std::isfinite(a->to) || a->from == a->to)
-      throw InputError(fmt::format("--from {} --to {}: need finite values with from != to", a->from, a->to));
-    so.n = a->n;
-    so.direction = direction_from_name(a->direction);
-    if (!(a->t_end > 0) || !std::isfinite(a->t_end))
-      throw InputError(fmt::format("--t-end {} is out of range (allowed: finite, > 0)", a->t_end));
-    if (!(a->rtol >= 1e-14 && a->rtol <= 1e-2))
-      throw InputError(fmt::format("--rtol {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", a->rtol));
-    if (a->threads < 1 || a->threads > 2)
-      throw InputError(fmt::format("--threads {} is out of range (allowed: 1, 2)", a->threads));
-    so.duration = a->t_end;
-    so.integrate.rtol = a->rtol;
-    so.integrate.method = method_from_name(a->method);
-    so.integrate.record_switching = false;
-    so.attractor.cycle_tol = a->cycle_tol;
-    so.attractor.equilibrium_tol = a->cycle_tol;
-    so.attractor.stick_threshold = a->stick_threshold;
-    so.attractor.transient = a->transient;
-    so.attractor.stop_when_converged = true;
-    so.threads = a->threads;
-    if (a->max_steps < 1)
-      throw InputError(fmt::format("--max-steps {} is out of range (allowed: >= 1)", a->max_steps));
-    so.integrate.max_steps = a->max_steps;
-    if (a->x0 || a->y0 || a->z0) {
-      const State<double> paper = paper_initial_state(p);
-      so.w0 = State<double>{a->x0.value_or(paper[0]), a->y0.value_or(paper[1]), a->z0.value_or(paper[2])};
-      for (int i = 0; i < 3; ++i)
-        if (!std::isfinite((*so.w0)[i]))
-          throw InputError(fmt::format("--{}0 {} is not finite", "xyz"[i], (*so.w0)[i]));
-    }
+    const SweepOptions so = prepare_sweep(p, *a);
     Progress progress("sweep", opt->quiet);
     const SweepResult res = sweep(p, so, [&progress](double f) { progress.update(f); });
     progress.done();

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "stickslip/integrate/simulate_request.hpp"
 #include "stickslip/integrate/sweep.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/output.hpp"
@@ -81,46 +82,30 @@ void setup(py::module_& m) {
            const std::string& method, double cycle_tol, std::optional<double> stick_threshold,
            double transient, int threads, std::optional<double> x0, std::optional<double> y0,
            std::optional<double> z0, long long max_steps) {
-          // The CLI's checks (apps/stickslip/cmd_sweep.cpp), same messages.
+          // The CLI's request and checks (integrate/simulate_request.hpp), same messages.
+          SweepRequest r;
+          r.param = param;
+          r.from = start;
+          r.to = stop;
+          r.n = n;
+          r.direction = direction;
+          r.t_end = t_end;
+          r.rtol = rtol;
+          r.method = method;
+          r.cycle_tol = cycle_tol;
+          r.stick_threshold = stick_threshold.value_or(std::nan(""));
+          r.transient = transient;
+          r.threads = threads;
+          r.max_steps = max_steps;
+          r.x0 = x0;
+          r.y0 = y0;
+          r.z0 = z0;
           Sweep s;
           s.params = p;
           s.direction = direction;
           s.method = method;
-          SweepOptions& so = s.options;
-          so.param = param_arg(param);
-          so.from = start;
-          so.to = stop;
-          if (n < 2) throw InputError(fmt::format("--n {} is out of range (allowed: >= 2)", n));
-          if (!std::isfinite(start) || !std::isfinite(stop) || start == stop)
-            throw InputError(fmt::format("--from {} --to {}: need finite values with from != to", start, stop));
-          so.n = n;
-          so.direction = direction_from_name(direction);
-          if (!(t_end > 0) || !std::isfinite(t_end))
-            throw InputError(fmt::format("--t-end {} is out of range (allowed: finite, > 0)", t_end));
-          if (!(rtol >= 1e-14 && rtol <= 1e-2))
-            throw InputError(fmt::format("--rtol {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", rtol));
-          if (threads < 1 || threads > 2)
-            throw InputError(fmt::format("--threads {} is out of range (allowed: 1, 2)", threads));
-          so.duration = t_end;
-          so.integrate.rtol = rtol;
-          so.integrate.method = method_from_name(method);
-          so.integrate.record_switching = false;
-          so.attractor.cycle_tol = cycle_tol;
-          so.attractor.equilibrium_tol = cycle_tol;
-          so.attractor.stick_threshold = stick_threshold.value_or(std::nan(""));
-          so.attractor.transient = transient;
-          so.attractor.stop_when_converged = true;
-          so.threads = threads;
-          if (max_steps < 1)
-            throw InputError(fmt::format("--max-steps {} is out of range (allowed: >= 1)", max_steps));
-          so.integrate.max_steps = max_steps;
-          if (x0 || y0 || z0) {
-            const State<double> paper = paper_initial_state(p);
-            so.w0 = State<double>{x0.value_or(paper[0]), y0.value_or(paper[1]), z0.value_or(paper[2])};
-            for (int i = 0; i < 3; ++i)
-              if (!std::isfinite((*so.w0)[i]))
-                throw InputError(fmt::format("--{}0 {} is not finite", "xyz"[i], (*so.w0)[i]));
-          }
+          s.options = prepare_sweep(p, r);
+          const SweepOptions& so = s.options;
           {
             py::gil_scoped_release nogil;
             s.result = sweep(p, so);

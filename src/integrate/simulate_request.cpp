@@ -87,6 +87,45 @@ SimulateSetup prepare_simulation(const Parameters& p, const SimulateRequest& r) 
   return s;
 }
 
+SweepOptions prepare_sweep(const Parameters& p, const SweepRequest& r) {
+  SweepOptions so;
+  so.param = param_from_name(r.param);
+  if (r.n < 2) throw InputError(fmt::format("--n {} is out of range (allowed: >= 2)", r.n));
+  if (!std::isfinite(r.from) || !std::isfinite(r.to) || r.from == r.to)
+    throw InputError(fmt::format("--from {} --to {}: need finite values with from != to", r.from, r.to));
+  so.from = r.from;
+  so.to = r.to;
+  so.n = r.n;
+  so.direction = direction_from_name(r.direction);
+  if (!(r.t_end > 0) || !std::isfinite(r.t_end))
+    throw InputError(fmt::format("--t-end {} is out of range (allowed: finite, > 0)", r.t_end));
+  if (!(r.rtol >= 1e-14 && r.rtol <= 1e-2))
+    throw InputError(fmt::format("--rtol {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", r.rtol));
+  if (r.threads < 1 || r.threads > 2)
+    throw InputError(fmt::format("--threads {} is out of range (allowed: 1, 2)", r.threads));
+  if (r.max_steps < 1)
+    throw InputError(fmt::format("--max-steps {} is out of range (allowed: >= 1)", r.max_steps));
+  so.duration = r.t_end;
+  so.integrate.rtol = r.rtol;
+  so.integrate.method = method_from_name(r.method);
+  so.integrate.record_switching = false;
+  so.integrate.max_steps = r.max_steps;
+  so.attractor.cycle_tol = r.cycle_tol;
+  so.attractor.equilibrium_tol = r.cycle_tol;
+  so.attractor.stick_threshold = r.stick_threshold;
+  so.attractor.transient = r.transient;
+  so.attractor.stop_when_converged = true;  // a point ends once its attractor has converged
+  so.threads = r.threads;
+  if (r.x0 || r.y0 || r.z0) {
+    const State<double> paper = paper_initial_state(p);
+    so.w0 = State<double>{r.x0.value_or(paper[0]), r.y0.value_or(paper[1]), r.z0.value_or(paper[2])};
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite((*so.w0)[i]))
+        throw InputError(fmt::format("--{}0 {} is not finite", "xyz"[i], (*so.w0)[i]));
+  }
+  return so;
+}
+
 int event_kind(const Event& e, int user_sections) {
   if (e.kind == EventKind::switching) return 0;
   return e.index >= user_sections ? 1 : 2;

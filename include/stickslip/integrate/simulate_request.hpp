@@ -1,6 +1,6 @@
-// A simulation as a user asks for it - the options of `stickslip simulate` and of Python's
-// stickslip.simulate - checked once, in one place, and turned into the options of simulate()
-// (attractor.hpp). The CLI and the Python bindings both use it, so bad input gets the same message
+// A simulation or a sweep as a user asks for it - the options of `stickslip simulate` / `sweep`
+// and of Python's stickslip.simulate / sweep - checked once, in one place, and turned into the
+// options of simulate() (attractor.hpp) and sweep() (sweep.hpp). The CLI and the Python bindings both use it, so bad input gets the same message
 // from either (the messages name the CLI's options, e.g. --rtol, see docs/python.md).
 //
 // Defaults: the paper's initial state (x0 = 0.01 m, y0 = v_b, z0 = 1.1e-5 m; MODEL.md), t in
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "stickslip/integrate/attractor.hpp"
+#include "stickslip/integrate/sweep.hpp"
 #include "stickslip/model/parameters.hpp"
 
 namespace stickslip {
@@ -46,6 +47,27 @@ struct SimulateSetup {
 /// Check a request and build the options. @throws InputError naming the option, its value and
 /// the allowed range (e.g. "--rtol 1 is out of range (allowed: 1e-14 <= rtol <= 1e-2)").
 SimulateSetup prepare_simulation(const Parameters& p, const SimulateRequest& r);
+
+/// A brute-force sweep (sweep.hpp): n values of `param` on [from, to], each point from the previous
+/// attractor. Defaults: the CLI's.
+struct SweepRequest {
+  std::string param = "sigma2";
+  double from = 40, to = 120;
+  std::size_t n = 200;               ///< >= 2
+  std::string direction = "up";      ///< up, down or both
+  double t_end = 200.0;              ///< [s] simulated time allowed per point, > 0
+  double rtol = 1e-8;                ///< 1e-14 .. 1e-2
+  std::string method = "auto";
+  double cycle_tol = 1e-6;
+  double stick_threshold = std::numeric_limits<double>::quiet_NaN();  ///< [m/s]; NaN: 1e-2 |v_b|
+  double transient = 0.0;            ///< [s]
+  int threads = 2;                   ///< 1 or 2 (up and down on separate threads)
+  long long max_steps = 50'000'000;  ///< accepted steps allowed per point
+  std::optional<double> x0, y0, z0;  ///< start of the first point; unset: the paper's
+};
+
+/// Check a sweep request and build its options. @throws InputError as prepare_simulation.
+SweepOptions prepare_sweep(const Parameters& p, const SweepRequest& r);
 
 /// Parse "COMPONENT:VALUE:DIRECTION" (component x, y or z; a finite value; direction +1, -1 or 0),
 /// e.g. "x:0.012:+1". @throws InputError naming the text.
