@@ -1,3 +1,4 @@
+#include <Eigen/LU>
 #include "stickslip/bifurcation/collocation.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -200,6 +201,34 @@ Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::
       out(c, which) = sign * best_value;
     }
   return out;
+}
+
+void condense_interval(const Eigen::MatrixXd& ci, const Eigen::MatrixXd& co,
+                       Eigen::HouseholderQR<Eigen::MatrixXd>& qr, Eigen::MatrixXd& elim,
+                       Eigen::MatrixXd& reduced, Eigen::MatrixXd& scratch) {
+  const Eigen::Index ni = ci.cols();
+  qr.compute(ci);
+  scratch = co;
+  scratch.applyOnTheLeft(qr.householderQ().transpose());
+  elim = scratch.topRows(ni);
+  qr.matrixQR().topLeftCorner(ni, ni).triangularView<Eigen::Upper>().solveInPlace(elim);
+  reduced = scratch.bottomRows(co.rows() - ni);
+}
+
+void condense_rhs(const Eigen::HouseholderQR<Eigen::MatrixXd>& qr, const Eigen::Ref<const Eigen::VectorXd>& r,
+                  Eigen::VectorXd& top, Eigen::VectorXd& tail, Eigen::VectorXd& scratch) {
+  const Eigen::Index ni = qr.matrixQR().cols();
+  scratch = r;
+  scratch.applyOnTheLeft(qr.householderQ().transpose());
+  top = scratch.head(ni);
+  qr.matrixQR().topLeftCorner(ni, ni).triangularView<Eigen::Upper>().solveInPlace(top);
+  tail = scratch.tail(r.size() - ni);
+}
+
+Eigen::MatrixXd interval_transfer(const Eigen::MatrixXd& block, int dim) {
+  const Eigen::Index mi = block.cols() - dim;
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(block.rightCols(mi));
+  return -lu.solve(block.leftCols(dim)).bottomRows(dim);
 }
 
 }  // namespace stickslip

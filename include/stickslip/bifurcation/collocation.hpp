@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/QR>
 #include <vector>
 
 namespace stickslip {
@@ -65,5 +66,22 @@ Eigen::VectorXd node_integration_weights(const std::vector<double>& mesh,
 /// sampling (4m points per interval) refined by a golden-section search around the best sample. Returns a dim x 2 matrix (column 0: max, column 1: min).
 Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::MatrixXd& nodes,
                                   int m);
+
+/// Condensation of one interval (AUTO's condensation of parameters): the interior columns `ci`
+/// (rows x ni) are factorised by a Householder QR (into `qr`); with Q^T co = [T; B],
+/// `elim` = R^-1 T (the interior unknowns are dI = R^-1 (Q^T r)_top - elim dO) and `reduced` = B,
+/// the rows left on the outer unknowns. Non-template so that Eigen's Householder code is compiled
+/// once, in the library.
+/// `scratch` is work space (kept by the caller so that nothing is allocated per interval).
+void condense_interval(const Eigen::MatrixXd& ci, const Eigen::MatrixXd& co,
+                       Eigen::HouseholderQR<Eigen::MatrixXd>& qr, Eigen::MatrixXd& elim,
+                       Eigen::MatrixXd& reduced, Eigen::MatrixXd& scratch);
+/// The same transformation applied to a right-hand side r of the interval: top = R^-1 (Q^T r)_top,
+/// tail = (Q^T r)_bottom.
+void condense_rhs(const Eigen::HouseholderQR<Eigen::MatrixXd>& qr, const Eigen::Ref<const Eigen::VectorXd>& r,
+                  Eigen::VectorXd& top, Eigen::VectorXd& tail, Eigen::VectorXd& scratch);
+/// -A_I^-1 A_O restricted to its last `dim` rows: the interval's transfer matrix of the
+/// linearised collocation equations [A_O A_I] (A_O: the first dim columns), by partial-pivot LU.
+Eigen::MatrixXd interval_transfer(const Eigen::MatrixXd& block, int dim);
 
 }  // namespace stickslip

@@ -43,81 +43,10 @@ class CyclicBorderedSolver {
 
   /// Factorise. blocks[j] = [A_j C_j P_j]; closing = [E_0 E_n E_p]; border = [W_0 .. W_n W_p].
   /// Returns false if the system is singular to working precision or has non-finite entries.
-  bool factorize(const std::vector<Block>& blocks, const Block& closing, const Border& border) {
-    n_ = int(blocks.size());
-    if (n_ < 1 || border.cols() != (n_ + 1) * N + B) return false;
-    steps_.resize(std::size_t(n_));
-    // Running rows: acc0 x_0 + accj x_j + accp p (j = 1 initially, from block 0).
-    Eigen::Matrix<double, N, N> acc0 = blocks[0].template leftCols<N>();
-    Eigen::Matrix<double, N, N> accj = blocks[0].template middleCols<N>(N);
-    Eigen::Matrix<double, N, B> accp = blocks[0].template rightCols<B>();
-    Eigen::Matrix<double, B, N> b0 = border.template leftCols<N>();
-    Eigen::Matrix<double, B, N> bj = border.template middleCols<N>(N);
-    Eigen::Matrix<double, B, B> bp = border.template rightCols<B>();
-    Eigen::Matrix<double, 2 * N, N> piv;
-    Eigen::Matrix<double, 2 * N, W> rest;  // columns x_0, x_(j+1), p
-    for (int j = 1; j < n_; ++j) {
-      Step& s = steps_[std::size_t(j)];
-      piv.template topRows<N>() = accj;
-      piv.template bottomRows<N>() = blocks[std::size_t(j)].template leftCols<N>();
-      rest.template topRows<N>() << acc0, Eigen::Matrix<double, N, N>::Zero(), accp;
-      rest.template bottomRows<N>() << Eigen::Matrix<double, N, N>::Zero(),
-          blocks[std::size_t(j)].template middleCols<N>(N), blocks[std::size_t(j)].template rightCols<B>();
-      s.qr.compute(piv);
-      rest.applyOnTheLeft(s.qr.householderQ().transpose());
-      s.r = s.qr.matrixQR().template topRows<N>().template triangularView<Eigen::Upper>();
-      for (int c = 0; c < N; ++c)
-        if (!(std::abs(s.r(c, c)) > 0) || !std::isfinite(s.r(c, c))) return false;
-      s.s = rest.template topRows<N>();
-      acc0 = rest.template bottomRows<N>().template leftCols<N>();
-      accj = rest.template bottomRows<N>().template middleCols<N>(N);
-      accp = rest.template bottomRows<N>().template rightCols<B>();
-      // Border: substitute x_j = R^-1 (t - S [x_0; x_(j+1); p]).
-      s.g = s.r.template triangularView<Eigen::Upper>().template solve<Eigen::OnTheRight>(bj);
-      b0 -= s.g * s.s.template leftCols<N>();
-      bj = border.template middleCols<N>((j + 1) * N) - s.g * s.s.template middleCols<N>(N);
-      bp -= s.g * s.s.template rightCols<B>();
-    }
-    // Dense system in (x_0, x_n, p).
-    Eigen::Matrix<double, W, W> last;
-    last.template topRows<N>() << acc0, accj, accp;
-    last.template middleRows<N>(N) = closing;
-    last.template bottomRows<B>() << b0, bj, bp;
-    if (!last.allFinite()) return false;
-    lu_.compute(last);
-    return lu_.isInvertible();
-  }
+  bool factorize(const std::vector<Block>& blocks, const Block& closing, const Border& border);
 
   /// Solve with the last factorisation; rhs and result in the row / unknown order above.
-  Vec solve(const Vec& rhs) const {
-    std::vector<Eigen::Matrix<double, N, 1>> top{std::size_t(n_)};
-    Eigen::Matrix<double, N, 1> acc = rhs.template head<N>();
-    Eigen::Matrix<double, B, 1> rb = rhs.template tail<B>();
-    Eigen::Matrix<double, 2 * N, 1> st;
-    for (int j = 1; j < n_; ++j) {
-      const Step& s = steps_[std::size_t(j)];
-      st << acc, rhs.template segment<N>(j * N);
-      st.applyOnTheLeft(s.qr.householderQ().transpose());
-      top[std::size_t(j)] = st.template head<N>();
-      acc = st.template tail<N>();
-      rb -= s.g * top[std::size_t(j)];
-    }
-    Eigen::Matrix<double, W, 1> lr;
-    lr << acc, rhs.template segment<N>(n_ * N), rb;
-    const Eigen::Matrix<double, W, 1> z = lu_.solve(lr);
-    Vec x((n_ + 1) * N + B);
-    x.template head<N>() = z.template head<N>();
-    x.template segment<N>(n_ * N) = z.template segment<N>(N);
-    x.template tail<B>() = z.template tail<B>();
-    Eigen::Matrix<double, W, 1> known;
-    for (int j = n_ - 1; j >= 1; --j) {
-      const Step& s = steps_[std::size_t(j)];
-      known << x.template head<N>(), x.template segment<N>((j + 1) * N), x.template tail<B>();
-      x.template segment<N>(j * N) =
-          s.r.template triangularView<Eigen::Upper>().solve(top[std::size_t(j)] - s.s * known);
-    }
-    return x;
-  }
+  Vec solve(const Vec& rhs) const;
 
   int blocks() const { return n_; }
 
@@ -132,5 +61,90 @@ class CyclicBorderedSolver {
   std::vector<Step> steps_;
   Eigen::FullPivLU<Eigen::Matrix<double, W, W>> lu_;
 };
+
+// Out of the class, so that the explicit instantiations below are the only ones: instantiating
+// Eigen's fixed-size Householder machinery costs ~20 s of compile time per translation unit.
+template <int N, int B>
+bool CyclicBorderedSolver<N, B>::factorize(const std::vector<Block>& blocks, const Block& closing,
+                                        const Border& border) {
+  n_ = int(blocks.size());
+  if (n_ < 1 || border.cols() != (n_ + 1) * N + B) return false;
+  steps_.resize(std::size_t(n_));
+  // Running rows: acc0 x_0 + accj x_j + accp p (j = 1 initially, from block 0).
+  Eigen::Matrix<double, N, N> acc0 = blocks[0].template leftCols<N>();
+  Eigen::Matrix<double, N, N> accj = blocks[0].template middleCols<N>(N);
+  Eigen::Matrix<double, N, B> accp = blocks[0].template rightCols<B>();
+  Eigen::Matrix<double, B, N> b0 = border.template leftCols<N>();
+  Eigen::Matrix<double, B, N> bj = border.template middleCols<N>(N);
+  Eigen::Matrix<double, B, B> bp = border.template rightCols<B>();
+  Eigen::Matrix<double, 2 * N, N> piv;
+  Eigen::Matrix<double, 2 * N, W> rest;  // columns x_0, x_(j+1), p
+  for (int j = 1; j < n_; ++j) {
+    Step& s = steps_[std::size_t(j)];
+    piv.template topRows<N>() = accj;
+    piv.template bottomRows<N>() = blocks[std::size_t(j)].template leftCols<N>();
+    rest.template topRows<N>() << acc0, Eigen::Matrix<double, N, N>::Zero(), accp;
+    rest.template bottomRows<N>() << Eigen::Matrix<double, N, N>::Zero(),
+        blocks[std::size_t(j)].template middleCols<N>(N), blocks[std::size_t(j)].template rightCols<B>();
+    s.qr.compute(piv);
+    rest.applyOnTheLeft(s.qr.householderQ().transpose());
+    s.r = s.qr.matrixQR().template topRows<N>().template triangularView<Eigen::Upper>();
+    for (int c = 0; c < N; ++c)
+      if (!(std::abs(s.r(c, c)) > 0) || !std::isfinite(s.r(c, c))) return false;
+    s.s = rest.template topRows<N>();
+    acc0 = rest.template bottomRows<N>().template leftCols<N>();
+    accj = rest.template bottomRows<N>().template middleCols<N>(N);
+    accp = rest.template bottomRows<N>().template rightCols<B>();
+    // Border: substitute x_j = R^-1 (t - S [x_0; x_(j+1); p]).
+    s.g = s.r.template triangularView<Eigen::Upper>().template solve<Eigen::OnTheRight>(bj);
+    b0 -= s.g * s.s.template leftCols<N>();
+    bj = border.template middleCols<N>((j + 1) * N) - s.g * s.s.template middleCols<N>(N);
+    bp -= s.g * s.s.template rightCols<B>();
+  }
+  // Dense system in (x_0, x_n, p).
+  Eigen::Matrix<double, W, W> last;
+  last.template topRows<N>() << acc0, accj, accp;
+  last.template middleRows<N>(N) = closing;
+  last.template bottomRows<B>() << b0, bj, bp;
+  if (!last.allFinite()) return false;
+  lu_.compute(last);
+  return lu_.isInvertible();
+}
+
+template <int N, int B>
+typename CyclicBorderedSolver<N, B>::Vec CyclicBorderedSolver<N, B>::solve(const Vec& rhs) const {
+  std::vector<Eigen::Matrix<double, N, 1>> top{std::size_t(n_)};
+  Eigen::Matrix<double, N, 1> acc = rhs.template head<N>();
+  Eigen::Matrix<double, B, 1> rb = rhs.template tail<B>();
+  Eigen::Matrix<double, 2 * N, 1> st;
+  for (int j = 1; j < n_; ++j) {
+    const Step& s = steps_[std::size_t(j)];
+    st << acc, rhs.template segment<N>(j * N);
+    st.applyOnTheLeft(s.qr.householderQ().transpose());
+    top[std::size_t(j)] = st.template head<N>();
+    acc = st.template tail<N>();
+    rb -= s.g * top[std::size_t(j)];
+  }
+  Eigen::Matrix<double, W, 1> lr;
+  lr << acc, rhs.template segment<N>(n_ * N), rb;
+  const Eigen::Matrix<double, W, 1> z = lu_.solve(lr);
+  Vec x((n_ + 1) * N + B);
+  x.template head<N>() = z.template head<N>();
+  x.template segment<N>(n_ * N) = z.template segment<N>(N);
+  x.template tail<B>() = z.template tail<B>();
+  Eigen::Matrix<double, W, 1> known;
+  for (int j = n_ - 1; j >= 1; --j) {
+    const Step& s = steps_[std::size_t(j)];
+    known << x.template head<N>(), x.template segment<N>((j + 1) * N), x.template tail<B>();
+    x.template segment<N>(j * N) =
+        s.r.template triangularView<Eigen::Upper>().solve(top[std::size_t(j)] - s.s * known);
+  }
+  return x;
+}
+
+// Instantiated once, in src/bifurcation/cyclic_solver.cpp, for the state dimensions in use.
+extern template class CyclicBorderedSolver<2, 2>;
+extern template class CyclicBorderedSolver<3, 2>;
+extern template class CyclicBorderedSolver<4, 2>;
 
 }  // namespace stickslip

@@ -200,17 +200,7 @@ class CollocationProblem {
  public:
   using Vec = Eigen::VectorXd;
   using D = Dual<double, N + 1>;
-  // Per-interval matrices have at most kMaxCol N rows (validate() bounds ncol): fixed capacity,
-  // so the condensation allocates nothing per interval (it is the inner loop of every Newton step).
-  static constexpr int kMaxCol = 7, kOuter = 2 * N + 2;
-  using IntervalMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxCol * N,
-                                    (kMaxCol + 1) * N>;
-  using InteriorMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxCol * N,
-                                    (kMaxCol - 1) * N>;
-  using OuterMat = Eigen::Matrix<double, Eigen::Dynamic, kOuter, Eigen::ColMajor, kMaxCol * N, kOuter>;
-  using ElimMat = Eigen::Matrix<double, Eigen::Dynamic, kOuter, Eigen::ColMajor, (kMaxCol - 1) * N, kOuter>;
-  using IntervalVec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxCol * N, 1>;
-  using InteriorVec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, (kMaxCol - 1) * N, 1>;
+  static constexpr int kOuter = 2 * N + 2;  // outer unknowns of an interval: v_j, v_(j+1), T, mu
 
   CollocationProblem(const F& field, const CycleOptions& opt, const std::array<double, N>& scale,
                      double period_scale, int ntst)
@@ -331,8 +321,9 @@ class CollocationProblem {
     ecoef_.resize(nt);
     phase_ = phase;
     arc_ = a;
-    InteriorMat ci(m_ * N, ni);
-    OuterMat co(m_ * N, no);
+    Eigen::MatrixXd ci(m_ * N, ni);
+    Eigen::MatrixXd co(m_ * N, no);
+    Eigen::MatrixXd reduced;
     Eigen::Matrix<double, N, 1> f, jmu;
     Eigen::Matrix<double, N, N> jv;
     const int red = reduced_size();
@@ -361,13 +352,10 @@ class CollocationProblem {
         co.col(2 * N).template segment<N>(k * N) = -h * f;
         co.col(2 * N + 1).template segment<N>(k * N) = -h * period * jmu;
       }
-      qr_[j].compute(ci);
-      const OuterMat qco = qr_[j].householderQ().transpose() * co;
-      // Interior nodes: dI = R^-1 (Q^T r)_top - E dO with E = R^-1 (Q^T C_O)_top.
-      ecoef_[j] = qr_[j].matrixQR().topLeftCorner(ni, ni).template triangularView<Eigen::Upper>().solve(
-          qco.topRows(ni));
-      // Condensed rows of interval j: columns v_j, v_(j+1), T, mu.
-      blocks_[std::size_t(j)] = qco.bottomRows(N);
+      // Interior nodes: dI = R^-1 (Q^T r)_top - E dO with E = R^-1 (Q^T C_O)_top; the condensed
+      // rows of interval j, on the columns v_j, v_(j+1), T, mu (collocation.hpp).
+      condense_interval(ci, co, qr_[j], ecoef_[j], reduced, scratch_);
+      blocks_[std::size_t(j)] = reduced;
       const int cols[4] = {j * N, (j + 1) * N, red - 2, red - 1};
       // Phase and constraint rows: the interior part folded onto the outer unknowns.
       const Eigen::Matrix<double, kOuter, 1> pe = -(ecoef_[j].transpose() * phase.segment((j * m_ + 1) * N, ni));
@@ -412,13 +400,12 @@ class CollocationProblem {
     const int nt = ntst(), ni = (m_ - 1) * N, red = reduced_size();
     const int bc = nt * m_ * N;
     Vec rr(red);
-    std::vector<InteriorVec> top(static_cast<std::size_t>(nt));
+    std::vector<Eigen::VectorXd>& top = top_;  // reused: no allocation per call
+    top.resize(static_cast<std::size_t>(nt));
     double phase_rhs = rhs(bc + N), arc_rhs = rhs(bc + N + 1);
     for (int j = 0; j < nt; ++j) {
-      const IntervalVec t = qr_[j].householderQ().transpose() * rhs.segment(j * m_ * N, m_ * N);
-      top[j] = qr_[j].matrixQR().topLeftCorner(ni, ni).template triangularView<Eigen::Upper>().solve(
-          t.head(ni));
-      rr.template segment<N>(j * N) = t.tail(N);
+      condense_rhs(qr_[j], rhs.segment(j * m_ * N, m_ * N), top[j], tail_, vscratch_);
+      rr.template segment<N>(j * N) = tail_;
       phase_rhs -= phase_.segment((j * m_ + 1) * N, ni).dot(top[j]);
       arc_rhs -= arc_.segment((j * m_ + 1) * N, ni).dot(top[j]);
     }
@@ -445,7 +432,7 @@ class CollocationProblem {
     const double period = x(it()), mu = x(imu());
     const auto v = nodes_of(x);
     Eigen::Matrix<double, N, N> mono = Eigen::Matrix<double, N, N>::Identity();
-    IntervalMat block(m_ * N, (m_ + 1) * N);
+    Eigen::MatrixXd block(m_ * N, (m_ + 1) * N);
     Eigen::Matrix<double, N, 1> f, jmu;
     Eigen::Matrix<double, N, N> jv;
     for (int j = 0; j < ntst(); ++j) {
@@ -459,8 +446,7 @@ class CollocationProblem {
               tab_.lder(k, i) * Eigen::Matrix<double, N, N>::Identity() -
               (h * period * tab_.lval(k, i)) * jv;
       }
-      const Eigen::PartialPivLU<IntervalMat> lu(IntervalMat(block.rightCols(m_ * N)));
-      const Eigen::Matrix<double, N, N> gj = -lu.solve(IntervalMat(block.leftCols(N))).bottomRows(N);
+      const Eigen::Matrix<double, N, N> gj = interval_transfer(block, N);
       const double dj = gj.determinant();
       ld += std::log(std::abs(dj));
       if (dj < 0) sg = -sg;
@@ -571,8 +557,11 @@ class CollocationProblem {
   using Solver = CyclicBorderedSolver<N, 2>;
   std::vector<typename Solver::Block> blocks_;  // condensed rows per interval
   Solver solver_;
-  std::vector<Eigen::HouseholderQR<InteriorMat>> qr_;  // per interval, interior columns
-  std::vector<ElimMat> ecoef_;                         // per interval, E of the condensation
+  std::vector<Eigen::HouseholderQR<Eigen::MatrixXd>> qr_;  // per interval, interior columns
+  std::vector<Eigen::MatrixXd> ecoef_;                         // per interval, E of the condensation
+  Eigen::MatrixXd scratch_;                            // work space of the condensation
+  std::vector<Eigen::VectorXd> top_;                       // work space of solve()
+  Eigen::VectorXd tail_, vscratch_;
   Vec phase_, arc_;                                        // rows of the last linearize
   int factorizations_ = 0;
 };
