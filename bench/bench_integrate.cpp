@@ -182,8 +182,8 @@ void set_error(benchmark::State& st, int id, const W& w) {
 
 double rtol_of(std::int64_t k) { return std::pow(10.0, -static_cast<double>(k)); }
 
-template <Method M>
-void BM_Ours(benchmark::State& st) {
+// One of our methods on problem range(0) at rtol 10^-range(1), with or without landing on v_r = 0.
+void bench_ours(benchmark::State& st, Method m, bool land) {
   const int id = static_cast<int>(st.range(0));
   const double rtol = rtol_of(st.range(1));
   const Problem pr = problem(id);
@@ -191,7 +191,7 @@ void BM_Ours(benchmark::State& st) {
   W w{};
   IntegrationStats s;
   for (auto _ : st) {
-    w = run_ours(pr, M, rtol, &s);
+    w = run_ours(pr, m, rtol, &s, land);
     benchmark::DoNotOptimize(w);
   }
   set_error(st, id, w);
@@ -199,27 +199,19 @@ void BM_Ours(benchmark::State& st) {
   st.counters["rejected"] = static_cast<double>(s.rejected);
   st.counters["f_evals"] = static_cast<double>(s.f_evals);
   st.counters["jac"] = static_cast<double>(s.jacobian_evals);
-  st.SetLabel(std::string(problem_name(id)) + " " + std::string(method_name(M)));
+  st.SetLabel(std::string(problem_name(id)) + " " + std::string(method_name(m)) +
+              (land ? "" : " no landing"));
+}
+
+template <Method M>
+void BM_Ours(benchmark::State& st) {
+  bench_ours(st, M, true);
 }
 
 // Ablation: the same methods without landing on v_r = 0 (the kink is stepped across).
 template <Method M>
 void BM_OursNoLanding(benchmark::State& st) {
-  const int id = static_cast<int>(st.range(0));
-  const double rtol = rtol_of(st.range(1));
-  const Problem pr = problem(id);
-  reference(id);
-  W w{};
-  IntegrationStats s;
-  for (auto _ : st) {
-    w = run_ours(pr, M, rtol, &s, false);
-    benchmark::DoNotOptimize(w);
-  }
-  set_error(st, id, w);
-  st.counters["steps"] = static_cast<double>(s.steps);
-  st.counters["rejected"] = static_cast<double>(s.rejected);
-  st.counters["f_evals"] = static_cast<double>(s.f_evals);
-  st.SetLabel(std::string(problem_name(id)) + " " + std::string(method_name(M)) + " no landing");
+  bench_ours(st, M, false);
 }
 BENCHMARK(BM_OursNoLanding<Method::dopri5>)->Args({0, 6})->Args({0, 8})->Args({0, 10})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OursNoLanding<Method::rodas4>)->Args({0, 6})->Args({0, 8})->Args({0, 10})->Unit(benchmark::kMillisecond);

@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +50,14 @@ inline CliRun run(const std::string& args) {
   std::filesystem::remove(o);
   std::filesystem::remove(e);
   return r;
+}
+
+/// Bad input: `stickslip <args> --quiet --out DIR` exits with status 2 and creates nothing.
+inline void expect_bad_input(const std::string& args) {
+  const auto d = fresh_dir("bad");
+  const CliRun r = run(args + " --quiet --out '" + d.string() + "'");
+  EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d)) << args;
 }
 
 }  // namespace stickslip::testing_cli

@@ -3,6 +3,8 @@
 // Newton-Raphson zero-point curve v_b,ZP(sigma2), Fig. 4) and the paper's points S1-S3 (Sec. 4.2).
 #include <gtest/gtest.h>
 
+#include "closed_form.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -13,39 +15,17 @@
 
 using namespace stickslip;
 
+using namespace stickslip::testing_oracle;
+
 namespace {
-struct CF {
-  double l2, l1, l0;
-  double delta2() const { return l1 * l2 - l0; }
-};
-// MODEL.md Eq. 12 (delta = 1), Table 1 values except sigma2 and vb.
-CF closed_form(double sigma2, double vb) {
-  const double m = 1, k = 100, s0 = 1e5, s1 = std::sqrt(1e5), fc = 1, fs = 1.5, vs = 1e-3;
-  const double alpha = (fs - fc) / fc, e = std::exp(-vb / vs), g = fc * (1 + alpha * e);
-  return {sigma2 / m + (vb / g) * (s0 - s1 * fc * alpha * e / (m * vs)),
-          k / m + (s0 * vb / (m * g)) * (sigma2 - fc * alpha * e / vs), s0 * k * vb / (m * g)};
-}
 // Scale of Delta_2 = l1 l2 - l0 (its largest term), for "Delta_2 ~ 0" checks.
 double delta2_scale(double sigma2, double vb) {
-  const CF c = closed_form(sigma2, vb);
+  const ClosedForm c = closed_form(sigma2, vb);
   return std::max(std::abs(c.l1 * c.l2), std::abs(c.l0));
-}
-double bisect(const std::function<double(double)>& f, double a, double b) {
-  double fa = f(a);
-  for (int i = 0; i < 200 && b - a > 1e-15 * std::abs(a); ++i) {
-    const double c = 0.5 * (a + b), fc = f(c);
-    if ((fc < 0) == (fa < 0)) {
-      a = c;
-      fa = fc;
-    } else {
-      b = c;
-    }
-  }
-  return 0.5 * (a + b);
 }
 // Label of chart.hpp from the closed form: 0 stable, else 1 + index of the first failing
 // condition in the order l0 > 0, l1 > 0, l2 > 0, Delta_2 > 0 (polynomial.hpp).
-int expected_label(const CF& c) {
+int expected_label(const ClosedForm& c) {
   if (!(c.l0 > 0)) return 1;
   if (!(c.l1 > 0)) return 2;
   if (!(c.l2 > 0)) return 3;
@@ -73,7 +53,7 @@ TEST(RegionMap, LabelsMatchEigenvalueSigns) {
       }
       // The first failing condition from the closed form (order l0, l1, l2, Delta_2; in this
       // window l1 < 0 for small sigma2 at small vb, Eq. 12).
-      const CF cf = closed_form(paper_x.at(i), paper_y.at(j));
+      const ClosedForm cf = closed_form(paper_x.at(i), paper_y.at(j));
       const int want = expected_label(cf);
       if (std::abs(cf.l1) > 1e-9 * 100 && std::abs(cf.delta2()) > 1e-9 * std::abs(cf.l1 * cf.l2)) {
         EXPECT_EQ(label, want) << "cell " << i << "," << j << ": " << label_name(label);
@@ -97,7 +77,7 @@ TEST(RegionMap, LabelsNameTheFirstFailingCondition) {
   const ParamRange y{Param::vb, 2e-4, 2.1e-4, 2, Spacing::linear};
   const auto labels = region_map(Parameters(), x, y, 1);
   for (std::size_t i = 0; i < x.n; ++i) {
-    const CF c = closed_form(x.at(i), 2e-4);
+    const ClosedForm c = closed_form(x.at(i), 2e-4);
     const int want = expected_label(c);
     if (std::abs(c.l1) < 1e-9 * 1e3 || std::abs(c.l2) < 1e-9 || std::abs(c.delta2()) < 1e-6) continue;
     EXPECT_EQ(labels[i], want) << "sigma2 = " << x.at(i);

@@ -2,6 +2,8 @@
 // text) and the offending key/value (issue 2, "Bad input").
 #include <gtest/gtest.h>
 
+#include "input_error.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -11,6 +13,8 @@
 
 using namespace stickslip;
 namespace fs = std::filesystem;
+
+using stickslip::testing_input::error_of;
 
 namespace {
 class Config : public ::testing::Test {
@@ -25,15 +29,6 @@ class Config : public ::testing::Test {
     const fs::path p = dir / name;
     std::ofstream(p) << text;
     return p;
-  }
-  template <class F>
-  std::string error_of(F&& f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return {};
   }
 };
 }  // namespace

@@ -3,6 +3,8 @@
 // Eq. 13), which is typed here and shares no code with the library.
 #include <gtest/gtest.h>
 
+#include "closed_form.hpp"
+
 #include <cmath>
 #include <functional>
 
@@ -10,32 +12,9 @@
 
 using namespace stickslip;
 
+using namespace stickslip::testing_oracle;
+
 namespace {
-struct CF {
-  double l2, l1, l0;
-  double delta2() const { return l1 * l2 - l0; }
-};
-// MODEL.md Eq. 12 (delta = 1), Table 1 values except sigma2 and vb.
-CF closed_form(double sigma2, double vb) {
-  const double m = 1, k = 100, s0 = 1e5, s1 = std::sqrt(1e5), fc = 1, fs = 1.5, vs = 1e-3;
-  const double alpha = (fs - fc) / fc, e = std::exp(-vb / vs), g = fc * (1 + alpha * e);
-  return {sigma2 / m + (vb / g) * (s0 - s1 * fc * alpha * e / (m * vs)),
-          k / m + (s0 * vb / (m * g)) * (sigma2 - fc * alpha * e / vs), s0 * k * vb / (m * g)};
-}
-// Plain bisection to the last bit (no shared code with Boost's TOMS 748).
-double bisect(const std::function<double(double)>& f, double a, double b) {
-  double fa = f(a);
-  for (int i = 0; i < 200 && b - a > 1e-15 * std::abs(a); ++i) {
-    const double c = 0.5 * (a + b), fc = f(c);
-    if ((fc < 0) == (fa < 0)) {
-      a = c;
-      fa = fc;
-    } else {
-      b = c;
-    }
-  }
-  return 0.5 * (a + b);
-}
 ParamRange range(Param p, double a, double b, std::size_t n = 2001,
                  Spacing s = Spacing::linear) {
   return {p, a, b, n, s};
@@ -54,7 +33,7 @@ TEST(Hopf, PaperHopfPointInSigma2AtVb175e3) {
   EXPECT_NEAR(h.value, want, 1e-10 * want);
   // For n = 3 at Delta_2 = 0 the polynomial factors as (lambda + l2)(lambda^2 + l1):
   // omega^2 = l1 = l0 / l2, and the third root is -l2.
-  const CF cf = closed_form(want, 1.75e-3);
+  const ClosedForm cf = closed_form(want, 1.75e-3);
   EXPECT_NEAR(h.omega, std::sqrt(cf.l1), 1e-8 * std::sqrt(cf.l1));
   EXPECT_NEAR(h.omega, std::sqrt(cf.l0 / cf.l2), 1e-8 * std::sqrt(cf.l1));
   ASSERT_EQ(h.eigenvalues.size(), 3u);
@@ -90,7 +69,7 @@ TEST(Hopf, TwoSignChangesInVbLogRangeBothFound) {
   EXPECT_LT(scan.points[0].transversality, 0);
   EXPECT_GT(scan.points[1].transversality, 0);
   for (const auto& h : scan.points) {
-    const CF cf = closed_form(100.0, h.value);
+    const ClosedForm cf = closed_form(100.0, h.value);
     EXPECT_NEAR(h.omega, std::sqrt(cf.l1), 1e-7 * std::sqrt(cf.l1));
   }
 }
@@ -118,7 +97,7 @@ TEST(Hopf, HopfFunctionIsDelta2OfTheClosedForm) {
   const Parameters base;
   for (double s : {0.0, 10.0, 86.0, 150.0}) {
     const double want = closed_form(s, 1.75e-3).delta2();
-    const CF cf = closed_form(s, 1.75e-3);
+    const ClosedForm cf = closed_form(s, 1.75e-3);
     EXPECT_NEAR(hopf_function(base, Param::sigma2, s), want, 1e-10 * (std::abs(cf.l1 * cf.l2) + cf.l0));
   }
 }

@@ -2,6 +2,8 @@
 // closed-form solution, event times against analytic crossings, stiffness handling, bad input.
 #include <gtest/gtest.h>
 
+#include "linear_oscillator.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -10,62 +12,7 @@
 
 using namespace stickslip;
 
-namespace {
-
-// x'' + 2 zeta omega x' + omega^2 x = 0 (x = w0, y = w1) and z' = -lambda z: closed form below.
-constexpr double omega = 2.0, zeta = 0.1, lambda = 1.5;
-
-LinearSystem oscillator() {
-  LinearSystem s;
-  s.a << 0, 1, 0, -omega * omega, -2 * zeta * omega, 0, 0, 0, -lambda;
-  s.switching_value = 1e3;  // far away: no switching events
-  return s;
-}
-
-// Exact solution from w(0) = (1, 0, 1): underdamped oscillator (Kreyszig, Advanced Engineering
-// Mathematics, sec. 2.4), x = e^(-zeta omega t) (cos wd t + zeta omega / wd sin wd t).
-State<double> exact(double t) {
-  const double wd = omega * std::sqrt(1 - zeta * zeta);
-  const double a = zeta * omega;
-  const double e = std::exp(-a * t);
-  const double x = e * (std::cos(wd * t) + a / wd * std::sin(wd * t));
-  const double y = -e * (omega * omega / wd) * std::sin(wd * t);
-  return {x, y, std::exp(-lambda * t)};
-}
-
-double max_error(const State<double>& a, const State<double>& b) {
-  double e = 0;
-  for (int i = 0; i < 3; ++i) e = std::max(e, std::abs(a[i] - b[i]));
-  return e;
-}
-
-double fixed_step_error(Method m, double h, double t_end) {
-  IntegrateOptions o;
-  o.method = m;
-  o.fixed_step = true;
-  o.h_initial = h;
-  const auto r = integrate(oscillator(), {1, 0, 1}, 0.0, t_end, o);
-  EXPECT_EQ(r.status, IntegrationStatus::success);
-  return max_error(r.w, exact(t_end));
-}
-
-// One step of size h from the exact state; error of the dense output at theta = 0.5.
-double dense_error(Method m, double h) {
-  IntegrateOptions o;
-  o.method = m;
-  o.fixed_step = true;
-  o.h_initial = h;
-  double err = 0;
-  integrate(oscillator(), {1, 0, 1}, 0.0, h, o, [&](const StepView& v) {
-    err = max_error(v.dense.at_theta(0.5), exact(0.5 * h));
-    return true;
-  });
-  return err;
-}
-
-double observed_order(double e_h, double e_h2) { return std::log2(e_h / e_h2); }
-
-}  // namespace
+using namespace stickslip::testing_linear;
 
 TEST(IntegrateOrder, Dopri5IsFifthOrder) {
   // Global error O(h^5) (Dormand & Prince 1980).
@@ -87,8 +34,8 @@ TEST(IntegrateOrder, Rodas4IsFourthOrder) {
 
 TEST(IntegrateOrder, DenseOutputLocalOrders) {
   // Local interpolation error O(h^(q+1)): q = 4 for Hairer's DOPRI5 dense output, q = 3 for RODAS.
-  EXPECT_NEAR(observed_order(dense_error(Method::dopri5, 0.2), dense_error(Method::dopri5, 0.1)), 5.0, 0.35);
-  EXPECT_NEAR(observed_order(dense_error(Method::rodas4, 0.0125), dense_error(Method::rodas4, 0.00625)), 4.0, 0.35);
+  EXPECT_NEAR(observed_order(dense_error(Method::dopri5, 0.2, 0.5), dense_error(Method::dopri5, 0.1, 0.5)), 5.0, 0.35);
+  EXPECT_NEAR(observed_order(dense_error(Method::rodas4, 0.0125, 0.5), dense_error(Method::rodas4, 0.00625, 0.5)), 4.0, 0.35);
 }
 
 TEST(IntegrateOrder, AdaptiveErrorFollowsTolerance) {

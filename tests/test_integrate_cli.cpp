@@ -59,10 +59,7 @@ TEST(CliSimulate, BadInputExitsTwoAndWritesNothing) {
       "simulate --section x:0.01",
   };
   for (const char* args : bad) {
-    const fs::path d = fresh_dir("bad");
-    const CliRun r = run(std::string(args) + " --quiet --out " + d.string());
-    EXPECT_EQ(r.status, 2) << args;
-    EXPECT_FALSE(fs::exists(d)) << args;
+    testing_cli::expect_bad_input(args);
   }
 }
 

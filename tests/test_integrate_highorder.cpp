@@ -3,6 +3,8 @@
 // landing on v_r = 0 and the automatic choice at tight tolerances.
 #include <gtest/gtest.h>
 
+#include "linear_oscillator.hpp"
+
 #include <cmath>
 
 #include "stickslip/integrate/attractor.hpp"
@@ -10,69 +12,14 @@
 
 using namespace stickslip;
 
-namespace {
-
-// x'' + 2 zeta omega x' + omega^2 x = 0 (x = w0, y = w1) and z' = -lambda z.
-constexpr double omega = 2.0, zeta = 0.1, lambda = 1.5;
-
-LinearSystem oscillator() {
-  LinearSystem s;
-  s.a << 0, 1, 0, -omega * omega, -2 * zeta * omega, 0, 0, 0, -lambda;
-  s.switching_value = 1e3;  // far away: no switching events
-  return s;
-}
-
-// Exact solution from w(0) = (1, 0, 1): underdamped oscillator (Kreyszig, Advanced Engineering
-// Mathematics, sec. 2.4), x = e^(-zeta omega t) (cos wd t + zeta omega / wd sin wd t).
-State<double> exact(double t) {
-  const double wd = omega * std::sqrt(1 - zeta * zeta);
-  const double a = zeta * omega;
-  const double e = std::exp(-a * t);
-  const double x = e * (std::cos(wd * t) + a / wd * std::sin(wd * t));
-  const double y = -e * (omega * omega / wd) * std::sin(wd * t);
-  return {x, y, std::exp(-lambda * t)};
-}
-
-double max_error(const State<double>& a, const State<double>& b) {
-  double e = 0;
-  for (int i = 0; i < 3; ++i) e = std::max(e, std::abs(a[i] - b[i]));
-  return e;
-}
-
-double fixed_step_error(double h, double t_end) {
-  IntegrateOptions o;
-  o.method = Method::dop853;
-  o.fixed_step = true;
-  o.h_initial = h;
-  const auto r = integrate(oscillator(), {1, 0, 1}, 0.0, t_end, o);
-  EXPECT_EQ(r.status, IntegrationStatus::success);
-  return max_error(r.w, exact(t_end));
-}
-
-// One step of size h from the exact state; error of the dense output at theta.
-double dense_error(double h, double theta) {
-  IntegrateOptions o;
-  o.method = Method::dop853;
-  o.fixed_step = true;
-  o.h_initial = h;
-  double err = 0;
-  integrate(oscillator(), {1, 0, 1}, 0.0, h, o, [&](const StepView& v) {
-    err = max_error(v.dense.at_theta(theta), exact(theta * h));
-    return true;
-  });
-  return err;
-}
-
-double observed_order(double e_h, double e_h2) { return std::log2(e_h / e_h2); }
-
-}  // namespace
+using namespace stickslip::testing_linear;
 
 TEST(IntegrateHighOrder, Dop853IsEighthOrder) {
   // Global error O(h^8) (Hairer, Norsett & Wanner I, sec. II.10). Step sizes chosen so that the
   // errors (~1e-6 .. 1e-11) stay far above rounding.
-  const double e1 = fixed_step_error(0.4, 8.0);
-  const double e2 = fixed_step_error(0.2, 8.0);
-  const double e3 = fixed_step_error(0.1, 8.0);
+  const double e1 = fixed_step_error(Method::dop853, 0.4, 8.0);
+  const double e2 = fixed_step_error(Method::dop853, 0.2, 8.0);
+  const double e3 = fixed_step_error(Method::dop853, 0.1, 8.0);
   EXPECT_NEAR(observed_order(e1, e2), 8.0, 0.4);
   EXPECT_NEAR(observed_order(e2, e3), 8.0, 0.4);
 }
@@ -80,7 +27,7 @@ TEST(IntegrateHighOrder, Dop853IsEighthOrder) {
 TEST(IntegrateHighOrder, Dop853DenseOutputIsSeventhOrder) {
   // Dense output of order 7: local error O(h^8) inside the step (Hairer's dop853 dense output).
   for (double theta : {0.3, 0.5, 0.8}) {
-    EXPECT_NEAR(observed_order(dense_error(0.4, theta), dense_error(0.2, theta)), 8.0, 0.4)
+    EXPECT_NEAR(observed_order(dense_error(Method::dop853, 0.4, theta), dense_error(Method::dop853, 0.2, theta)), 8.0, 0.4)
         << "theta = " << theta;
   }
   // The dense output ends at the step's end exactly (r0 + r1 = w1, up to rounding).

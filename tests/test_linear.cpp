@@ -5,6 +5,8 @@
 // Hurwitz matrix; polynomials built from known roots; a hand-derived fourth-order Hopf example.
 #include <gtest/gtest.h>
 
+#include "closed_form.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
@@ -18,19 +20,9 @@ using namespace stickslip;
 
 namespace {
 
-// Closed forms of MODEL.md Eq. 12 (delta = 1), written independently of the library.
-struct ClosedForm {
-  double l2, l1, l0;
-};
-ClosedForm closed_form(const ParamArray<double>& p) {
-  const double m = get(p, Param::m), k = get(p, Param::k), s0 = get(p, Param::sigma0),
-               s1 = get(p, Param::sigma1), s2 = get(p, Param::sigma2), fc = get(p, Param::Fc),
-               fs = get(p, Param::Fs), vs = get(p, Param::vs), vb = get(p, Param::vb);
-  const double beta = vb / vs, alpha = (fs - fc) / fc, e = std::exp(-beta);
-  const double g = fc * (1 + alpha * e);
-  return {s2 / m + (vb / g) * (s0 - s1 * fc * alpha * e / (m * vs)),
-          k / m + (s0 * vb / (m * g)) * (s2 - fc * alpha * e / vs), s0 * k * vb / (m * g)};
-}
+// Closed forms of MODEL.md Eq. 12 (delta = 1): tests/closed_form.hpp.
+using testing_oracle::ClosedForm;
+using testing_oracle::closed_form;
 
 // Log-uniform sample in [a, b].
 double log_uniform(std::mt19937_64& rng, double a, double b) {

@@ -2,6 +2,8 @@
 // (model/belt_oscillator.hpp, linear/equilibrium.hpp) against MODEL.md.
 #include <gtest/gtest.h>
 
+#include "input_error.hpp"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -13,16 +15,7 @@
 using namespace stickslip;
 
 namespace {
-// The message of the InputError thrown by f (empty if none is thrown).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return {};
-}
+using testing_input::error_of;  // the message of the InputError f throws
 void expect_rejected(Param which, double value, const std::string& value_text,
                      const std::string& allowed) {
   const std::string msg = error_of([&] { Parameters().with(which, value); });

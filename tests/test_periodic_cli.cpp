@@ -34,10 +34,7 @@ TEST(CliCycles, BadInputExitsTwoAndWritesNothing) {
                            "cycles --from-hopf 86.76 --to 50 --ds 0",
                            "cycles --from-hopf 86.76 --to 50 --param nosuch",
                            "cycles --from-hopf 20 --to 10"}) {  // no Hopf point on [10, 30]
-    const fs::path d = fresh_dir("bad");
-    const CliRun r = run(std::string(args) + " --quiet --out " + d.string());
-    EXPECT_EQ(r.status, 2) << args;
-    EXPECT_FALSE(fs::exists(d)) << args;
+    testing_cli::expect_bad_input(args);
   }
 }
 

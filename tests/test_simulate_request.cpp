@@ -2,6 +2,8 @@
 // and Python: defaults, section texts, and the messages of bad input (option, value, range).
 #include <gtest/gtest.h>
 
+#include "input_error.hpp"
+
 #include <cmath>
 
 #include "stickslip/integrate/simulate_request.hpp"
@@ -9,14 +11,7 @@
 namespace stickslip {
 namespace {
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing_input::error_of;
 
 TEST(SimulateRequest, DefaultsAreThePapersInitialStateAndTheCliDefaults) {
   const Parameters p;  // Table 1, vb = 1.75e-3
@@ -43,7 +38,7 @@ TEST(SimulateRequest, SectionsAreParsedOrRejectedWithTheirText) {
   EXPECT_EQ(b.direction, 0);
   EXPECT_EQ(parse_section("y:0:-1").direction, -1);
   for (const char* bad : {"x:1", "w:0:1", "x:abc:1", "x:nan:1", "x:1:2", "x::1"})
-    EXPECT_NE(message_of([&] { parse_section(bad); }).find(std::string("--section '") + bad + "'"),
+    EXPECT_NE(error_of([&] { parse_section(bad); }).find(std::string("--section '") + bad + "'"),
               std::string::npos)
         << bad;
   SimulateRequest r;
@@ -56,7 +51,7 @@ TEST(SimulateRequest, BadValuesNameTheOptionValueAndRange) {
   auto sim = [&](auto change) {
     SimulateRequest r;
     change(r);
-    return message_of([&] { prepare_simulation(p, r); });
+    return error_of([&] { prepare_simulation(p, r); });
   };
   EXPECT_EQ(sim([](SimulateRequest& r) { r.rtol = 1; }),
             "--rtol 1 is out of range (allowed: 1e-14 <= rtol <= 1e-2)");
@@ -68,7 +63,7 @@ TEST(SimulateRequest, BadValuesNameTheOptionValueAndRange) {
   auto swp = [&](auto change) {
     SweepRequest r;
     change(r);
-    return message_of([&] { prepare_sweep(p, r); });
+    return error_of([&] { prepare_sweep(p, r); });
   };
   EXPECT_EQ(swp([](SweepRequest& r) { r.n = 1; }), "--n 1 is out of range (allowed: >= 2)");
   EXPECT_EQ(swp([](SweepRequest& r) { r.threads = 3; }), "--threads 3 is out of range (allowed: 1, 2)");

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "stickslip/io/chart_tables.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/linear/eigen_track.hpp"
 
@@ -31,20 +32,9 @@ void setup(CLI::App& app) {
     const ParamRange range{param_from_name(a->param), a->from, a->to, a->n,
                            a->log ? Spacing::logarithmic : Spacing::linear};
     const EigenTrack track = track_eigenvalues(p, range);
-    CsvTable t;
-    t.add_column(a->param, std::string(info(range.param).unit), track.values);
     const std::size_t n = track.roots.front().size();
-    for (std::size_t i = 0; i < n; ++i) {
-      std::vector<double> re, im;
-      for (const auto& r : track.roots) {
-        re.push_back(r[i].real());
-        im.push_back(r[i].imag());
-      }
-      t.add_column(fmt::format("re_{}", i + 1), "1/s", re);
-      t.add_column(fmt::format("im_{}", i + 1), "1/s", im);
-    }
     Outputs out;
-    out.add_csv("eigenvalues.csv", t);
+    out.add_csv("eigenvalues.csv", eigen_track_table(track, a->param));
     nlohmann::json branches = nlohmann::json::array();
     for (std::size_t i = 0; i < n; ++i) {
       double max_re = -INFINITY;

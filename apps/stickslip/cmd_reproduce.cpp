@@ -156,20 +156,7 @@ void setup(CLI::App& app) {
 
     // Figs. 8, 9: eigenvalues against sigma2 at v_b = 1.75e-3, tracked.
     const EigenTrack track = track_eigenvalues(at_vb, sigma2_axis);
-    {
-      CsvTable t;
-      t.add_column("sigma2", "N*s/m", track.values);
-      for (std::size_t i = 0; i < 3; ++i) {
-        std::vector<double> re, im;
-        for (const auto& r : track.roots) {
-          re.push_back(r[i].real());
-          im.push_back(r[i].imag());
-        }
-        t.add_column(fmt::format("re_{}", i + 1), "1/s", re);
-        t.add_column(fmt::format("im_{}", i + 1), "1/s", im);
-      }
-      out.add_csv("fig8_9_eigenvalues.csv", t);
-    }
+    out.add_csv("fig8_9_eigenvalues.csv", eigen_track_table(track, "sigma2"));
     // The real root stays negative wherever the other two form a complex pair (Fig. 8).
     double max_real_root = -INFINITY;
     bool crossing_at_hopf = true;

@@ -32,9 +32,8 @@ std::vector<std::pair<std::string, std::string>>& config_origins() {
 // The [<command>] table of the config file: each key names an option of the subcommand (without
 // the leading dashes; '_' and '-' alike). Command-line values win; a key the command does not have,
 // or a value the option rejects, is an error at the key's line.
-void apply_command_table(const CommonOptions& o) {
+void apply_command_table(const CommonOptions& o, const ConfigValues& cfg) {
   if (o.config.empty() || o.app == nullptr) return;
-  const ConfigValues cfg = load_config(o.config);
   const std::string table = o.app->get_name();
   const auto it = cfg.settings.find(table);
   if (it == cfg.settings.end()) return;
@@ -70,8 +69,9 @@ void apply_command_table(const CommonOptions& o) {
 }  // namespace
 
 Parameters resolve(const CommonOptions& o) {
-  Parameters p = resolve_parameters(o.config, o.set);
-  apply_command_table(o);
+  ConfigValues cfg;
+  Parameters p = resolve_parameters(o.config, o.set, &cfg);
+  apply_command_table(o, cfg);
   return p;
 }
 

@@ -1,6 +1,7 @@
 #include "stickslip/io/chart_tables.hpp"
 
 #include <cmath>
+#include <fmt/format.h>
 
 namespace stickslip {
 
@@ -40,6 +41,22 @@ CsvTable boundary_table(const StabilityChart& chart) {
   t.add_column("first_lyapunov", "", l1);
   t.add_column(std::string(info(chart.x.param).name), std::string(info(chart.x.param).unit), bx);
   t.add_column(std::string(info(chart.y.param).name), std::string(info(chart.y.param).unit), by);
+  return t;
+}
+
+CsvTable eigen_track_table(const EigenTrack& track, const std::string& param_column) {
+  CsvTable t;
+  t.add_column(param_column, std::string(info(track.range.param).unit), track.values);
+  const std::size_t n = track.roots.empty() ? 0 : track.roots.front().size();
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<double> re, im;
+    for (const auto& r : track.roots) {
+      re.push_back(r[i].real());
+      im.push_back(r[i].imag());
+    }
+    t.add_column(fmt::format("re_{}", i + 1), "1/s", re);
+    t.add_column(fmt::format("im_{}", i + 1), "1/s", im);
+  }
   return t;
 }
 

@@ -106,10 +106,10 @@ std::pair<Param, double> parse_assignment(const std::string& text) {
 }
 
 Parameters resolve_parameters(const std::filesystem::path& config,
-                              const std::vector<std::string>& assignments) {
+                              const std::vector<std::string>& assignments, ConfigValues* loaded) {
   ParamArray<double> v = Parameters().values();
   if (!config.empty()) {
-    const ConfigValues c = load_config(config);
+    ConfigValues c = load_config(config);
     for (const auto& cv : c.values) v[static_cast<std::size_t>(cv.param)] = cv.value;
     try {
       validate(v);
@@ -121,6 +121,7 @@ Parameters resolve_parameters(const std::filesystem::path& config,
       const std::string at = line > 0 ? fmt::format("{}:{}", config.string(), line) : config.string();
       throw ParameterError(e.param, fmt::format("config file {}: {}", at, e.what()));
     }
+    if (loaded) *loaded = std::move(c);
   }
   for (const auto& a : assignments) {
     const auto [which, value] = parse_assignment(a);

@@ -378,10 +378,7 @@ class CollocationProblem {
     rarc(red - 2) += a(it());
     rarc(red - 1) += a(imu());
     // Boundary conditions v(0) - v(1) = 0.
-    const int bc = nt * m_ * N;
-    for (int c = 0; c < N; ++c) res(bc + c) = x(c) - x((nodes() - 1) * N + c);
-    res(bc + N) = phase.dot(x);
-    res(bc + N + 1) = a.dot(x) - b;
+    boundary_rows(x, phase, a, b, res);
     if (!res.allFinite() || !rphase.allFinite() || !rarc.allFinite()) return false;
     typename Solver::Block closing = Solver::Block::Zero();
     closing.template leftCols<N>().setIdentity();
@@ -475,11 +472,16 @@ class CollocationProblem {
         for (int c = 0; c < N; ++c) res((j * m_ + k) * N + c) = dk(c) - h * period * r[c] / scale_[c];
       }
     }
-    const int bc = nt * m_ * N;
+    boundary_rows(x, phase, a, b, res);
+    return res.allFinite();
+  }
+
+  /// The last rows of the residual: periodicity v(0) - v(1), the phase and the linear constraint.
+  void boundary_rows(const Vec& x, const Vec& phase, const Vec& a, double b, Vec& res) const {
+    const int bc = ntst() * m_ * N;
     for (int c = 0; c < N; ++c) res(bc + c) = x(c) - x((nodes() - 1) * N + c);
     res(bc + N) = phase.dot(x);
     res(bc + N + 1) = a.dot(x) - b;
-    return res.allFinite();
   }
 
   /// Newton on the bordered system from x; on success x is the solution and, if `tangent` is

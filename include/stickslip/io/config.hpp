@@ -48,9 +48,11 @@ ConfigValues load_config(const std::filesystem::path& file);
 /// Parse "NAME=VALUE". @throws InputError naming the text.
 std::pair<Param, double> parse_assignment(const std::string& text);
 
-/// Defaults, then the config file (if not empty), then the assignments; validated.
+/// Defaults, then the config file (if not empty), then the assignments; validated. If `loaded` is
+/// given, it receives what the file held (its command tables too), so that it is read only once.
 /// @throws InputError with the source of the offending value.
 Parameters resolve_parameters(const std::filesystem::path& config,
-                              const std::vector<std::string>& assignments);
+                              const std::vector<std::string>& assignments,
+                              ConfigValues* loaded = nullptr);
 
 }  // namespace stickslip
