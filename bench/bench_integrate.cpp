@@ -182,10 +182,8 @@ void set_error(benchmark::State& st, int id, const W& w) {
 
 double rtol_of(std::int64_t k) { return std::pow(10.0, -static_cast<double>(k)); }
 
-// One of our methods on problem range(0) at rtol 10^-range(1), with or without landing on v_r = 0.
-void bench_ours(benchmark::State& st, Method m, bool land) {
-  const int id = static_cast<int>(st.range(0));
-  const double rtol = rtol_of(st.range(1));
+// One of our methods on problem id at rtol, with or without landing on v_r = 0.
+void bench_ours(benchmark::State& st, Method m, bool land, int id, double rtol) {
   const Problem pr = problem(id);
   reference(id);
   W w{};
@@ -203,22 +201,21 @@ void bench_ours(benchmark::State& st, Method m, bool land) {
               (land ? "" : " no landing"));
 }
 
+// Problem range(0) at rtol 10^-range(1).
 template <Method M>
 void BM_Ours(benchmark::State& st) {
-  bench_ours(st, M, true);
+  bench_ours(st, M, true, static_cast<int>(st.range(0)), rtol_of(st.range(1)));
 }
 
 // Ablation: the same methods without landing on v_r = 0 (the kink is stepped across).
 template <Method M>
 void BM_OursNoLanding(benchmark::State& st) {
-  bench_ours(st, M, false);
+  bench_ours(st, M, false, static_cast<int>(st.range(0)), rtol_of(st.range(1)));
 }
 BENCHMARK(BM_OursNoLanding<Method::dopri5>)->Args({0, 6})->Args({0, 8})->Args({0, 10})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OursNoLanding<Method::rodas4>)->Args({0, 6})->Args({0, 8})->Args({0, 10})->Unit(benchmark::kMillisecond);
 
-void BM_OdeintDopri5(benchmark::State& st) {
-  const int id = static_cast<int>(st.range(0));
-  const double rtol = rtol_of(st.range(1));
+void bench_odeint(benchmark::State& st, int id, double rtol) {
   const Problem pr = problem(id);
   reference(id);
   W w{};
@@ -231,6 +228,21 @@ void BM_OdeintDopri5(benchmark::State& st) {
   st.counters["steps"] = static_cast<double>(steps);
   st.SetLabel(std::string(problem_name(id)) + " odeint dopri5");
 }
+
+void BM_OdeintDopri5(benchmark::State& st) {
+  bench_odeint(st, static_cast<int>(st.range(0)), rtol_of(st.range(1)));
+}
+
+// The S3 speed target of issue 3 on a dense tolerance grid, rtol = 10^(-range(0)/10). Why a grid:
+// the error in x(100) is not monotone in rtol, for odeint's dopri5 as for ours (each tolerance
+// gives another step sequence, and the phase errors of the 36 cycles add with their signs), so a
+// single tolerance can hit a lucky or an unlucky error. The target is read off the grid as the
+// time from which on every tighter rtol keeps err_x <= 2e-8 (bench/README.md).
+double rtol_of_tenths(std::int64_t k10) { return std::pow(10.0, -static_cast<double>(k10) / 10.0); }
+void BM_S3GridOurs(benchmark::State& st) {
+  bench_ours(st, Method::automatic, true, 0, rtol_of_tenths(st.range(0)));
+}
+void BM_S3GridOdeint(benchmark::State& st) { bench_odeint(st, 0, rtol_of_tenths(st.range(0))); }
 
 #ifdef STICKSLIP_HAVE_SUNDIALS
 void BM_Cvode(benchmark::State& st) {
@@ -290,6 +302,8 @@ BENCHMARK(BM_OdeintDopri5)->Apply(work_precision_args);
 BENCHMARK(BM_Cvode)->Apply(work_precision_args);
 #endif
 BENCHMARK(BM_Reference)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_S3GridOurs)->DenseRange(50, 80, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_S3GridOdeint)->DenseRange(70, 90, 2)->Unit(benchmark::kMillisecond);
 
 // --- sweep: sigma2 in [40, 120], 200 points, rtol 1e-8, up to 200 s per point -------------
 

@@ -87,21 +87,49 @@ TEST(IntegrateHighOrder, SwitchingEventsAgreeWithDopri5) {
   for (std::size_t i = 0; i < a.events.size(); ++i) EXPECT_NEAR(a.events[i].t, b.events[i].t, 1e-6);
 }
 
-TEST(IntegrateHighOrder, AutomaticUsesDop853AtTightTolerance) {
+TEST(IntegrateHighOrder, AutomaticStartsWithDop853AtEveryTolerance) {
+  // The automatic choice starts explicit with DOP853 at loose and tight tolerances alike (it may
+  // switch to rodas4 later while sticking); bench/README.md, "DOP853 error estimate".
+  const Parameters p = Parameters().with(Param::sigma2, 50.0);
+  const State<double> w0 = paper_initial_state(p);
+  for (double rtol : {1e-8, 1e-5, 1e-3}) {
+    IntegrateOptions o;
+    o.rtol = rtol;
+    Method first = Method::automatic;
+    integrate(p, w0, 0.0, 10.0, o, [&](const StepView& v) {
+      if (first == Method::automatic) first = v.method;
+      return true;
+    });
+    EXPECT_EQ(first, Method::dop853) << "rtol " << rtol;
+  }
+  EXPECT_EQ(method_from_name("dop853"), Method::dop853);
+  EXPECT_EQ(method_name(Method::dop853), "dop853");
+}
+
+TEST(IntegrateHighOrder, Dop853ErrorOnTheStickSlipCycleFollowsTheTolerance) {
+  // S3 (sigma2 = 50, 36 stick-slip cycles in 100 s) from the paper's state. With Hairer's blended
+  // error estimate err5^2 / sqrt(err5^2 + 0.01 err3^2) the error in x(100) stalled at ~2e-9 for
+  // rtol <= 1e-9 (bench/README.md, "DOP853 error estimate"); with the 5th-order estimate it keeps
+  // falling. Oracle: dopri5 at rtol 1e-13 (another method; the benchmark's reference, which agrees
+  // with rodas4 at 1e-12 to 1e-13).
   const Parameters p = Parameters().with(Param::sigma2, 50.0);
   const State<double> w0 = paper_initial_state(p);
   IntegrateOptions o;
-  o.rtol = 1e-8;
-  const auto r = integrate(p, w0, 0.0, 10.0, o);
-  EXPECT_EQ(r.last_method, Method::dop853);
-  // Above 1e-7 the explicit start is dopri5 (it may switch to rodas4 later while sticking).
-  o.rtol = 1e-5;
-  Method first = Method::automatic;
-  integrate(p, w0, 0.0, 10.0, o, [&](const StepView& v) {
-    if (first == Method::automatic) first = v.method;
-    return true;
-  });
-  EXPECT_EQ(first, Method::dopri5);
-  EXPECT_EQ(method_from_name("dop853"), Method::dop853);
-  EXPECT_EQ(method_name(Method::dop853), "dop853");
+  o.record_switching = false;
+  o.method = Method::dopri5;
+  o.rtol = 1e-13;
+  const double x_ref = integrate(p, w0, 0.0, 100.0, o).w[0];
+  o.method = Method::dop853;
+  double prev = 0.0;
+  for (double rtol : {1e-8, 1e-10}) {
+    o.rtol = rtol;
+    const auto r = integrate(p, w0, 0.0, 100.0, o);
+    ASSERT_EQ(r.status, IntegrationStatus::success);
+    const double e = std::abs(r.w[0] - x_ref) / std::abs(x_ref);
+    EXPECT_LT(e, rtol) << "rtol " << rtol;
+    if (prev > 0) {
+      EXPECT_GT(prev / e, 30.0) << "error 1e-8 -> 1e-10: " << prev << " -> " << e;
+    }
+    prev = e;
+  }
 }

@@ -30,7 +30,7 @@ def test_s3_ends_on_a_stick_slip_cycle():
     assert c.period > 0 and c.amplitude > 0 and c.switchings >= 2
     # The samples over the last period span the reported extremes of x.
     last = r.t >= r.t_final - c.period
-    assert r.x[last].max() <= c.x_max * (1 + 1e-6) and r.x[last].min() >= c.x_min * (1 + 1e-6) - 1e-9
+    assert r.x[last].max() <= c.x_max * (1 + 1e-6) and r.x[last].min() >= c.x_min * (1 - 1e-6) - 1e-9
 
 
 def test_strided_views_of_the_samples():

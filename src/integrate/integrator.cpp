@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
+#include <utility>
 #include <fmt/format.h>
 
 #include "stickslip/linear/jacobian.hpp"
@@ -109,8 +110,9 @@ constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700
 // DOP853: Dormand-Prince 8(5,3) (Hairer, Norsett & Wanner I, sec. II.5 and II.10; the coefficients
 // of Hairer's dop853.f code, 30 digits, as in the published table). Stages 0..11 give the 8th-order
 // solution (b = a[12]), stage 12 is f(w1) (FSAL), stages 13..15 are the three extra stages of the
-// 7th-order dense output, whose coefficients d[0..3] are Hairer's d4j..d7j. e5 and e3 are the 5th-
-// and 3rd-order error estimators combined as in Hairer's code (Solving ODEs I, Eq. II.10.9).
+// 7th-order dense output, whose coefficients d[0..3] are Hairer's d4j..d7j. e5 is the 5th-order
+// error estimator (b minus the embedded 5th-order weights); Hairer's 3rd-order estimator e3 is not
+// used (see Stepper::dop853).
 namespace d8 {
 constexpr double c[16] = {0.0, 0.526001519587677318785587544488e-01, 0.789002279381515978178381316732e-01, 0.118350341907227396726757197510, 0.281649658092772603273242802490, 0.333333333333333333333333333333, 0.25, 0.307692307692307692307692307692, 0.651282051282051282051282051282, 0.6, 0.857142857142857142857142857142, 1.0, 1.0, 0.1, 0.2, 0.777777777777777777777777777778};
 constexpr double a[16][16] = {
@@ -131,8 +133,6 @@ constexpr double a[16][16] = {
     {3.18346481635021405060768473261e-2, 0.0, 0.0, 0.0, 0.0, 2.83009096723667755288322961402e-2, 5.35419883074385676223797384372e-2, -5.49237485713909884646569340306e-2, 0.0, 0.0, -1.08347328697249322858509316994e-4, 3.82571090835658412954920192323e-4, -3.40465008687404560802977114492e-4, 1.41312443674632500278074618366e-1, 0.0, 0.0},
     {-4.28896301583791923408573538692e-1, 0.0, 0.0, 0.0, 0.0, -4.69762141536116384314449447206, 7.68342119606259904184240953878, 4.06898981839711007970213554331, 3.56727187455281109270669543021e-1, 0.0, 0.0, 0.0, -1.39902416515901462129418009734e-3, 2.9475147891527723389556272149, -9.15095847217987001081870187138, 0.0},
 };
-// e3 = b - bhat (3rd-order embedded weights bhat: 0.2440944881889763779527559055 (k1), 0.7338466882816118573413617415 (k9), 0.02205882352941176470588235294 (k12))
-constexpr double e3[12] = {-0.1898007540724076157147023, 0.0, 0.0, 0.0, 0.0, 4.45031289275240888144114, 1.891517899314500383042816, -5.801203960010584781467211, -0.4226823213237919629324457, -0.1521609496625160785561788, 0.2013654008040303483747765, 0.0226517921983608258118062};
 constexpr double e5[12] = {0.1312004499419488073250102996e-1, 0.0, 0.0, 0.0, 0.0, -0.1225156446376204440720569753e1, -0.4957589496572501915214079952, 0.1664377182454986536961530415e1, -0.3503288487499736816886487290, 0.3341791187130174790297318841, 0.8192320648511571246570742613e-1, -0.2235530786388629525884427845e-1};
 constexpr double d[4][16] = {
     {-0.84289382761090128651353491142e1, 0.0, 0.0, 0.0, 0.0, 0.56671495351937776962531783590, -0.30689499459498916912797304727e1, 0.23846676565120698287728149680e1, 0.21170345824450282767155149946e1, -0.87139158377797299206789907490, 0.22404374302607882758541771650e1, 0.63157877876946881815570249290, -0.88990336451333310820698117400e-1, 0.18148505520854727256656404962e2, -0.91946323924783554000451984436e1, -0.44360363875948939664310572000e1},
@@ -141,6 +141,40 @@ constexpr double d[4][16] = {
     {-0.25693933462703749003312586129e2, 0.0, 0.0, 0.0, 0.0, -0.15418974869023643374053993627e3, -0.23152937917604549567536039109e3, 0.35763911791061412378285349910e3, 0.93405324183624310003907691704e2, -0.37458323136451633156875139351e2, 0.10409964950896230045147246184e3, 0.29840293426660503123344363579e2, -0.43533456590011143754432175058e2, 0.96324553959188282948394950600e2, -0.39177261675615439165231486172e2, -0.14972683625798562581422125276e3},
 };
 }  // namespace d8
+
+// DOP853 stage argument w0 + h sum_{j < S} a[S][j] k[j], unrolled at compile time. Why: the zero
+// coefficients (28 of the 102 in the stages, the weights and the error estimator) are skipped, and
+// the newest stage k[S-1] is added last, so that only one multiply and one add wait for the
+// evaluation that produced it; the stages are a latency chain, and f is cheap (~35 ns).
+template <int S, int J>
+inline void d8_add(State<double>& acc, const std::array<State<double>, 16>& k) {
+  constexpr double c = d8::a[S][J];
+  if constexpr (c != 0.0)
+    for (int i = 0; i < state_dim; ++i) acc[i] += c * k[J][i];
+}
+template <int S, int... J>
+inline State<double> d8_stage(const State<double>& w0, double h,
+                              const std::array<State<double>, 16>& k,
+                              std::integer_sequence<int, J...>) {
+  State<double> acc{0.0, 0.0, 0.0};
+  (d8_add<S, J>(acc, k), ...);
+  const double h_last = h * d8::a[S][S - 1];
+  State<double> y;
+  for (int i = 0; i < state_dim; ++i) y[i] = (w0[i] + h * acc[i]) + h_last * k[S - 1][i];
+  return y;
+}
+template <int S>
+inline State<double> d8_stage(const State<double>& w0, double h,
+                              const std::array<State<double>, 16>& k) {
+  return d8_stage<S>(w0, h, k, std::make_integer_sequence<int, S - 1>{});
+}
+// sum_j c[j] k[j][i] over the non-zero c[j] (the error estimator).
+template <const double (&C)[12], int... J>
+inline double d8_dot(const std::array<State<double>, 16>& k, int i, std::integer_sequence<int, J...>) {
+  double acc = 0.0;
+  ((C[J] != 0.0 ? acc += C[J] * k[J][i] : acc), ...);
+  return acc;
+}
 
 // RODAS (Hairer & Wanner II, sec. IV.7; coefficients of the RODAS code, method 1, as also used by
 // Boost.Odeint's rosenbrock4), autonomous form: (I/(gamma h) - J) u_i = f(w0 + sum a_ij u_j) +
@@ -253,7 +287,7 @@ class Stepper {
     return std::min({100 * h0, h1, hmax});
   }
 
-  void dopri5(const W& w0, const W& k1, double t0, double h, Trial& tr) {
+  [[gnu::flatten]] void dopri5(const W& w0, const W& k1, double t0, double h, Trial& tr) {
     using namespace dp;
     W y, k2, k3, k4, k5, k6, k7, y6;
     for (int i = 0; i < 3; ++i) y[i] = w0[i] + h * a21 * k1[i];
@@ -301,43 +335,34 @@ class Stepper {
   }
 
   // DOP853 step (12 new f evaluations; the dense output costs 3 more and is only computed when
-  // asked for: events, observers, uniform output).
-  void dop853(const W& w0, const W& k1, double t0, double h, Trial& tr) {
+  // asked for: events, observers, uniform output). flatten: f is inlined into the stage chain
+  // (no spills of the stage values around a call; bench/README.md).
+  [[gnu::flatten]] void dop853(const W& w0, const W& k1, double t0, double h, Trial& tr) {
     using namespace d8;
     auto& k = tr.k;
     k[0] = k1;
     W y{};
-    for (int s = 1; s < 12; ++s) {
-      for (int i = 0; i < 3; ++i) {
-        double acc = 0.0;
-        for (int j = 0; j < s; ++j) acc += a[s][j] * k[j][i];
-        y[i] = w0[i] + h * acc;
-      }
-      k[s] = rhs(y);
-    }
+    [&]<int... S>(std::integer_sequence<int, S...>) {
+      ((y = d8_stage<S + 1>(w0, h, k), k[S + 1] = rhs(y)), ...);
+    }(std::make_integer_sequence<int, 11>{});
     // y now holds the argument of stage 11 (c = 1): the stiffness test compares it with w1.
     W& w1 = tr.w1;
+    w1 = d8_stage<12>(w0, h, k);
+    // Error: the embedded 5th-order estimate alone, not Hairer's blend err5^2 / sqrt(err5^2 +
+    // 0.01 err3^2) (Solving ODEs I, Eq. II.10.9). Why: on the stick-slip cycle the blend, which is
+    // never larger than err5, under-estimates the error: the error in x(100) on S3 stalls at ~2e-9
+    // for rtol <= 1e-9, while err5 alone keeps falling with rtol and needs fewer f evaluations
+    // for the same error (bench/README.md, "DOP853 error estimate"). It does not need f(w1), so
+    // it is computed before that evaluation and overlaps it.
+    double err5 = 0.0;
     for (int i = 0; i < 3; ++i) {
-      double acc = 0.0;
-      for (int j = 0; j < 12; ++j) acc += a[12][j] * k[j][i];
-      w1[i] = w0[i] + h * acc;
-    }
-    k[12] = rhs(w1);
-    tr.f1 = k[12];
-    double err5 = 0.0, err3 = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      double s5 = 0.0, s3 = 0.0;
-      for (int j = 0; j < 12; ++j) {
-        s5 += e5[j] * k[j][i];
-        s3 += e3[j] * k[j][i];
-      }
+      const double s5 = d8_dot<e5>(k, i, std::make_integer_sequence<int, 12>{});
       const double sk = atol_[i] + rtol_ * std::max(std::abs(w0[i]), std::abs(w1[i]));
       err5 += (s5 / sk) * (s5 / sk);
-      err3 += (s3 / sk) * (s3 / sk);
     }
-    double deno = err5 + 0.01 * err3;
-    if (!(deno > 0.0)) deno = 1.0;
-    tr.err = std::abs(h) * err5 / std::sqrt(deno * state_dim);
+    tr.err = std::abs(h) * std::sqrt(err5 / state_dim);
+    k[12] = rhs(w1);
+    tr.f1 = k[12];
     double num = 0, den = 0;
     for (int i = 0; i < 3; ++i) {
       num += (k[12][i] - k[11][i]) * (k[12][i] - k[11][i]);
@@ -472,6 +497,10 @@ class Stepper {
 
 int sign_of(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
+// x^(1/8) by three square roots: exact to rounding, and a third of the cost of std::pow, which
+// showed up at 5% of a DOP853 run (the controller calls it on every step).
+inline double root8(double x) { return std::sqrt(std::sqrt(std::sqrt(x))); }
+
 void validate_options(const State<double>& w0, double t0, double t_end, const IntegrateOptions& o) {
   for (int i = 0; i < state_dim; ++i)
     if (!std::isfinite(w0[i]))
@@ -534,9 +563,10 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
   Stepper<Sys> stepper(sys, scales, o, st);
   auto vr_of = [&sys](const W& w) { return sys.switching(w); };
 
-  // Automatic: the explicit method is DOP853 at tight tolerances (rtol <= 1e-7), where its order 8
-  // needs far fewer f evaluations than dopri5 for the same error (bench/README.md), dopri5 above.
-  const Method explicit_method = o.rtol <= 1e-7 ? Method::dop853 : Method::dopri5;
+  // Automatic: the explicit method is DOP853 at every tolerance: with its 5th-order error estimate
+  // it needs fewer f evaluations than dopri5 for the same error on S3 from rtol 1e-3 to 1e-10, and
+  // its per-step overhead is lower (bench/README.md, "DOP853 error estimate").
+  const Method explicit_method = Method::dop853;
   Method method = o.method == Method::automatic ? explicit_method : o.method;
   const bool automatic = o.method == Method::automatic;
   auto order_of = [](Method m) {
@@ -577,7 +607,12 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
   double h_acc = 0.0, err_acc = 1e-2;  // rodas4 predictive controller
   bool last_rejected = false;
   int stiff_count = 0, nonstiff_count = 0;   // dopri5 stiffness test
-  int implicit_checks = 0, easy_count = 0;   // rodas4 -> dopri5 test
+  int implicit_checks = 0, easy_count = 0;   // rodas4 -> explicit test
+  constexpr int stiff_needed_first = 15;      // consecutive stiff explicit steps before a switch
+  int stiff_needed = stiff_needed_first;
+  constexpr int implicit_trial_steps = 8;     // implicit steps before the trial verdict
+  constexpr double implicit_gain = 4.0;       // how much longer rodas4's steps must have become
+  double h_explicit = 0.0;                    // the explicit step at the last switch
   int landing_tries = 0;   // landings of the current step
   int landing_chain = 0;   // consecutive accepted steps that were landings
   double h_before_landing = 0.0;
@@ -652,7 +687,7 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       // Rejected: shrink (no growth right after a rejection).
       ++st.rejected;
       if (method == Method::dop853)  // Hairer's dop853: shrink by at most 1/3
-        h *= std::max(1.0 / 3.0, 0.9 * std::pow(tr.err, -0.125));
+        h *= std::max(1.0 / 3.0, 0.9 / root8(tr.err));
       else
         h *= std::max(0.2, 0.9 * std::pow(tr.err, method == Method::dopri5 ? -0.2 : -0.25));
       last_rejected = true;
@@ -719,10 +754,17 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       fac = std::clamp(fac, 0.1, 5.0);  // growth <= 10, shrink <= 5
       hnew = h_taken / fac;
     } else if (method == Method::dop853) {
-      // Hairer's dop853 controller: expo1 = 1/8 - 0.2 beta (beta = 0, its default), growth <= 6,
-      // shrink <= 3.
+      // Hairer's dop853 controller with beta = 0 (expo1 = 1/8), growth <= 6, shrink <= 3, but the
+      // safety factor 0.8 instead of Hairer's 0.9 after an accepted step (a rejected step is cut
+      // with 0.9, as in Hairer's code). Why, measured on S3 (bench/README.md, "DOP853 error
+      // estimate"): most steps there sit at the stability boundary (|lambda| up to ~850 while
+      // slipping), where the error grows much faster than h^6 and a controller that aims closer
+      // to err = 1 keeps overshooting: on a grid of 31 tolerances from 1e-5 to 1e-8, 0.8 gave the
+      // smaller error in x(100) at 27 of them and no more f evaluations at 21; at rtol 1e-6 it
+      // rejects 590 steps instead of 835. The exponent 1/6 that the 5th-order estimate (err ~
+      // h^6) would suggest rejects 2.5x as often as 1/8.
       const double e = std::max(tr.err, 1e-10);
-      const double fac = std::clamp(std::pow(e, 0.125) / 0.9, 1.0 / 6.0, 3.0);
+      const double fac = std::clamp(root8(e) / 0.8, 1.0 / 6.0, 3.0);
       hnew = h_taken / fac;
     } else {
       // Hairer & Wanner's RODAS controller with Gustafsson's predictive correction (Solving
@@ -755,24 +797,42 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       if (e.kind == EventKind::switching) landing_chain = 0;
     h = o.fixed_step ? o.h_initial : std::min(hnew, o.h_max);
 
-    // Automatic method choice.
+    // Automatic method choice: to rodas4 when the explicit steps keep hitting the stability
+    // boundary, back when rodas4's steps are no longer much longer than the explicit ones.
     if (automatic && !o.fixed_step) {
       if (method != Method::rodas4) {
         // Hairer's stiffness thresholds: 3.25 (dopri5), 6.1 (dop853).
         if (tr.stiff > (method == Method::dop853 ? 6.1 : 3.25)) {
           nonstiff_count = 0;
-          if (++stiff_count >= 15) {
+          if (++stiff_count >= stiff_needed) {
             method = Method::rodas4;
             ++st.method_switches;
             h_acc = 0.0;
             stiff_count = 0;
             implicit_checks = 0;
             easy_count = 0;
+            h_explicit = h_taken;
           }
         } else if (++nonstiff_count >= 6) {
           stiff_count = 0;
         }
-      } else if (++implicit_checks % 10 == 0) {
+      } else if (++implicit_checks == implicit_trial_steps) {
+        // Trial: the switch pays only if the implicit steps have grown well beyond the explicit
+        // step at the switch. On a mildly stiff orbit (S3: the bristle modes, |lambda| ~ 100-850,
+        // hold the explicit steps at the boundary, but the solution has features on that scale
+        // too) they do not, and rodas4 (order 4, 3rd-order estimate) is the less accurate of the
+        // two for the same rtol; then go back and ask for twice as long a stiff stretch before
+        // the next try (up to 100x the first), so that such orbits stay explicit after a few
+        // tries. A stiff problem (S1: the decay to the equilibrium) passes at once.
+        if (h_taken < implicit_gain * h_explicit) {
+          method = explicit_method;
+          ++st.method_switches;
+          h = std::min(h, h_explicit);
+          stiff_needed = std::min(2 * stiff_needed, 100 * stiff_needed_first);
+          stiff_count = 0;
+          nonstiff_count = 0;
+        }
+      } else if (implicit_checks % 10 == 0) {
         const double rho = Eigen::EigenSolver<Eigen::Matrix3d>(stepper.last_jacobian(), false)
                                .eigenvalues()
                                .cwiseAbs()

@@ -14,9 +14,12 @@
 //           never a hand-derived one.
 //   dop853  explicit Dormand-Prince 8(5,3) (Hairer, Norsett & Wanner I, sec. II.5 and II.10, the
 //           dop853.f code): FSAL, 12 f evaluations per step, 7th-order dense output (3 more f
-//           evaluations, computed only when events, observers or output need it), Hairer's
-//           controller and stiffness test (threshold 6.1).
-//   automatic  starts explicit (dop853 when rtol <= 1e-7, else dopri5) and switches to rodas4 when the stiffness test fires repeatedly, and
+//           evaluations, computed only when events, observers or output need it), the error of
+//           the embedded 5th-order solution (not Hairer's blend with the 3rd-order one, which
+//           under-estimates on the stick-slip cycle), Hairer's controller with safety factor 0.8,
+//           Hairer's stiffness test (threshold 6.1).
+//   automatic  starts explicit with dop853 and switches to rodas4 when the stiffness test fires
+//           repeatedly and rodas4's steps then grow well beyond the explicit ones (a trial), and
 //           back when h * rho(J) is small again (rho: spectral radius of the AD Jacobian).
 //
 // Error control: err = sqrt(mean_i (e_i / (atol_i + rtol max(|w0_i|, |w1_i|)))^2) <= 1 (Hairer's
