@@ -818,12 +818,14 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
         }
       } else if (++implicit_checks == implicit_trial_steps) {
         // Trial: the switch pays only if the implicit steps have grown well beyond the explicit
-        // step at the switch. On a mildly stiff orbit (S3: the bristle modes, |lambda| ~ 100-850,
-        // hold the explicit steps at the boundary, but the solution has features on that scale
-        // too) they do not, and rodas4 (order 4, 3rd-order estimate) is the less accurate of the
-        // two for the same rtol; then go back and ask for twice as long a stiff stretch before
-        // the next try (up to 100x the first), so that such orbits stay explicit after a few
-        // tries. A stiff problem (S1: the decay to the equilibrium) passes at once.
+        // step at the switch; otherwise go back and ask for twice as long a stiff stretch before
+        // the next try (up to 100x the first). Why: on S3 the stiff stretches are the late slip
+        // phases (|lambda| ~ 500-800, about 0.3 s each), where rodas4's steps reach only 3-5x the
+        // explicit ones, and rodas4 (order 4, 3rd-order estimate) is the less accurate method for
+        // the same rtol and is kept into the stick phase, where it is also the slower one. With
+        // the trial, S3 stays explicit after two failed tries (t ~ 20 s at rtol 1e-6); with the
+        // old rule it switched in every cycle and ended 10x less accurate than dop853 alone
+        // (bench/README.md). S1 (the decay to the equilibrium) passes at once.
         if (h_taken < implicit_gain * h_explicit) {
           method = explicit_method;
           ++st.method_switches;
