@@ -293,6 +293,7 @@ BENCHMARK(BM_Ours<Method::automatic>)->Apply(work_precision_args);
 BENCHMARK(BM_Ours<Method::dopri5>)->Apply(work_precision_args);
 BENCHMARK(BM_Ours<Method::rodas4>)->Apply(work_precision_args);
 BENCHMARK(BM_Ours<Method::dop853>)->Apply(work_precision_args);
+BENCHMARK(BM_Ours<Method::rodas5p>)->Apply(work_precision_args);
 // S3 at the odd tolerances too, to bracket the error 2e-8 of the speed target (issue 3).
 BENCHMARK(BM_Ours<Method::dop853>)->Args({0, 7})->Args({0, 9})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ours<Method::automatic>)->Args({0, 7})->Args({0, 9})->Unit(benchmark::kMillisecond);

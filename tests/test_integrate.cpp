@@ -41,7 +41,7 @@ TEST(IntegrateOrder, DenseOutputLocalOrders) {
 TEST(IntegrateOrder, AdaptiveErrorFollowsTolerance) {
   // Tolerance proportionality: tightening rtol by 100 tightens the error by about 100 (within a
   // factor 10 either way), for every method, and the error is within 100 rtol.
-  for (Method m : {Method::dopri5, Method::dop853, Method::rodas4, Method::automatic}) {
+  for (Method m : {Method::dopri5, Method::dop853, Method::rodas4, Method::rodas5p, Method::automatic}) {
     double prev = 0;
     for (double rtol : {1e-6, 1e-8, 1e-10}) {
       IntegrateOptions o;

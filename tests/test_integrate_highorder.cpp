@@ -9,6 +9,7 @@
 
 #include "stickslip/integrate/attractor.hpp"
 #include "stickslip/integrate/integrator.hpp"
+#include "stickslip/linear/equilibrium.hpp"
 
 using namespace stickslip;
 
@@ -132,4 +133,41 @@ TEST(IntegrateHighOrder, Dop853ErrorOnTheStickSlipCycleFollowsTheTolerance) {
     }
     prev = e;
   }
+}
+
+TEST(IntegrateHighOrder, Rodas5pIsFifthOrderWithFourthOrderDenseOutput) {
+  // Linear problem with a closed form (linear_oscillator.hpp). Rodas5P is of order 5 (Steinebach
+  // 2023; the nonlinear test below sees 5); on a linear constant-coefficient problem only its
+  // stability function R(z) counts, and it matches e^z one order further: observed 6.1 for h =
+  // 0.2 .. 0.025. Dense output: local error O(h^5) (4th-order interpolant), observed 4.96.
+  const double e1 = fixed_step_error(Method::rodas5p, 0.1, 4.0);
+  const double e2 = fixed_step_error(Method::rodas5p, 0.05, 4.0);
+  EXPECT_NEAR(observed_order(e1, e2), 6.0, 0.4);
+  EXPECT_NEAR(observed_order(dense_error(Method::rodas5p, 0.1, 0.4), dense_error(Method::rodas5p, 0.05, 0.4)),
+              5.0, 0.5);
+}
+
+TEST(IntegrateHighOrder, Rodas5pIsFifthOrderOnTheNonlinearBeltOscillator) {
+  // The nonlinear field (the order conditions a linear problem does not see): S1 from a state
+  // near the sliding equilibrium, v_r > 0 throughout (smooth), fixed steps h and h/2 against
+  // dopri5 at rtol 1e-13.
+  const Parameters p = Parameters().with(Param::sigma2, 100.0);
+  const State<double> we = equilibrium(p);
+  const State<double> w0{we[0] * 1.02, we[1] + 2e-4, we[2] * 1.01};
+  IntegrateOptions ref;
+  ref.method = Method::dopri5;
+  ref.rtol = 1e-13;
+  const State<double> wr = integrate(p, w0, 0.0, 0.2, ref).w;
+  auto err = [&](double h) {
+    IntegrateOptions o;
+    o.method = Method::rodas5p;
+    o.fixed_step = true;
+    o.h_initial = h;
+    const auto r = integrate(p, w0, 0.0, 0.2, o);
+    const State<double> sc = physical_scales(p);
+    double e = 0;
+    for (int i = 0; i < 3; ++i) e = std::max(e, std::abs(r.w[i] - wr[i]) / sc[i]);
+    return e;
+  };
+  EXPECT_NEAR(observed_order(err(0.01), err(0.005)), 5.0, 0.5);
 }

@@ -17,7 +17,7 @@ namespace {
 void setup(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "simulate",
-      "Integrate one trajectory (adaptive dop853 / dopri5 / rodas4, landing on v_r = 0) and classify "
+      "Integrate one trajectory (adaptive dop853 / dopri5 / rodas4 / rodas5p, landing on v_r = 0) and classify "
       "its attractor (equilibrium, cycle, undecided) by the return map on x = x_e");
   auto opt = std::make_shared<CommonOptions>();
   // The options fill a SimulateRequest, checked by the library (integrate/simulate_request.hpp)
@@ -32,8 +32,8 @@ void setup(CLI::App& app) {
                                      "rtol times (F_S/k, max(v_b, v_s), F_S/sigma0)")
       ->capture_default_str();
   sub->add_option("--method", a->method,
-                  "auto (explicit dop853, switching to implicit rodas4 when stiff and it pays), "
-                  "explicit (= dopri5), dop853, implicit (= rodas4)")
+                  "auto (explicit dop853, switching to implicit rodas4, or rodas5p when rtol <= 1e-8, "
+                  "when stiff and it pays), explicit (= dopri5), dop853, implicit (= rodas4), rodas5p")
       ->capture_default_str();
   sub->add_option("--output-step", a->output_step,
                   "Time-series step [s] (dense output); 0 = every accepted step")

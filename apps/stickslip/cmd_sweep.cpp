@@ -29,7 +29,7 @@ void setup(CLI::App& app) {
                                        "once its attractor has converged")
       ->capture_default_str();
   sub->add_option("--rtol", a->rtol, "Relative tolerance (1e-14 .. 1e-2)")->capture_default_str();
-  sub->add_option("--method", a->method, "auto, explicit (= dopri5), dop853 or implicit (= rodas4)")
+  sub->add_option("--method", a->method, "auto, explicit (= dopri5), dop853, implicit (= rodas4) or rodas5p")
       ->capture_default_str();
   sub->add_option("--cycle-tol", a->cycle_tol, "Agreement of section returns for a converged cycle")
       ->capture_default_str();

@@ -1,5 +1,5 @@
 // stickslip.simulate(params, x0, y0, z0, t_end, ...) -> Simulation: one trajectory (adaptive
-// dop853 / dopri5 / rodas4, landing on v_r = 0, integrate/integrator.hpp) and the attractor it settles on
+// dop853 / dopri5 / rodas4 / rodas5p, landing on v_r = 0, integrate/integrator.hpp) and the attractor it settles on
 // (integrate/attractor.hpp: return map on x = x_e). The CLI's `stickslip simulate`.
 #include <cmath>
 #include <fmt/format.h>

@@ -16,6 +16,7 @@ std::string_view method_name(Method m) {
     case Method::automatic: return "auto";
     case Method::dopri5: return "dopri5";
     case Method::rodas4: return "rodas4";
+    case Method::rodas5p: return "rodas5p";
     case Method::dop853: return "dop853";
   }
   return "?";
@@ -25,9 +26,10 @@ Method method_from_name(std::string_view name) {
   if (name == "auto" || name == "automatic") return Method::automatic;
   if (name == "explicit" || name == "dopri5") return Method::dopri5;
   if (name == "implicit" || name == "rodas4") return Method::rodas4;
+  if (name == "rodas5p") return Method::rodas5p;
   if (name == "dop853") return Method::dop853;
   throw InputError(fmt::format(
-      "method '{}' is unknown (allowed: auto, explicit (= dopri5), dop853, implicit (= rodas4))",
+      "method '{}' is unknown (allowed: auto, explicit (= dopri5), dop853, implicit (= rodas4), rodas5p)",
       name));
 }
 
@@ -202,6 +204,44 @@ constexpr double d31 = -0.6762803392801253e+00, d32 = 0.6087714651680015e+01,
                  d33 = 0.1643084320892478e+02, d34 = 0.2476722511418386e+02,
                  d35 = -0.6594389125716872e+01;
 }  // namespace ro
+
+// Rodas5P (Steinebach 2023, "Construction of Rosenbrock-Wanner method Rodas5P and numerical
+// benchmarks within the Julia Differential Equations package", BIT 63:27): order 5(4), 8 stages,
+// L-stable and stiffly accurate, in Hairer's RODAS form like ro:: (stages 7 and 8 add g6 and g7
+// to the stage argument; the last stage g8 is the error estimate); h[0..2] are the coefficients of
+// its 4th-order dense output, y(theta) = (1 - theta) y0 + theta (y1 + (1 - theta) (d1 + theta
+// (d2 + theta d3))), d_m = sum_j h[m][j] g_j. Coefficients as published (16-17 digits).
+namespace r5 {
+constexpr double gamma = 0.21193756319429014;
+constexpr double a[7][6] = {
+    {},
+    {3.0},
+    {2.849394379747939, 0.45842242204463923},
+    {-6.954028509809101, 2.489845061869568, -10.358996098473584},
+    {2.8029986275628964, 0.5072464736228206, -0.3988312541770524, -0.04721187230404641},
+    {-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256,
+     0.030198172008377946},
+    {}};
+constexpr double c[8][7] = {
+    {},
+    {-14.155112264123755},
+    {-17.97296035885952, -2.859693295451294},
+    {147.12150275711716, -1.41221402718213, 71.68940251302358},
+    {165.43517024871676, -0.4592823456491126, 42.90938336958603, -5.961986721573306},
+    {24.854864614690072, -3.0009227002832186, 47.4931110020768, 5.5814197821558125,
+     -0.6610691825249471},
+    {30.91273214028599, -3.1208243349937974, 77.79954646070892, 34.28646028294783,
+     -19.097331116725623, -28.087943162872662},
+    {37.80277123390563, -3.2571969029072276, 112.26918849496327, 66.9347231244047,
+     -40.06618937091002, -54.66780262877968, -9.48861652309627}};
+constexpr double hd[3][8] = {
+    {25.948786856663858, -2.5579724845846235, 10.433815404888879, -2.3679251022685204,
+     0.524948541321073, 1.1241088310450404, 0.4272876194431874, -0.17202221070155493},
+    {-9.91568850695171, -0.9689944594115154, 3.0438037242978453, -24.495224566215796,
+     20.176138334709044, 15.98066361424651, -6.789040303419874, -6.710236069923372},
+    {11.419903575922262, 2.8879645146136994, 72.92137995996029, 80.12511834622643,
+     -52.072871366152654, -59.78993625266729, -0.15582684282751913, 4.883087185713722}};
+}  // namespace r5
 
 using W = State<double>;
 
@@ -482,6 +522,62 @@ class Stepper {
     return true;
   }
 
+  // Rodas5P step (8 f evaluations, one Jacobian and one 3x3 LU). Returns false when the linear
+  // system is singular or the result is not finite.
+  bool rodas5p(const W& w0, const W& f0, double t0, double h, Trial& tr) {
+    const Eigen::Matrix3d& jac = jacobian(w0);
+    Eigen::Matrix3d m = -jac;
+    m.diagonal().array() += 1.0 / (r5::gamma * h);
+    const Eigen::PartialPivLU<Eigen::Matrix3d> lu(m);
+    ++stats_.lu_decompositions;
+    using V = Eigen::Vector3d;
+    const double ih = 1.0 / h;
+    std::array<W, 8> g{};
+    auto solve_into = [&](int s, const W& fs) {
+      V r(fs[0], fs[1], fs[2]);
+      for (int j = 0; j < s; ++j)
+        for (int i = 0; i < 3; ++i) r[i] += r5::c[s][j] * g[j][i] * ih;
+      const V x = lu.solve(r);
+      g[s] = {x[0], x[1], x[2]};
+    };
+    solve_into(0, f0);
+    W y{};
+    for (int s = 1; s < 8; ++s) {
+      if (s < 6) {
+        for (int i = 0; i < 3; ++i) {
+          double acc = w0[i];
+          for (int j = 0; j < s; ++j) acc += r5::a[s][j] * g[j][i];
+          y[i] = acc;
+        }
+      } else {
+        for (int i = 0; i < 3; ++i) y[i] += g[s - 1][i];  // stages 7, 8: y + g6, y + g6 + g7
+      }
+      solve_into(s, rhs(y));
+    }
+    for (int i = 0; i < 3; ++i) tr.w1[i] = y[i] + g[7][i];
+    if (!finite(tr.w1) || !finite(g[7])) return false;
+    tr.err = norm(g[7], w0, tr.w1);
+    tr.f1 = rhs(tr.w1);
+    DenseStep& d = tr.dense;
+    d.t0 = t0;
+    d.h = h;
+    // (1 - th) y0 + th (y1 + (1 - th) (d1 + th d2 + th^2 d3)) in DenseStep's form: th^2 = th -
+    // th (1 - th), so r2 = d1, r3 = d2 + d3, r4 = -d3.
+    for (int i = 0; i < 3; ++i) {
+      double dd[3] = {0.0, 0.0, 0.0};
+      for (int mm = 0; mm < 3; ++mm)
+        for (int j = 0; j < 8; ++j) dd[mm] += r5::hd[mm][j] * g[j][i];
+      d.r[0][i] = w0[i];
+      d.r[1][i] = tr.w1[i] - w0[i];
+      d.r[2][i] = dd[0];
+      d.r[3][i] = dd[1] + dd[2];
+      d.r[4][i] = -dd[2];
+      d.r[5][i] = d.r[6][i] = d.r[7][i] = 0.0;
+    }
+    tr.dense_pending = false;
+    return true;
+  }
+
   const Eigen::Matrix3d& last_jacobian() const { return jac_; }
   double atol(int i) const { return atol_[i]; }
 
@@ -496,6 +592,8 @@ class Stepper {
 };
 
 int sign_of(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
+
+bool is_implicit(Method m) { return m == Method::rodas4 || m == Method::rodas5p; }
 
 // x^(1/8) by three square roots: exact to rounding, and a third of the cost of std::pow, which
 // showed up at 5% of a DOP853 run (the controller calls it on every step).
@@ -567,10 +665,14 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
   // it needs fewer f evaluations than dopri5 for the same error on S3 from rtol 1e-3 to 1e-10, and
   // its per-step overhead is lower (bench/README.md, "DOP853 error estimate").
   const Method explicit_method = Method::dop853;
+  // The implicit method: Rodas5P at tight tolerances, where its order 5 pays (S3stiff at rtol
+  // 1e-8 / 1e-10: 13.4 / 44.8 ms against rodas4's 17.3 / 70.0, S1stiff 0.33 / 1.10 against 0.45 /
+  // 1.51 ms), rodas4 above (at rtol 1e-6 it is the faster and more accurate one; bench/README.md).
+  const Method implicit_method = o.rtol <= 1e-8 ? Method::rodas5p : Method::rodas4;
   Method method = o.method == Method::automatic ? explicit_method : o.method;
   const bool automatic = o.method == Method::automatic;
   auto order_of = [](Method m) {
-    return m == Method::dop853 ? 7.0 : (m == Method::dopri5 ? 4.0 : 3.0);
+    return m == Method::dop853 ? 7.0 : (m == Method::dopri5 || m == Method::rodas5p ? 4.0 : 3.0);
   };
   double t = t0;
   W w = w0;
@@ -646,7 +748,8 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       stepper.dop853(w, f, t, h, tr);
       ok = finite(tr.w1) && std::isfinite(tr.err);
     } else {
-      ok = stepper.rodas4(w, f, t, h, tr) && std::isfinite(tr.err);
+      ok = (method == Method::rodas5p ? stepper.rodas5p(w, f, t, h, tr) : stepper.rodas4(w, f, t, h, tr)) &&
+           std::isfinite(tr.err);
     }
     if (!ok) {
       ++st.rejected;
@@ -689,14 +792,14 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       if (method == Method::dop853)  // Hairer's dop853: shrink by at most 1/3
         h *= std::max(1.0 / 3.0, 0.9 / root8(tr.err));
       else
-        h *= std::max(0.2, 0.9 * std::pow(tr.err, method == Method::dopri5 ? -0.2 : -0.25));
+        h *= std::max(0.2, 0.9 * std::pow(tr.err, method == Method::rodas4 ? -0.25 : -0.2));
       last_rejected = true;
       continue;
     }
 
     // Accepted step [t, t + h].
     ++st.steps;
-    (method != Method::rodas4 ? st.steps_explicit : st.steps_implicit)++;
+    (is_implicit(method) ? st.steps_implicit : st.steps_explicit)++;
     const W& w1 = tr.w1;
     step_events.clear();
     if (o.locate_switching) {
@@ -770,11 +873,13 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       // Hairer & Wanner's RODAS controller with Gustafsson's predictive correction (Solving
       // ODEs II, sec. IV.8, Eq. 8.21): damps the step-size oscillation that makes a plain
       // controller reject every few steps.
+      // Exponent 1 / (order of the embedded solution + 1): 1/4 for rodas4, 1/5 for rodas5p.
+      const double expo = method == Method::rodas5p ? 0.2 : 0.25;
       const double e = std::max(tr.err, 1e-10);
-      double fac = std::clamp(std::pow(e, 0.25) / 0.9, 1.0 / 6.0, 5.0);
+      double fac = std::clamp(std::pow(e, expo) / 0.9, 1.0 / 6.0, 5.0);
       if (h_acc > 0) {
         const double facgus =
-            std::clamp((h_acc / h_taken) * std::pow(e * e / err_acc, 0.25) / 0.9, 1.0 / 6.0, 5.0);
+            std::clamp((h_acc / h_taken) * std::pow(e * e / err_acc, expo) / 0.9, 1.0 / 6.0, 5.0);
         fac = std::max(fac, facgus);
       }
       h_acc = h_taken;
@@ -800,12 +905,12 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
     // Automatic method choice: to rodas4 when the explicit steps keep hitting the stability
     // boundary, back when rodas4's steps are no longer much longer than the explicit ones.
     if (automatic && !o.fixed_step) {
-      if (method != Method::rodas4) {
+      if (!is_implicit(method)) {
         // Hairer's stiffness thresholds: 3.25 (dopri5), 6.1 (dop853).
         if (tr.stiff > (method == Method::dop853 ? 6.1 : 3.25)) {
           nonstiff_count = 0;
           if (++stiff_count >= stiff_needed) {
-            method = Method::rodas4;
+            method = implicit_method;
             ++st.method_switches;
             h_acc = 0.0;
             stiff_count = 0;

@@ -12,13 +12,17 @@
 //           L-stable and stiffly accurate, 6 f evaluations, one Jacobian and one 3x3 LU per step,
 //           3rd-order dense output. The Jacobian is the AD Jacobian of belt_rhs (linear/jacobian.hpp),
 //           never a hand-derived one.
+//   rodas5p linearly implicit Rosenbrock 5(4) Rodas5P (Steinebach 2023, BIT 63:27): L-stable and
+//           stiffly accurate, 8 f evaluations, one Jacobian and one 3x3 LU per step, 4th-order
+//           dense output.
 //   dop853  explicit Dormand-Prince 8(5,3) (Hairer, Norsett & Wanner I, sec. II.5 and II.10, the
 //           dop853.f code): FSAL, 12 f evaluations per step, 7th-order dense output (3 more f
 //           evaluations, computed only when events, observers or output need it), the error of
 //           the embedded 5th-order solution (not Hairer's blend with the 3rd-order one, which
 //           under-estimates on the stick-slip cycle), Hairer's controller with safety factor 0.8,
 //           Hairer's stiffness test (threshold 6.1).
-//   automatic  starts explicit with dop853 and switches to rodas4 when the stiffness test fires
+//   automatic  starts explicit with dop853 and switches to rodas4 (rodas5p when rtol <= 1e-8)
+//           when the stiffness test fires
 //           repeatedly and rodas4's steps then grow well beyond the explicit ones (a trial), and
 //           back when h * rho(J) is small again (rho: spectral radius of the AD Jacobian).
 //
@@ -51,8 +55,8 @@
 namespace stickslip {
 
 /// Which integration method. Names at the edges: "auto", "explicit" (= "dopri5"), "implicit"
-/// (= "rodas4"), "dop853".
-enum class Method { automatic, dopri5, rodas4, dop853 };
+/// (= "rodas4"), "dop853", "rodas5p".
+enum class Method { automatic, dopri5, rodas4, dop853, rodas5p };
 
 std::string_view method_name(Method m);
 /// @throws InputError naming the unknown method and listing the valid names.
@@ -122,7 +126,7 @@ struct IntegrateOptions {
 ///   w(t0 + theta h) = r0 + theta (r1 + (1 - theta) (r2 + theta (r3 + (1 - theta) (r4
 ///                     + theta (r5 + (1 - theta) (r6 + theta r7))))))
 /// (Hairer's form; dop853: order 7, dopri5: order 4 with r5 = r6 = r7 = 0, rodas4: order 3 with
-/// r4 = ... = r7 = 0).
+/// r4 = ... = r7 = 0, rodas5p: order 4 with r5 = r6 = r7 = 0).
 struct DenseStep {
   double t0 = 0.0;
   double h = 0.0;
@@ -139,7 +143,7 @@ struct StepView {
   const State<double>& w0;
   const State<double>& w1;
   const std::vector<Event>& events;
-  Method method;  ///< method that took the step (dopri5, dop853 or rodas4)
+  Method method;  ///< method that took the step (dopri5, dop853, rodas4 or rodas5p)
 };
 /// Return false to stop the integration (status `stopped`).
 using StepObserver = std::function<bool(const StepView&)>;
