@@ -104,6 +104,8 @@ TEST(IntegrateHighOrder, AutomaticStartsWithDop853AtEveryTolerance) {
     EXPECT_EQ(first, Method::dop853) << "rtol " << rtol;
   }
   EXPECT_EQ(method_from_name("dop853"), Method::dop853);
+  EXPECT_EQ(method_from_name("rodas5p"), Method::rodas5p);
+  EXPECT_EQ(method_name(Method::rodas5p), "rodas5p");
   EXPECT_EQ(method_name(Method::dop853), "dop853");
 }
 
