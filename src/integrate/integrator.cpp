@@ -145,9 +145,10 @@ constexpr double d[4][16] = {
 }  // namespace d8
 
 // DOP853 stage argument w0 + h sum_{j < S} a[S][j] k[j], unrolled at compile time. Why: the zero
-// coefficients (28 of the 102 in the stages, the weights and the error estimator) are skipped, and
+// coefficients (24 of the 90 in the stages, the weights and the error estimator) are skipped, and
 // the newest stage k[S-1] is added last, so that only one multiply and one add wait for the
-// evaluation that produced it; the stages are a latency chain, and f is cheap (~35 ns).
+// evaluation that produced it; the stages are a latency chain, and f is cheap (~30 ns of
+// dependent latency).
 template <int S, int J>
 inline void d8_add(State<double>& acc, const std::array<State<double>, 16>& k) {
   constexpr double c = d8::a[S][J];
