@@ -666,9 +666,10 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
   // it needs fewer f evaluations than dopri5 for the same error on S3 from rtol 1e-3 to 1e-10, and
   // its per-step overhead is lower (bench/README.md, "DOP853 error estimate").
   const Method explicit_method = Method::dop853;
-  // The implicit method: Rodas5P at tight tolerances, where its order 5 pays (S3stiff at rtol
-  // 1e-8 / 1e-10: 13.4 / 44.8 ms against rodas4's 17.3 / 70.0, S1stiff 0.33 / 1.10 against 0.45 /
-  // 1.51 ms), rodas4 above (at rtol 1e-6 it is the faster and more accurate one; bench/README.md).
+  // The implicit method: Rodas5P at tight tolerances, where its order 5 pays (auto on S3stiff at
+  // rtol 1e-8 / 1e-10: 15.6 / 51.4 ms against 18.4 / 74.6 with rodas4, S1stiff 0.39 / 1.30
+  // against 0.49 / 1.62 ms), rodas4 above (at rtol 1e-6 it is the faster and the more accurate
+  // one; bench/README.md).
   const Method implicit_method = o.rtol <= 1e-8 ? Method::rodas5p : Method::rodas4;
   Method method = o.method == Method::automatic ? explicit_method : o.method;
   const bool automatic = o.method == Method::automatic;
@@ -861,9 +862,9 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       // Hairer's dop853 controller with beta = 0 (expo1 = 1/8), growth <= 6, shrink <= 3, but the
       // safety factor 0.8 instead of Hairer's 0.9 after an accepted step (a rejected step is cut
       // with 0.9, as in Hairer's code). Why, measured on S3 (bench/README.md, "DOP853 error
-      // estimate"): most steps there sit at the stability boundary (|lambda| up to ~850 while
-      // slipping), where the error grows much faster than h^6 and a controller that aims closer
-      // to err = 1 keeps overshooting: on a grid of 31 tolerances from 1e-5 to 1e-8, 0.8 gave the
+      // estimate"): the late-slip steps there sit at the stability boundary (|lambda| up to ~850),
+      // where the error grows much faster than h^6 and a controller that aims closer to err = 1
+      // keeps overshooting: on a grid of 31 tolerances from 1e-5 to 1e-8, 0.8 gave the
       // smaller error in x(100) at 27 of them and no more f evaluations at 21; at rtol 1e-6 it
       // rejects 590 steps instead of 835. The exponent 1/6 that the 5th-order estimate (err ~
       // h^6) would suggest rejects 2.5x as often as 1/8.
