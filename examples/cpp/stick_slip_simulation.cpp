@@ -2,7 +2,7 @@
 //
 // At vb = 1.75e-3 m/s and sigma2 = 50 N s/m (S3, left of the Hopf point S2 = 86.76) the sliding
 // equilibrium is unstable and the paper's trajectory from (x0, y0, z0) = (0.01 m, vb, 1.1e-5 m)
-// settles on a stick-slip cycle. simulate() integrates it (dopri5 / rodas4, landing on v_r = 0)
+// settles on a stick-slip cycle. simulate() integrates it (dop853 / rodas4 / rodas5p, landing on v_r = 0)
 // and decides the attractor from the returns to the section x = x_e. Exit status 1 unless it ends
 // on a cycle that sticks (min v_r ~ 0: the mass moves with the belt for part of the period).
 #include <cmath>
