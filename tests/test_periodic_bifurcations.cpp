@@ -86,6 +86,16 @@ std::vector<std::complex<double>> w_multipliers(const CyclePoint& p) {
   return out;
 }
 
+// The branch has exactly one special point, of the given type, refined to a = 0 (where the
+// multipliers of the w-plane cross the unit circle).
+void expect_one_refined_special_point_at_zero(const CycleBranch& br, CycleEvent type) {
+  ASSERT_EQ(br.special.size(), 1u);
+  const CycleSpecialPoint& sp = br.special.front();
+  EXPECT_EQ(sp.type, type);
+  EXPECT_TRUE(sp.refined);
+  EXPECT_NEAR(sp.point.param, 0.0, 1e-7);
+}
+
 TEST(PeriodicBifurcations, TorusAtKnownParameterWithKnownMultipliers) {
   const CycleBranch br = continue_cycles<4>(TorusSystem{}, circle_orbit(-0.4), +1.0, options());
   ASSERT_EQ(br.status, CycleStatus::reached_end) << br.message;
@@ -102,11 +112,7 @@ TEST(PeriodicBifurcations, TorusAtKnownParameterWithKnownMultipliers) {
     }
     EXPECT_EQ(p.stable, p.param < 0) << "a = " << p.param;
   }
-  ASSERT_EQ(br.special.size(), 1u);
-  const CycleSpecialPoint& sp = br.special.front();
-  EXPECT_EQ(sp.type, CycleEvent::torus);
-  EXPECT_TRUE(sp.refined);
-  EXPECT_NEAR(sp.point.param, 0.0, 1e-7);
+  expect_one_refined_special_point_at_zero(br, CycleEvent::torus);
 }
 
 TEST(PeriodicBifurcations, PeriodDoublingAtKnownParameterWithKnownMultipliers) {
@@ -126,11 +132,7 @@ TEST(PeriodicBifurcations, PeriodDoublingAtKnownParameterWithKnownMultipliers) {
     EXPECT_NEAR(w[0].imag(), 0.0, 1e-12);
     EXPECT_EQ(p.stable, p.param < 0) << "a = " << p.param;
   }
-  ASSERT_EQ(br.special.size(), 1u);
-  const CycleSpecialPoint& sp = br.special.front();
-  EXPECT_EQ(sp.type, CycleEvent::period_doubling);
-  EXPECT_TRUE(sp.refined);
-  EXPECT_NEAR(sp.point.param, 0.0, 1e-7);
+  expect_one_refined_special_point_at_zero(br, CycleEvent::period_doubling);
 }
 
 }  // namespace

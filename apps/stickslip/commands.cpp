@@ -29,6 +29,19 @@ std::vector<std::pair<std::string, std::string>>& config_origins() {
   return v;
 }
 
+// The config key of an option: "--t-end" -> "t_end".
+std::string config_key(const std::string& option) {
+  std::string key = option.rfind("--", 0) == 0 ? option.substr(2) : option;
+  std::replace(key.begin(), key.end(), '-', '_');
+  return key;
+}
+
+// Options that are not settings of the command, so not keys of its table.
+bool is_table_option(const std::string& option) {
+  return option.rfind("--", 0) == 0 && option != "--config" && option != "--set" &&
+         option != "--help";
+}
+
 // The [<command>] table of the config file: each key names an option of the subcommand (without
 // the leading dashes; '_' and '-' alike). Command-line values win; a key the command does not have,
 // or a value the option rejects, is an error at the key's line.
@@ -41,18 +54,13 @@ void apply_command_table(const CommonOptions& o, const ConfigValues& cfg) {
     std::string name = s.key;
     std::replace(name.begin(), name.end(), '_', '-');
     const std::string at = fmt::format("config file {}:{}", o.config, s.line);
-    CLI::Option* opt = (name == "config" || name == "set" || name == "help")
-                           ? nullptr
-                           : o.app->get_option_no_throw("--" + name);
+    CLI::Option* opt =
+        is_table_option("--" + name) ? o.app->get_option_no_throw("--" + name) : nullptr;
     if (opt == nullptr) {
       std::string keys;
-      for (const CLI::Option* c : o.app->get_options()) {
-        const std::string n = c->get_name();  // e.g. --t-end
-        if (n.rfind("--", 0) != 0 || n == "--config" || n == "--set" || n == "--help") continue;
-        std::string k = n.substr(2);
-        std::replace(k.begin(), k.end(), '-', '_');
-        keys += (keys.empty() ? "" : ", ") + k;
-      }
+      for (const CLI::Option* c : o.app->get_options())
+        if (is_table_option(c->get_name()))
+          keys += (keys.empty() ? "" : ", ") + config_key(c->get_name());
       throw InputError(fmt::format("{}: [{}] has no key '{}' (the options of '{}': {})", at, table,
                                    s.key, table, keys));
     }
@@ -85,10 +93,8 @@ std::string with_config_origin(const std::string& message) {
 
 void require_given(const CommonOptions& o, const std::string& option) {
   if (o.app == nullptr || o.app->get_option(option)->count() > 0) return;
-  std::string key = option.substr(2);
-  std::replace(key.begin(), key.end(), '-', '_');
   throw InputError(fmt::format("{} is required: give it on the command line, or as {} in the [{}] "
-                               "table of --config", option, key, o.app->get_name()));
+                               "table of --config", option, config_key(option), o.app->get_name()));
 }
 
 void Outputs::add(std::string filename, std::string text) {

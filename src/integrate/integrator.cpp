@@ -61,9 +61,14 @@ State<double> physical_scales(const Parameters& p) {
           p[Param::Fs] / p[Param::sigma0]};
 }
 
-double spectral_radius(const Parameters& p, const State<double>& w) {
-  const Eigen::Matrix3d jac = state_jacobian(p.values(), w);
+namespace {
+double spectral_radius_of(const Eigen::Matrix3d& jac) {
   return Eigen::EigenSolver<Eigen::Matrix3d>(jac, false).eigenvalues().cwiseAbs().maxCoeff();
+}
+}  // namespace
+
+double spectral_radius(const Parameters& p, const State<double>& w) {
+  return spectral_radius_of(state_jacobian(p.values(), w));
 }
 
 namespace {
@@ -181,29 +186,31 @@ inline double d8_dot(const std::array<State<double>, 16>& k, int i, std::integer
 
 // RODAS (Hairer & Wanner II, sec. IV.7; coefficients of the RODAS code, method 1, as also used by
 // Boost.Odeint's rosenbrock4), autonomous form: (I/(gamma h) - J) u_i = f(w0 + sum a_ij u_j) +
-// sum c_ij u_j / h.
+// sum c_ij u_j / h. Stages 2..5 have the argument w0 + sum a_ij u_j, stage 6 adds u5 to it, the
+// solution adds u6, and u6 is the error estimate. Dense output (3rd order): r2 = sum d[0][j] u_j,
+// r3 = sum d[1][j] u_j (Hairer's d2j, d3j).
 namespace ro {
+constexpr int stages = 6, explicit_stages = 5;
 constexpr double gamma = 0.25;
-constexpr double c21 = -0.5668800000000000e+01, a21 = 0.1544000000000000e+01;
-constexpr double c31 = -0.2430093356833875e+01, c32 = -0.2063599157091915e+00;
-constexpr double a31 = 0.9466785280815826e+00, a32 = 0.2557011698983284e+00;
-constexpr double c41 = -0.1073529058151375e+00, c42 = -0.9594562251023355e+01,
-                 c43 = -0.2047028614809616e+02;
-constexpr double a41 = 0.3314825187068521e+01, a42 = 0.2896124015972201e+01,
-                 a43 = 0.9986419139977817e+00;
-constexpr double c51 = 0.7496443313967647e+01, c52 = -0.1024680431464352e+02,
-                 c53 = -0.3399990352819905e+02, c54 = 0.1170890893206160e+02;
-constexpr double a51 = 0.1221224509226641e+01, a52 = 0.6019134481288629e+01,
-                 a53 = 0.1253708332932087e+02, a54 = -0.6878860361058950e+00;
-constexpr double c61 = 0.8083246795921522e+01, c62 = -0.7981132988064893e+01,
-                 c63 = -0.3152159432874371e+02, c64 = 0.1631930543123136e+02,
-                 c65 = -0.6058818238834054e+01;
-constexpr double d21 = 0.1012623508344586e+02, d22 = -0.7487995877610167e+01,
-                 d23 = -0.3480091861555747e+02, d24 = -0.7992771707568823e+01,
-                 d25 = 0.1025137723295662e+01;
-constexpr double d31 = -0.6762803392801253e+00, d32 = 0.6087714651680015e+01,
-                 d33 = 0.1643084320892478e+02, d34 = 0.2476722511418386e+02,
-                 d35 = -0.6594389125716872e+01;
+constexpr double a[5][4] = {
+    {},
+    {0.1544000000000000e+01},
+    {0.9466785280815826e+00, 0.2557011698983284e+00},
+    {0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817e+00},
+    {0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950e+00}};
+constexpr double c[6][5] = {
+    {},
+    {-0.5668800000000000e+01},
+    {-0.2430093356833875e+01, -0.2063599157091915e+00},
+    {-0.1073529058151375e+00, -0.9594562251023355e+01, -0.2047028614809616e+02},
+    {0.7496443313967647e+01, -0.1024680431464352e+02, -0.3399990352819905e+02, 0.1170890893206160e+02},
+    {0.8083246795921522e+01, -0.7981132988064893e+01, -0.3152159432874371e+02, 0.1631930543123136e+02,
+     -0.6058818238834054e+01}};
+constexpr double d[2][5] = {
+    {0.1012623508344586e+02, -0.7487995877610167e+01, -0.3480091861555747e+02, -0.7992771707568823e+01,
+     0.1025137723295662e+01},
+    {-0.6762803392801253e+00, 0.6087714651680015e+01, 0.1643084320892478e+02, 0.2476722511418386e+02,
+     -0.6594389125716872e+01}};
 }  // namespace ro
 
 // Rodas5P (Steinebach 2023, "Construction of Rosenbrock-Wanner method Rodas5P and numerical
@@ -213,6 +220,7 @@ constexpr double d31 = -0.6762803392801253e+00, d32 = 0.6087714651680015e+01,
 // its 4th-order dense output, y(theta) = (1 - theta) y0 + theta (y1 + (1 - theta) (d1 + theta
 // (d2 + theta d3))), d_m = sum_j h[m][j] g_j. Coefficients as published (16-17 digits).
 namespace r5 {
+constexpr int stages = 8, explicit_stages = 6;
 constexpr double gamma = 0.21193756319429014;
 constexpr double a[7][6] = {
     {},
@@ -243,6 +251,20 @@ constexpr double hd[3][8] = {
     {11.419903575922262, 2.8879645146136994, 72.92137995996029, 80.12511834622643,
      -52.072871366152654, -59.78993625266729, -0.15582684282751913, 4.883087185713722}};
 }  // namespace r5
+
+// The two tableaus as types for Stepper::rosenbrock.
+struct RodasTableau {
+  static constexpr int stages = ro::stages, explicit_stages = ro::explicit_stages;
+  static constexpr double gamma = ro::gamma;
+  static constexpr const auto& a = ro::a;
+  static constexpr const auto& c = ro::c;
+};
+struct Rodas5pTableau {
+  static constexpr int stages = r5::stages, explicit_stages = r5::explicit_stages;
+  static constexpr double gamma = r5::gamma;
+  static constexpr const auto& a = r5::a;
+  static constexpr const auto& c = r5::c;
+};
 
 using W = State<double>;
 
@@ -465,109 +487,82 @@ class Stepper {
     return jac_;
   }
 
-  // Returns false when the linear system is singular.
-  bool rodas4(const W& w0, const W& f0, double t0, double h, Trial& tr) {
-    using namespace ro;
+  // One step of a Rosenbrock method in Hairer's RODAS form (namespaces ro, r5): one Jacobian (kept
+  // while the step's start does not change) and one 3x3 LU of I/(gamma h) - J, then per stage
+  // u_s = LU^-1 (f(y_s) + sum_{j<s} c_sj u_j / h), with y_s = w0 + sum_{j<s} a_sj u_j for the first
+  // stages and y_s = y_(s-1) + u_(s-1) after them; w1 = y + u_last, the error estimate is u_last.
+  // Returns false when the result is not finite (a singular system included).
+  template <class RT>
+  bool rosenbrock(const W& w0, const W& f0, double t0, double h, Trial& tr, std::array<W, RT::stages>& u) {
     const Eigen::Matrix3d& jac = jacobian(w0);
     Eigen::Matrix3d m = -jac;
-    m.diagonal().array() += 1.0 / (gamma * h);
+    m.diagonal().array() += 1.0 / (RT::gamma * h);
     const Eigen::PartialPivLU<Eigen::Matrix3d> lu(m);
     ++stats_.lu_decompositions;
-    using V = Eigen::Vector3d;
-    auto solve = [&](const W& rhs_) -> W {
-      const V x = lu.solve(V(rhs_[0], rhs_[1], rhs_[2]));
-      return {x[0], x[1], x[2]};
-    };
     const double ih = 1.0 / h;
-    W g1 = solve(f0);
-    W y, f;
-    for (int i = 0; i < 3; ++i) y[i] = w0[i] + a21 * g1[i];
-    f = rhs(y);
-    W r;
-    for (int i = 0; i < 3; ++i) r[i] = f[i] + c21 * g1[i] * ih;
-    const W g2 = solve(r);
-    for (int i = 0; i < 3; ++i) y[i] = w0[i] + a31 * g1[i] + a32 * g2[i];
-    f = rhs(y);
-    for (int i = 0; i < 3; ++i) r[i] = f[i] + (c31 * g1[i] + c32 * g2[i]) * ih;
-    const W g3 = solve(r);
-    for (int i = 0; i < 3; ++i) y[i] = w0[i] + a41 * g1[i] + a42 * g2[i] + a43 * g3[i];
-    f = rhs(y);
-    for (int i = 0; i < 3; ++i) r[i] = f[i] + (c41 * g1[i] + c42 * g2[i] + c43 * g3[i]) * ih;
-    const W g4 = solve(r);
-    for (int i = 0; i < 3; ++i)
-      y[i] = w0[i] + a51 * g1[i] + a52 * g2[i] + a53 * g3[i] + a54 * g4[i];
-    f = rhs(y);
-    for (int i = 0; i < 3; ++i)
-      r[i] = f[i] + (c51 * g1[i] + c52 * g2[i] + c53 * g3[i] + c54 * g4[i]) * ih;
-    const W g5 = solve(r);
-    for (int i = 0; i < 3; ++i) y[i] += g5[i];
-    f = rhs(y);
-    for (int i = 0; i < 3; ++i)
-      r[i] = f[i] + (c61 * g1[i] + c62 * g2[i] + c63 * g3[i] + c64 * g4[i] + c65 * g5[i]) * ih;
-    const W g6 = solve(r);
-    for (int i = 0; i < 3; ++i) tr.w1[i] = y[i] + g6[i];
-    if (!finite(tr.w1) || !finite(g6)) return false;
-    tr.err = norm(g6, w0, tr.w1);
-    tr.f1 = rhs(tr.w1);
-    DenseStep& d = tr.dense;
-    d.t0 = t0;
-    d.h = h;
-    for (int i = 0; i < 3; ++i) {
-      d.r[0][i] = w0[i];
-      d.r[1][i] = tr.w1[i] - w0[i];
-      d.r[2][i] = d21 * g1[i] + d22 * g2[i] + d23 * g3[i] + d24 * g4[i] + d25 * g5[i];
-      d.r[3][i] = d31 * g1[i] + d32 * g2[i] + d33 * g3[i] + d34 * g4[i] + d35 * g5[i];
-      d.r[4][i] = d.r[5][i] = d.r[6][i] = d.r[7][i] = 0.0;
+    auto solve_into = [&](int s, const W& fs) {
+      Eigen::Vector3d r;
+      for (int i = 0; i < 3; ++i) {
+        double acc = 0.0;
+        for (int j = 0; j < s; ++j) acc += RT::c[s][j] * u[j][i];
+        r[i] = s == 0 ? fs[i] : fs[i] + acc * ih;
+      }
+      const Eigen::Vector3d x = lu.solve(r);
+      u[s] = {x[0], x[1], x[2]};
+    };
+    solve_into(0, f0);
+    W y{};
+    for (int s = 1; s < RT::stages; ++s) {
+      for (int i = 0; i < 3; ++i) {
+        if (s < RT::explicit_stages) {
+          double acc = w0[i];
+          for (int j = 0; j < s; ++j) acc += RT::a[s][j] * u[j][i];
+          y[i] = acc;
+        } else {
+          y[i] += u[s - 1][i];
+        }
+      }
+      solve_into(s, rhs(y));
     }
+    const W& e = u[RT::stages - 1];
+    for (int i = 0; i < 3; ++i) tr.w1[i] = y[i] + e[i];
+    if (!finite(tr.w1) || !finite(e)) return false;
+    tr.err = norm(e, w0, tr.w1);
+    tr.f1 = rhs(tr.w1);
+    tr.dense.t0 = t0;
+    tr.dense.h = h;
     tr.dense_pending = false;
     return true;
   }
 
-  // Rodas5P step (8 f evaluations, one Jacobian and one 3x3 LU). Returns false when the linear
-  // system is singular or the result is not finite.
-  bool rodas5p(const W& w0, const W& f0, double t0, double h, Trial& tr) {
-    const Eigen::Matrix3d& jac = jacobian(w0);
-    Eigen::Matrix3d m = -jac;
-    m.diagonal().array() += 1.0 / (r5::gamma * h);
-    const Eigen::PartialPivLU<Eigen::Matrix3d> lu(m);
-    ++stats_.lu_decompositions;
-    using V = Eigen::Vector3d;
-    const double ih = 1.0 / h;
-    std::array<W, 8> g{};
-    auto solve_into = [&](int s, const W& fs) {
-      V r(fs[0], fs[1], fs[2]);
-      for (int j = 0; j < s; ++j)
-        for (int i = 0; i < 3; ++i) r[i] += r5::c[s][j] * g[j][i] * ih;
-      const V x = lu.solve(r);
-      g[s] = {x[0], x[1], x[2]};
-    };
-    solve_into(0, f0);
-    W y{};
-    for (int s = 1; s < 8; ++s) {
-      if (s < 6) {
-        for (int i = 0; i < 3; ++i) {
-          double acc = w0[i];
-          for (int j = 0; j < s; ++j) acc += r5::a[s][j] * g[j][i];
-          y[i] = acc;
-        }
-      } else {
-        for (int i = 0; i < 3; ++i) y[i] += g[s - 1][i];  // stages 7, 8: y + g6, y + g6 + g7
-      }
-      solve_into(s, rhs(y));
-    }
-    for (int i = 0; i < 3; ++i) tr.w1[i] = y[i] + g[7][i];
-    if (!finite(tr.w1) || !finite(g[7])) return false;
-    tr.err = norm(g[7], w0, tr.w1);
-    tr.f1 = rhs(tr.w1);
+  // RODAS 4(3); dense output of 3rd order: r2, r3 from Hairer's d2j, d3j.
+  bool rodas4(const W& w0, const W& f0, double t0, double h, Trial& tr) {
+    std::array<W, ro::stages> u{};
+    if (!rosenbrock<RodasTableau>(w0, f0, t0, h, tr, u)) return false;
     DenseStep& d = tr.dense;
-    d.t0 = t0;
-    d.h = h;
-    // (1 - th) y0 + th (y1 + (1 - th) (d1 + th d2 + th^2 d3)) in DenseStep's form: th^2 = th -
-    // th (1 - th), so r2 = d1, r3 = d2 + d3, r4 = -d3.
+    for (int i = 0; i < 3; ++i) {
+      double dd[2] = {0.0, 0.0};
+      for (int mm = 0; mm < 2; ++mm)
+        for (int j = 0; j < 5; ++j) dd[mm] += ro::d[mm][j] * u[j][i];
+      d.r[0][i] = w0[i];
+      d.r[1][i] = tr.w1[i] - w0[i];
+      d.r[2][i] = dd[0];
+      d.r[3][i] = dd[1];
+      d.r[4][i] = d.r[5][i] = d.r[6][i] = d.r[7][i] = 0.0;
+    }
+    return true;
+  }
+
+  // Rodas5P 5(4); its 4th-order dense output (1 - th) y0 + th (y1 + (1 - th) (d1 + th d2 + th^2
+  // d3)) in DenseStep's form: th^2 = th - th (1 - th), so r2 = d1, r3 = d2 + d3, r4 = -d3.
+  bool rodas5p(const W& w0, const W& f0, double t0, double h, Trial& tr) {
+    std::array<W, r5::stages> u{};
+    if (!rosenbrock<Rodas5pTableau>(w0, f0, t0, h, tr, u)) return false;
+    DenseStep& d = tr.dense;
     for (int i = 0; i < 3; ++i) {
       double dd[3] = {0.0, 0.0, 0.0};
       for (int mm = 0; mm < 3; ++mm)
-        for (int j = 0; j < 8; ++j) dd[mm] += r5::hd[mm][j] * g[j][i];
+        for (int j = 0; j < 8; ++j) dd[mm] += r5::hd[mm][j] * u[j][i];
       d.r[0][i] = w0[i];
       d.r[1][i] = tr.w1[i] - w0[i];
       d.r[2][i] = dd[0];
@@ -575,7 +570,6 @@ class Stepper {
       d.r[4][i] = -dd[2];
       d.r[5][i] = d.r[6][i] = d.r[7][i] = 0.0;
     }
-    tr.dense_pending = false;
     return true;
   }
 
@@ -595,6 +589,10 @@ class Stepper {
 int sign_of(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
 bool is_implicit(Method m) { return m == Method::rodas4 || m == Method::rodas5p; }
+
+// 1 / (order of the embedded solution + 1): how the error estimate scales with h (dop853, with its
+// own controller, is not asked).
+double error_exponent(Method m) { return m == Method::rodas4 ? 0.25 : 0.2; }
 
 // x^(1/8) by three square roots: exact to rounding, and a third of the cost of std::pow, which
 // showed up at 5% of a DOP853 run (the controller calls it on every step).
@@ -794,7 +792,7 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       if (method == Method::dop853)  // Hairer's dop853: shrink by at most 1/3
         h *= std::max(1.0 / 3.0, 0.9 / root8(tr.err));
       else
-        h *= std::max(0.2, 0.9 * std::pow(tr.err, method == Method::rodas4 ? -0.25 : -0.2));
+        h *= std::max(0.2, 0.9 * std::pow(tr.err, -error_exponent(method)));
       last_rejected = true;
       continue;
     }
@@ -876,7 +874,7 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       // ODEs II, sec. IV.8, Eq. 8.21): damps the step-size oscillation that makes a plain
       // controller reject every few steps.
       // Exponent 1 / (order of the embedded solution + 1): 1/4 for rodas4, 1/5 for rodas5p.
-      const double expo = method == Method::rodas5p ? 0.2 : 0.25;
+      const double expo = error_exponent(method);
       const double e = std::max(tr.err, 1e-10);
       double fac = std::clamp(std::pow(e, expo) / 0.9, 1.0 / 6.0, 5.0);
       if (h_acc > 0) {
@@ -942,10 +940,7 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
           nonstiff_count = 0;
         }
       } else if (implicit_checks % 10 == 0) {
-        const double rho = Eigen::EigenSolver<Eigen::Matrix3d>(stepper.last_jacobian(), false)
-                               .eigenvalues()
-                               .cwiseAbs()
-                               .maxCoeff();
+        const double rho = spectral_radius_of(stepper.last_jacobian());
         if (h * rho < 1.5) {
           if (++easy_count >= 3) {
             method = explicit_method;
