@@ -166,3 +166,28 @@ TEST(Model, VectorFieldAtAnArbitraryStateMatchesMODELmd) {
     EXPECT_NEAR(f[2], zdot, 1e-15);
   }
 }
+
+TEST(Model, VectorFieldMatchesTheContactTerms) {
+  // belt_rhs associates dy/dt = (F - k x)/m differently from contact_terms (for latency; see its
+  // comment): both must agree to rounding, relative to the size of the terms that are added, at
+  // sliding, sticking (v_r ~ 0 of either sign) and reversed states, for delta = 1 and 2 and for
+  // stiff bristles.
+  const Parameters base = Parameters().with(Param::sigma2, 50.0);
+  for (const Parameters& p : {base, base.with(Param::delta, 2.0),
+                              base.with(Param::sigma0, 1e8).with(Param::sigma1, 1e4)}) {
+    const double vb = p[Param::vb];
+    for (const double dy : {-3.0, -0.5, -1e-6, -1e-12, 0.0, 1e-12, 1e-6, 0.5, 2.0})
+      for (const double z : {-2e-5, 1e-7, 1.1e-5}) {
+        const State<double> w{0.0123, vb * (1.0 + dy), z * 1e5 / p[Param::sigma0]};
+        const ContactTerms<double> c = contact_terms(p.values(), w);
+        const State<double> f = belt_rhs(p.values(), w);
+        const double size = (std::abs(p[Param::sigma0] * w[2]) + std::abs(p[Param::k] * w[0]) +
+                             std::abs(p[Param::sigma1] * c.bristle_rate) +
+                             std::abs(p[Param::sigma2] * c.relative_velocity)) / p[Param::m];
+        EXPECT_EQ(f[0], w[1]);
+        EXPECT_NEAR(f[1], (c.friction_force - p[Param::k] * w[0]) / p[Param::m], 8e-16 * size)
+            << "dy " << dy << " z " << z;
+        EXPECT_EQ(f[2], c.bristle_rate);
+      }
+  }
+}

@@ -731,9 +731,11 @@ CycleBranch run_continuation(CollocationProblem<N, F>& prob, Eigen::VectorXd x,
       a(prob.imu()) = 1;
       int its = 0;
       bool ok = prob.newton(xe, prob.phase_row(have_point ? x : xn), a, opt.param_end, its, nullptr);
-      if (!ok && !have_point) {
-        // The start guess is no cycle (at a Hopf point it is the equilibrium plus a small
-        // eigenvector ripple), so interpolating towards it can fail: start from the first cycle.
+      if (!ok) {
+        // Interpolating can fail: the start guess is no cycle (at a Hopf point it is the
+        // equilibrium plus a small eigenvector ripple), or the step was long and the two orbits
+        // differ in shape (e.g. where a stick phase appears), so that even a guess 99% of the
+        // way to the new orbit is outside Newton's basin. Start again from the new orbit.
         br.newton_iterations += its;
         xe = xn;
         ok = prob.newton(xe, prob.phase_row(xn), a, opt.param_end, its, nullptr);

@@ -36,9 +36,11 @@ T stribeck(const ParamArray<S>& p, const T& v) {
   using std::abs;
   using std::exp;
   using std::log;
-  const S& vs = get(p, Param::vs);
   const S& delta = get(p, Param::delta);
-  const T ratio = abs(v) / vs;
+  // |v| (1/vs) rather than |v| / vs: the reciprocal depends on the parameters only, so a
+  // division leaves the chain from v to g (f is a latency chain in the Runge-Kutta stages;
+  // see belt_rhs).
+  const T ratio = abs(v) * (1.0 / get(p, Param::vs));
   // |v/vs|^delta; delta == 1 (the paper's case) is taken without pow: exact and cheaper.
   T shape;
   if (delta == 1.0)
@@ -65,21 +67,51 @@ struct ContactTerms {
   T friction_force;     ///< F = sigma0 z + sigma1 dz/dt + sigma2 v_r [N]
 };
 
+/// The pieces of the LuGre law (paper Eq. 1) that the contact terms and the vector field share:
+/// v_r, the bristle load sigma0 |v_r| z [N] and the Stribeck force g(v_r) [N], so that
+/// dz/dt = v_r - load / g.
+template <class T>
+struct BristleLaw {
+  T relative_velocity;  ///< v_r [m/s]
+  T load;               ///< sigma0 |v_r| z [N m/s]
+  T stribeck;           ///< g(v_r) [N]
+};
+
 template <class S, class T>
-ContactTerms<T> contact_terms(const ParamArray<S>& p, const State<T>& w) {
+BristleLaw<T> bristle_law(const ParamArray<S>& p, const State<T>& w) {
   using std::abs;
   const T vr = relative_velocity(p, w);
-  const T zdot = vr - get(p, Param::sigma0) * abs(vr) * w[2] / stribeck(p, vr);
+  return {vr, get(p, Param::sigma0) * abs(vr) * w[2], stribeck(p, vr)};
+}
+
+template <class S, class T>
+ContactTerms<T> contact_terms(const ParamArray<S>& p, const State<T>& w) {
+  const BristleLaw<T> b = bristle_law(p, w);
+  const T zdot = b.relative_velocity - b.load / b.stribeck;
   const T force = get(p, Param::sigma0) * w[2] + get(p, Param::sigma1) * zdot +
-                  get(p, Param::sigma2) * vr;
-  return {vr, zdot, force};
+                  get(p, Param::sigma2) * b.relative_velocity;
+  return {b.relative_velocity, zdot, force};
 }
 
 /// The vector field f(w) = (dx/dt, dy/dt, dz/dt) (paper Eq. 6).
+///
+/// dy/dt = (F - k x) / m with F from contact_terms, written out with dz/dt inserted (Eq. 3 with
+/// Eq. 1):
+///   dy/dt = [sigma0 z + (sigma1 + sigma2) v_r - k x] / m - (sigma1 / m) load / g.
+/// The same expression, associated so that g(v_r) (the exp) is followed by one division and one
+/// subtraction only, and every other division is by a parameter. Why: the stages of a
+/// Runge-Kutta step are a chain in which each f waits for the previous one, so f's latency is the
+/// integrator's cost. This form takes it from 31.5 to 22 ns (bench/README.md, "Latency of f").
+/// It agrees with (F - k x) / m to rounding (test `Model.VectorFieldMatchesTheContactTerms`).
 template <class S, class T>
 State<T> belt_rhs(const ParamArray<S>& p, const State<T>& w) {
-  const ContactTerms<T> c = contact_terms(p, w);
-  return {w[1], (c.friction_force - get(p, Param::k) * w[0]) / get(p, Param::m), c.bristle_rate};
+  const BristleLaw<T> b = bristle_law(p, w);
+  const S inv_m = 1.0 / get(p, Param::m);
+  const T smooth = (get(p, Param::sigma0) * w[2] +
+                    (get(p, Param::sigma1) + get(p, Param::sigma2)) * b.relative_velocity -
+                    get(p, Param::k) * w[0]) * inv_m;
+  const T damped_load = (get(p, Param::sigma1) * inv_m) * b.load;
+  return {w[1], smooth - damped_load / b.stribeck, b.relative_velocity - b.load / b.stribeck};
 }
 
 }  // namespace stickslip
