@@ -279,6 +279,7 @@ struct Trial {
   bool dense_pending = false;  // dop853: dense coefficients not yet computed
   W f1{};             // f(w1) (dopri5: FSAL)
   double err = 0.0;   // error norm
+  double err_sq = 0.0;  // dop853: err^2
   double stiff = 0.0; // dopri5: h * lambda estimate (Hairer)
   DenseStep dense;
 };
@@ -417,13 +418,19 @@ class Stepper {
     // for rtol <= 1e-9, while err5 alone keeps falling with rtol and needs fewer f evaluations
     // for the same error (bench/README.md, "DOP853 error estimate"). It does not need f(w1), so
     // it is computed before that evaluation and overlaps it.
+    // The weights 1 / (atol + rtol max(|w0|, |y|)) take the size of the state at t + h from y,
+    // the argument of stage 11 (c = 1), instead of Hairer's w1: the two agree to the local
+    // error, and y is known one f evaluation earlier, so the division leaves the chain from the
+    // last stage to the next step (the controller's latency is on the critical path: see the
+    // dop853 controller in integrate_impl).
     double err5 = 0.0;
     for (int i = 0; i < 3; ++i) {
       const double s5 = d8_dot<e5>(k, i, std::make_integer_sequence<int, 12>{});
-      const double sk = atol_[i] + rtol_ * std::max(std::abs(w0[i]), std::abs(w1[i]));
-      err5 += (s5 / sk) * (s5 / sk);
+      const double inv_sk = 1.0 / (atol_[i] + rtol_ * std::max(std::abs(w0[i]), std::abs(y[i])));
+      err5 += (s5 * inv_sk) * (s5 * inv_sk);
     }
-    tr.err = std::abs(h) * std::sqrt(err5 / state_dim);
+    tr.err_sq = h * h * (err5 * (1.0 / state_dim));
+    tr.err = std::sqrt(tr.err_sq);
     k[12] = rhs(w1);
     tr.f1 = k[12];
     double num = 0, den = 0;
@@ -866,9 +873,16 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       // smaller error in x(100) at 27 of them and no more f evaluations at 21; at rtol 1e-6 it
       // rejects 590 steps instead of 835. The exponent 1/6 that the 5th-order estimate (err ~
       // h^6) would suggest rejects 2.5x as often as 1/8.
-      const double e = std::max(tr.err, 1e-10);
-      const double fac = std::clamp(root8(e) / 0.8, 1.0 / 6.0, 3.0);
-      hnew = h_taken / fac;
+      // The factor 0.8 err^(-1/8) = 0.8 (err^2)^(-1/16) in single precision: the next step's
+      // stages wait for it, and after f became cheaper (belt_rhs) its chain of roots and
+      // divisions in double outlasted f(w1) and stood on the critical path of every step.
+      // Four float square roots and one float division, from err^2 without its square root,
+      // took S3 at rtol 1e-6 from 2.24 to ~2.0 ms; the factor is a heuristic, and 7 digits
+      // change nothing but the last bits of h (bench/README.md, "Latency of f and of the
+      // controller").
+      const float e = static_cast<float>(std::max(tr.err_sq, 1e-20));
+      const float r = 0.8f / std::sqrt(std::sqrt(std::sqrt(std::sqrt(e))));
+      hnew = h_taken * static_cast<double>(std::clamp(r, 1.0f / 3.0f, 6.0f));
     } else {
       // Hairer & Wanner's RODAS controller with Gustafsson's predictive correction (Solving
       // ODEs II, sec. IV.8, Eq. 8.21): damps the step-size oscillation that makes a plain
