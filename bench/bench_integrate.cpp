@@ -306,6 +306,30 @@ BENCHMARK(BM_Reference)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterat
 BENCHMARK(BM_S3GridOurs)->DenseRange(50, 80, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_S3GridOdeint)->DenseRange(70, 90, 2)->Unit(benchmark::kMillisecond);
 
+// Latency of f: a chain of dependent evaluations, each state an Euler step (h = 1e-9 s) from the
+// last, as the stages of a Runge-Kutta step depend on each other. /0: belt_rhs; /1: dy/dt as
+// (F - k x)/m from contact_terms, the form belt_rhs had before it was reassociated for latency.
+// flatten: f inlined, as in the integrator's stages (a call would add its own latency).
+[[gnu::flatten]] void BM_RhsLatency(benchmark::State& st) {
+  const Problem pr = problem(0);
+  const ParamArray<double> pv = pr.p.values();
+  const bool contact = st.range(0) == 1;
+  W w = pr.w0;
+  for (auto _ : st) {
+    W d;
+    if (contact) {
+      const ContactTerms<double> c = contact_terms(pv, w);
+      d = {w[1], (c.friction_force - get(pv, Param::k) * w[0]) / get(pv, Param::m), c.bristle_rate};
+    } else {
+      d = belt_rhs(pv, w);
+    }
+    for (int i = 0; i < 3; ++i) w[i] += 1e-9 * d[i];
+  }
+  benchmark::DoNotOptimize(w);
+  st.SetLabel(contact ? "(F - k x)/m from contact_terms" : "belt_rhs");
+}
+BENCHMARK(BM_RhsLatency)->Arg(0)->Arg(1);
+
 // --- sweep: sigma2 in [40, 120], 200 points, rtol 1e-8, up to 200 s per point -------------
 
 SweepOptions sweep_options(SweepDirection d, int threads) {
