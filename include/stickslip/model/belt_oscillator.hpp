@@ -68,7 +68,7 @@ struct ContactTerms {
 };
 
 /// The pieces of the LuGre law (paper Eq. 1) that the contact terms and the vector field share:
-/// v_r, the bristle load sigma0 |v_r| z [N] and the Stribeck force g(v_r) [N], so that
+/// v_r, the bristle load sigma0 |v_r| z [N m/s] and the Stribeck force g(v_r) [N], so that
 /// dz/dt = v_r - load / g.
 template <class T>
 struct BristleLaw {
@@ -101,7 +101,8 @@ ContactTerms<T> contact_terms(const ParamArray<S>& p, const State<T>& w) {
 /// The same expression, associated so that g(v_r) (the exp) is followed by one division and one
 /// subtraction only, and every other division is by a parameter. Why: the stages of a
 /// Runge-Kutta step are a chain in which each f waits for the previous one, so f's latency is the
-/// integrator's cost. This form takes it from 31.5 to 22 ns (bench/README.md, "Latency of f").
+/// integrator's cost. This form takes it from 31.5 to 21 ns (`BM_RhsLatency`; bench/README.md,
+/// "Latency of f and of the controller").
 /// It agrees with (F - k x) / m to rounding (test `Model.VectorFieldMatchesTheContactTerms`).
 template <class S, class T>
 State<T> belt_rhs(const ParamArray<S>& p, const State<T>& w) {
