@@ -542,15 +542,22 @@ class Stepper {
     return true;
   }
 
+  // The dense-output sums of a Rosenbrock step, component i: sum_j D[m][j] u_j[i] for each row m.
+  template <std::size_t M, std::size_t J, std::size_t S>
+  static std::array<double, M> dense_sums(const double (&D)[M][J], const std::array<W, S>& u, int i) {
+    std::array<double, M> dd{};
+    for (std::size_t m = 0; m < M; ++m)
+      for (std::size_t j = 0; j < J; ++j) dd[m] += D[m][j] * u[j][i];
+    return dd;
+  }
+
   // RODAS 4(3); dense output of 3rd order: r2, r3 from Hairer's d2j, d3j.
   bool rodas4(const W& w0, const W& f0, double t0, double h, Trial& tr) {
     std::array<W, ro::stages> u{};
     if (!rosenbrock<RodasTableau>(w0, f0, t0, h, tr, u)) return false;
     DenseStep& d = tr.dense;
     for (int i = 0; i < 3; ++i) {
-      double dd[2] = {0.0, 0.0};
-      for (int mm = 0; mm < 2; ++mm)
-        for (int j = 0; j < 5; ++j) dd[mm] += ro::d[mm][j] * u[j][i];
+      const std::array<double, 2> dd = dense_sums(ro::d, u, i);
       d.r[0][i] = w0[i];
       d.r[1][i] = tr.w1[i] - w0[i];
       d.r[2][i] = dd[0];
@@ -567,9 +574,7 @@ class Stepper {
     if (!rosenbrock<Rodas5pTableau>(w0, f0, t0, h, tr, u)) return false;
     DenseStep& d = tr.dense;
     for (int i = 0; i < 3; ++i) {
-      double dd[3] = {0.0, 0.0, 0.0};
-      for (int mm = 0; mm < 3; ++mm)
-        for (int j = 0; j < 8; ++j) dd[mm] += r5::hd[mm][j] * u[j][i];
+      const std::array<double, 3> dd = dense_sums(r5::hd, u, i);
       d.r[0][i] = w0[i];
       d.r[1][i] = tr.w1[i] - w0[i];
       d.r[2][i] = dd[0];
