@@ -58,11 +58,12 @@ const char* problem_name(int id) {
 }
 
 W run_ours(const Problem& pr, Method m, double rtol, IntegrationStats* stats = nullptr,
-           bool land = true) {
+           bool land = true, bool fused = true) {
   IntegrateOptions o;
   o.method = m;
   o.rtol = rtol;
   o.locate_switching = land;
+  o.fused_stages = fused;
   o.record_switching = false;
   const IntegrationResult r = integrate(pr.p, pr.w0, 0.0, pr.t_end, o);
   if (stats) *stats = r.stats;
@@ -183,13 +184,13 @@ void set_error(benchmark::State& st, int id, const W& w) {
 double rtol_of(std::int64_t k) { return std::pow(10.0, -static_cast<double>(k)); }
 
 // One of our methods on problem id at rtol, with or without landing on v_r = 0.
-void bench_ours(benchmark::State& st, Method m, bool land, int id, double rtol) {
+void bench_ours(benchmark::State& st, Method m, bool land, int id, double rtol, bool fused = true) {
   const Problem pr = problem(id);
   reference(id);
   W w{};
   IntegrationStats s;
   for (auto _ : st) {
-    w = run_ours(pr, m, rtol, &s, land);
+    w = run_ours(pr, m, rtol, &s, land, fused);
     benchmark::DoNotOptimize(w);
   }
   set_error(st, id, w);
@@ -198,7 +199,7 @@ void bench_ours(benchmark::State& st, Method m, bool land, int id, double rtol) 
   st.counters["f_evals"] = static_cast<double>(s.f_evals);
   st.counters["jac"] = static_cast<double>(s.jacobian_evals);
   st.SetLabel(std::string(problem_name(id)) + " " + std::string(method_name(m)) +
-              (land ? "" : " no landing"));
+              (land ? "" : " no landing") + (fused ? "" : " generic stages"));
 }
 
 // Problem range(0) at rtol 10^-range(1).
@@ -243,6 +244,52 @@ void BM_S3GridOurs(benchmark::State& st) {
   bench_ours(st, Method::automatic, true, 0, rtol_of_tenths(st.range(0)));
 }
 void BM_S3GridOdeint(benchmark::State& st) { bench_odeint(st, 0, rtol_of_tenths(st.range(0))); }
+// The S3 grid, robust form: at each grid tolerance, 8 runs at rtol (1 + j / 32), j = 0..7 (a 20%
+// spread). Why: the error in x(100) of either code jumps by up to 30x between neighbouring
+// tolerances (each gives another step pattern on the cycle, and the per-cycle phase errors of 36
+// cycles add up), so one run per tolerance lets luck decide a comparison at 2e-8. The 8 runs
+// sample the step patterns near rtol; the counters are the RMS and the largest err_x of the 8,
+// and the CPU time per run (`s_per_run`). /0/k: ours (auto), /1/k: odeint dopri5, /2/k: ours
+// (auto) with dop853's generic stage chain (the ablation of the fused one).
+void BM_S3Spread(benchmark::State& st) {
+  const bool odeint = st.range(0) == 1;
+  const bool fused = st.range(0) != 2;
+  const double rtol = rtol_of_tenths(st.range(1));
+  const Problem pr = problem(0);
+  const W& ref = reference(0);
+  constexpr int runs = 8;
+  std::array<double, runs> err{};
+  for (auto _ : st) {
+    for (int j = 0; j < runs; ++j) {
+      const double r = rtol * (1.0 + j / 32.0);
+      const W w = odeint ? run_odeint_dopri5(pr, r)
+                         : run_ours(pr, Method::automatic, r, nullptr, true, fused);
+      benchmark::DoNotOptimize(w);
+      err[j] = std::abs(w[0] - ref[0]) / std::abs(ref[0]);
+    }
+  }
+  double sq = 0, mx = 0;
+  for (double e : err) {
+    sq += e * e;
+    mx = std::max(mx, e);
+  }
+  st.counters["err_rms"] = std::sqrt(sq / runs);
+  st.counters["err_max"] = mx;
+  st.counters["s_per_run"] = benchmark::Counter(
+      runs, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.SetLabel(odeint ? "S3 odeint dopri5, 8 tolerances"
+                      : (fused ? "S3 ours auto, 8 tolerances" : "S3 ours auto generic stages, 8 tolerances"));
+}
+BENCHMARK(BM_S3Spread)
+    ->ArgsProduct({{0}, benchmark::CreateDenseRange(50, 74, 2)})
+    ->ArgsProduct({{1}, benchmark::CreateDenseRange(70, 88, 2)})
+    ->ArgsProduct({{2}, benchmark::CreateDenseRange(60, 68, 2)})
+    ->Unit(benchmark::kMillisecond);
+
+// Ablation: ours with dop853's generic stage chain instead of the fused one (belt_rhs_stage_form).
+void BM_S3GridOursGeneric(benchmark::State& st) {
+  bench_ours(st, Method::automatic, true, 0, rtol_of_tenths(st.range(0)), false);
+}
 
 #ifdef STICKSLIP_HAVE_SUNDIALS
 void BM_Cvode(benchmark::State& st) {
@@ -305,6 +352,7 @@ BENCHMARK(BM_Cvode)->Apply(work_precision_args);
 BENCHMARK(BM_Reference)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_S3GridOurs)->DenseRange(50, 80, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_S3GridOdeint)->DenseRange(70, 90, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_S3GridOursGeneric)->DenseRange(50, 80, 2)->Unit(benchmark::kMillisecond);
 
 // Latency of f: a chain of dependent evaluations, each state an Euler step (h = 1e-9 s) from the
 // last, as the stages of a Runge-Kutta step depend on each other. /0: belt_rhs; /1: dy/dt as

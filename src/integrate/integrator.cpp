@@ -176,6 +176,18 @@ inline State<double> d8_stage(const State<double>& w0, double h,
                               const std::array<State<double>, 16>& k) {
   return d8_stage<S>(w0, h, k, std::make_integer_sequence<int, S - 1>{});
 }
+// The same sum without the newest stage: w0 + h sum_{j < S-1} a[S][j] k[j] (the fused stage chain
+// of Stepper::dop853 adds k[S-1] itself).
+template <int S, int... J>
+inline State<double> d8_base(const State<double>& w0, double h,
+                             const std::array<State<double>, 16>& k,
+                             std::integer_sequence<int, J...>) {
+  State<double> acc{0.0, 0.0, 0.0};
+  (d8_add<S, J>(acc, k), ...);
+  State<double> y;
+  for (int i = 0; i < state_dim; ++i) y[i] = w0[i] + h * acc[i];
+  return y;
+}
 // sum_j c[j] k[j][i] over the non-zero c[j] (the error estimator).
 template <const double (&C)[12], int... J>
 inline double d8_dot(const std::array<State<double>, 16>& k, int i, std::integer_sequence<int, J...>) {
@@ -278,6 +290,7 @@ struct Trial {
   std::array<W, 16> k{};       // dop853 stages (kept for the lazy dense output)
   bool dense_pending = false;  // dop853: dense coefficients not yet computed
   W f1{};             // f(w1) (dopri5: FSAL)
+  double f1_smooth_y = 0.0, f1_late = 0.0;  // dop853, fused: f1[1] = f1_smooth_y - f1_late
   double err = 0.0;   // error norm
   double err_sq = 0.0;  // dop853: err^2
   double stiff = 0.0; // dopri5: h * lambda estimate (Hairer)
@@ -290,6 +303,14 @@ struct BeltSystem {
   W rhs(const W& w) const { return belt_rhs(pv, w); }
   Eigen::Matrix3d jacobian(const W& w) const { return state_jacobian(pv, w); }
   double switching(const W& w) const { return get(pv, Param::vb) - w[1]; }
+  // The stage form for dop853's fused chain (belt_rhs_stage_form): f = smooth - late e_y, with the
+  // Stribeck function at u, and u = (v_b - y) / v_s affine in y, so that u at y = base - c late is
+  // scaled_vr(base) + (c / v_s) late.
+  BeltStageForm<double> rhs_stage_form(const W& w, double u) const {
+    return belt_rhs_stage_form(pv, w, u);
+  }
+  double scaled_vr(double y) const { return (get(pv, Param::vb) - y) * inv_vs; }
+  double inv_vs = 1.0 / get(pv, Param::vs);
 };
 
 struct LinearWrap {
@@ -398,20 +419,86 @@ class Stepper {
     tr.dense_pending = false;
   }
 
+  // Systems that offer the stage form of f (BeltSystem) get the fused stage chain.
+  static constexpr bool fused_stages = requires(const Sys& s, const W& w) {
+    s.rhs_stage_form(w, 0.0);
+    s.scaled_vr(0.0);
+  };
+
   // DOP853 step (12 new f evaluations; the dense output costs 3 more and is only computed when
   // asked for: events, observers, uniform output). flatten: f is inlined into the stage chain
-  // (no spills of the stage values around a call; bench/README.md).
-  [[gnu::flatten]] void dop853(const W& w0, const W& k1, double t0, double h, Trial& tr) {
+  // (no spills of the stage values around a call; bench/README.md). k1 = f(w0), given as
+  // k1_smooth_y - k1_late in its y component when the previous step computed it in stage form
+  // (otherwise k1_smooth_y = k1[1], k1_late = 0). fuse: the fused chain, if Sys offers it.
+  [[gnu::flatten]] void dop853(const W& w0, const W& k1, double k1_smooth_y, double k1_late,
+                               double t0, double h, Trial& tr, bool fuse) {
     using namespace d8;
     auto& k = tr.k;
     k[0] = k1;
     W y{};
+    W& w1 = tr.w1;
+    if constexpr (fused_stages) {
+      if (fuse) {
+        // Fused stage chain. Stage s has the argument y = base + c k[s-1] with c = h a[s][s-1],
+        // and k[s-1][1] = smooth_y - late (belt_rhs_stage_form). Here y[1] = (base[1] + c smooth_y)
+        // - c late and the Stribeck argument u = (v_b - y[1]) / v_s is formed as
+        // scaled_vr(base[1] + c smooth_y) + (c / v_s) late: the same numbers to rounding, but only
+        // a multiply and an add stand between the division that ends `late` and the next exp
+        // (in belt_rhs order: a subtraction, a multiply, an add, a subtraction and a multiply).
+        // The stages are one latency chain, so this is ~9% of a step (bench/README.md, "Fused
+        // stage chain"); the generic path below is the same method (test
+        // IntegrateFused.AgreesWithTheGenericStageChainAtFixedSteps).
+        std::array<double, 13> sm{}, lt{};
+        sm[0] = k1_smooth_y;
+        lt[0] = k1_late;
+        auto argument = [&]<int S>(std::integral_constant<int, S>, W& arg) {
+          const W base = d8_base<S>(w0, h, k, std::make_integer_sequence<int, S - 1>{});
+          const double c = h * a[S][S - 1];
+          arg[0] = base[0] + c * k[S - 1][0];
+          arg[2] = base[2] + c * k[S - 1][2];
+          const double b1 = base[1] + c * sm[S - 1];
+          arg[1] = b1 - c * lt[S - 1];
+          return sys_.scaled_vr(b1) + (c * sys_.inv_vs) * lt[S - 1];
+        };
+        auto eval = [&](int s, const W& arg, double u) {
+          ++stats_.f_evals;
+          const BeltStageForm<double> f = sys_.rhs_stage_form(arg, u);
+          sm[s] = f.smooth[1];
+          lt[s] = f.late;
+          k[s] = f.smooth;
+          k[s][1] = f.smooth[1] - f.late;
+        };
+        [&]<int... S>(std::integer_sequence<int, S...>) {
+          ((eval(S + 1, y, argument(std::integral_constant<int, S + 1>{}, y))), ...);
+        }(std::make_integer_sequence<int, 11>{});
+        const double u1 = argument(std::integral_constant<int, 12>{}, w1);
+        dop853_finish(w0, y, t0, h, tr, [&] {
+          eval(12, w1, u1);
+          tr.f1_smooth_y = sm[12];
+          tr.f1_late = lt[12];
+        });
+        return;
+      }
+    }
     [&]<int... S>(std::integer_sequence<int, S...>) {
       ((y = d8_stage<S + 1>(w0, h, k), k[S + 1] = rhs(y)), ...);
     }(std::make_integer_sequence<int, 11>{});
-    // y now holds the argument of stage 11 (c = 1): the stiffness test compares it with w1.
-    W& w1 = tr.w1;
     w1 = d8_stage<12>(w0, h, k);
+    dop853_finish(w0, y, t0, h, tr, [&] {
+      k[12] = rhs(w1);
+      tr.f1_smooth_y = k[12][1];
+      tr.f1_late = 0.0;
+    });
+  }
+
+  // The rest of a DOP853 step once w1 is known: y is the argument of stage 11, eval_f1 sets
+  // k[12] = f(w1).
+  template <class EvalF1>
+  [[gnu::always_inline]] void dop853_finish(const W& w0, const W& y, double t0, double h, Trial& tr,
+                                            EvalF1&& eval_f1) {
+    using namespace d8;
+    auto& k = tr.k;
+    const W& w1 = tr.w1;
     // Error: the embedded 5th-order estimate alone, not Hairer's blend err5^2 / sqrt(err5^2 +
     // 0.01 err3^2) (Solving ODEs I, Eq. II.10.9). Why: on the stick-slip cycle the blend, which is
     // never larger than err5, under-estimates the error: the error in x(100) on S3 stalls at ~2e-9
@@ -431,7 +518,7 @@ class Stepper {
     }
     tr.err_sq = h * h * (err5 * (1.0 / state_dim));
     tr.err = std::sqrt(tr.err_sq);
-    k[12] = rhs(w1);
+    eval_f1();
     tr.f1 = k[12];
     double num = 0, den = 0;
     for (int i = 0; i < 3; ++i) {
@@ -689,6 +776,8 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
   double t = t0;
   W w = w0;
   W f = stepper.rhs(w);
+  // f's y component as smooth - late when dop853 computed it in stage form (Stepper::dop853).
+  double f_smooth_y = f[1], f_late = 0.0;
   double h = o.h_initial > 0 ? o.h_initial
                              : stepper.initial_step(w, f, order_of(method),
                                                     std::min(o.h_max, t_end - t0));
@@ -757,7 +846,7 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
       stepper.dopri5(w, f, t, h, tr);
       ok = finite(tr.w1) && std::isfinite(tr.err);
     } else if (method == Method::dop853) {
-      stepper.dop853(w, f, t, h, tr);
+      stepper.dop853(w, f, f_smooth_y, f_late, t, h, tr, o.fused_stages);
       ok = finite(tr.w1) && std::isfinite(tr.err);
     } else {
       ok = (method == Method::rodas5p ? stepper.rodas5p(w, f, t, h, tr) : stepper.rodas4(w, f, t, h, tr)) &&
@@ -858,6 +947,8 @@ IntegrationResult integrate_impl(const Sys& sys, const W& scales, const State<do
     t = t_new;
     w = w1;
     f = tr.f1;
+    f_smooth_y = method == Method::dop853 ? tr.f1_smooth_y : f[1];
+    f_late = method == Method::dop853 ? tr.f1_late : 0.0;
     res.last_step = h_taken;
 
     // Next step size: PI controller (dopri5: beta = 0.04, Hairer's DOPRI5), plain for rodas4.

@@ -20,7 +20,10 @@
 //           evaluations, computed only when events, observers or output need it), the error of
 //           the embedded 5th-order solution (not Hairer's blend with the 3rd-order one, which
 //           under-estimates on the stick-slip cycle), Hairer's controller with safety factor 0.8,
-//           Hairer's stiffness test (threshold 6.1).
+//           Hairer's stiffness test (threshold 6.1). On the belt oscillator its stages are built
+//           from the stage form of f (belt_rhs_stage_form), which shortens the chain of
+//           dependent operations from one stage to the next (same method, equal to rounding;
+//           IntegrateOptions::fused_stages).
 //   automatic  starts explicit with dop853 and switches to rodas4 (rodas5p when rtol <= 1e-8)
 //           when the stiffness test fires
 //           repeatedly and rodas4's steps then grow well beyond the explicit ones (a trial), and
@@ -116,6 +119,9 @@ struct IntegrateOptions {
   std::int64_t max_steps = 50'000'000;
   bool locate_switching = true;   ///< land on v_r = 0 and record switching events
   bool record_switching = true;   ///< keep switching events in the result (counted anyway)
+  /// dop853 on the belt oscillator: the fused stage chain (belt_rhs_stage_form; the same method,
+  /// results equal to rounding). false: the generic chain (tests and the ablation benchmark).
+  bool fused_stages = true;
   std::vector<Section> sections;  ///< user events
   OutputMode output = OutputMode::none;
   double output_step = 0.0;  ///< [s], for OutputMode::uniform

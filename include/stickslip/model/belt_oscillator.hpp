@@ -30,18 +30,13 @@ inline constexpr int state_dim = 3;
 template <class T>
 using State = std::array<T, state_dim>;
 
-/// The Stribeck function g(v) [N] (MODEL.md).
+/// The Stribeck function of the ratio r = |v / v_s| >= 0: g = F_C + (F_S - F_C) exp(-r^delta) [N].
 template <class S, class T>
-T stribeck(const ParamArray<S>& p, const T& v) {
-  using std::abs;
+T stribeck_of_ratio(const ParamArray<S>& p, const T& ratio) {
   using std::exp;
   using std::log;
   const S& delta = get(p, Param::delta);
-  // |v| (1/vs) rather than |v| / vs: the reciprocal depends on the parameters only, so a
-  // division leaves the chain from v to g (f is a latency chain in the Runge-Kutta stages;
-  // see belt_rhs).
-  const T ratio = abs(v) * (1.0 / get(p, Param::vs));
-  // |v/vs|^delta; delta == 1 (the paper's case) is taken without pow: exact and cheaper.
+  // r^delta; delta == 1 (the paper's case) is taken without pow: exact and cheaper.
   T shape;
   if (delta == 1.0)
     shape = ratio;
@@ -50,6 +45,23 @@ T stribeck(const ParamArray<S>& p, const T& v) {
   else
     shape = exp(delta * log(ratio));
   return get(p, Param::Fc) + (get(p, Param::Fs) - get(p, Param::Fc)) * exp(-shape);
+}
+
+/// The scaled relative velocity u = v_r / v_s = (v_b - y) (1 / v_s), the argument of the Stribeck
+/// function (|u| = |v_r / v_s|).
+template <class S, class T>
+T scaled_relative_velocity(const ParamArray<S>& p, const State<T>& w) {
+  // (1/vs) rather than / vs: the reciprocal depends on the parameters only, so a division
+  // leaves the chain from v to g (f is a latency chain in the Runge-Kutta stages; see belt_rhs).
+  return (get(p, Param::vb) - w[1]) * (1.0 / get(p, Param::vs));
+}
+
+/// The Stribeck function g(v) [N] (MODEL.md).
+template <class S, class T>
+T stribeck(const ParamArray<S>& p, const T& v) {
+  using std::abs;
+  // |v (1/vs)| is |v| (1/vs) bit for bit (rounding is symmetric in the sign).
+  return stribeck_of_ratio(p, abs(v * (1.0 / get(p, Param::vs))));
 }
 
 /// Relative velocity v_r = v_b - y [m/s].
@@ -77,11 +89,19 @@ struct BristleLaw {
   T stribeck;           ///< g(v_r) [N]
 };
 
+/// The bristle law at w with the Stribeck function taken at the scaled relative velocity u, which
+/// the caller has computed (u = scaled_relative_velocity(p, w) up to rounding; see
+/// belt_rhs_stage_form for why a caller computes it).
 template <class S, class T>
-BristleLaw<T> bristle_law(const ParamArray<S>& p, const State<T>& w) {
+BristleLaw<T> bristle_law(const ParamArray<S>& p, const State<T>& w, const T& u) {
   using std::abs;
   const T vr = relative_velocity(p, w);
-  return {vr, get(p, Param::sigma0) * abs(vr) * w[2], stribeck(p, vr)};
+  return {vr, get(p, Param::sigma0) * abs(vr) * w[2], stribeck_of_ratio(p, abs(u))};
+}
+
+template <class S, class T>
+BristleLaw<T> bristle_law(const ParamArray<S>& p, const State<T>& w) {
+  return bristle_law(p, w, scaled_relative_velocity(p, w));
 }
 
 template <class S, class T>
@@ -91,6 +111,36 @@ ContactTerms<T> contact_terms(const ParamArray<S>& p, const State<T>& w) {
   const T force = get(p, Param::sigma0) * w[2] + get(p, Param::sigma1) * zdot +
                   get(p, Param::sigma2) * b.relative_velocity;
   return {b.relative_velocity, zdot, force};
+}
+
+/// The vector field split for a fused Runge-Kutta stage chain: f = smooth - late e_y, where
+/// `late` is the one term of dy/dt that waits for the Stribeck function:
+///   smooth = (y, [sigma0 z + (sigma1 + sigma2) v_r - k x] / m, v_r - load / g),
+///   late   = (sigma1 / m) load / g,
+/// with load = sigma0 |v_r| z and g = g(v_r) taken at the scaled relative velocity u that the
+/// caller passes (u = (v_b - y) / v_s up to rounding).
+template <class T>
+struct BeltStageForm {
+  State<T> smooth;
+  T late;
+};
+
+/// f in stage form at w, with the Stribeck function evaluated at |u|.
+/// Why a caller passes u: in an explicit Runge-Kutta step the next stage's argument has
+/// y_next = base + c dy/dt, and the chain of dependent operations from one exp to the next is
+/// the step's cost. A stepper that forms u_next = (v_b - base - c smooth_y) / v_s + (c / v_s) late
+/// puts only one multiply and one add between the division that ends `late` and the next
+/// exp, instead of a subtraction, a multiply, an add, a subtraction and a multiply
+/// (bench/README.md, "Fused stage chain"). belt_rhs is this function with u from w.
+template <class S, class T>
+BeltStageForm<T> belt_rhs_stage_form(const ParamArray<S>& p, const State<T>& w, const T& u) {
+  const BristleLaw<T> b = bristle_law(p, w, u);
+  const S inv_m = 1.0 / get(p, Param::m);
+  const T smooth = (get(p, Param::sigma0) * w[2] +
+                    (get(p, Param::sigma1) + get(p, Param::sigma2)) * b.relative_velocity -
+                    get(p, Param::k) * w[0]) * inv_m;
+  const T damped_load = (get(p, Param::sigma1) * inv_m) * b.load;
+  return {{w[1], smooth, b.relative_velocity - b.load / b.stribeck}, damped_load / b.stribeck};
 }
 
 /// The vector field f(w) = (dx/dt, dy/dt, dz/dt) (paper Eq. 6).
@@ -106,13 +156,9 @@ ContactTerms<T> contact_terms(const ParamArray<S>& p, const State<T>& w) {
 /// It agrees with (F - k x) / m to rounding (test `Model.VectorFieldMatchesTheContactTerms`).
 template <class S, class T>
 State<T> belt_rhs(const ParamArray<S>& p, const State<T>& w) {
-  const BristleLaw<T> b = bristle_law(p, w);
-  const S inv_m = 1.0 / get(p, Param::m);
-  const T smooth = (get(p, Param::sigma0) * w[2] +
-                    (get(p, Param::sigma1) + get(p, Param::sigma2)) * b.relative_velocity -
-                    get(p, Param::k) * w[0]) * inv_m;
-  const T damped_load = (get(p, Param::sigma1) * inv_m) * b.load;
-  return {w[1], smooth - damped_load / b.stribeck, b.relative_velocity - b.load / b.stribeck};
+  BeltStageForm<T> s = belt_rhs_stage_form(p, w, scaled_relative_velocity(p, w));
+  s.smooth[1] = s.smooth[1] - s.late;
+  return s.smooth;
 }
 
 }  // namespace stickslip
