@@ -14,6 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <chrono>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <map>
@@ -284,6 +285,56 @@ BENCHMARK(BM_S3Spread)
     ->ArgsProduct({{0}, benchmark::CreateDenseRange(50, 74, 2)})
     ->ArgsProduct({{1}, benchmark::CreateDenseRange(70, 88, 2)})
     ->ArgsProduct({{2}, benchmark::CreateDenseRange(60, 68, 2)})
+    ->Unit(benchmark::kMillisecond);
+
+// The ratio itself, paired: ours (auto) at grid point range(0) and odeint at range(1), the 8
+// spread tolerances of BM_S3Spread each, run alternately (ours j, odeint j, ours j+1, ...) and
+// timed one by one (steady clock, single thread). Why: the two codes' times in separate
+// benchmarks are minutes apart, and this shared VM drifts by ~5-20% over minutes (BM_RhsLatency
+// 21.0 ns in one session, 25.5 ns in the next), which is as large as the margin to the target.
+// Counters: ours_s and odeint_s (time per run), ratio = ours_s / odeint_s, and the largest err_x
+// of each code over its 8 runs. range(2) = 0: ours with dop853's generic stage chain (ablation).
+void BM_S3PairedRatio(benchmark::State& st) {
+  const double rtol_ours = rtol_of_tenths(st.range(0)), rtol_odeint = rtol_of_tenths(st.range(1));
+  const bool fused = st.range(2) != 0;
+  const Problem pr = problem(0);
+  const W& ref = reference(0);
+  constexpr int runs = 8;
+  double t_ours = 0, t_odeint = 0, e_ours = 0, e_odeint = 0;
+  using clock = std::chrono::steady_clock;
+  for (auto _ : st) {
+    for (int j = 0; j < runs; ++j) {
+      const double f = 1.0 + j / 32.0;
+      const auto t0 = clock::now();
+      const W a = run_ours(pr, Method::automatic, rtol_ours * f, nullptr, true, fused);
+      const auto t1 = clock::now();
+      const W b = run_odeint_dopri5(pr, rtol_odeint * f);
+      const auto t2 = clock::now();
+      benchmark::DoNotOptimize(a);
+      benchmark::DoNotOptimize(b);
+      t_ours += std::chrono::duration<double>(t1 - t0).count();
+      t_odeint += std::chrono::duration<double>(t2 - t1).count();
+      e_ours = std::max(e_ours, std::abs(a[0] - ref[0]) / std::abs(ref[0]));
+      e_odeint = std::max(e_odeint, std::abs(b[0] - ref[0]) / std::abs(ref[0]));
+    }
+  }
+  const double n = static_cast<double>(st.iterations()) * runs;
+  st.counters["ours_s"] = t_ours / n;
+  st.counters["odeint_s"] = t_odeint / n;
+  st.counters["ratio"] = t_ours / t_odeint;
+  st.counters["err_max_ours"] = e_ours;
+  st.counters["err_max_odeint"] = e_odeint;
+  st.SetLabel(std::string("S3 ours auto") + (fused ? "" : " (generic stages)") +
+              " vs odeint dopri5, 8 tolerances each, alternating");
+}
+// (64, 78): each code's first grid point from which the largest error of the 8 runs stays <= 2e-8
+// (BM_S3Spread); (64, 76): odeint one grid point looser (RMS 2.1e-8, largest 2.5e-8); (64, 80):
+// odeint at rtol 1e-8, the point the issue quotes; (64, 78, 0): the first with the generic chain.
+BENCHMARK(BM_S3PairedRatio)
+    ->Args({64, 78, 1})
+    ->Args({64, 76, 1})
+    ->Args({64, 80, 1})
+    ->Args({64, 78, 0})
     ->Unit(benchmark::kMillisecond);
 
 // Ablation: ours with dop853's generic stage chain instead of the fused one (belt_rhs_stage_form).
