@@ -4,13 +4,13 @@
 // must be 8, which the generic chain's order test (a linear system) cannot see for the fused code.
 #include <gtest/gtest.h>
 
+#include "belt_near_equilibrium.hpp"
 #include "linear_oscillator.hpp"
 
 #include <cmath>
 
 #include "stickslip/integrate/attractor.hpp"
 #include "stickslip/integrate/integrator.hpp"
-#include "stickslip/linear/equilibrium.hpp"
 
 using namespace stickslip;
 using namespace stickslip::testing_linear;
@@ -78,18 +78,11 @@ TEST(IntegrateFused, AdaptiveRunsAgreeToTheTolerance) {
 
 TEST(IntegrateFused, Dop853IsEighthOrderOnTheNonlinearBeltOscillator) {
   // The fused chain's own order: S1 from a state near the sliding equilibrium, v_r > 0 throughout
-  // (smooth), fixed steps h and h/2 against dopri5 (generic stages) at rtol 1e-13 (which agrees
-  // with rodas4 at 1e-13 to 2e-13). h rho = 2 and 1 (rho = 196 1/s at w0): at 0.02 / 0.01 the
+  // (smooth), fixed steps h and h/2 against dopri5 (generic stages) at rtol 1e-13
+  // (belt_near_equilibrium.hpp). h rho = 2 and 1 (rho = 196 1/s at the start): at 0.02 / 0.01 the
   // errors are still pre-asymptotic (7.35); 0.01 / 0.005 gives 7.75 (errors 1.5e-9, 6.9e-12).
-  const Parameters p = Parameters().with(Param::sigma2, 100.0);
-  const State<double> we = equilibrium(p);
-  const State<double> w0{we[0] * 1.02, we[1] + 2e-4, we[2] * 1.01};
-  IntegrateOptions ref;
-  ref.method = Method::dopri5;
-  ref.rtol = 1e-13;
-  const State<double> wr = integrate(p, w0, 0.0, 0.4, ref).w;
-  auto err = [&](double h) { return scaled_distance(p, run(p, w0, 0.4, true, h).w, wr); };
-  const double e1 = err(0.01), e2 = err(0.005);
+  const double e1 = testing_belt::fixed_step_error_near_equilibrium(Method::dop853, 0.01, 0.4);
+  const double e2 = testing_belt::fixed_step_error_near_equilibrium(Method::dop853, 0.005, 0.4);
   EXPECT_GT(e2, 1e-12);  // above the reference's error and rounding
   EXPECT_NEAR(observed_order(e1, e2), 8.0, 0.5);
 }

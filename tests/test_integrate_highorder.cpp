@@ -3,6 +3,7 @@
 // landing on v_r = 0 and the automatic choice at tight tolerances.
 #include <gtest/gtest.h>
 
+#include "belt_near_equilibrium.hpp"
 #include "linear_oscillator.hpp"
 
 #include <cmath>
@@ -152,24 +153,8 @@ TEST(IntegrateHighOrder, Rodas5pIsFifthOrderWithFourthOrderDenseOutput) {
 TEST(IntegrateHighOrder, Rodas5pIsFifthOrderOnTheNonlinearBeltOscillator) {
   // The nonlinear field (the order conditions a linear problem does not see): S1 from a state
   // near the sliding equilibrium, v_r > 0 throughout (smooth), fixed steps h and h/2 against
-  // dopri5 at rtol 1e-13.
-  const Parameters p = Parameters().with(Param::sigma2, 100.0);
-  const State<double> we = equilibrium(p);
-  const State<double> w0{we[0] * 1.02, we[1] + 2e-4, we[2] * 1.01};
-  IntegrateOptions ref;
-  ref.method = Method::dopri5;
-  ref.rtol = 1e-13;
-  const State<double> wr = integrate(p, w0, 0.0, 0.2, ref).w;
-  auto err = [&](double h) {
-    IntegrateOptions o;
-    o.method = Method::rodas5p;
-    o.fixed_step = true;
-    o.h_initial = h;
-    const auto r = integrate(p, w0, 0.0, 0.2, o);
-    const State<double> sc = physical_scales(p);
-    double e = 0;
-    for (int i = 0; i < 3; ++i) e = std::max(e, std::abs(r.w[i] - wr[i]) / sc[i]);
-    return e;
-  };
-  EXPECT_NEAR(observed_order(err(0.01), err(0.005)), 5.0, 0.5);
+  // dopri5 at rtol 1e-13 (belt_near_equilibrium.hpp).
+  EXPECT_NEAR(observed_order(testing_belt::fixed_step_error_near_equilibrium(Method::rodas5p, 0.01, 0.2),
+                             testing_belt::fixed_step_error_near_equilibrium(Method::rodas5p, 0.005, 0.2)),
+              5.0, 0.5);
 }

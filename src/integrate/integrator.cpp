@@ -160,24 +160,8 @@ inline void d8_add(State<double>& acc, const std::array<State<double>, 16>& k) {
   if constexpr (c != 0.0)
     for (int i = 0; i < state_dim; ++i) acc[i] += c * k[J][i];
 }
-template <int S, int... J>
-inline State<double> d8_stage(const State<double>& w0, double h,
-                              const std::array<State<double>, 16>& k,
-                              std::integer_sequence<int, J...>) {
-  State<double> acc{0.0, 0.0, 0.0};
-  (d8_add<S, J>(acc, k), ...);
-  const double h_last = h * d8::a[S][S - 1];
-  State<double> y;
-  for (int i = 0; i < state_dim; ++i) y[i] = (w0[i] + h * acc[i]) + h_last * k[S - 1][i];
-  return y;
-}
-template <int S>
-inline State<double> d8_stage(const State<double>& w0, double h,
-                              const std::array<State<double>, 16>& k) {
-  return d8_stage<S>(w0, h, k, std::make_integer_sequence<int, S - 1>{});
-}
-// The same sum without the newest stage: w0 + h sum_{j < S-1} a[S][j] k[j] (the fused stage chain
-// of Stepper::dop853 adds k[S-1] itself).
+// The sum without the newest stage: w0 + h sum_{j < S-1} a[S][j] k[j] (the fused stage chain of
+// Stepper::dop853 adds k[S-1] itself; d8_stage adds it here).
 template <int S, int... J>
 inline State<double> d8_base(const State<double>& w0, double h,
                              const std::array<State<double>, 16>& k,
@@ -186,6 +170,14 @@ inline State<double> d8_base(const State<double>& w0, double h,
   (d8_add<S, J>(acc, k), ...);
   State<double> y;
   for (int i = 0; i < state_dim; ++i) y[i] = w0[i] + h * acc[i];
+  return y;
+}
+template <int S>
+inline State<double> d8_stage(const State<double>& w0, double h,
+                              const std::array<State<double>, 16>& k) {
+  State<double> y = d8_base<S>(w0, h, k, std::make_integer_sequence<int, S - 1>{});
+  const double h_last = h * d8::a[S][S - 1];
+  for (int i = 0; i < state_dim; ++i) y[i] += h_last * k[S - 1][i];
   return y;
 }
 // sum_j c[j] k[j][i] over the non-zero c[j] (the error estimator).
