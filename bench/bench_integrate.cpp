@@ -173,12 +173,15 @@ const W& reference(int id) {
                             : run_ours(problem(id), Method::rodas4, 1e-12);
 }
 
+// |x(100) - x_ref(100)| / |x_ref(100)|.
+double err_x(const W& w, const W& ref) { return std::abs(w[0] - ref[0]) / std::abs(ref[0]); }
+
 void set_error(benchmark::State& st, int id, const W& w) {
   const W& ref = reference(id);
   const W sc = physical_scales(problem(id).p);
   double e = 0;
   for (int i = 0; i < 3; ++i) e = std::max(e, std::abs(w[i] - ref[i]) / sc[i]);
-  st.counters["err_x"] = std::abs(w[0] - ref[0]) / std::abs(ref[0]);
+  st.counters["err_x"] = err_x(w, ref);
   st.counters["err"] = e;
 }
 
@@ -252,21 +255,24 @@ void BM_S3GridOdeint(benchmark::State& st) { bench_odeint(st, 0, rtol_of_tenths(
 // sample the step patterns near rtol; the counters are the RMS and the largest err_x of the 8,
 // and the CPU time per run (`s_per_run`). /0/k: ours (auto), /1/k: odeint dopri5, /2/k: ours
 // (auto) with dop853's generic stage chain (the ablation of the fused one).
+constexpr int spread_runs = 8;
+double spread_rtol(double rtol, int j) { return rtol * (1.0 + j / 32.0); }
+
 void BM_S3Spread(benchmark::State& st) {
   const bool odeint = st.range(0) == 1;
   const bool fused = st.range(0) != 2;
   const double rtol = rtol_of_tenths(st.range(1));
   const Problem pr = problem(0);
   const W& ref = reference(0);
-  constexpr int runs = 8;
+  constexpr int runs = spread_runs;
   std::array<double, runs> err{};
   for (auto _ : st) {
     for (int j = 0; j < runs; ++j) {
-      const double r = rtol * (1.0 + j / 32.0);
+      const double r = spread_rtol(rtol, j);
       const W w = odeint ? run_odeint_dopri5(pr, r)
                          : run_ours(pr, Method::automatic, r, nullptr, true, fused);
       benchmark::DoNotOptimize(w);
-      err[j] = std::abs(w[0] - ref[0]) / std::abs(ref[0]);
+      err[j] = err_x(w, ref);
     }
   }
   double sq = 0, mx = 0;
@@ -299,23 +305,22 @@ void BM_S3PairedRatio(benchmark::State& st) {
   const bool fused = st.range(2) != 0;
   const Problem pr = problem(0);
   const W& ref = reference(0);
-  constexpr int runs = 8;
+  constexpr int runs = spread_runs;
   double t_ours = 0, t_odeint = 0, e_ours = 0, e_odeint = 0;
   using clock = std::chrono::steady_clock;
   for (auto _ : st) {
     for (int j = 0; j < runs; ++j) {
-      const double f = 1.0 + j / 32.0;
       const auto t0 = clock::now();
-      const W a = run_ours(pr, Method::automatic, rtol_ours * f, nullptr, true, fused);
+      const W a = run_ours(pr, Method::automatic, spread_rtol(rtol_ours, j), nullptr, true, fused);
       const auto t1 = clock::now();
-      const W b = run_odeint_dopri5(pr, rtol_odeint * f);
+      const W b = run_odeint_dopri5(pr, spread_rtol(rtol_odeint, j));
       const auto t2 = clock::now();
       benchmark::DoNotOptimize(a);
       benchmark::DoNotOptimize(b);
       t_ours += std::chrono::duration<double>(t1 - t0).count();
       t_odeint += std::chrono::duration<double>(t2 - t1).count();
-      e_ours = std::max(e_ours, std::abs(a[0] - ref[0]) / std::abs(ref[0]));
-      e_odeint = std::max(e_odeint, std::abs(b[0] - ref[0]) / std::abs(ref[0]));
+      e_ours = std::max(e_ours, err_x(a, ref));
+      e_odeint = std::max(e_odeint, err_x(b, ref));
     }
   }
   const double n = static_cast<double>(st.iterations()) * runs;

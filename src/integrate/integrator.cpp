@@ -296,13 +296,13 @@ struct BeltSystem {
   Eigen::Matrix3d jacobian(const W& w) const { return state_jacobian(pv, w); }
   double switching(const W& w) const { return get(pv, Param::vb) - w[1]; }
   // The stage form for dop853's fused chain (belt_rhs_stage_form): f = smooth - late e_y, with the
-  // Stribeck function at u, and u = (v_b - y) / v_s affine in y, so that u at y = base - c late is
-  // scaled_vr(base) + (c / v_s) late.
+  // Stribeck function at u, and u = (v_b - y) / v_s affine in y (scaled_relative_velocity_at),
+  // so that u at y = base - c late is scaled_vr(base) + c du_dlate late.
   BeltStageForm<double> rhs_stage_form(const W& w, double u) const {
     return belt_rhs_stage_form(pv, w, u);
   }
-  double scaled_vr(double y) const { return (get(pv, Param::vb) - y) * inv_vs; }
-  double inv_vs = 1.0 / get(pv, Param::vs);
+  double scaled_vr(double y) const { return scaled_relative_velocity_at(pv, y); }
+  double du_dlate = 1.0 / get(pv, Param::vs);  // -du/dy
 };
 
 struct LinearWrap {
@@ -437,7 +437,7 @@ class Stepper {
         // scaled_vr(base[1] + c smooth_y) + (c / v_s) late: the same numbers to rounding, but only
         // a multiply and an add stand between the division that ends `late` and the next exp
         // (in belt_rhs order: a subtraction, a multiply, an add, a subtraction and a multiply).
-        // The stages are one latency chain, so this is ~9% of a step (bench/README.md, "Fused
+        // The stages are one latency chain, so this is ~10% of a step (bench/README.md, "Fused
         // stage chain"); the generic path below is the same method (test
         // IntegrateFused.AgreesWithTheGenericStageChainAtFixedSteps).
         std::array<double, 13> sm{}, lt{};
@@ -450,15 +450,14 @@ class Stepper {
           arg[2] = base[2] + c * k[S - 1][2];
           const double b1 = base[1] + c * sm[S - 1];
           arg[1] = b1 - c * lt[S - 1];
-          return sys_.scaled_vr(b1) + (c * sys_.inv_vs) * lt[S - 1];
+          return sys_.scaled_vr(b1) + (c * sys_.du_dlate) * lt[S - 1];
         };
         auto eval = [&](int s, const W& arg, double u) {
           ++stats_.f_evals;
           const BeltStageForm<double> f = sys_.rhs_stage_form(arg, u);
           sm[s] = f.smooth[1];
           lt[s] = f.late;
-          k[s] = f.smooth;
-          k[s][1] = f.smooth[1] - f.late;
+          k[s] = f.value();
         };
         [&]<int... S>(std::integer_sequence<int, S...>) {
           ((eval(S + 1, y, argument(std::integral_constant<int, S + 1>{}, y))), ...);

@@ -47,13 +47,20 @@ T stribeck_of_ratio(const ParamArray<S>& p, const T& ratio) {
   return get(p, Param::Fc) + (get(p, Param::Fs) - get(p, Param::Fc)) * exp(-shape);
 }
 
-/// The scaled relative velocity u = v_r / v_s = (v_b - y) (1 / v_s), the argument of the Stribeck
-/// function (|u| = |v_r / v_s|).
+/// The scaled relative velocity u = v_r / v_s = (v_b - y) (1 / v_s) at velocity y, the argument
+/// of the Stribeck function (|u| = |v_r / v_s|). It is affine in y, du/dy = -1 / v_s (the fused
+/// stage chain of the integrator uses that).
 template <class S, class T>
-T scaled_relative_velocity(const ParamArray<S>& p, const State<T>& w) {
+T scaled_relative_velocity_at(const ParamArray<S>& p, const T& y) {
   // (1/vs) rather than / vs: the reciprocal depends on the parameters only, so a division
   // leaves the chain from v to g (f is a latency chain in the Runge-Kutta stages; see belt_rhs).
-  return (get(p, Param::vb) - w[1]) * (1.0 / get(p, Param::vs));
+  return (get(p, Param::vb) - y) * (1.0 / get(p, Param::vs));
+}
+
+/// u at the state w.
+template <class S, class T>
+T scaled_relative_velocity(const ParamArray<S>& p, const State<T>& w) {
+  return scaled_relative_velocity_at(p, w[1]);
 }
 
 /// The Stribeck function g(v) [N] (MODEL.md).
@@ -123,6 +130,12 @@ template <class T>
 struct BeltStageForm {
   State<T> smooth;
   T late;
+  /// f itself: smooth with late taken off its y component.
+  State<T> value() const {
+    State<T> f = smooth;
+    f[1] = smooth[1] - late;
+    return f;
+  }
 };
 
 /// f in stage form at w, with the Stribeck function evaluated at |u|.
@@ -156,9 +169,7 @@ BeltStageForm<T> belt_rhs_stage_form(const ParamArray<S>& p, const State<T>& w, 
 /// It agrees with (F - k x) / m to rounding (test `Model.VectorFieldMatchesTheContactTerms`).
 template <class S, class T>
 State<T> belt_rhs(const ParamArray<S>& p, const State<T>& w) {
-  BeltStageForm<T> s = belt_rhs_stage_form(p, w, scaled_relative_velocity(p, w));
-  s.smooth[1] = s.smooth[1] - s.late;
-  return s.smooth;
+  return belt_rhs_stage_form(p, w, scaled_relative_velocity(p, w)).value();
 }
 
 }  // namespace stickslip
