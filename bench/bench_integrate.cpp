@@ -86,9 +86,18 @@ W run_ours(const Problem& pr, Method m, double rtol, IntegrationStats* stats = n
   return to_w(r.w);
 }
 
+// The parameters in a fixed-size array, as before the model layer: odeint copies the system
+// object as it goes, and a std::vector member made each copy an allocation (the reference ran 1.7x
+// slower with one; docs/decisions.md).
+using BeltParams = std::array<double, models::Belt<models::LuGre>::num_params>;
+BeltParams fixed_params(const Parameters& p) {
+  BeltParams a;
+  std::copy_n(p.values().begin(), a.size(), a.begin());
+  return a;
+}
 struct OdeintSys {
-  std::vector<double> pv;
-  void operator()(const W& x, W& dxdt, double) const { dxdt = belt_rhs(pv, x); }
+  BeltParams pv;
+  void operator()(const W& x, W& dxdt, double) const { belt_model.rhs(pv.data(), x.data(), dxdt.data()); }
 };
 
 W run_odeint_dopri5(const Problem& pr, double rtol, std::size_t* steps = nullptr) {
@@ -97,7 +106,7 @@ W run_odeint_dopri5(const Problem& pr, double rtol, std::size_t* steps = nullptr
   // no component is less strictly controlled than in ours.
   const double atol = rtol * physical_scales(pr.p)[2];
   auto stepper = odeint::make_controlled<odeint::runge_kutta_dopri5<W>>(atol, rtol);
-  const std::size_t n = odeint::integrate_adaptive(stepper, OdeintSys{pr.p.values()}, x, 0.0,
+  const std::size_t n = odeint::integrate_adaptive(stepper, OdeintSys{fixed_params(pr.p)}, x, 0.0,
                                                    pr.t_end, 1e-6);
   if (steps) *steps = n;
   return x;
@@ -107,7 +116,7 @@ W run_odeint_rkf78(const Problem& pr, double rtol) {
   W x = pr.w0;
   const double atol = rtol * physical_scales(pr.p)[2];
   auto stepper = odeint::make_controlled<odeint::runge_kutta_fehlberg78<W>>(atol, rtol);
-  odeint::integrate_adaptive(stepper, OdeintSys{pr.p.values()}, x, 0.0, pr.t_end, 1e-6);
+  odeint::integrate_adaptive(stepper, OdeintSys{fixed_params(pr.p)}, x, 0.0, pr.t_end, 1e-6);
   return x;
 }
 
@@ -479,7 +488,7 @@ std::vector<double> plain_loop_amplitudes_odeint() {
     const double rtol = 1e-8, atol = rtol * physical_scales(p)[2];
     auto stepper = odeint::make_dense_output(atol, rtol, odeint::runge_kutta_dopri5<W>());
     double lo = 1e300, hi = -1e300;
-    odeint::integrate_adaptive(stepper, OdeintSys{p.values()}, x, 0.0, 200.0, 1e-6,
+    odeint::integrate_adaptive(stepper, OdeintSys{fixed_params(p)}, x, 0.0, 200.0, 1e-6,
                                [&](const W& w, double t) {
                                  if (t >= 150) {
                                    lo = std::min(lo, w[0]);

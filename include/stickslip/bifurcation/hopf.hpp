@@ -132,7 +132,7 @@ double hopf_determinant(const Eigen::MatrixBase<Derived>& c) {
 }
 
 template <class M>
-double hopf_function(const M& model, const double* p, std::size_t which, double mu) {
+[[gnu::flatten]] double hopf_function(const M& model, const double* p, std::size_t which, double mu) {
   return hopf_determinant(model_coefficients_at(model, p, which, mu));
 }
 

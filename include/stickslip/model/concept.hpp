@@ -45,6 +45,7 @@
 #include <cmath>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "stickslip/core/autodiff.hpp"
@@ -140,13 +141,18 @@ StateVec<T, M::dim> evaluate(const M& model, const S* p, const StateVec<T, M::di
 /// df/dw at w (row i, column j: d(dw_i/dt)/dw_j) for any scalar S of parameters and state.
 /// Fixed dimension: one pass with Dual<S, n>; run-time dimension: passes of ad_chunk seeds.
 template <class M, class S>
-StateMat<S, M::dim> state_jacobian(const M& model, const S* p, const S* w) {
+[[gnu::flatten]] StateMat<S, M::dim> state_jacobian(const M& model, const S* p, const S* w) {
   const int n = model.size();
   StateMat<S, M::dim> jac(n, n);
   if constexpr (M::dim != Eigen::Dynamic) {
     using D = Dual<S, M::dim>;
-    std::array<D, M::dim> wd, fd;
-    for (int i = 0; i < n; ++i) wd[i] = seed<S, M::dim>(w[i], i);
+    // The seeds built in one initialiser (not assigned into default-constructed Duals): GCC then
+    // keeps them in registers instead of storing scalars and reloading them as vectors (a
+    // store-forwarding stall per seed; 8% of the Hopf scan, bench/README.md).
+    const std::array<D, M::dim> wd = [&]<std::size_t... I>(std::index_sequence<I...>) {
+      return std::array<D, M::dim>{seed<S, M::dim>(w[I], int(I))...};
+    }(std::make_index_sequence<M::dim>{});
+    std::array<D, M::dim> fd;
     model.rhs(p, wd.data(), fd.data());
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) jac(i, j) = fd[i].der[j];
