@@ -141,7 +141,7 @@ StateVec<T, M::dim> evaluate(const M& model, const S* p, const StateVec<T, M::di
 /// df/dw at w (row i, column j: d(dw_i/dt)/dw_j) for any scalar S of parameters and state.
 /// Fixed dimension: one pass with Dual<S, n>; run-time dimension: passes of ad_chunk seeds.
 template <class M, class S>
-[[gnu::flatten]] StateMat<S, M::dim> state_jacobian(const M& model, const S* p, const S* w) {
+StateMat<S, M::dim> state_jacobian(const M& model, const S* p, const S* w) {
   const int n = model.size();
   StateMat<S, M::dim> jac(n, n);
   if constexpr (M::dim != Eigen::Dynamic) {
