@@ -41,9 +41,13 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 # minute each; one reproduce run, config_table1_reproduce, stays) and "heavy" (the cycle branches'
 # convergence study, tests/test_cycle_convergence.cpp, and the user-model example's build: five
 # minutes here; their code runs here through the other cycle tests and the consumer build).
+# Also without two whole-branch cycle runs (70 s each here: the S2 branch's fold and grazing
+# against the golden values, and the same branch through the CLI); the cycle code runs here in
+# PeriodicBelt.StableStickSlipCyclesMatchSimulation and the chain's cycle branch.
 # -g0: no debug info (16% of the build's time); a report still names the functions, rebuild with
 # -gline-tables-only for line numbers.
-ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy"
+ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy" \
+  -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary)$"
 stage "sanitized tests"
 
 seconds="${STICKSLIP_FUZZ_SECONDS:-60}"
