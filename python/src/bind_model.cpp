@@ -18,6 +18,7 @@
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/model/model_concept.hpp"
 #include "stickslip/model/registry.hpp"
+#include "stickslip/models/file_model.hpp"
 
 namespace stickslip::python {
 
@@ -81,6 +82,16 @@ void setup(py::module_& m) {
            "Model(name='belt', **options), e.g. Model('belt_chain', blocks=5, friction='lugre_vd'). "
            "Options not given take their defaults. Raises InputError (ValueError) for an unknown "
            "model or option or a bad value, with the CLI's message.")
+      .def_static("from_file", [](const std::string& path) { return models::load_model_file(path); },
+                  py::arg("path"),
+                  "The model of a model file (docs/model_files.md), checked like a compiler: a "
+                  "mistake raises InputError (ValueError) with FILE:LINE:COLUMN and what is allowed.")
+      .def_static("from_string",
+                  [](const std::string& text, const std::string& origin) {
+                    return models::model_from_string(text, origin);
+                  },
+                  py::arg("text"), py::arg("origin") = "<string>",
+                  "The model of a model file's text; `origin` names it in messages.")
       .def_property_readonly("name", [](const Model& x) { return x.name(); })
       .def_property_readonly("description", [](const Model& x) { return x.info().description; })
       .def_property_readonly("options", &options_dict,

@@ -14,6 +14,8 @@
 #include <sys/stat.h>
 #include <toml++/toml.h>
 
+#include "stickslip/models/file_model.hpp"
+
 namespace stickslip {
 
 namespace {
@@ -218,17 +220,27 @@ ConfigValues load_config_text(std::string_view text, const std::filesystem::path
             m.options.emplace_back(std::string(okey.str()), text);
           }
         } else if (mk == "file") {
-          throw InputError(fmt::format("config file {}: [model] file: model files are not "
-                                       "supported yet (allowed keys: name, options)",
-                                       where(file, mkey.source())));
+          const auto* str = mnode.as_string();
+          if (!str)
+            throw InputError(fmt::format("config file {}: [model] file must be a string (the path "
+                                         "of a model file, relative to this config file)",
+                                         where(file, mnode.source())));
+          // Relative to the config file's directory, so a config and its model travel together.
+          const std::filesystem::path mf(str->get());
+          m.file = (mf.is_relative() ? file.parent_path() / mf : mf).lexically_normal().string();
         } else {
           throw InputError(fmt::format("config file {}: [model] has no key '{}' (allowed: name, "
-                                       "options)", where(file, mkey.source()), mk));
+                                       "options, file)", where(file, mkey.source()), mk));
         }
       }
-      if (m.name.empty())
+      if (!m.file.empty() && (!m.name.empty() || !m.options.empty()))
+        throw InputError(fmt::format("config file {}: [model] has a file and a name or options "
+                                     "(a model file is the whole model: give file alone)",
+                                     where(file, node.source())));
+      if (m.name.empty() && m.file.empty())
         throw InputError(fmt::format("config file {}: [model] needs a name (e.g. name = "
-                                     "\"belt_chain\")", where(file, node.source())));
+                                     "\"belt_chain\") or a file (file = \"my_model.toml\")",
+                                     where(file, node.source())));
       out.model = m;
       continue;
     }
@@ -327,8 +339,11 @@ Model resolve_model(const std::string& name, const ModelOptions& options, const 
   if (!name.empty()) return make_model(name, options);
   if (cfg && cfg->model) {
     try {
+      // A model file's own messages carry its file:line:column already.
+      if (!cfg->model->file.empty()) return models::load_model_file(cfg->model->file);
       return make_model(cfg->model->name, cfg->model->options);
     } catch (const InputError& e) {
+      if (!cfg->model->file.empty()) throw;
       throw InputError(fmt::format("config file {}:{}: [model]: {}", config.string(),
                                    cfg->model->line, one_line(e.what())));
     }

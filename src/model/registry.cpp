@@ -1,6 +1,7 @@
 #include "stickslip/model/registry.hpp"
 
 #include <charconv>
+#include <filesystem>
 #include <fmt/format.h>
 #include <mutex>
 
@@ -8,6 +9,7 @@
 #include "stickslip/models/belt_chain.hpp"
 #include "stickslip/models/dahl.hpp"
 #include "stickslip/models/elastoplastic.hpp"
+#include "stickslip/models/file_model.hpp"
 #include "stickslip/models/lugre.hpp"
 #include "stickslip/models/lugre_vd.hpp"
 
@@ -118,6 +120,13 @@ void register_model(ModelEntry entry) {
 }
 
 Model make_model(std::string_view name, const ModelOptions& options) {
+  // A model file (docs/model_files.md): its own parameters and states, no options.
+  if (models::names_model_file(name)) {
+    if (!options.empty())
+      throw InputError(fmt::format("model file {} takes no options (got {}=...)", name,
+                                   options.front().first));
+    return models::load_model_file(std::filesystem::path(std::string(name)));
+  }
   const ModelEntry* entry = nullptr;
   std::string names;
   {

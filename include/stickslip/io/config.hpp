@@ -44,6 +44,7 @@ struct ConfigSetting {
 /// The [model] table.
 struct ConfigModel {
   std::string name;
+  std::string file;  ///< a model file (docs/model_files.md), relative paths resolved; else empty
   ModelOptions options;
   int line = 0;
 };

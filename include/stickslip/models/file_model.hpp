@@ -1,0 +1,202 @@
+// file model: an oscillator read at run time from a model file (docs/model_files.md), evaluated
+// by a small interpreter over any scalar type, so that every algorithm (and its automatic
+// differentiation: Jacobians, l1's second and third derivatives, the collocation Jacobian) runs on
+// it as on a built-in model.
+//
+//   [model]            name, description, states = [...], units = [...]
+//   [model.parameters] name = default | {value, unit, min, max, min_open, max_open, description}
+//   [model.definitions] name = "expression"      in order; states, parameters, earlier definitions
+//   [model.equations]  state = "expression"      d(state)/dt, one per state
+//   [model.switching]  name = "expression"       contacts: the integrator lands on their zeros
+//   [model.equilibrium] state = "expression"     Newton's starting guess (parameters only)
+//   [model.initial]    state = "expression"      the default initial state (parameters only)
+//   [model.scales]     state = "expression"      physical scale of each state (tolerances)
+//
+// Expressions (parsed with Boost.Spirit X3, src/models/model_file.cpp): numbers, + - * / ^, unary
+// minus, parentheses, pi, and abs, sign, exp, log, sqrt, pow, sin, cos, tan, tanh, atan, min,
+// max. The arguments of abs and sign and the differences of the arguments of min and max are
+// kinks: switching functions of kind `kink`, found without being declared (one per distinct
+// argument after common subexpressions are merged; an argument that is a declared switching
+// function is that one).
+//
+// The program: every expression becomes one instruction list over numbered slots (parameters,
+// states, constants, then one slot per operation), with common subexpressions merged (each
+// operation with the same operands is computed once). rhs<S, T> runs it in T arithmetic: double
+// for the integrator, Dual<...> for every derivative, the traced scalar of the region map.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stickslip/model/parameters.hpp"
+
+namespace stickslip::models {
+
+/// One instruction: slot `out` = op(a, b). Slots below the first instruction's are inputs.
+enum class FileOp : std::uint8_t {
+  add, sub, mul, div, neg, pow, exp, log, sqrt, sin, cos, tan, tanh, atan, abs, sign, min, max
+};
+struct FileInstr {
+  FileOp op;
+  std::int32_t a = -1, b = -1;
+};
+
+/// One compiled list of expressions: slots [0, np) parameters, [np, np + n) states, then the
+/// constants, then one slot per instruction in order; `outputs` are the slots of the expressions.
+struct FileProgram {
+  int num_params = 0, num_states = 0;
+  std::vector<double> constants;
+  std::vector<FileInstr> code;
+  std::vector<std::int32_t> outputs;
+  int first_temp() const { return num_params + num_states + static_cast<int>(constants.size()); }
+};
+
+/// Everything compiled from a file: the field (outputs: d(state_i)/dt), the switching functions
+/// (declared contacts, then the kinks found), and the parameter-only expressions.
+struct FilePrograms {
+  FileProgram field, switching, switching_scales, guess, initial, scales;
+  std::vector<bool> switching_declared_scale;  ///< per switching function: a scale was given
+  bool has_stick_speed = false;
+  FileProgram stick_speed;
+  int contacts = 0;
+};
+
+namespace file_detail {
+template <class T>
+T select_sign(const T& x) {
+  if (x > 0.0) return T(1.0);
+  if (x < 0.0) return T(-1.0);
+  return T(0.0);
+}
+}  // namespace file_detail
+
+/// Run the program in T arithmetic: params as S, states as T. `out` receives the slots `want`.
+template <class S, class T>
+void run_file_program(const FileProgram& prog, const S* p, const T* w, std::vector<T>& slots) {
+  using std::abs;
+  using std::atan;
+  using std::cos;
+  using std::exp;
+  using std::log;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
+  using std::tanh;
+  const int np = prog.num_params, n = prog.num_states;
+  const std::size_t total = static_cast<std::size_t>(prog.first_temp()) + prog.code.size();
+  if (slots.size() < total) slots.resize(total, T(0.0));
+  for (int i = 0; i < np; ++i) slots[i] = T(p[i]);
+  for (int i = 0; i < n; ++i) slots[np + i] = w ? w[i] : T(0.0);  // null: parameter-only lists
+  const int c0 = np + n;
+  for (std::size_t i = 0; i < prog.constants.size(); ++i) slots[c0 + i] = T(prog.constants[i]);
+  std::size_t o = static_cast<std::size_t>(prog.first_temp());
+  for (const FileInstr& in : prog.code) {
+    const T& a = slots[in.a];
+    T r(0.0);
+    switch (in.op) {
+      case FileOp::add: r = a + slots[in.b]; break;
+      case FileOp::sub: r = a - slots[in.b]; break;
+      case FileOp::mul: r = a * slots[in.b]; break;
+      case FileOp::div: r = a / slots[in.b]; break;
+      case FileOp::neg: r = -a; break;
+      case FileOp::pow: {
+        // a^b: an exponent that is a constant of the file goes to pow(a, double) (exact for
+        // integers); otherwise exp(b log a), with 0^b = 0 (b > 0) so that no log(0) enters.
+        if (in.b >= c0 && in.b < prog.first_temp()) {
+          using std::pow;
+          r = pow(a, prog.constants[static_cast<std::size_t>(in.b - c0)]);
+        } else if (a == 0.0) {
+          r = a * 0.0;
+        } else {
+          r = exp(slots[in.b] * log(a));
+        }
+        break;
+      }
+      case FileOp::exp: r = exp(a); break;
+      case FileOp::log: r = log(a); break;
+      case FileOp::sqrt: r = sqrt(a); break;
+      case FileOp::sin: r = sin(a); break;
+      case FileOp::cos: r = cos(a); break;
+      case FileOp::tan: r = tan(a); break;
+      case FileOp::tanh: r = tanh(a); break;
+      case FileOp::atan: r = atan(a); break;
+      case FileOp::abs: r = abs(a); break;
+      case FileOp::sign: r = file_detail::select_sign(a); break;
+      // min/max: the branch by value; at a tie the first argument (its derivative).
+      case FileOp::min: r = slots[in.b] < a ? slots[in.b] : a; break;
+      case FileOp::max: r = slots[in.b] > a ? slots[in.b] : a; break;
+    }
+    slots[o++] = r;
+  }
+}
+
+/// Evaluate a program's outputs in T arithmetic (parameters S, states T); `slots` is scratch.
+template <class S, class T>
+void eval_file_program(const FileProgram& prog, const S* p, const T* w, T* out,
+                       std::vector<T>& slots) {
+  run_file_program(prog, p, w, slots);
+  for (std::size_t i = 0; i < prog.outputs.size(); ++i) out[i] = slots[prog.outputs[i]];
+}
+
+/// The model (concept.hpp) of a parsed file.
+class FileModel {
+ public:
+  static constexpr int dim = Eigen::Dynamic;
+  static constexpr int num_params = Eigen::Dynamic;
+  static constexpr bool closed_form_equilibrium = false;
+
+  FileModel(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs)
+      : info_(std::move(info)), prog_(std::move(programs)) {}
+
+  int size() const { return prog_->field.num_states; }
+  const ModelInfo& info() const { return *info_; }
+  const std::shared_ptr<const ModelInfo>& info_ptr() const { return info_; }
+  const FilePrograms& programs() const { return *prog_; }
+
+  template <class S, class T>
+  void rhs(const S* p, const T* w, T* f) const {
+    thread_local std::vector<T> slots;  // per scalar type and thread: no allocation per call
+    eval_file_program(prog_->field, p, w, f, slots);
+  }
+  int switching_count() const { return static_cast<int>(prog_->switching.outputs.size()); }
+  int contact_count() const { return prog_->contacts; }
+  template <class S, class T>
+  void switching(const S* p, const T* w, T* g) const {
+    thread_local std::vector<T> slots;
+    eval_file_program(prog_->switching, p, w, g, slots);
+  }
+  void switching_scales(const double* p, double* s) const;
+  void equilibrium_guess(const double* p, double* w) const;
+  template <class S>
+  bool equilibrium(const S*, S*) const {
+    return false;  // never called: closed_form_equilibrium = false (Newton from the guess)
+  }
+  std::string equilibrium_obstacle(const double*) const {
+    return "Newton found no equilibrium from the model file's [model.equilibrium] guess";
+  }
+  void scales(const double* p, double* s) const;
+  void initial_state(const double* p, double* w) const;
+  double stick_speed(const double* p) const;
+
+ private:
+  std::shared_ptr<const ModelInfo> info_;
+  std::shared_ptr<const FilePrograms> prog_;
+};
+
+/// Read, check and compile a model file. Every mistake is one InputError "FILE:LINE:COLUMN: ..."
+/// (docs/model_files.md lists them).
+Model load_model_file(const std::filesystem::path& file);
+/// The same from text; `origin` names it in messages (e.g. "<string>").
+Model model_from_string(std::string_view text, std::string_view origin = "<string>");
+/// The Model of compiled programs (src/models/file_model.cpp instantiates every algorithm).
+Model make_file_model(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs);
+/// True when a --model argument names a file rather than a registered model (ends in .toml).
+bool names_model_file(std::string_view name);
+
+}  // namespace stickslip::models

@@ -1,0 +1,202 @@
+// Model files (models/file_model.hpp, docs/model_files.md).
+//
+// Oracles:
+//   - configs/models/belt_lugre.toml is the paper's model written as a file: every number of the
+//     built-in model `belt` (friction lugre) to 1e-10 relative (the Hopf point of S2 at sigma2 =
+//     86.7572, omega, l1; the S3 simulation's end state and cycle period; the event log);
+//   - configs/models/belt_chain2_lugre.toml is belt_chain with blocks = 2: its Hopf points;
+//   - each mistake of a file: its exact message, file:line:column;
+//   - kinks found from abs, sign, min and max: the switching functions they add, and the
+//     integrator landing on them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "input_error.hpp"
+#include "stickslip/bifurcation/hopf.hpp"
+#include "stickslip/integrate/attractor.hpp"
+#include "stickslip/linear/analysis.hpp"
+#include "stickslip/model/registry.hpp"
+#include "stickslip/models/file_model.hpp"
+
+using namespace stickslip;
+using testing_input::error_of;
+
+namespace {
+
+double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+const std::string models_dir = std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/";
+
+Model paper_file() { return make_model(models_dir + "belt_lugre.toml"); }
+
+// A minimal valid file with one line replaced or appended (for the error classes).
+const std::string base_file = R"([model]
+name = "t"
+states = ["x", "y"]
+
+[model.parameters]
+k = {value = 4.0, min = 0.0}
+c = 0.1
+
+[model.definitions]
+v = "y"
+
+[model.equations]
+x = "v"
+y = "-k*x - c*v"
+)";
+
+std::string error_in(const std::string& text) {
+  return error_of([&] { models::model_from_string(text, "m.toml"); });
+}
+
+}  // namespace
+
+TEST(ModelFile, PaperModelMatchesTheBuiltInHopfPointAndL1) {
+  const Parameters b;
+  const Parameters f = paper_file().defaults();
+  ASSERT_EQ(f.size(), b.size());
+  for (std::size_t i = 0; i < b.size(); ++i) EXPECT_EQ(f[i], b[i]) << b.name(i);
+  const ParamRange r{"sigma2", 0, 200, 2001, Spacing::linear};
+  const HopfScan hb = hopf_points(b, r), hf = hopf_points(f, r);
+  ASSERT_EQ(hb.points.size(), 1u);
+  ASSERT_EQ(hf.points.size(), 1u);
+  // Paper S2: sigma2 = 86.7572 (MODEL.md); ours and the file's to 1e-10.
+  EXPECT_NEAR(hb.points[0].value, 86.7572, 1e-4);
+  EXPECT_LT(rel(hf.points[0].value, hb.points[0].value), 1e-10);
+  EXPECT_LT(rel(hf.points[0].omega, hb.points[0].omega), 1e-10);
+  EXPECT_LT(rel(hf.points[0].first_lyapunov, hb.points[0].first_lyapunov), 1e-10);
+  EXPECT_EQ(hf.points[0].criticality, Criticality::subcritical);
+  // The equilibrium by Newton from the file's guess equals the closed form.
+  const LinearAnalysis ab = analyze(b.with("sigma2", 50.0)), af = analyze(f.with("sigma2", 50.0));
+  for (int i = 0; i < 3; ++i) EXPECT_LT(rel(af.equilibrium[i], ab.equilibrium[i]), 1e-14);
+}
+
+TEST(ModelFile, PaperModelMatchesTheBuiltInSimulationAndEvents) {
+  const Parameters b = Parameters().with("sigma2", 50.0);
+  const Parameters f = paper_file().defaults().with("sigma2", 50.0);
+  IntegrateOptions io;
+  io.rtol = 1e-10;
+  // The end state at t = 100 s (integrate: simulate stops when the attractor is decided).
+  const IntegrationResult ib = integrate(b, paper_initial_state(b), 0, 100, io);
+  const IntegrationResult jf = integrate(f, paper_initial_state(f), 0, 100, io);
+  ASSERT_TRUE(ib.ok());
+  ASSERT_TRUE(jf.ok());
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LT(std::abs(jf.w[i] - ib.w[i]), 1e-10 * physical_scales(b)[i]) << i;
+  // The event log: the same switching events (v_r = 0), at the same times.
+  std::vector<const Event*> eb, ef;
+  for (const auto& e : ib.events)
+    if (e.kind == EventKind::switching) eb.push_back(&e);
+  for (const auto& e : jf.events)
+    if (e.kind == EventKind::switching) ef.push_back(&e);
+  ASSERT_GT(eb.size(), 50u);  // S3 sticks and slips about 36 times in 100 s
+  ASSERT_EQ(ef.size(), eb.size());
+  for (std::size_t k = 0; k < eb.size(); ++k) {
+    EXPECT_EQ(ef[k]->index, eb[k]->index);
+    EXPECT_EQ(ef[k]->direction, eb[k]->direction);
+    EXPECT_NEAR(ef[k]->t, eb[k]->t, 1e-10 * 100) << k;
+  }
+  // The cycle's period and amplitude (simulate's classification).
+  const SimulationResult sb = simulate(b, paper_initial_state(b), 0, 100, io, {});
+  const SimulationResult sf = simulate(f, paper_initial_state(f), 0, 100, io, {});
+  ASSERT_EQ(sb.attractor, AttractorKind::cycle);
+  ASSERT_EQ(sf.attractor, AttractorKind::cycle);
+  EXPECT_LT(rel(sf.cycle.period, sb.cycle.period), 1e-10);
+  EXPECT_LT(rel(sf.cycle.amplitude, sb.cycle.amplitude), 1e-10);
+}
+
+TEST(ModelFile, TwoBlockChainMatchesBeltChain) {
+  const Model c = make_model("belt_chain", {{"blocks", "2"}});
+  const Model f = make_model(models_dir + "belt_chain2_lugre.toml");
+  const ParamRange r{"sigma2", 0, 200, 2001, Spacing::linear};
+  const HopfScan hc = hopf_points(c.defaults(), r), hf = hopf_points(f.defaults(), r);
+  ASSERT_EQ(hc.points.size(), 2u);
+  ASSERT_EQ(hf.points.size(), hc.points.size());
+  for (std::size_t k = 0; k < hc.points.size(); ++k) {
+    EXPECT_LT(rel(hf.points[k].value, hc.points[k].value), 1e-10);
+    EXPECT_LT(rel(hf.points[k].omega, hc.points[k].omega), 1e-10);
+  }
+}
+
+TEST(ModelFile, KinksAreFoundFromAbsSignMinMax) {
+  // Two kinks: abs(x) and the difference of min's arguments; abs(v) = abs(y) adds the declared
+  // contact only once, sign(x) the same kink as abs(x).
+  std::string text = base_file;
+  text.replace(text.find("y = \"-k*x - c*v\""), 16,
+               "y = \"-k*x - c*v - 0.1*abs(x)*sign(x) + 0.01*min(x, 0.5) - 0.2*abs(v)\"");
+  text += "\n[model.switching]\ncontact = \"v\"\n";
+  const Model m = models::model_from_string(text);
+  const auto& sw = m.info().switching;
+  ASSERT_EQ(sw.size(), 3u);
+  EXPECT_EQ(sw[0].name, "contact");
+  EXPECT_EQ(sw[0].kind, SwitchingKind::contact);
+  EXPECT_EQ(sw[1].kind, SwitchingKind::kink);
+  EXPECT_EQ(sw[2].kind, SwitchingKind::kink);
+  // The integrator lands on x = 0 (kink_1): every x crossing of a decaying oscillation.
+  IntegrateOptions io;
+  io.rtol = 1e-10;
+  const Parameters p = m.defaults();
+  Eigen::VectorXd w0(2);
+  w0 << 1.0, 0.0;
+  const IntegrationResult r = integrate(p, w0, 0, 10, io);
+  int on_x = 0;
+  for (const auto& e : r.events)
+    if (e.kind == EventKind::switching && e.index == 1) {
+      ++on_x;
+      EXPECT_LT(std::abs(e.w[0]), 1e-12);
+    }
+  EXPECT_GE(on_x, 5);
+}
+
+TEST(ModelFile, ErrorsNameFileLineColumnAndWhatIsAllowed) {
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string t = base_file;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    return t;
+  };
+  // Syntax error: the column of the offending character (line 13 is `x = "v"`).
+  EXPECT_EQ(error_in(with("x = \"v\"", "x = \"v +* 2\"")),
+            "m.toml:13:9: syntax error in \"v +* 2\": expected term, found '*'");
+  EXPECT_EQ(error_in(with("x = \"v\"", "x = \"(v\"")),
+            "m.toml:13:8: syntax error in \"(v\": expected ')', found the end of the expression");
+  // Unknown name, with the nearest valid one.
+  EXPECT_EQ(error_in(with("x = \"v\"", "x = \"kk*v\"")),
+            "m.toml:13:6: unknown name 'kk' in the equation of x; did you mean 'k'?");
+  EXPECT_EQ(error_in(with("x = \"v\"", "x = \"expp(v)\"")),
+            "m.toml:13:6: unknown function 'expp' in the equation of x; did you mean 'exp'? "
+            "(functions: abs, atan, cos, exp, log, max, min, pow, sign, sin, sqrt, tan, tanh)");
+  // A state without an equation, an equation for no state.
+  EXPECT_EQ(error_in(with("y = \"-k*x - c*v\"\n", "")),
+            "m.toml:12:1: state 'y' has no equation in [model.equations] (every state needs dy/dt)");
+  EXPECT_EQ(error_in(with("y = \"-k*x - c*v\"", "y = \"-k*x\"\nq = \"1\"")),
+            "m.toml:15:1: [model.equations] has an expression for 'q', which is not a state "
+            "(states: x, y)");
+  // A definition used before it is defined; a cycle.
+  EXPECT_EQ(error_in(with("v = \"y\"", "u = \"2*v\"\nv = \"y\"")),
+            "m.toml:10:8: definition 'v' is used before it is defined (line 11); a definition may "
+            "use only the ones above it");
+  EXPECT_EQ(error_in(with("v = \"y\"", "u = \"v\"\nv = \"u + y\"")),
+            "m.toml:10:6: cycle of definitions: u -> v -> u");
+  // A default outside its range.
+  EXPECT_EQ(error_in(with("k = {value = 4.0, min = 0.0}", "k = {value = -4.0, min = 0.0}")),
+            "m.toml:6:1: the default is out of range: parameter k = -4 is out of range (allowed: "
+            "k >= 0)");
+  // A name used twice.
+  EXPECT_EQ(error_in(with("v = \"y\"", "k = \"y\"")),
+            "m.toml:10:1: 'k' is defined twice (first at line 6)");
+  // Not finite at the defaults and the guess.
+  EXPECT_EQ(error_in(with("x = \"v\"", "x = \"v + log(c - 0.1)\"")),
+            "m.toml:13:6: the equation of x = \"v + log(c - 0.1)\" is -inf at the default parameters "
+            "and the equilibrium guess (the value must be finite there)");
+  // Not a model file at all.
+  EXPECT_EQ(error_in("[model]\nname = \"t\"\nstates = [\"x\"]\n[model.equations]\nx = \"1\"\n[other]\n"),
+            "m.toml:6:2: a model file has one table, [model]; 'other' is not allowed");
+  // Through the registry: a missing file.
+  EXPECT_EQ(error_of([] { make_model("/nonexistent/m.toml"); }),
+            "model file /nonexistent/m.toml: cannot be read (does it exist?)");
+}
