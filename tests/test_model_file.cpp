@@ -11,9 +11,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "input_error.hpp"
+#include "subprocess.hpp"
 #include "stickslip/bifurcation/hopf.hpp"
 #include "stickslip/integrate/attractor.hpp"
 #include "stickslip/linear/analysis.hpp"
@@ -199,4 +202,58 @@ TEST(ModelFile, ErrorsNameFileLineColumnAndWhatIsAllowed) {
   // Through the registry: a missing file.
   EXPECT_EQ(error_of([] { make_model("/nonexistent/m.toml"); }),
             "model file /nonexistent/m.toml: cannot be read (does it exist?)");
+}
+
+// The shipped literature models against their closed-form Hopf points (files' comments).
+TEST(ModelFile, LiteratureModelsHaveTheirClosedFormHopfPoints) {
+  // Thomsen & Fidlin (2003): trace 0 where d mu / dv_r = -2 zeta at v_b (the tanh term's slope
+  // mu_s / eps sech^2(v_b / eps) is below 1e-300 there): v_b = v_m sqrt(1 - (4/3) zeta v_m /
+  // (mu_s - mu_m)), omega = 1.
+  const Parameters t = make_model(models_dir + "thomsen_fidlin2003.toml").defaults();
+  const HopfScan ht = hopf_points(t, {"vb", 0.2, 0.5, 301, Spacing::linear});
+  ASSERT_EQ(ht.points.size(), 1u);
+  const double vb = 0.5 * std::sqrt(1 - 4.0 / 3.0 * 0.05 * 0.5 / 0.15);
+  EXPECT_LT(rel(ht.points[0].value, vb), 1e-12);
+  EXPECT_LT(rel(ht.points[0].omega, 1.0), 1e-12);
+  // Leine et al. (1998) with viscous damping c: trace 0 at c = -dF/dy at the equilibrium,
+  // F = (2/pi) atan(eps v) F_s / (1 + delta |v|), v = -v_dr; omega = sqrt(k / m) = 1.
+  const Parameters l = make_model(models_dir + "leine1998_arctan.toml").defaults();
+  const HopfScan hl = hopf_points(l, {"c", 0.0, 3.0, 301, Spacing::linear});
+  ASSERT_EQ(hl.points.size(), 1u);
+  const double v = -0.2, eps = 1e4, d = 3.0, pi = std::acos(-1.0);
+  const double dF = 2 / pi * (eps / (1 + eps * eps * v * v) / (1 + d * std::abs(v)) +
+                              std::atan(eps * v) * (-d * (v < 0 ? -1.0 : 1.0)) /
+                                  ((1 + d * std::abs(v)) * (1 + d * std::abs(v))));
+  EXPECT_LT(rel(hl.points[0].value, -dF), 1e-12);
+  EXPECT_LT(rel(hl.points[0].omega, 1.0), 1e-12);
+}
+
+// The CLI: --model FILE.toml runs the file; a bad file is exit status 2, one line naming
+// file:line:column, nothing written; a config's [model] file is relative to the config.
+TEST(ModelFile, CliRunsAFileAndRejectsABadOne) {
+  using stickslip::testing_process::run_process;
+  const auto good = run_process({STICKSLIP_CLI, "hopf", "--model", models_dir + "belt_lugre.toml",
+                                 "--param", "sigma2", "--from", "0", "--to", "200", "--json"});
+  ASSERT_EQ(good.status, 0) << good.err;
+  EXPECT_NE(good.out.find("86.7572258123"), std::string::npos);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stickslip_model_file_cli";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "bad.toml") << "[model]\nname = \"b\"\nstates = [\"x\"]\n"
+                                       "[model.equations]\nx = \"-k*x\"\n";
+    std::ofstream(dir / "run.toml") << "[model]\nfile = \"bad.toml\"\n";
+  }
+  const auto bad = run_process({STICKSLIP_CLI, "hopf", "--model", (dir / "bad.toml").string(),
+                                "--param", "x", "--from", "0", "--to", "1",
+                                "--out", (dir / "out").string()});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err, "stickslip: error: " + (dir / "bad.toml").string() +
+                         ":5:7: unknown name 'k' in the equation of x (names: x, pi)\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  const auto via_config = run_process({STICKSLIP_CLI, "analyze", "--config", (dir / "run.toml").string()});
+  EXPECT_EQ(via_config.status, 2);
+  EXPECT_NE(via_config.err.find((dir / "bad.toml").string() + ":5:7: unknown name 'k'"), std::string::npos)
+      << via_config.err;
+  std::filesystem::remove_all(dir);
 }
