@@ -1,6 +1,11 @@
 # The library: one source per public header (include/stickslip/<concept>/<name>.hpp).
 file(GLOB_RECURSE STICKSLIP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(stickslip ${STICKSLIP_SOURCES})
+if(STICKSLIP_QUICK_MODEL_TUS)
+  file(GLOB STICKSLIP_DYNAMIC_MODEL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/models/chain_*.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/models/file_model.cpp)
+  set_source_files_properties(${STICKSLIP_DYNAMIC_MODEL_SOURCES} PROPERTIES COMPILE_OPTIONS -O0)
+endif()
 add_library(stickslip::stickslip ALIAS stickslip)
 target_include_directories(stickslip PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

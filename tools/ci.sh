@@ -12,7 +12,7 @@
 #      time, seeded from configs/ and docs/ and the kept regressions. A crash fails CI and leaves
 #      its input in build-asan/fuzz_crashes/: add it to fuzz/regressions/<harness>/.
 # Times are printed per stage; budget: < 30 min on 2 cores (README, "Run every test").
-# Environment: STICKSLIP_FUZZ_SECONDS (default 60 per harness).
+# Environment: STICKSLIP_FUZZ_SECONDS (default 45 per harness).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -32,6 +32,7 @@ cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g0" \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
   -DSTICKSLIP_BUILD_BENCH=OFF -DSTICKSLIP_BUILD_PYTHON=OFF -DSTICKSLIP_FUZZ=ON \
+  -DSTICKSLIP_QUICK_MODEL_TUS=ON -DSTICKSLIP_HEAVY_TESTS=OFF \
   -DSTICKSLIP_PYTHON=/usr/bin/python3 >&2
 cmake --build "$asan" -j "$(nproc)" >&2
 stage "sanitized build"
@@ -41,16 +42,17 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 # minute each; one reproduce run, config_table1_reproduce, stays) and "heavy" (the cycle branches'
 # convergence study, tests/test_cycle_convergence.cpp, and the user-model example's build: five
 # minutes here; their code runs here through the other cycle tests and the consumer build).
-# Also without two whole-branch cycle runs (70 s each here: the S2 branch's fold and grazing
-# against the golden values, and the same branch through the CLI); the cycle code runs here in
-# PeriodicBelt.StableStickSlipCyclesMatchSimulation and the chain's cycle branch.
+# Also without three whole-branch runs (70 s each here: the S2 branch's fold and grazing against
+# the golden values, the same branch through the CLI, and the one-block chain's charts, curves and
+# cycles against the belt's); the cycle code runs here in
+# PeriodicBelt.StableStickSlipCyclesMatchSimulation, the chain's code in the other BeltChain tests.
 # -g0: no debug info (16% of the build's time); a report still names the functions, rebuild with
 # -gline-tables-only for line numbers.
 ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy" \
-  -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary)$"
+  -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles)$"
 stage "sanitized tests"
 
-seconds="${STICKSLIP_FUZZ_SECONDS:-60}"
+seconds="${STICKSLIP_FUZZ_SECONDS:-45}"
 /usr/bin/python3 fuzz/make_seeds.py "$here" "$asan/fuzz_seeds" >&2
 for h in config cli; do
   corpus="$asan/fuzz_corpus/$h"  # grows across runs; the seeds and regressions are read each time

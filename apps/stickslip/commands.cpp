@@ -26,7 +26,8 @@ std::string echo(const std::string& text) {
 void add_common_options(CLI::App& sub, CommonOptions& o) {
   o.app = &sub;
   sub.add_option("--model", o.model,
-                 "Model by name (default belt, the paper's; `stickslip models` lists them)");
+                 "Model by name (default belt, the paper's; `stickslip models` lists them), or a "
+                 "model file FILE.toml (docs/model_files.md)");
   sub.add_option("--model-option", o.model_options,
                  "Model option KEY=VALUE, e.g. friction=lugre_vd or blocks=5 (repeatable)")
       ->take_all();
