@@ -11,6 +11,9 @@ foreach(src ${STICKSLIP_TEST_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE stickslip::stickslip GTest::gtest_main fmt::fmt)
   target_compile_options(${name} PRIVATE ${STICKSLIP_WARNINGS})
+  if(STICKSLIP_QUICK_CALLERS)
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
   target_compile_definitions(${name} PRIVATE
     STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STICKSLIP_CLI="$<TARGET_FILE:stickslip_cli>"

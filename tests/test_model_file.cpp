@@ -17,6 +17,7 @@
 
 #include "input_error.hpp"
 #include "subprocess.hpp"
+#include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/bifurcation/hopf.hpp"
 #include "stickslip/integrate/attractor.hpp"
 #include "stickslip/linear/analysis.hpp"
@@ -256,4 +257,24 @@ TEST(ModelFile, CliRunsAFileAndRejectsABadOne) {
   EXPECT_NE(via_config.err.find((dir / "bad.toml").string() + ":5:7: unknown name 'k'"), std::string::npos)
       << via_config.err;
   std::filesystem::remove_all(dir);
+}
+
+// The S2 branch's fold of cycles after the canard explosion (near sigma2 = 86.905; AUTO-07p
+// 86.90504, docs/periodic.md): the file's branch takes the built-in's steps (the same
+// continuation scales), so the fold agrees to the Newton tolerance.
+TEST(ModelFile, PaperModelMatchesTheBuiltInFoldOfCycles) {
+  CycleOptions opt;
+  opt.ntst = 100;
+  opt.param_end = 86.5;  // past the fold, on the way back
+  const CycleRun rb = cycles(Parameters(), "sigma2", 86.76, opt);
+  const CycleRun rf = cycles(paper_file().defaults(), "sigma2", 86.76, opt);
+  auto fold_of = [](const CycleRun& r) {
+    for (const auto& sp : r.branch.special)
+      if (sp.type == CycleEvent::fold) return sp.point.param;
+    return std::nan("");
+  };
+  EXPECT_NEAR(fold_of(rb), 86.905, 1e-3);
+  EXPECT_LT(rel(fold_of(rf), fold_of(rb)), 1e-10);
+  EXPECT_EQ(rf.branch.points.size(), rb.branch.points.size());
+  EXPECT_LT(rel(rf.branch.points.back().period, rb.branch.points.back().period), 1e-10);
 }

@@ -32,7 +32,7 @@ cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g0" \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
   -DSTICKSLIP_BUILD_BENCH=OFF -DSTICKSLIP_BUILD_PYTHON=OFF -DSTICKSLIP_FUZZ=ON \
-  -DSTICKSLIP_QUICK_MODEL_TUS=ON -DSTICKSLIP_HEAVY_TESTS=OFF \
+  -DSTICKSLIP_QUICK_MODEL_TUS=ON -DSTICKSLIP_QUICK_CALLERS=ON -DSTICKSLIP_HEAVY_TESTS=OFF \
   -DSTICKSLIP_PYTHON=/usr/bin/python3 >&2
 cmake --build "$asan" -j "$(nproc)" >&2
 stage "sanitized build"

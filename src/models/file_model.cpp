@@ -10,8 +10,12 @@
 namespace stickslip::models {
 
 namespace {
-std::vector<double> tail(const FileProgram& prog, const double* p) {
-  std::vector<double> slots, out(prog.outputs.size());
+// The parameter-only lists run at every equilibrium solve (each sample of a scan): scratch per
+// thread, no allocation per call.
+const std::vector<double>& tail(const FileProgram& prog, const double* p) {
+  thread_local std::vector<double> slots;
+  thread_local std::vector<double> out;
+  out.resize(prog.outputs.size());
   eval_file_program(prog, p, static_cast<const double*>(nullptr), out.data(), slots);
   return out;
 }
@@ -22,7 +26,7 @@ std::vector<double> tail(const FileProgram& prog, const double* p) {
 // function's scale its size at the guess and the initial state, else 1; the stick speed the
 // scale of the first contact.
 void FileModel::initial_state(const double* p, double* w) const {
-  const std::vector<double> v = tail(prog_->initial, p);
+  const std::vector<double>& v = tail(prog_->initial, p);
   for (std::size_t i = 0; i < v.size(); ++i) w[i] = std::isnan(v[i]) ? 0.0 : v[i];
 }
 
@@ -44,6 +48,13 @@ void FileModel::scales(const double* p, double* s) const {
     if (std::isnan(v)) v = std::max(std::abs(g[static_cast<std::size_t>(i)]), std::abs(w0[static_cast<std::size_t>(i)]));
     s[i] = std::isfinite(v) && v > 0 ? std::abs(v) : 1.0;
   }
+}
+
+void FileModel::continuation_scales(const double* p, double* s) const {
+  const std::vector<double> given = tail(prog_->continuation_scales, p);
+  scales(p, s);
+  for (std::size_t i = 0; i < given.size(); ++i)
+    if (std::isfinite(given[i]) && given[i] != 0) s[i] = std::abs(given[i]);
 }
 
 void FileModel::switching_scales(const double* p, double* s) const {

@@ -286,7 +286,7 @@ struct FileContents {
   std::vector<ParameterInfo> params;
   std::vector<Origin> param_origin;
   std::vector<Definition> defs;
-  std::vector<std::optional<Expression>> equations, guess, initial, scales;
+  std::vector<std::optional<Expression>> equations, guess, initial, scales, continuation_scales;
   std::vector<Switch> switches;
   std::optional<Expression> stick_speed;
   std::map<std::string, Symbol> symbols;
@@ -442,7 +442,8 @@ FileContents read_file(std::string_view text, const std::string& file) {
   if (!model) fail({file, 1, 1}, "a model file needs a [model] table (docs/model_files.md)");
   static const std::set<std::string> keys = {"name", "description", "states", "units",
                                              "parameters", "definitions", "equations", "switching",
-                                             "equilibrium", "initial", "scales", "stick_speed"};
+                                             "equilibrium", "initial", "scales",
+                                             "continuation_scales", "stick_speed"};
   for (const auto& [k, n] : *model)
     if (!keys.count(std::string(k.str()))) {
       std::vector<std::string> valid(keys.begin(), keys.end());
@@ -509,6 +510,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
   per_state(fc, *model, "equilibrium", fc.guess, false);
   per_state(fc, *model, "initial", fc.initial, false);
   per_state(fc, *model, "scales", fc.scales, false);
+  per_state(fc, *model, "continuation_scales", fc.continuation_scales, false);
   if (const toml::node* n = model->get("switching")) {
     const toml::table* t = n->as_table();
     if (!t) fail(origin_of(file, *n), "[model] switching must be a table ([model.switching])");
@@ -795,7 +797,7 @@ Model build(std::string_view text, const std::string& file) {
     parse(s.expr);
     if (s.scale) parse(*s.scale);
   }
-  for (auto* v : {&fc.guess, &fc.initial, &fc.scales})
+  for (auto* v : {&fc.guess, &fc.initial, &fc.scales, &fc.continuation_scales})
     for (auto& e : *v)
       if (e) parse(*e);
   if (fc.stick_speed) parse(*fc.stick_speed);
@@ -810,9 +812,10 @@ Model build(std::string_view text, const std::string& file) {
     ck.check(s.expr, s.expr.root, -1, false, "switching " + s.name);
     if (s.scale) ck.check(*s.scale, s.scale->root, -1, true, "the scale of switching " + s.name);
   }
-  const char* tables[] = {"[model.equilibrium]", "[model.initial]", "[model.scales]"};
+  const char* tables[] = {"[model.equilibrium]", "[model.initial]", "[model.scales]",
+                          "[model.continuation_scales]"};
   int ti = 0;
-  for (auto* v : {&fc.guess, &fc.initial, &fc.scales}) {
+  for (auto* v : {&fc.guess, &fc.initial, &fc.scales, &fc.continuation_scales}) {
     for (std::size_t i = 0; i < v->size(); ++i)
       if ((*v)[i]) ck.check(*(*v)[i], (*v)[i]->root, -1, true, std::string(tables[ti]) + " " + fc.states[i]);
     ++ti;
@@ -863,6 +866,7 @@ Model build(std::string_view text, const std::string& file) {
   progs->guess = tail(fc.guess);
   progs->initial = tail(fc.initial);
   progs->scales = tail(fc.scales);
+  progs->continuation_scales = tail(fc.continuation_scales);
   {
     Compiler c(fc);
     for (const auto& s : fc.switches)

@@ -11,6 +11,7 @@
 //   [model.equilibrium] state = "expression"     Newton's starting guess (parameters only)
 //   [model.initial]    state = "expression"      the default initial state (parameters only)
 //   [model.scales]     state = "expression"      physical scale of each state (tolerances)
+//   [model.continuation_scales] state = "..."    scale of each collocation unknown
 //
 // Expressions (parsed with Boost.Spirit X3, src/models/model_file.cpp): numbers, + - * / ^, unary
 // minus, parentheses, pi, and abs, sign, exp, log, sqrt, pow, sin, cos, tan, tanh, atan, min,
@@ -60,7 +61,7 @@ struct FileProgram {
 /// Everything compiled from a file: the field (outputs: d(state_i)/dt), the switching functions
 /// (declared contacts, then the kinks found), and the parameter-only expressions.
 struct FilePrograms {
-  FileProgram field, switching, switching_scales, guess, initial, scales;
+  FileProgram field, switching, switching_scales, guess, initial, scales, continuation_scales;
   std::vector<bool> switching_declared_scale;  ///< per switching function: a scale was given
   bool has_stick_speed = false;
   FileProgram stick_speed;
@@ -181,6 +182,8 @@ class FileModel {
     return "Newton found no equilibrium from the model file's [model.equilibrium] guess";
   }
   void scales(const double* p, double* s) const;
+  /// The scales of the collocation unknowns: the file's [model.continuation_scales], else scales.
+  void continuation_scales(const double* p, double* s) const;
   void initial_state(const double* p, double* w) const;
   double stick_speed(const double* p) const;
 
