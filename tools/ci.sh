@@ -42,14 +42,15 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 # minute each; one reproduce run, config_table1_reproduce, stays) and "heavy" (the cycle branches'
 # convergence study, tests/test_cycle_convergence.cpp, and the user-model example's build: five
 # minutes here; their code runs here through the other cycle tests and the consumer build).
-# Also without three whole-branch runs (70 s each here: the S2 branch's fold and grazing against
-# the golden values, the same branch through the CLI, and the one-block chain's charts, curves and
-# cycles against the belt's); the cycle code runs here in
+# Also without four whole-branch runs (70-85 s each here: the S2 branch's fold and grazing against
+# the golden values, the same branch through the CLI, the one-block chain's charts, curves and
+# cycles against the belt's, the paper's model file's fold against the built-in's); the cycle code
+# runs here in
 # PeriodicBelt.StableStickSlipCyclesMatchSimulation, the chain's code in the other BeltChain tests.
 # -g0: no debug info (16% of the build's time); a report still names the functions, rebuild with
 # -gline-tables-only for line numbers.
 ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy" \
-  -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles)$"
+  -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles|ModelFile\.PaperModelMatchesTheBuiltInFoldOfCycles)$"
 stage "sanitized tests"
 
 seconds="${STICKSLIP_FUZZ_SECONDS:-45}"

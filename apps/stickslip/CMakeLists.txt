@@ -10,9 +10,6 @@ target_link_libraries(stickslip_cli_commands PUBLIC stickslip::stickslip CLI11::
                       Threads::Threads)
 target_include_directories(stickslip_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(stickslip_cli_commands PRIVATE ${STICKSLIP_WARNINGS})
-if(STICKSLIP_QUICK_CALLERS)
-  target_compile_options(stickslip_cli_commands PRIVATE -O0)  # the sanitized CI build (tools/ci.sh)
-endif()
 target_compile_definitions(stickslip_cli_commands PRIVATE
   STICKSLIP_PYTHON="${STICKSLIP_PYTHON}"
   STICKSLIP_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")

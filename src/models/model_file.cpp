@@ -912,8 +912,13 @@ Model build(std::string_view text, const std::string& file) {
   auto info = std::make_shared<ModelInfo>();
   info->name = fc.name;
   info->description = fc.description.empty() ? "a model from the file " + file : fc.description;
-  info->options = {{"file", file}};
-  info->option_info = {{"file", "the model file", file, {}}};
+  // The file and a hash of its text go into every output's metadata (the model's options), so a
+  // result names the exact equations it came from. FNV-1a, 64 bits: an identity, not a signature.
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char ch : text) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  info->options = {{"file", file}, {"text_fnv1a64", fmt::format("{:016x}", h)}};
+  info->option_info = {{"file", "the model file", file, {}},
+                       {"text_fnv1a64", "FNV-1a hash of the file's text (64 bits, hex)", "", {}}};
   for (std::size_t i = 0; i < fc.states.size(); ++i) {
     StateInfo s{fc.states[i], fc.units.empty() ? "" : fc.units[i], -1};
     // d(state)/dt = another state: that one is its rate (extremes are located at its zeros).
