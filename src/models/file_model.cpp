@@ -9,15 +9,19 @@
 
 namespace stickslip::models {
 
-namespace {
 // The parameter-only lists run at every equilibrium solve (each sample of a scan): scratch per
 // thread, no allocation per call.
-const std::vector<double>& tail(const FileProgram& prog, const double* p) {
+const std::vector<double>& eval_file_program_at(const FileProgram& prog, const double* p, const double* w) {
   thread_local std::vector<double> slots;
   thread_local std::vector<double> out;
   out.resize(prog.outputs.size());
-  eval_file_program(prog, p, static_cast<const double*>(nullptr), out.data(), slots);
+  eval_file_program(prog, p, w, out.data(), slots);
   return out;
+}
+
+namespace {
+const std::vector<double>& tail(const FileProgram& prog, const double* p) {
+  return eval_file_program_at(prog, p);
 }
 }  // namespace
 

@@ -780,11 +780,8 @@ struct Compiler {
   }
 };
 
-/// Evaluate a program at doubles.
 std::vector<double> run(const FileProgram& prog, const double* p, const double* w) {
-  std::vector<double> slots, out(prog.outputs.size());
-  eval_file_program(prog, p, w, out.data(), slots);
-  return out;
+  return eval_file_program_at(prog, p, w);  // a copy: the checks hold two results at once
 }
 
 Model build(std::string_view text, const std::string& file) {

@@ -145,6 +145,11 @@ void eval_file_program(const FileProgram& prog, const S* p, const T* w, T* out,
   for (std::size_t i = 0; i < prog.outputs.size(); ++i) out[i] = slots[prog.outputs[i]];
 }
 
+/// A program's outputs in double at parameters p and state w (null: a parameter-only list), with
+/// per-thread scratch (no allocation per call once warm). The reference is valid until the next call.
+const std::vector<double>& eval_file_program_at(const FileProgram& prog, const double* p,
+                                                const double* w = nullptr);
+
 /// The model (concept.hpp) of a parsed file.
 class FileModel {
  public:
