@@ -25,6 +25,13 @@ option(STICKSLIP_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; tools/ci.s
 option(STICKSLIP_QUICK_MODEL_TUS "Compile src/models/chain_*.cpp and file_model.cpp at -O0" OFF)
 option(STICKSLIP_QUICK_CALLERS "Compile the tests at -O0 (their run time is in the library)" OFF)
 option(STICKSLIP_HEAVY_TESTS "Build the tests labelled heavy (tests/test_cycle_convergence.cpp)" ON)
+# The compiled backend's tests compile model files at run time (20-40 s each): the sanitized CI
+# run neither builds nor runs them (label "compiled").
+# Open MPI (Debian's openmpi-bin, libopenmpi-dev): `mpirun -n K stickslip basin|map` splits the
+# work over processes (apps/stickslip/distributed.cpp). Without it the commands use threads and
+# refuse to run as several processes.
+option(STICKSLIP_MPI "Distribute basin and map over MPI processes (Open MPI)" ON)
+option(STICKSLIP_COMPILED_TESTS "Build tests/test_model_compiled.cpp (label compiled)" ON)
 
 # Every script and test uses Debian's interpreter: it is the one that has python3-numpy,
 # python3-matplotlib and python3-pytest. The python3 first on PATH may be another one.

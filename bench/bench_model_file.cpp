@@ -22,12 +22,20 @@ using namespace stickslip;
 
 const std::string paper_file = std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/belt_lugre.toml";
 
+// 0: built-in, 1: the file's interpreter, 2: the file compiled (models/compiled_model.hpp; the
+// first run compiles it into the cache, outside the timed loops).
 Parameters model_parameters(int which) {
   if (which == 0) return Parameters();
-  static const Model m = models::load_model_file(paper_file);
-  return m.defaults();
+  if (which == 1) {
+    static const Model m = models::load_model_file(paper_file);
+    return m.defaults();
+  }
+  static const Model c = models::load_model_file(paper_file, models::FileBackend::compiled);
+  return c.defaults();
 }
-const char* label(int which) { return which == 0 ? "built-in belt" : "model file"; }
+const char* label(int which) {
+  return which == 0 ? "built-in belt" : which == 1 ? "model file, interpreter" : "model file, compiled";
+}
 
 void BM_FileSimulateS3(benchmark::State& st) {
   const Parameters p = model_parameters(int(st.range(0))).with("sigma2", 50.0);
@@ -42,7 +50,7 @@ void BM_FileSimulateS3(benchmark::State& st) {
   }
   st.SetLabel(label(int(st.range(0))));
 }
-BENCHMARK(BM_FileSimulateS3)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FileSimulateS3)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_FileHopfScan(benchmark::State& st) {
   const Parameters p = model_parameters(int(st.range(0)));
@@ -54,7 +62,7 @@ void BM_FileHopfScan(benchmark::State& st) {
   }
   st.SetLabel(label(int(st.range(0))));
 }
-BENCHMARK(BM_FileHopfScan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FileHopfScan)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_FileFirstLyapunov(benchmark::State& st) {
   const Parameters p = model_parameters(int(st.range(0))).with("sigma2", 86.75722581230696);
@@ -64,7 +72,7 @@ void BM_FileFirstLyapunov(benchmark::State& st) {
   }
   st.SetLabel(label(int(st.range(0))));
 }
-BENCHMARK(BM_FileFirstLyapunov)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FileFirstLyapunov)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_FileCyclesTo50(benchmark::State& st) {
   const Parameters p = model_parameters(int(st.range(0)));
@@ -79,7 +87,7 @@ void BM_FileCyclesTo50(benchmark::State& st) {
   }
   st.SetLabel(label(int(st.range(0))));
 }
-BENCHMARK(BM_FileCyclesTo50)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_FileCyclesTo50)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_FileLoad(benchmark::State& st) {
   for (auto _ : st) {
@@ -88,6 +96,17 @@ void BM_FileLoad(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_FileLoad)->Unit(benchmark::kMillisecond);
+
+// Loading the compiled model when it is in the cache: read, parse, check, generate the source,
+// find it in the cache, dlopen (the first load, which compiles, is not timed).
+void BM_FileLoadCompiledCached(benchmark::State& st) {
+  (void)model_parameters(2);
+  for (auto _ : st) {
+    const Model m = models::load_model_file(paper_file, models::FileBackend::compiled);
+    benchmark::DoNotOptimize(&m);
+  }
+}
+BENCHMARK(BM_FileLoadCompiledCached)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

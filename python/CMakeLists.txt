@@ -57,10 +57,14 @@ if(STICKSLIP_BUILD_TESTS)
              COMMAND ${STICKSLIP_PYTHON} -m pytest -q -p no:cacheprovider ${t}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set(env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1"
-            "STICKSLIP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+            "STICKSLIP_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+            "STICKSLIP_CACHE_DIR=${PROJECT_BINARY_DIR}/model-cache")
     if(TARGET stickslip_cli)
       list(APPEND env "STICKSLIP_CLI=$<TARGET_FILE:stickslip_cli>")
     endif()
     set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
+    if(name STREQUAL "test_model_file")  # compiles a model file (tests/CMakeLists.txt, "compiled")
+      set_tests_properties(python_${name} PROPERTIES RESOURCE_LOCK model_cache LABELS compiled)
+    endif()
   endforeach()
 endif()

@@ -18,6 +18,38 @@ target_link_libraries(stickslip
   PRIVATE tomlplusplus::tomlplusplus)
 target_compile_options(stickslip PRIVATE ${STICKSLIP_WARNINGS})
 set_target_properties(stickslip PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The compiled backend of model files (src/models/compiled_model.cpp) compiles generated C++ at
+# run time with this build's compiler, flags, include folders and definitions; the shared object
+# it loads binds to the library in the process, so every executable that links stickslip exports
+# its symbols (-rdynamic; a Python module is promoted to the global scope at load instead).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _stickslip_bt)
+set(STICKSLIP_JIT_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_stickslip_bt}}")
+set(_stickslip_jit_inc ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
+set(_stickslip_jit_def "")
+foreach(_dep Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json fmt::fmt)
+  get_target_property(_inc ${_dep} INTERFACE_INCLUDE_DIRECTORIES)
+  if(_inc)
+    list(APPEND _stickslip_jit_inc ${_inc})
+  endif()
+  get_target_property(_def ${_dep} INTERFACE_COMPILE_DEFINITIONS)
+  if(_def)
+    list(APPEND _stickslip_jit_def ${_def})
+  endif()
+endforeach()
+# Generator expressions (nlohmann_json's options) are not for a command line; the compiler's own
+# folders (/usr/include) must not become -I (they would break libstdc++'s #include_next).
+list(FILTER _stickslip_jit_def EXCLUDE REGEX "\\$<")
+list(REMOVE_DUPLICATES _stickslip_jit_inc)
+list(REMOVE_ITEM _stickslip_jit_inc ${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES})
+set(STICKSLIP_JIT_CXX "${CMAKE_CXX_COMPILER}")
+set(STICKSLIP_JIT_INCLUDES "${_stickslip_jit_inc}")
+set(STICKSLIP_JIT_DEFINES "${_stickslip_jit_def}")
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/models/compiled_model_config.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/compiled_model_config.hpp @ONLY)
+target_include_directories(stickslip PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(stickslip PRIVATE ${CMAKE_DL_LIBS})
+target_link_options(stickslip INTERFACE
+  $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-rdynamic>)
 configure_file(${PROJECT_SOURCE_DIR}/include/stickslip/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/stickslip/version.hpp @ONLY)
 # Installed and exported as stickslip::stickslip (the package rules are in the top CMakeLists.txt).

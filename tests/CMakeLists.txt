@@ -8,6 +8,9 @@ foreach(src ${STICKSLIP_TEST_SOURCES})
   if(NOT STICKSLIP_HEAVY_TESTS AND name STREQUAL "test_cycle_convergence")
     continue()
   endif()
+  if(NOT STICKSLIP_COMPILED_TESTS AND name STREQUAL "test_model_compiled")
+    continue()
+  endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE stickslip::stickslip GTest::gtest_main fmt::fmt)
   target_compile_options(${name} PRIVATE ${STICKSLIP_WARNINGS})
@@ -27,8 +30,14 @@ foreach(src ${STICKSLIP_TEST_SOURCES})
     set(labels LABELS reproduce)
   elseif(name STREQUAL "test_cycle_convergence")
     set(labels LABELS heavy)
+  elseif(name STREQUAL "test_model_compiled")
+    # Label "compiled": each test compiles a model file's C++ (about 20 s; the sanitized run
+    # skips them, tools/ci.sh); the lock keeps two from compiling the same model at once.
+    set(labels LABELS compiled RESOURCE_LOCK model_cache)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${labels})
+  # Compiled model files go to the build's own cache, not the user's (models/compiled_model.hpp).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${labels}
+                       ENVIRONMENT "STICKSLIP_CACHE_DIR=${PROJECT_BINARY_DIR}/model-cache")
 endforeach()
 # Extra CMake for tests that need more (CLI answer files, Python, the installed package).
 file(GLOB STICKSLIP_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)

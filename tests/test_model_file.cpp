@@ -200,6 +200,17 @@ TEST(ModelFile, ErrorsNameFileLineColumnAndWhatIsAllowed) {
   // Not a model file at all.
   EXPECT_EQ(error_in("[model]\nname = \"t\"\nstates = [\"x\"]\n[model.equations]\nx = \"1\"\n[other]\n"),
             "m.toml:6:2: a model file has one table, [model]; 'other' is not allowed");
+  // exact_equilibrium: every state needs an expression, and they must be an equilibrium (the
+  // base file's origin is one: x = y = 0; x = 1 is not, dy/dt = -k = -4 there, scale 1).
+  const std::string exact = with("states = [\"x\", \"y\"]\n", "states = [\"x\", \"y\"]\nexact_equilibrium = true\n");
+  EXPECT_EQ(error_in(exact + "\n[model.equilibrium]\nx = \"0\"\n"),
+            "m.toml:4:21: exact_equilibrium = true needs an expression for every state in "
+            "[model.equilibrium]; y has none");
+  EXPECT_EQ(error_in(exact + "\n[model.equilibrium]\nx = \"1\"\ny = \"0\"\n"),
+            "m.toml:4:21: exact_equilibrium = true, but [model.equilibrium] is not an equilibrium "
+            "at the default parameters: dy/dt = -4 there (allowed: |dy/dt| / scale below 1e-8, the "
+            "scale 1)");
+  EXPECT_EQ(error_in(exact + "\n[model.equilibrium]\nx = \"0\"\ny = \"0\"\n"), "");
   // Through the registry: a missing file.
   EXPECT_EQ(error_of([] { make_model("/nonexistent/m.toml"); }),
             "model file /nonexistent/m.toml: cannot be read (does it exist?)");

@@ -82,16 +82,22 @@ void setup(py::module_& m) {
            "Model(name='belt', **options), e.g. Model('belt_chain', blocks=5, friction='lugre_vd'). "
            "Options not given take their defaults. Raises InputError (ValueError) for an unknown "
            "model or option or a bad value, with the CLI's message.")
-      .def_static("from_file", [](const std::string& path) { return models::load_model_file(path); },
-                  py::arg("path"),
-                  "The model of a model file (docs/model_files.md), checked like a compiler: a "
-                  "mistake raises InputError (ValueError) with FILE:LINE:COLUMN and what is allowed.")
-      .def_static("from_string",
-                  [](const std::string& text, const std::string& origin) {
-                    return models::model_from_string(text, origin);
+      .def_static("from_file",
+                  [](const std::string& path, const std::string& backend) {
+                    return models::load_model_file(path, models::parse_file_backend(backend));
                   },
-                  py::arg("text"), py::arg("origin") = "<string>",
-                  "The model of a model file's text; `origin` names it in messages.")
+                  py::arg("path"), py::arg("backend") = "interpreter",
+                  "The model of a model file (docs/model_files.md), checked like a compiler: a "
+                  "mistake raises InputError (ValueError) with FILE:LINE:COLUMN and what is allowed. "
+                  "backend='compiled' compiles the file's C++ once (about 20 s; cached by its hash "
+                  "in $STICKSLIP_CACHE_DIR or ~/.cache/stickslip) for the speed of a built-in model.")
+      .def_static("from_string",
+                  [](const std::string& text, const std::string& origin, const std::string& backend) {
+                    return models::model_from_string(text, origin, models::parse_file_backend(backend));
+                  },
+                  py::arg("text"), py::arg("origin") = "<string>", py::arg("backend") = "interpreter",
+                  "The model of a model file's text; `origin` names it in messages; `backend` as "
+                  "for from_file.")
       .def_property_readonly("name", [](const Model& x) { return x.name(); })
       .def_property_readonly("description", [](const Model& x) { return x.info().description; })
       .def_property_readonly("options", &options_dict,

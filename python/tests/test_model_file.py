@@ -36,3 +36,16 @@ def test_errors_are_input_errors_with_file_line_column():
     with pytest.raises(ss.InputError) as e:
         ss.Model.from_string(text, "mine.toml")
     assert str(e.value) == "mine.toml:5:7: unknown name 'kk' in the equation of x (names: x, pi)"
+
+
+def test_compiled_backend_gives_the_interpreters_hopf_point():
+    # The compiled backend (models/compiled_model.hpp): the same Hopf point as the built-in model
+    # to 1e-10, and the backend in the model's options (every output's metadata).
+    m = ss.Model.from_file(PAPER, backend="compiled")
+    built_in = ss.hopf_points(ss.Parameters(), "sigma2", 0, 200, n=2001).points[0]
+    ours = ss.hopf_points(ss.Parameters(model=m), "sigma2", 0, 200, n=2001).points[0]
+    assert ours.value == pytest.approx(built_in.value, rel=1e-10)
+    assert ours.first_lyapunov == pytest.approx(built_in.first_lyapunov, rel=1e-10)
+    assert dict(m.options)["backend"] == "compiled"
+    with pytest.raises(ss.InputError, match=r"backend = 'jit' \(allowed: interpreter, compiled\)"):
+        ss.Model.from_file(PAPER, backend="jit")

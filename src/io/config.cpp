@@ -137,8 +137,9 @@ std::string read_config_text(const std::filesystem::path& file) {
 
 const std::vector<std::string>& config_command_tables() {
   // Tables a command may read; anything else is a typo worth an error.
-  static const std::vector<std::string> names = {"analyze", "hopf",     "hopf-curve", "chart",    "eigen",
-                                                 "simulate", "sweep", "cycles",     "reproduce"};
+  static const std::vector<std::string> names = {"analyze",  "hopf",  "hopf-curve", "chart", "eigen",
+                                                 "simulate", "sweep", "basin",      "map",   "cycles",
+                                                 "reproduce"};
   return names;
 }
 
@@ -228,15 +229,27 @@ ConfigValues load_config_text(std::string_view text, const std::filesystem::path
           // Relative to the config file's directory, so a config and its model travel together.
           const std::filesystem::path mf(str->get());
           m.file = (mf.is_relative() ? file.parent_path() / mf : mf).lexically_normal().string();
+        } else if (mk == "backend") {
+          const auto* str = mnode.as_string();
+          try {
+            if (!str) throw InputError("[model] backend must be a string (allowed: interpreter, compiled)");
+            m.backend = models::parse_file_backend(str->get());
+          } catch (const InputError& e) {
+            throw InputError(fmt::format("config file {}: {}", where(file, mnode.source()), e.what()));
+          }
+          m.has_backend = true;
         } else {
           throw InputError(fmt::format("config file {}: [model] has no key '{}' (allowed: name, "
-                                       "options, file)", where(file, mkey.source()), mk));
+                                       "options, file, backend)", where(file, mkey.source()), mk));
         }
       }
       if (!m.file.empty() && (!m.name.empty() || !m.options.empty()))
         throw InputError(fmt::format("config file {}: [model] has a file and a name or options "
                                      "(a model file is the whole model: give file alone)",
                                      where(file, node.source())));
+      if (m.has_backend && m.file.empty())
+        throw InputError(fmt::format("config file {}: [model] backend is for a model file (give "
+                                     "file = \"...\" too)", where(file, node.source())));
       if (m.name.empty() && m.file.empty())
         throw InputError(fmt::format("config file {}: [model] needs a name (e.g. name = "
                                      "\"belt_chain\") or a file (file = \"my_model.toml\")",
@@ -340,7 +353,7 @@ Model resolve_model(const std::string& name, const ModelOptions& options, const 
   if (cfg && cfg->model) {
     try {
       // A model file's own messages carry its file:line:column already.
-      if (!cfg->model->file.empty()) return models::load_model_file(cfg->model->file);
+      if (!cfg->model->file.empty()) return models::load_model_file(cfg->model->file, cfg->model->backend);
       return make_model(cfg->model->name, cfg->model->options);
     } catch (const InputError& e) {
       if (!cfg->model->file.empty()) throw;

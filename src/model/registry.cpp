@@ -120,12 +120,15 @@ void register_model(ModelEntry entry) {
 }
 
 Model make_model(std::string_view name, const ModelOptions& options) {
-  // A model file (docs/model_files.md): its own parameters and states, no options.
+  // A model file (docs/model_files.md): its own parameters and states; one option, the backend.
   if (models::names_model_file(name)) {
-    if (!options.empty())
-      throw InputError(fmt::format("model file {} takes no options (got {}=...)", name,
-                                   options.front().first));
-    return models::load_model_file(std::filesystem::path(std::string(name)));
+    models::FileBackend backend = models::FileBackend::interpreter;
+    for (const auto& [k, v] : options) {
+      if (k != "backend")
+        throw InputError(fmt::format("model file {} has no option '{}' (its options: backend)", name, k));
+      backend = models::parse_file_backend(v);
+    }
+    return models::load_model_file(std::filesystem::path(std::string(name)), backend);
   }
   const ModelEntry* entry = nullptr;
   std::string names;

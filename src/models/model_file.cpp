@@ -28,6 +28,7 @@
 #include <unordered_map>
 
 #include "stickslip/core/error.hpp"
+#include "stickslip/models/compiled_model.hpp"
 
 namespace stickslip::models {
 
@@ -289,6 +290,7 @@ struct FileContents {
   std::vector<std::optional<Expression>> equations, guess, initial, scales, continuation_scales;
   std::vector<Switch> switches;
   std::optional<Expression> stick_speed;
+  std::optional<Origin> exact_equilibrium;  ///< where `exact_equilibrium = true` is written
   std::map<std::string, Symbol> symbols;
   Arena arena;
 };
@@ -443,7 +445,8 @@ FileContents read_file(std::string_view text, const std::string& file) {
   static const std::set<std::string> keys = {"name", "description", "states", "units",
                                              "parameters", "definitions", "equations", "switching",
                                              "equilibrium", "initial", "scales",
-                                             "continuation_scales", "stick_speed"};
+                                             "continuation_scales", "stick_speed",
+                                             "exact_equilibrium"};
   for (const auto& [k, n] : *model)
     if (!keys.count(std::string(k.str()))) {
       std::vector<std::string> valid(keys.begin(), keys.end());
@@ -550,6 +553,18 @@ FileContents read_file(std::string_view text, const std::string& file) {
     }
   }
   if (const toml::node* n = model->get("stick_speed")) fc.stick_speed = string_expression(fc, *n, "[model] stick_speed");
+  if (const toml::node* n = model->get("exact_equilibrium")) {
+    const auto* b = n->as_boolean();
+    if (!b) fail(origin_of(file, *n), "[model] exact_equilibrium must be true or false");
+    if (b->get()) {
+      fc.exact_equilibrium = origin_of(file, *n);
+      for (std::size_t i = 0; i < fc.states.size(); ++i)
+        if (!fc.guess[i])
+          fail(*fc.exact_equilibrium, fmt::format("exact_equilibrium = true needs an expression for "
+                                                  "every state in [model.equilibrium]; {} has none",
+                                                  fc.states[i]));
+    }
+  }
   return fc;
 }
 
@@ -784,7 +799,8 @@ std::vector<double> run(const FileProgram& prog, const double* p, const double* 
   return eval_file_program_at(prog, p, w);  // a copy: the checks hold two results at once
 }
 
-Model build(std::string_view text, const std::string& file) {
+Model build(std::string_view text, const std::string& file, FileBackend backend,
+            CompileReport* report) {
   FileContents fc = read_file(text, file);
   // Parse every expression (syntax errors first, in file order).
   auto parse = [&](Expression& e) { parse_expression(e, fc.arena); };
@@ -906,16 +922,33 @@ Model build(std::string_view text, const std::string& file) {
     finite_at_guess(*fc.equations[i], "the equation of " + fc.states[i]);
   for (const auto& s : fc.switches) finite_at_guess(s.expr, "switching " + s.name);
 
+  // exact_equilibrium: the guess must be an equilibrium at the defaults, by Newton's acceptance
+  // test (model/concept.hpp: max |f_i| / scale_i below 1e-8).
+  if (fc.exact_equilibrium) {
+    progs->exact_equilibrium = true;
+    const std::vector<double> f = run(progs->field, p.data(), w.data());
+    const std::vector<double> sc = run(progs->scales, p.data(), nullptr);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      double s = std::isfinite(sc[i]) && sc[i] != 0 ? std::abs(sc[i]) : std::max(std::abs(w[i]), 1.0);
+      if (!(std::abs(f[i]) / s < 1e-8))
+        fail(*fc.exact_equilibrium,
+             fmt::format("exact_equilibrium = true, but [model.equilibrium] is not an equilibrium "
+                         "at the default parameters: d{}/dt = {} there (allowed: |d{}/dt| / scale "
+                         "below 1e-8, the scale {})", fc.states[i], f[i], fc.states[i], s));
+    }
+  }
+
   auto info = std::make_shared<ModelInfo>();
   info->name = fc.name;
   info->description = fc.description.empty() ? "a model from the file " + file : fc.description;
   // The file and a hash of its text go into every output's metadata (the model's options), so a
   // result names the exact equations it came from. FNV-1a, 64 bits: an identity, not a signature.
-  std::uint64_t h = 1469598103934665603ull;
-  for (const char ch : text) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
-  info->options = {{"file", file}, {"text_fnv1a64", fmt::format("{:016x}", h)}};
+  const std::uint64_t h = fnv1a64(text);
+  info->options = {{"file", file}, {"text_fnv1a64", fmt::format("{:016x}", h)},
+                   {"backend", to_string(backend)}};
   info->option_info = {{"file", "the model file", file, {}},
-                       {"text_fnv1a64", "FNV-1a hash of the file's text (64 bits, hex)", "", {}}};
+                       {"text_fnv1a64", "FNV-1a hash of the file's text (64 bits, hex)", "", {}},
+                       {"backend", "how the file is evaluated", "interpreter", {"interpreter", "compiled"}}};
   for (std::size_t i = 0; i < fc.states.size(); ++i) {
     StateInfo s{fc.states[i], fc.units.empty() ? "" : fc.units[i], -1};
     // d(state)/dt = another state: that one is its rate (extremes are located at its zeros).
@@ -928,6 +961,8 @@ Model build(std::string_view text, const std::string& file) {
   }
   info->parameters = std::make_shared<const ParameterSet>(fc.params);
   info->switching = sw_info;
+  if (backend == FileBackend::compiled)
+    return compile_file_model(std::move(info), std::move(progs), report);
   return make_file_model(std::move(info), std::move(progs));
 }
 
@@ -937,17 +972,18 @@ bool names_model_file(std::string_view name) {
   return name.size() > 5 && name.substr(name.size() - 5) == ".toml";
 }
 
-Model model_from_string(std::string_view text, std::string_view origin) {
-  return build(text, std::string(origin));
+Model model_from_string(std::string_view text, std::string_view origin, FileBackend backend,
+                        CompileReport* report) {
+  return build(text, std::string(origin), backend, report);
 }
 
-Model load_model_file(const std::filesystem::path& file) {
+Model load_model_file(const std::filesystem::path& file, FileBackend backend, CompileReport* report) {
   std::ifstream in(file, std::ios::binary);
   if (!in)
     throw InputError(fmt::format("model file {}: cannot be read (does it exist?)", file.string()));
   std::ostringstream ss;
   ss << in.rdbuf();
-  return build(ss.str(), file.string());
+  return build(ss.str(), file.string(), backend, report);
 }
 
 }  // namespace stickslip::models

@@ -25,6 +25,7 @@
 
 #include "stickslip/model/parameters.hpp"
 #include "stickslip/model/registry.hpp"
+#include "stickslip/models/file_model.hpp"
 
 namespace stickslip {
 
@@ -45,6 +46,8 @@ struct ConfigSetting {
 struct ConfigModel {
   std::string name;
   std::string file;  ///< a model file (docs/model_files.md), relative paths resolved; else empty
+  models::FileBackend backend = models::FileBackend::interpreter;  ///< [model] backend (with file)
+  bool has_backend = false;
   ModelOptions options;
   int line = 0;
 };

@@ -31,6 +31,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -66,7 +67,15 @@ struct FilePrograms {
   bool has_stick_speed = false;
   FileProgram stick_speed;
   int contacts = 0;
+  /// [model] exact_equilibrium = true: `guess` is the equilibrium in closed form (checked at load).
+  bool exact_equilibrium = false;
 };
+
+/// FNV-1a, 64 bits: an identity of a text (the file's, a generated source's), not a signature.
+inline std::uint64_t fnv1a64(std::string_view text, std::uint64_t h = 1469598103934665603ull) {
+  for (const char ch : text) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  return h;
+}
 
 namespace file_detail {
 template <class T>
@@ -74,6 +83,24 @@ T select_sign(const T& x) {
   if (x > 0.0) return T(1.0);
   if (x < 0.0) return T(-1.0);
   return T(0.0);
+}
+/// a^b with an exponent b that is not a constant of the file, as R: 0^b = 0 (no log(0)); an
+/// exponent that carries no derivative (plain double) through pow(a, b), a^1 = a exactly (as the
+/// built-in Stribeck curve takes |u|^1); one that does through exp(b log a), so that d/db enters.
+/// (The compiled backend, models/compiled_model.hpp; the interpreter holds every slot as T and
+/// takes exp(b log a).)
+template <class R, class A, class B>
+R pow_by(const A& a, const B& b) {
+  if (a == 0.0) return R(a * 0.0);
+  if constexpr (std::is_same_v<B, double>) {
+    if (b == 1.0) return R(a);
+    using std::pow;
+    return R(pow(a, b));
+  } else {
+    using std::exp;
+    using std::log;
+    return R(exp(b * log(a)));
+  }
 }
 }  // namespace file_detail
 
@@ -197,11 +224,24 @@ class FileModel {
   std::shared_ptr<const FilePrograms> prog_;
 };
 
+struct CompileReport;  // models/compiled_model.hpp
+
+/// How a model file is evaluated (models/compiled_model.hpp): the interpreter, or generated C++
+/// compiled at run time and cached.
+enum class FileBackend { interpreter, compiled };
+const char* to_string(FileBackend b);
+/// @throws InputError naming the valid values.
+FileBackend parse_file_backend(std::string_view text);
+
 /// Read, check and compile a model file. Every mistake is one InputError "FILE:LINE:COLUMN: ..."
 /// (docs/model_files.md lists them).
-Model load_model_file(const std::filesystem::path& file);
+/// `report` (compiled backend, may be null): what the cache and the compiler did.
+Model load_model_file(const std::filesystem::path& file, FileBackend backend = FileBackend::interpreter,
+                      CompileReport* report = nullptr);
 /// The same from text; `origin` names it in messages (e.g. "<string>").
-Model model_from_string(std::string_view text, std::string_view origin = "<string>");
+Model model_from_string(std::string_view text, std::string_view origin = "<string>",
+                        FileBackend backend = FileBackend::interpreter,
+                        CompileReport* report = nullptr);
 /// The Model of compiled programs (src/models/file_model.cpp instantiates every algorithm).
 Model make_file_model(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs);
 /// True when a --model argument names a file rather than a registered model (ends in .toml).
