@@ -12,7 +12,7 @@
 #      time, seeded from configs/ and docs/ and the kept regressions. A crash fails CI and leaves
 #      its input in build-asan/fuzz_crashes/: add it to fuzz/regressions/<harness>/.
 # Times are printed per stage; budget: < 30 min on 2 cores (README, "Run every test").
-# Environment: STICKSLIP_FUZZ_SECONDS (default 45 per harness).
+# Environment: STICKSLIP_FUZZ_SECONDS (default 30 per harness; the corpus grows across runs).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -28,11 +28,15 @@ ctest --test-dir build --output-on-failure -j2
 stage "normal tests"
 
 asan="$here/build-asan"
+# Without MPI (-DSTICKSLIP_MPI=OFF): LeakSanitizer reports Open MPI's own allocations at exit, and a
+# build without MPI checks that basin refuses to run as several processes (tests/basin_cli.sh);
+# the MPI runs are in the normal build's tests (mpirun -n 1, 2, 3, kill and resume).
 cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g0" \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
   -DSTICKSLIP_BUILD_BENCH=OFF -DSTICKSLIP_BUILD_PYTHON=OFF -DSTICKSLIP_FUZZ=ON \
   -DSTICKSLIP_QUICK_MODEL_TUS=ON -DSTICKSLIP_QUICK_CALLERS=ON -DSTICKSLIP_HEAVY_TESTS=OFF \
+  -DSTICKSLIP_COMPILED_TESTS=OFF -DSTICKSLIP_MPI=OFF \
   -DSTICKSLIP_PYTHON=/usr/bin/python3 >&2
 cmake --build "$asan" -j "$(nproc)" >&2
 stage "sanitized build"
@@ -47,13 +51,15 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 # cycles against the belt's, the paper's model file's fold against the built-in's); the cycle code
 # runs here in
 # PeriodicBelt.StableStickSlipCyclesMatchSimulation, the chain's code in the other BeltChain tests.
+# Label "compiled": the compiled backend of model files compiles C++ at run time (20-40 s each,
+# minutes with the sanitizers); its generator and loader run in the normal build's tests.
 # -g0: no debug info (16% of the build's time); a report still names the functions, rebuild with
 # -gline-tables-only for line numbers.
-ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy" \
+ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy|compiled" \
   -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles|ModelFile\.PaperModelMatchesTheBuiltInFoldOfCycles)$"
 stage "sanitized tests"
 
-seconds="${STICKSLIP_FUZZ_SECONDS:-45}"
+seconds="${STICKSLIP_FUZZ_SECONDS:-30}"
 /usr/bin/python3 fuzz/make_seeds.py "$here" "$asan/fuzz_seeds" >&2
 for h in config cli; do
   corpus="$asan/fuzz_corpus/$h"  # grows across runs; the seeds and regressions are read each time

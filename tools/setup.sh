@@ -19,6 +19,7 @@ packages=(
   python3 python3-numpy python3-matplotlib python3-pytest pybind11-dev python3-pybind11
   python3-scipy          # the independent oracle of the user-model example (examples/cpp/user_model)
   python3-dev            # Python.h for the compiled module stickslip._core (pybind11-dev does not pull it in)
+  openmpi-bin libopenmpi-dev  # mpirun and MPI for `stickslip basin|map` on many processes
   # tools/ci.sh: the sanitized build and the fuzzers (clang's AddressSanitizer, UBSan and libFuzzer
   # runtimes are in libclang-rt-14-dev; llvm gives llvm-symbolizer for readable reports; unshare
   # for the full-disk test is in util-linux)

@@ -9,6 +9,22 @@ add_library(stickslip_cli_commands OBJECT ${STICKSLIP_CLI_SOURCES})
 target_link_libraries(stickslip_cli_commands PUBLIC stickslip::stickslip CLI11::CLI11 fmt::fmt
                       Threads::Threads)
 target_include_directories(stickslip_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# MPI (its C API, through CMake's CXX component; top-level option STICKSLIP_MPI): only
+# distributed.cpp calls it.
+if(STICKSLIP_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    target_link_libraries(stickslip_cli_commands PUBLIC MPI::MPI_CXX)
+    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/distributed.cpp PROPERTIES
+                                COMPILE_DEFINITIONS STICKSLIP_HAVE_MPI)
+    set(STICKSLIP_HAVE_MPI ON CACHE INTERNAL "the CLI runs under mpirun")
+  else()
+    message(WARNING "STICKSLIP_MPI: no MPI found (install openmpi-bin libopenmpi-dev); basin and map use threads only")
+    set(STICKSLIP_HAVE_MPI OFF CACHE INTERNAL "")
+  endif()
+else()
+  set(STICKSLIP_HAVE_MPI OFF CACHE INTERNAL "")
+endif()
 target_compile_options(stickslip_cli_commands PRIVATE ${STICKSLIP_WARNINGS})
 target_compile_definitions(stickslip_cli_commands PRIVATE
   STICKSLIP_PYTHON="${STICKSLIP_PYTHON}"

@@ -36,17 +36,6 @@ struct Check {
   bool agrees;
 };
 
-std::string python_dir() {
-  if (const char* env = std::getenv("STICKSLIP_PYTHON_DIR")) return env;
-  return STICKSLIP_PYTHON_DIR;
-}
-
-// The interpreter that draws the figures: the build's (with numpy and matplotlib), or another one.
-std::string python_interpreter() {
-  if (const char* env = std::getenv("STICKSLIP_PYTHON"); env != nullptr && *env != '\0') return env;
-  return STICKSLIP_PYTHON;
-}
-
 // The files plot.py must have drawn (report.md links them): a plot that exits 0 without them is a
 // failure too.
 constexpr const char* figure_stems[] = {"fig2_delta1", "fig3_delta2", "fig4_chart",
@@ -488,19 +477,8 @@ void setup(CLI::App& app) {
     const bool figures = !*no_figures, quiet = opt->quiet;
     out.commit(*opt, summary, text, [&](const fs::path& staging) {
       if (figures) {
-        const std::vector<std::string> cmd = {python_interpreter(), python_dir() + "/stickslip/plot.py",
-                                              "reproduce", staging.string()};
-        try {
-          run_child(cmd, quiet);
-        } catch (const std::runtime_error& e) {
-          throw std::runtime_error(fmt::format("drawing the figures failed: {} (is python3-matplotlib "
-                                               "installed for {}?)", e.what(), cmd[0]));
-        }
-        for (const char* stem : figure_stems)
-          for (const char* ext : {".png", ".svg"})
-            if (!fs::is_regular_file(staging / (std::string(stem) + ext)))
-              throw std::runtime_error(fmt::format("drawing the figures failed: {} did not write {}{}",
-                                                   cmd[1], stem, ext));
+        std::vector<std::string> stems(std::begin(figure_stems), std::end(figure_stems));
+        draw_figures("reproduce", staging, stems, quiet);
       }
       progress.done();
     });

@@ -11,6 +11,7 @@
 
 #include "staging.hpp"
 #include "stickslip/io/config.hpp"
+#include "stickslip/models/compiled_model.hpp"
 #include "stickslip/version.hpp"
 
 namespace stickslip::cli {
@@ -29,7 +30,8 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
                  "Model by name (default belt, the paper's; `stickslip models` lists them), or a "
                  "model file FILE.toml (docs/model_files.md)");
   sub.add_option("--model-option", o.model_options,
-                 "Model option KEY=VALUE, e.g. friction=lugre_vd or blocks=5 (repeatable)")
+                 "Model option KEY=VALUE, e.g. friction=lugre_vd or blocks=5 (repeatable); for a model "
+                 "file, backend=compiled compiles it to C++ once (cached) for built-in speed")
       ->take_all();
   sub.add_option_function<std::string>(
          "--config",
@@ -180,6 +182,7 @@ Parameters resolve(const CommonOptions& o) {
   if (!o.config.empty()) cfg = load_config(o.config);
   ModelOptions options;
   for (const std::string& text : o.model_options) options.push_back(parse_model_option(text));
+  models::set_compile_notices(!o.quiet);  // "compiling the model file ..." (compiled backend)
   const Model model = resolve_model(o.model, options, o.config.empty() ? nullptr : &cfg, o.config);
   Parameters p = resolve_parameters(model, o.config.empty() ? nullptr : &cfg, o.config, o.set);
   apply_command_table(o, cfg);
@@ -225,6 +228,35 @@ void Outputs::commit(const CommonOptions& o, const nlohmann::json& summary,
     std::cout << json_line << std::endl;
   else if (!o.quiet)
     std::cout << text << std::flush;
+}
+
+namespace {
+std::string python_dir() {
+  if (const char* env = std::getenv("STICKSLIP_PYTHON_DIR")) return env;
+  return STICKSLIP_PYTHON_DIR;
+}
+// The interpreter that draws the figures: the build's (with numpy and matplotlib), or another one.
+std::string python_interpreter() {
+  if (const char* env = std::getenv("STICKSLIP_PYTHON"); env != nullptr && *env != '\0') return env;
+  return STICKSLIP_PYTHON;
+}
+}  // namespace
+
+void draw_figures(const std::string& kind, const std::filesystem::path& staging,
+                  const std::vector<std::string>& stems, bool quiet) {
+  const std::vector<std::string> cmd = {python_interpreter(), python_dir() + "/stickslip/plot.py", kind,
+                                        staging.string()};
+  try {
+    run_child(cmd, quiet);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("drawing the figures failed: {} (is python3-matplotlib "
+                                         "installed for {}?)", e.what(), cmd[0]));
+  }
+  for (const std::string& stem : stems)
+    for (const char* ext : {".png", ".svg"})
+      if (!std::filesystem::is_regular_file(staging / (stem + ext)))
+        throw std::runtime_error(fmt::format("drawing the figures failed: {} did not write {}{}", cmd[1],
+                                             stem, ext));
 }
 
 Progress::Progress(std::string label, bool quiet) : label_(std::move(label)), quiet_(quiet) {}

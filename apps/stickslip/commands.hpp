@@ -138,6 +138,13 @@ void add_state_columns(CsvTable& t, const ModelInfo& model,
 /// Parse "A:B" for a range option. @throws InputError naming the option.
 std::pair<double, double> parse_range(const std::string& text, const std::string& option);
 
+/// Draw figures with python/stickslip/plot.py KIND STAGING (the build's interpreter, or
+/// $STICKSLIP_PYTHON; $STICKSLIP_PYTHON_DIR for the package) into the staging folder of
+/// Outputs::commit; each stem must then exist as .png and .svg. @throws std::runtime_error naming
+/// what failed (a failed plot fails the run; --out stays as it was).
+void draw_figures(const std::string& kind, const std::filesystem::path& staging,
+                  const std::vector<std::string>& stems, bool quiet);
+
 /// The argv of this run (for metadata).
 const std::vector<std::string>& argv();
 void set_argv(int argc, char** argv);

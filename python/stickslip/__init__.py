@@ -33,12 +33,14 @@ from ._core import (  # noqa: F401  (the public API)
     Simulation,
     Sweep,
     analyze,
+    basin,
     chart,
     cycles,
     eigenvalues,
     hopf_curve,
     hopf_points,
     label_name,
+    map,
     models,
     parameter_table,
     region_map,
@@ -49,8 +51,8 @@ from ._core import (  # noqa: F401  (the public API)
 __all__ = [
     "Analysis", "Boundary", "Chart", "Condition", "CycleBranch", "CycleMeasures", "EigenTrack",
     "HopfCurve", "HopfPoint", "HopfScan", "InputError", "Model", "Parameters", "Simulation", "Sweep",
-    "analyze", "chart", "cycles", "eigenvalues", "hopf_curve", "hopf_points", "label_name", "models",
-    "parameter_table", "region_map", "simulate", "sweep",
+    "analyze", "basin", "chart", "cycles", "eigenvalues", "hopf_curve", "hopf_points", "label_name",
+    "map", "models", "parameter_table", "region_map", "simulate", "sweep",
 ]
 
 # Tracebacks and reprs say stickslip.InputError, not stickslip._core.InputError.

@@ -11,9 +11,14 @@ the CSV files) draws the same picture with the same code:
 * :func:`phase_portrait` - a trajectory in (x - x_e, dx/dt) (paper Figs. 5-7);
 * :func:`bifurcation_diagram` - amplitude against a parameter: equilibrium branch (stable solid,
   unstable dashed), brute-force sweeps up and down, and, when given, continued cycle branches;
-* :func:`reproduce` - all of the above from the folder written by ``stickslip reproduce``.
+* :func:`reproduce` - all of the above from the folder written by ``stickslip reproduce``;
+* :func:`basin_fractions`, :func:`basin_plane` and :func:`basin` - basin stability: each
+  attractor's fraction against the study's parameter with its standard error, and the samples in
+  a plane of two states coloured by their attractor (``stickslip basin``);
+* :func:`attractor_map` and :func:`map_folder` - the attractor of each cell of a two-parameter
+  grid with the linear stability boundary over it (``stickslip map``).
 
-Run as a script: ``/usr/bin/python3 plot.py reproduce DIR``. This file imports nothing from the
+Run as a script: ``/usr/bin/python3 plot.py reproduce|basin|map DIR``. This file imports nothing from the
 compiled module, so it works with matplotlib and numpy alone.
 """
 from __future__ import annotations
@@ -310,11 +315,129 @@ def reproduce(folder):
         save(fig, os.path.join(folder, "bifurcation_diagram"))
 
 
+def _column(header, cols, name):
+    for h, c in zip(header, cols):
+        if h == name or h.split(" [")[0] == name:
+            return c
+    raise KeyError(name)
+
+
+def basin_fractions(ax, summary):
+    """Each attractor's fraction against the study's parameter, with error bars of one standard
+    error (binomial), from a basin summary.json dict; the undecided fraction dotted."""
+    pts = summary["points"]
+    xs = np.array([p["param_value"] if p["param_value"] is not None else 0.0 for p in pts])
+    labels = sorted({a["label"] for p in pts for a in p["attractors"]})
+    for lab in labels:
+        f, e, kind = [], [], "cycle"
+        for p in pts:
+            a = [a for a in p["attractors"] if a["label"] == lab]
+            f.append(a[0]["fraction"] if a else 0.0)
+            e.append(a[0]["standard_error"] if a else 0.0)
+            if a:
+                kind = a[0]["kind"]
+        name = "equilibrium" if kind == "equilibrium" else "cycle %d" % lab
+        ax.errorbar(xs, f, yerr=e, marker="o", ms=3, capsize=2, label=name)
+    ax.plot(xs, [p["undecided"] for p in pts], "k:", label="undecided")
+    ax.set_xlabel(summary["param"] or "")
+    ax.set_ylabel("basin stability (fraction of samples)")
+    ax.set_ylim(-0.02, 1.02)
+    ax.legend(loc="best")
+
+
+def basin_plane(ax, header, cols, plane, value=None):
+    """The samples (of the study's value closest to `value`, default the first) in the plane of
+    two states, coloured by attractor label (undecided grey)."""
+    v = cols[0]
+    if value is None or not np.all(np.isfinite(v)):
+        pick = np.ones(len(v), dtype=bool) if not np.all(np.isfinite(v)) else v == v[0]
+    else:
+        pick = v == v[np.argmin(np.abs(v - value))]
+    a, b = _column(header, cols, plane[0])[pick], _column(header, cols, plane[1])[pick]
+    lab = _column(header, cols, "label")[pick]
+    for k in sorted(set(lab.tolist())):
+        m = lab == k
+        name = "undecided" if k < 0 else ("equilibrium" if k == 0 else "cycle %d" % int(k))
+        ax.scatter(a[m], b[m], s=6, label=name, color="0.6" if k < 0 else None)
+    ax.set_xlabel(plane[0])
+    ax.set_ylabel(plane[1])
+    ax.legend(loc="best", markerscale=2)
+
+
+def basin(folder):
+    """The figures of a folder written by ``stickslip basin``."""
+    with open(os.path.join(folder, "summary.json")) as f:
+        summary = json.load(f)
+    header, cols = read_csv(os.path.join(folder, "samples.csv"))
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots()
+        basin_fractions(ax, summary)
+        ax.set_title("Basin stability, %d samples per value" % summary["samples"])
+        save(fig, os.path.join(folder, "basin_fractions"))
+        # The plane at the value where the basins are most mixed (the largest fraction smallest).
+        pts = summary["points"]
+        k = min(range(len(pts)), key=lambda i: max([a["fraction"] for a in pts[i]["attractors"]] + [0.0]))
+        value = pts[k]["param_value"]
+        fig, ax = plt.subplots()
+        basin_plane(ax, header, cols, summary["plane"], value=value)
+        ax.set_title("Basins" + ("" if value is None else " at %s = %g" % (summary["param"], value)))
+        save(fig, os.path.join(folder, "basin_plane"))
+
+
+def attractor_map(ax, x, y, kind, amplitude, boundaries=(), xlabel="", ylabel="", logx=False, logy=False):
+    """Cells coloured by the attractor's amplitude (cycles; log scale), equilibria white and
+    undecided grey, with the chart's linear stability boundaries (lists of (x, y) arrays) over it."""
+    xs, ys = np.unique(x), np.unique(y)
+    amp = np.full((len(ys), len(xs)), np.nan)
+    kin = np.full((len(ys), len(xs)), np.nan)
+    ix, iy = np.searchsorted(xs, x), np.searchsorted(ys, y)
+    amp[iy, ix] = np.where(kind == 1, amplitude, np.nan)
+    kin[iy, ix] = kind
+    ax.pcolormesh(xs, ys, np.where(kin == 2, 1.0, np.nan), cmap=ListedColormap(["0.7"]), shading="nearest")
+    pos = amp[np.isfinite(amp) & (amp > 0)]
+    if pos.size:
+        from matplotlib.colors import LogNorm
+        m = ax.pcolormesh(xs, ys, amp, cmap="viridis", shading="nearest",
+                          norm=LogNorm(vmin=pos.min(), vmax=pos.max()) if pos.max() > pos.min() else None)
+        plt.colorbar(m, ax=ax, label="cycle amplitude")
+    for i, (bx, by) in enumerate(boundaries):
+        ax.plot(bx, by, "r-", lw=1.2, label="linear stability boundary (chart)" if i == 0 else None)
+    if logx:
+        ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if len(boundaries):
+        ax.legend(loc="best")
+
+
+def map_folder(folder):
+    """The figure of a folder written by ``stickslip map``."""
+    with open(os.path.join(folder, "summary.json")) as f:
+        summary = json.load(f)
+    header, cols = read_csv(os.path.join(folder, "map.csv"))
+    bh, bc = read_csv(os.path.join(folder, "boundaries.csv"))
+    bounds = []
+    if len(bc[0]):
+        for b in np.unique(bc[2]):
+            m = bc[2] == b
+            bounds.append((bc[0][m], bc[1][m]))
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots()
+        attractor_map(ax, cols[0], cols[1], _column(header, cols, "kind"), _column(header, cols, "amplitude"),
+                      bounds, xlabel=header[0], ylabel=header[1], logx=summary["x"]["log"], logy=summary["y"]["log"])
+        ax.set_title("Attractor map (%d cycle, %d equilibrium, %d undecided cells)"
+                     % (summary["cycle"], summary["equilibrium"], summary["undecided"]))
+        save(fig, os.path.join(folder, "attractor_map"))
+
+
 def main(argv):
-    if len(argv) != 3 or argv[1] != "reproduce":
-        print("usage: plot.py reproduce DIR", file=sys.stderr)
+    kinds = {"reproduce": reproduce, "basin": basin, "map": map_folder}
+    if len(argv) != 3 or argv[1] not in kinds:
+        print("usage: plot.py reproduce|basin|map DIR", file=sys.stderr)
         return 2
-    reproduce(argv[2])
+    kinds[argv[1]](argv[2])
     return 0
 
 

@@ -38,6 +38,11 @@ struct AttractorOptions {
   bool stop_when_converged = true;  ///< stop the integration once the attractor is decided
   /// |v_r| below this counts as sticking [m/s]; NaN: 1e-2 |v_b|.
   double stick_threshold = std::numeric_limits<double>::quiet_NaN();
+  /// The linear rule (attractor_impl.hpp): section returns in the linear regime (distance below
+  /// 1e-2) that decay at the leading eigenvalue's rate, exp(Re lambda_1 dt) within 10 % in the
+  /// logarithm, twice in a row, decide the equilibrium without waiting for equilibrium_tol (basin
+  /// stability and attractor maps turn it on; simulate's default is off).
+  bool linear_rate_decides = false;
 };
 
 struct CycleMeasures {
@@ -62,6 +67,7 @@ struct SimulationResult {
   Eigen::VectorXd equilibrium;    ///< the model's equilibrium (NaN where it has none)
   double equilibrium_distance = 0.0;  ///< max_i |w_i - w_e,i| / s_i at the end
   double decided_at = 0.0;        ///< [s] time the attractor was decided
+  bool decided_by_linear_rate = false;  ///< by AttractorOptions::linear_rate_decides' rule
   int returns = 0;                ///< section returns seen
   std::string message;
 };

@@ -42,6 +42,9 @@ class Tracker {
     cur_.t_start = t0;
   }
 
+  /// The largest real part of the equilibrium's eigenvalues (the linear rule's rate).
+  void set_leading_rate(double re) { leading_re_ = re; }
+
   bool on_step(const StepViewT<dim>& v) {
     const DenseOutput<dim>& d = v.dense;
     double th_a = 0.0;
@@ -73,6 +76,7 @@ class Tracker {
   void finish(SimulationResult& r) const {
     r.attractor = kind_;
     r.decided_at = decided_at_;
+    r.decided_by_linear_rate = by_linear_rate_;
     r.returns = static_cast<int>(returns_.size());
     r.message = message_;
     if (kind_ == AttractorKind::cycle) r.cycle = cycle_;
@@ -190,6 +194,28 @@ class Tracker {
         return;
       }
     }
+    // Equilibrium by the linear rule (AttractorOptions::linear_rate_decides): in the linear
+    // regime the distance to the equilibrium shrinks per return by exp(Re lambda_1 dt), lambda_1
+    // the leading eigenvalue; two successive returns within 10 % of that rate (in the logarithm)
+    // decide, however slow the decay (near a Hopf point r -> 1). For a subcritical Hopf point the
+    // cubic term slows the decay by the factor 1 - (r / r_u)^2 (r_u the unstable cycle's radius),
+    // so agreement within 10 % also places the trajectory at r < 0.32 r_u, well inside the basin.
+    if (o_.linear_rate_decides && k >= 2 && eq_stable_ && leading_re_ < 0) {
+      double dd[3];
+      for (int j = 0; j < 3; ++j) dd[j] = distance<dim>(returns_[k - j].w, eq_, scales_);
+      const double p1 = leading_re_ * (returns_[k].t - returns_[k - 1].t);
+      const double p2 = leading_re_ * (returns_[k - 1].t - returns_[k - 2].t);
+      if (dd[0] < 1e-2 && dd[1] > 0 && dd[2] > 0) {
+        const double l1 = std::log(dd[0] / dd[1]), l2 = std::log(dd[1] / dd[2]);
+        if (std::abs(l1 - p1) < 0.1 * std::abs(p1) && std::abs(l2 - p2) < 0.1 * std::abs(p2)) {
+          decide(AttractorKind::equilibrium, t,
+                 fmt::format("returns decay at the linear rate to the equilibrium (ratio {:.6g} per "
+                             "return, predicted {:.6g})", std::exp(l1), std::exp(p1)));
+          by_linear_rate_ = true;
+          return;
+        }
+      }
+    }
     for (int m = 1; m <= o_.max_multiplicity; ++m) {
       if (k < 2 * m) break;
       const double dk = distance<dim>(returns_[k].w, returns_[k - m].w, scales_);
@@ -247,12 +273,14 @@ class Tracker {
   int contacts_;
   double thr_;
   bool eq_stable_;
+  double leading_re_ = std::numeric_limits<double>::quiet_NaN();  ///< max Re lambda at eq
   mutable std::vector<double> g_;
   Interval cur_;
   std::vector<Return> returns_;
   bool decided_ = false;
   AttractorKind kind_ = AttractorKind::undecided;
   double decided_at_ = 0.0;
+  bool by_linear_rate_ = false;
   std::string message_ = "not decided within the time allowed";
   CycleMeasures cycle_;
   double last_eq_distance_ = 0.0;
@@ -279,8 +307,11 @@ SimulationResult simulate(const M& model, const double* p, const Eigen::VectorXd
   // attractor: a start at or near an unstable one must not be reported as converged. Without an
   // isolated equilibrium (the belt at v_b = 0) the section passes through the start instead.
   bool eq_stable = false;
+  double leading_re = std::numeric_limits<double>::quiet_NaN();
   if (has_eq) {
-    eq_stable = all_eigenvalues_stable<M::dim>(state_jacobian(model, p, eq.data()));
+    const EigenDecomposition<M::dim> d = eigen_decomposition<M::dim>(state_jacobian(model, p, eq.data()), false);
+    eq_stable = d.ok && (d.values.real().array() < 0).all();
+    if (d.ok) leading_re = d.values.real().maxCoeff();
   } else {
     eq = w0;
   }
@@ -295,6 +326,7 @@ SimulationResult simulate(const M& model, const double* p, const Eigen::VectorXd
   const double thr = std::isnan(a.stick_threshold) ? 1e-2 * model.stick_speed(p) : a.stick_threshold;
   Tracker<ModelSystem<M>> tracker(sys, eq, eq_stable, scales, rate, contacts, thr, a, t0,
                                   section_index);
+  tracker.set_leading_rate(leading_re);
   SimulationResult r;
   const W start = w0;
   auto observe = [&tracker](const StepViewT<M::dim>& v) { return tracker.on_step(v); };

@@ -1,0 +1,62 @@
+// Chunks of work over MPI processes (Open MPI; `mpirun -n K stickslip basin ...`), or over
+// threads when the program was not started by mpirun (sweep/chunks.hpp).
+//
+// Rank 0 is the master: it hands chunk numbers to the processes that ask (dynamic load balance:
+// a process asks for more when fewer chunks than its threads plus one are queued there),
+// receives each finished chunk's bytes, keeps
+// the checkpoint, reports progress and, alone, writes the outputs; it computes chunks on its own
+// threads too. Every rank's main thread does all of its MPI calls (MPI_THREAD_FUNNELED) and polls
+// with MPI_Iprobe and a 0.2 ms sleep rather than blocking in MPI_Recv, which spins a core in Open
+// MPI and would take it from the computing threads. The results do not depend on K, the thread
+// count or the order in which chunks finish: a chunk's bytes depend on its number alone.
+//
+// Without MPI in the build (STICKSLIP_MPI=OFF), a run started by mpirun with more than one process
+// is refused with an error that says so.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "stickslip/sweep/chunks.hpp"
+
+namespace stickslip::cli {
+
+/// True on the process that writes outputs (rank 0, or the only process).
+bool is_output_rank();
+/// The number of processes (1 without mpirun).
+int process_count();
+
+/// Run chunks 0..n-1 over the processes and their threads. On rank 0 the bytes of every chunk in
+/// chunk order; on the other ranks an empty vector (they have nothing to write). Initialises and
+/// finalises MPI (once per process: a command runs it once). A chunk that throws on any rank
+/// ends the whole job (MPI_Abort) after its message is printed.
+std::vector<std::string> run_distributed(std::size_t n, const std::function<std::string(std::size_t)>& compute,
+                                         const ChunkRunOptions& options,
+                                         const std::function<void(double)>& progress);
+
+/// The threads per process of basin and map: `given` if > 0, else one under mpirun (a process per
+/// core), else every core.
+int default_threads(int given);
+
+/// A plan's chunks (integrate/basin.hpp: BasinPlan, MapPlan) over the processes and threads, with
+/// progress on rank 0 (`label`, silent with `quiet`), the checkpoint folder and --resume. On the
+/// ranks that do not write outputs an empty vector.
+template <class Plan>
+std::vector<std::string> run_plan(const Plan& plan, const std::string& label, bool quiet,
+                                  const std::string& checkpoint, bool resume) {
+  Progress progress(label, quiet || !is_output_rank());
+  ChunkRunOptions co;
+  co.threads = plan.options().threads;
+  co.checkpoint = checkpoint;
+  co.resume = resume;
+  co.key = plan.key();
+  auto chunks = run_distributed(
+      plan.chunks(), [&plan](std::size_t c) { return plan.compute_chunk(c); }, co,
+      [&progress](double f) { progress.update(f); });
+  progress.done();
+  return chunks;
+}
+
+}  // namespace stickslip::cli

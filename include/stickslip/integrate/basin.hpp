@@ -1,0 +1,185 @@
+// Basin stability and attractor maps: many independent simulations (integrate/attractor.hpp),
+// each classified, split into chunks that any number of threads or processes compute in any order
+// with the same result (docs/basin.md).
+//
+// Basin stability (Menck, Heitzig, Marwan, Kurths, Nature Physics 9 (2013) 89-92): sample N
+// initial states w_i, integrate each to its attractor, and report each attractor's fraction
+// f = n_a / N with its binomial standard error sqrt(f (1 - f) / N). Sample i is uniform in the
+// box given per state (other states at the model's initial state), its coordinates drawn from a
+// counter-based generator of (seed, i, state) alone (SplitMix64), so a sample is the same on any
+// process, thread or chunk, and the same at every value of a parameter study (common random
+// numbers: the fractions along the study vary by the dynamics, not by the draw).
+//
+// Classification: simulate()'s, with the linear rule on (AttractorOptions::linear_rate_decides): a
+// trajectory in the linear regime of a stable equilibrium whose section returns decay at the rate
+// the leading eigenvalue predicts is decided without integrating to the tolerance. Distinct cycles
+// are told apart by period and amplitude: two cycles are the same attractor when both differ by
+// less than match_tol relatively (default 1e-3: a thousand times simulate's agreement of returns,
+// 1e-6, and far below the differences of coexisting cycles, O(1) for the stick-slip cycle and a
+// Hopf cycle). Labels follow the attractors along a parameter study: a cycle at value k gets the
+// label of the nearest cycle at value k - 1 within 10 % in period and amplitude (the cycles of one
+// branch move continuously), else a new one; the equilibrium is label 0.
+//
+// Attractor map: the attractor at each cell of a grid of two parameters, from a fixed initial
+// state or (continue_from_neighbour) from the attractor of the previous cell of its row, so that
+// hysteresis shows; a row is one chunk (its cells depend on each other).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "stickslip/bifurcation/scan.hpp"
+#include "stickslip/integrate/attractor.hpp"
+
+namespace stickslip {
+
+/// A state's sampling interval: uniform on [lo, hi].
+struct BasinBox {
+  std::string state;
+  double lo = 0, hi = 0;
+};
+
+struct BasinOptions {
+  std::size_t samples = 1000;      ///< N per parameter value (ignored with initial_states)
+  std::uint64_t seed = 1;
+  std::vector<BasinBox> boxes;     ///< unboxed states start at the model's initial state
+  std::vector<Eigen::VectorXd> initial_states;  ///< given: these instead of random samples
+  std::string param;               ///< parameter study: empty for none
+  double from = 0, to = 0;
+  std::size_t n = 1;               ///< values of the study (linear from..to)
+  double t_end = 500;              ///< [s] simulated time allowed per sample
+  IntegrateOptions integrate;
+  AttractorOptions attractor;      ///< linear_rate_decides is set by basin_stability
+  double match_tol = 1e-3;         ///< relative tolerance telling cycles apart (file comment)
+  std::size_t chunk = 32;          ///< samples per chunk (a unit of work and of a checkpoint)
+  int threads = 2;
+};
+
+/// How a sample ended (stored per sample; AttractorKind plus the integrator's status).
+struct BasinSample {
+  AttractorKind kind = AttractorKind::undecided;
+  int label = -1;                  ///< the attractor's label (-1: undecided)
+  double period = std::numeric_limits<double>::quiet_NaN();      ///< [s]
+  double amplitude = std::numeric_limits<double>::quiet_NaN();   ///< of the first state
+  double stick_fraction = std::numeric_limits<double>::quiet_NaN();
+  double min_vr = std::numeric_limits<double>::quiet_NaN();
+  double decided_at = 0;           ///< [s]; 0 when undecided
+  double t_used = 0;               ///< [s] simulated
+  double steps = 0;
+  IntegrationStatus status = IntegrationStatus::success;
+  bool linear = false;             ///< decided by the linear rule
+};
+
+struct BasinAttractor {
+  int label = 0;
+  AttractorKind kind = AttractorKind::equilibrium;
+  std::size_t count = 0;
+  double fraction = 0, standard_error = 0;
+  double period = std::numeric_limits<double>::quiet_NaN();     ///< mean over its samples
+  double amplitude = std::numeric_limits<double>::quiet_NaN();
+  double stick_fraction = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct BasinPoint {
+  double param_value = std::numeric_limits<double>::quiet_NaN();
+  std::size_t samples = 0;
+  double undecided = 0;            ///< fraction undecided
+  std::size_t undecided_count = 0;
+  std::vector<BasinAttractor> attractors;
+  std::vector<BasinSample> results;  ///< per sample, in sample order
+};
+
+struct BasinResult {
+  std::vector<BasinPoint> points;
+  std::vector<Eigen::VectorXd> initial_states;  ///< per sample (the same at every point)
+  std::size_t chunks = 0;
+};
+
+/// A checked plan: the options, the base parameters with the study's values, the samples.
+class BasinPlan {
+ public:
+  /// @throws InputError for bad options (counts, boxes naming no state or with lo > hi, a study
+  /// parameter unknown or out of range, bad integration or attractor options).
+  BasinPlan(const Parameters& base, const BasinOptions& options);
+  const BasinOptions& options() const { return o_; }
+  std::size_t points() const { return values_.size(); }
+  std::size_t samples() const { return n_samples_; }
+  std::size_t chunks() const { return chunks_per_point_ * values_.size(); }
+  double value(std::size_t point) const { return values_[point]; }
+  Parameters parameters(std::size_t point) const;
+  Eigen::VectorXd initial_state(std::size_t sample) const;
+  /// Compute one chunk: its samples' results in order, serialized (bytes identical on every
+  /// machine of the same build).
+  std::string compute_chunk(std::size_t chunk) const;
+  /// All chunks' bytes (in chunk order) into the result, with attractors and labels.
+  BasinResult assemble(const std::vector<std::string>& chunks) const;
+  /// A key of everything the results depend on (checkpoints refuse another run's chunks).
+  std::string key() const;
+
+ private:
+  Parameters base_;
+  BasinOptions o_;
+  std::vector<double> values_;
+  std::size_t n_samples_ = 0, chunks_per_point_ = 0;
+  std::vector<int> box_state_;
+};
+
+/// Run every chunk of the plan on its options' threads (sweep/chunks.hpp), no checkpoint.
+BasinResult run(const BasinPlan& plan, const std::function<void(double)>& progress = {});
+/// run(BasinPlan(base, options)).
+BasinResult basin_stability(const Parameters& base, const BasinOptions& options,
+                            const std::function<void(double)>& progress = {});
+
+/// {"points": [{"param_value", "samples", "undecided", "attractors": [{"label", "kind",
+/// "fraction", "standard_error", "count", "period", "amplitude", "stick_fraction"}]}]}.
+nlohmann::json basin_json(const BasinResult& r, const BasinPlan& plan);
+
+// ---- attractor maps ------------------------------------------------------------------------
+
+struct MapOptions {
+  ParamRange x, y;                  ///< grid axes (linear or logarithmic)
+  bool continue_from_neighbour = false;  ///< each cell from the previous cell's attractor
+  std::optional<Eigen::VectorXd> w0;     ///< the fixed initial state (default the model's)
+  double t_end = 500;
+  IntegrateOptions integrate;
+  AttractorOptions attractor;
+  int threads = 2;
+};
+
+struct MapCell {
+  BasinSample result;               ///< kind, period, amplitude, min v_r, stick fraction, ...
+  std::int8_t linear_label = -1;    ///< the chart's Routh-Hurwitz label (0: stable)
+};
+
+struct MapResult {
+  std::vector<MapCell> cells;       ///< y-major: cells[j * nx + i] at (x.at(i), y.at(j))
+  std::size_t nx = 0, ny = 0;
+};
+
+class MapPlan {
+ public:
+  /// @throws InputError for bad ranges, equal axes, or bad integration or attractor options.
+  MapPlan(const Parameters& base, const MapOptions& options);
+  const MapOptions& options() const { return o_; }
+  std::size_t chunks() const { return o_.y.n; }  ///< one row each
+  std::string compute_chunk(std::size_t row) const;
+  MapResult assemble(const std::vector<std::string>& chunks) const;
+  std::string key() const;
+
+ private:
+  Parameters base_;
+  MapOptions o_;
+  std::size_t ix_ = 0, iy_ = 0;
+};
+
+/// Run every row of the plan on its options' threads, no checkpoint.
+MapResult run(const MapPlan& plan, const std::function<void(double)>& progress = {});
+/// run(MapPlan(base, options)).
+MapResult attractor_map(const Parameters& base, const MapOptions& options,
+                        const std::function<void(double)>& progress = {});
+
+}  // namespace stickslip
