@@ -2,8 +2,9 @@
 // the 1000 x 1000 region map of the paper's Fig. 4 window on 1 and 2 threads, and, in the same
 // run, the same map in vectorised numpy from the closed forms (bench/numpy_region_map.py, run by
 // STICKSLIP_PYTHON; its best-of-N time is fed back as manual time so both appear side by side).
-// The numpy labels are compared with ours cell by cell (counter "mismatch"). Numbers and the
-// command are in bench/README.md.
+// The numpy labels are compared with ours cell by cell (counter "mismatch"). Also the stability
+// chart with traced boundaries (BM_StabilityChart401). Numbers and the command are in
+// bench/README.md.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -64,6 +65,28 @@ void BM_RegionMap1000(benchmark::State& state) {
 }
 BENCHMARK(BM_RegionMap1000)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)
     ->UseRealTime()->ComputeStatistics("min", min_of);
+
+// The stability chart with its boundaries traced on the continuation engine (continuation.hpp),
+// l1 along the Hopf branches and the Bautin point refined: the paper's Fig. 4 window at the seed
+// grid's full resolution (401 x 401; the region map itself is BM_RegionMap1000's work).
+void BM_StabilityChart401(benchmark::State& state) {
+  const Parameters p;
+  const ParamRange x{"sigma2", 0.0, 200.0, 401, Spacing::linear};
+  const ParamRange y{"vb", 1e-3, 3e-3, 401, Spacing::linear};
+  ChartOptions opt;
+  opt.threads = 1;
+  std::size_t points = 0, evaluations = 0;
+  for (auto _ : state) {
+    const StabilityChart c = stability_chart(p, x, y, opt);
+    points = 0;
+    for (const auto& b : c.boundaries) points += b.points.size();
+    evaluations = c.evaluations;
+    benchmark::DoNotOptimize(c.labels.data());
+  }
+  state.counters["boundary_points"] = static_cast<double>(points);
+  state.counters["evaluations"] = static_cast<double>(evaluations);
+}
+BENCHMARK(BM_StabilityChart401)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
 
 // numpy from the closed forms: run the script once with `repeats` maps, keep the best time.
 void BM_NumpyRegionMap1000(benchmark::State& state) {

@@ -1,5 +1,5 @@
 // Stability chart (bifurcation/chart.hpp): region map and traced boundaries, against eigenvalue
-// signs (Eigen), the closed form of MODEL.md Eq. 12, a bisection per grid line (the paper's
+// signs (Eigen), the closed form of docs/model.md Eq. 12, a bisection per grid line (the paper's
 // Newton-Raphson zero-point curve v_b,ZP(sigma2), Fig. 4) and the paper's points S1-S3 (Sec. 4.2).
 #include <gtest/gtest.h>
 
@@ -90,7 +90,7 @@ TEST(Chart, PaperWindowBoundaryIsTheZeroPointCurve) {
   ASSERT_EQ(chart.boundaries.size(), 1u);
   const BoundaryBranch& b = chart.boundaries[0];
   EXPECT_EQ(b.kind, BoundaryKind::hopf);
-  EXPECT_EQ(b.end_status, "edge");
+  EXPECT_EQ(to_string(b.ends), "edge");
   ASSERT_GT(b.points.size(), 20u);
   for (const auto& pt : b.points) {
     const double s = pt[0], vb = pt[1];
@@ -126,7 +126,7 @@ TEST(Chart, PaperWindowBoundaryIsTheZeroPointCurve) {
 }
 
 TEST(Chart, FoldOfTheBoundaryIsFollowed) {
-  // Closed form (MODEL.md Eq. 12): the Hopf root sigma2_ZP(vb) rises from ~346 at vb = 1e-5 to a
+  // Closed form (docs/model.md Eq. 12): the Hopf root sigma2_ZP(vb) rises from ~346 at vb = 1e-5 to a
   // maximum ~446 near vb = 5.5e-5 and falls to ~403 at vb = 2e-4, so in the (sigma2, vb) plane the
   // boundary turns back in x. A Newton solve per vertical grid line sees two roots on some lines
   // and none on others; continuation must follow the curve through the turn.

@@ -45,7 +45,8 @@ TEST(HopfCurve, BautinNormalFormClosedForms) {
   const CurveAxis ax{-1.0, 6.0, false}, ay{-3.0, 2.5, false};
   const HopfCurve c = continue_hopf_curve<2>(BautinForm{}, Origin{}, ax, ay, {2.3, 1.5});
   ASSERT_GE(c.points.size(), 50u);
-  EXPECT_EQ(c.end_status, "edge");
+  EXPECT_EQ(c.ends, (CurveEnds{CurveEnd::edge, CurveEnd::edge}));
+  EXPECT_EQ(to_string(c.ends), "edge");
   EXPECT_FALSE(c.closed);
   // Every point on the parabola, l1 and omega by the closed forms.
   double min_p1 = INFINITY;
@@ -94,7 +95,7 @@ TEST(HopfCurve, AnnotateGivenPoints) {
 
 TEST(HopfCurve, BeltOscillatorThroughS2) {
   // The Hopf curve of the belt oscillator in (sigma2, v_b) through S2 (paper: sigma2 = 86.76 at
-  // v_b = 1.75e-3, MODEL.md). Every point must be a zero of the one-parameter Hopf function and
+  // v_b = 1.75e-3, docs/model.md). Every point must be a zero of the one-parameter Hopf function and
   // its l1 must agree with the l1 of the Hopf scan at that v_b (two code paths).
   const Parameters base;
   const ParamRange x{"sigma2", 0.0, 200.0, 2, Spacing::linear};
@@ -135,7 +136,7 @@ TEST(HopfCurve, BeltOscillatorBautinPointTwoWays) {
 
   const StabilityChart chart = stability_chart(base, x, y);
   ASSERT_EQ(chart.special_points.size(), 1u);
-  EXPECT_EQ(chart.special_points[0].type, "bautin");
+  EXPECT_EQ(chart.special_points[0].type, ChartPointType::bautin);
   EXPECT_NEAR(chart.special_points[0].x, gh.param[0], 1e-9 * gh.param[0]);
   EXPECT_NEAR(chart.special_points[0].y, gh.param[1], 1e-9 * gh.param[1]);
   for (const auto& b : chart.boundaries)

@@ -62,9 +62,9 @@ void setup(CLI::App& app) {
     for (const auto& b : chart.boundaries)
       text += fmt::format("  {}: {} points, from ({}, {}) to ({}, {}), {}\n", to_string(b.kind),
                           b.points.size(), b.points.front()[0], b.points.front()[1],
-                          b.points.back()[0], b.points.back()[1], b.end_status);
+                          b.points.back()[0], b.points.back()[1], to_string(b.ends));
     for (const auto& sp : chart.special_points)
-      text += fmt::format("  {} point: {} = {}, {} = {} (omega = {} rad/s)\n", sp.type, a->x, sp.x,
+      text += fmt::format("  {} point: {} = {}, {} = {} (omega = {} rad/s)\n", to_string(sp.type), a->x, sp.x,
                           a->y, sp.y, sp.omega);
     for (const auto& r : summary["regions"])
       text += fmt::format("  {} cells: {}\n", r["cells"].get<std::size_t>(),

@@ -79,7 +79,7 @@ void setup(CLI::App& app) {
     t.add_column("criticality", "", crit);
     Outputs out;
     out.add_csv("hopf_curve.csv", t);
-    std::string text = fmt::format("Hopf curve: {} points, {}\n", c.points.size(), c.end_status);
+    std::string text = fmt::format("Hopf curve: {} points, {}\n", c.points.size(), to_string(c.ends));
     for (const auto& b : c.bautin)
       text += fmt::format("  bautin point: {} = {}, {} = {} (omega = {} rad/s)\n", a->x, b.param[0],
                           a->y, b.param[1], b.omega);

@@ -20,7 +20,7 @@ int main() {
   bool through_s2 = false;
   for (const BoundaryBranch& b : c.boundaries) {
     std::printf("%s boundary: %zu points, %s\n", to_string(b.kind).c_str(), b.points.size(),
-                b.end_status.c_str());
+                stickslip::to_string(b.ends).c_str());
     for (std::size_t k = 0; k < b.points.size(); k += std::max<std::size_t>(1, b.points.size() / 6))
       std::printf("  sigma2 = %-12.6g vb = %.6g\n", b.points[k][0], b.points[k][1]);
     // The traced curve crosses vb = 1.75e-3 at sigma2 = 86.76 (linear interpolation between the

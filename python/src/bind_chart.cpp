@@ -48,7 +48,7 @@ void setup(py::module_& m) {
                              "'neutral_saddle' (Delta_(n-1) = 0 otherwise: no stability boundary) "
                              "or 'zero_eigenvalue' (a_n = 0)")
       .def_property_readonly("closed", [](const Boundary& b) { return b.branch().closed; })
-      .def_property_readonly("end_status", [](const Boundary& b) { return b.branch().end_status; })
+      .def_property_readonly("end_status", [](const Boundary& b) { return to_string(b.branch().ends); })
       .def_property_readonly("points", [](py::object self) {
         const auto& b = self.cast<const Boundary&>();
         const auto& pts = b.branch().points;
@@ -69,11 +69,11 @@ void setup(py::module_& m) {
       .def("__len__", [](const Boundary& b) { return b.branch().points.size(); })
       .def("__repr__", [](const Boundary& b) {
         const auto& br = b.branch();
-        if (br.points.empty()) return fmt::format("<Boundary {}: empty, {}>", to_string(br.kind), br.end_status);
+        if (br.points.empty()) return fmt::format("<Boundary {}: empty, {}>", to_string(br.kind), to_string(br.ends));
         return fmt::format("<Boundary {}: {} points from ({:.6g}, {:.6g}) to ({:.6g}, {:.6g}), {}>",
                            to_string(br.kind), br.points.size(), br.points.front()[0],
                            br.points.front()[1], br.points.back()[0], br.points.back()[1],
-                           br.end_status);
+                           to_string(br.ends));
       });
 
   py::class_<Chart, std::shared_ptr<Chart>>(
@@ -101,7 +101,11 @@ void setup(py::module_& m) {
         for (std::size_t i = 0; i < c->chart.boundaries.size(); ++i) out.push_back({c, i});
         return out;
       })
-      .def_property_readonly("evaluations", [](const Chart& c) { return c.chart.evaluations; })
+      .def_property_readonly("evaluations", [](const Chart& c) { return c.chart.evaluations; },
+                             "of the boundary functions: region map, seed grid and tracing")
+      .def_property_readonly("stats", [](const Chart& c) { return to_python(to_json(c.chart.stats)); },
+                             "the boundary tracing's counters: dict {evaluations, newton_iterations, "
+                             "steps, rejected}")
       .def_property_readonly("degree", [](const Chart& c) { return c.chart.degree; },
                              "n, the degree of the characteristic polynomial (for label_name)")
       .def_property_readonly("polynomial_trusted", [](const Chart& c) {
@@ -131,7 +135,7 @@ void setup(py::module_& m) {
             c.chart.y.spacing == Spacing::logarithmic ? " (log)" : "", stable,
             c.chart.boundaries.size());
         for (const auto& b : c.chart.boundaries)
-          t += fmt::format("\n  {}: {} points, {}", to_string(b.kind), b.points.size(), b.end_status);
+          t += fmt::format("\n  {}: {} points, {}", to_string(b.kind), b.points.size(), to_string(b.ends));
         return t + ">";
       });
 

@@ -60,15 +60,18 @@ void setup(py::module_& m) {
         return to_python(summary(c).at("special_points"));
       }, "the Bautin points (l1 = 0): dicts {type: 'bautin', x, y, omega}")
       .def_property_readonly("closed", [](const Curve& c) { return c.curve.closed; })
-      .def_property_readonly("end_status", [](const Curve& c) { return c.curve.end_status; },
-                             "'edge', 'closed', 'step size collapse', 'max_points' or 'bad seed'")
+      .def_property_readonly("end_status", [](const Curve& c) { return to_string(c.curve.ends); },
+                             "why each end stopped: 'edge', 'closed', 'step size collapse', 'max_points' or 'bad seed' "
+                             "('edge/max_points' when the two ends differ)")
       .def_property_readonly("steps", [](const Curve& c) { return c.curve.steps; })
+      .def_property_readonly("stats", [](const Curve& c) { return to_python(to_json(c.curve.stats)); },
+                             "the tracing's counters: dict {evaluations, newton_iterations, steps, rejected}")
       .def("__len__", [](const Curve& c) { return c.curve.points.size(); })
       .def("to_json", [](const Curve& c) { return to_python(summary(c)); },
            "The CLI's `hopf-curve --json` summary as a dict.")
       .def("__repr__", [](const Curve& c) {
         std::string t = fmt::format("<stickslip.HopfCurve: {} points in ({}, {}), {}", c.curve.points.size(),
-                                    c.x, c.y, c.curve.end_status);
+                                    c.x, c.y, to_string(c.curve.ends));
         for (const auto& b : c.curve.bautin)
           t += fmt::format("\n  bautin point: {} = {:.10g}, {} = {:.10g} (omega = {:.6g} rad/s)", c.x,
                            b.param[0], c.y, b.param[1], b.omega);

@@ -1,7 +1,6 @@
 #include "stickslip/bifurcation/hopf_curve.hpp"
 
 #include <algorithm>
-#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -11,224 +10,83 @@ namespace stickslip {
 
 namespace {
 
-using U = std::array<double, 2>;
-using Eval = HopfCurveKernel::Eval;
+using U = WindowPoint;
 
-/// The pseudo-arclength tracer of the file comment of hopf_curve.hpp, on a kernel.
-class HopfCurveTracer {
- public:
-  HopfCurveTracer(const HopfCurveKernel& k, const CurveAxis& ax, const CurveAxis& ay,
-                  const HopfCurveOptions& o)
-      : k_(k), ax_(ax), ay_(ay), opt_(o) {}
+ContinuationParams continuation_params(const HopfCurveOptions& o) {
+  ContinuationParams cp;
+  cp.max_step = o.max_step;
+  cp.min_step = o.min_step;
+  cp.max_points = o.max_points;
+  return cp;
+}
 
-  std::array<double, 2> param(const U& u) const { return {ax_.value(u[0]), ay_.value(u[1])}; }
+std::array<double, 2> param_of(const CurveAxis& ax, const CurveAxis& ay, const U& u) {
+  return {ax.value(u[0]), ay.value(u[1])};
+}
 
-  Eval eval(const U& u) const { return k_.eval(u); }
-  LyapunovResult lyapunov(const U& u) const { return k_.lyapunov(u); }
-
-  // Newton from u along the unit direction n until Delta = 0.
-  bool correct(U& u, const U& n) const {
-    for (int it = 0; it < 16; ++it) {
-      const Eval e = eval(u);
-      const double gn = e.g[0] * n[0] + e.g[1] * n[1];
-      if (gn == 0 || !std::isfinite(gn) || !std::isfinite(e.f)) return false;
-      const double s = e.f / gn;
-      u[0] -= s * n[0];
-      u[1] -= s * n[1];
-      if (std::abs(s) < 1e-14) return true;
-      if (std::abs(s) > 0.5) return false;
-    }
-    return false;
+// l1, omega and criticality at every point; Bautin points between sign changes, located on the
+// chord by the engine's locator (continuation.hpp).
+void annotate(const HopfCurveKernel& kernel, const CurveAxis& ax, const CurveAxis& ay,
+              const HopfCurveOptions& opt, const std::vector<U>& us, HopfCurve& c) {
+  c.omega.clear();
+  c.first_lyapunov.clear();
+  c.criticality.clear();
+  c.bautin.clear();
+  for (const U& u : us) {
+    const LyapunovResult l = kernel.lyapunov(u);
+    const bool good = l.status == LyapunovStatus::ok;
+    c.omega.push_back(good ? l.omega : std::numeric_limits<double>::quiet_NaN());
+    c.first_lyapunov.push_back(good ? l.l1 : std::numeric_limits<double>::quiet_NaN());
+    c.criticality.push_back(good ? l.criticality : Criticality::degenerate);
   }
-
-  // Bautin point on the chord ua -> ub (l1 of opposite signs at the ends).
-  bool refine_bautin(const U& ua, const U& ub, double la, double lb, BautinPoint& out) const {
-    const U d{ub[0] - ua[0], ub[1] - ua[1]};
-    const double len = std::hypot(d[0], d[1]);
-    if (!(len > 0)) return false;
-    const U n{-d[1] / len, d[0] / len};
-    bool ok = true;
-    auto on_curve = [&](double lam) {
-      U u{ua[0] + lam * d[0], ua[1] + lam * d[1]};
-      if (!correct(u, n)) ok = false;
-      return u;
-    };
-    auto l1_of = [&](double lam) {
-      const LyapunovResult l = lyapunov(on_curve(lam));
-      if (l.status != LyapunovStatus::ok) ok = false;
-      return l.l1;
-    };
-    std::uintmax_t iters = 200;
-    const int bits = std::clamp(static_cast<int>(-std::log2(opt_.bautin_lambda_tol)), 8, 52);
-    double lam = 0;
-    try {
-      const auto [lo, hi] = boost::math::tools::toms748_solve(
-          l1_of, 0.0, 1.0, la, lb, boost::math::tools::eps_tolerance<double>(bits), iters);
-      lam = 0.5 * (lo + hi);
-    } catch (const std::exception&) {
-      return false;  // a NaN l1 inside the bracket: numerical trouble, not an error
-    }
-    if (!ok) return false;
-    const U ub_ = on_curve(lam);
-    const LyapunovResult l = lyapunov(ub_);
-    out.param = param(ub_);
-    out.omega = l.omega;
-    out.l1 = l.l1;
-    out.l1_scale = l.scale;
-    return ok && l.status == LyapunovStatus::ok;
-  }
-
-  struct March {
-    std::vector<U> pts;
-    std::string status;
+  const ContinuationParams cp = continuation_params(opt);
+  auto l1_test = [&](const U& u) {
+    const LyapunovResult l = kernel.lyapunov(u);
+    return l.status == LyapunovStatus::ok ? l.l1 : std::numeric_limits<double>::quiet_NaN();
   };
-
-  March march(const U& u0, const Eval& e0, double dir) const {
-    March m;
-    m.pts.push_back(u0);
-    U u = u0;
-    const double g0 = std::hypot(e0.g[0], e0.g[1]);
-    U t{-dir * e0.g[1] / g0, dir * e0.g[0] / g0};
-    double h = opt_.max_step * 0.25, farthest = 0;
-    while (true) {
-      if (m.pts.size() >= opt_.max_points) {
-        m.status = "max_points";
-        return m;
-      }
-      U uc{u[0] + h * t[0], u[1] + h * t[1]};
-      const U n{t[1], -t[0]};
-      bool ok = correct(uc, n);
-      U tn{0, 0};
-      if (ok) {
-        const Eval ec = eval(uc);
-        const double g = std::hypot(ec.g[0], ec.g[1]);
-        tn = {-ec.g[1] / g, ec.g[0] / g};
-        if (tn[0] * t[0] + tn[1] * t[1] < 0) tn = {-tn[0], -tn[1]};
-        const double moved = std::hypot(uc[0] - u[0], uc[1] - u[1]);
-        if (!(g > 0) || tn[0] * t[0] + tn[1] * t[1] < 0.98 || moved > 2 * h) ok = false;
-      }
-      if (!ok) {
-        h *= 0.5;
-        if (h < opt_.min_step) {
-          m.status = "step size collapse";
-          return m;
-        }
-        continue;
-      }
-      if (!(uc[0] >= 0 && uc[0] <= 1 && uc[1] >= 0 && uc[1] <= 1)) {
-        // End on the window edge: the first crossing of the chord u -> uc, then onto Delta = 0
-        // along the edge.
-        double lam = 1;
-        int fixed = 0;
-        double edge = 0;
-        for (int c = 0; c < 2; ++c) {
-          const double dd = uc[c] - u[c];
-          if (dd == 0) continue;
-          for (double b : {0.0, 1.0}) {
-            const double l = (b - u[c]) / dd;
-            if (l >= 0 && l < lam) {
-              lam = l;
-              fixed = c;
-              edge = b;
-            }
-          }
-        }
-        U ue{u[0] + lam * (uc[0] - u[0]), u[1] + lam * (uc[1] - u[1])};
-        ue[fixed] = edge;
-        U along{0, 0};
-        along[1 - fixed] = 1;
-        U try_u = ue;
-        if (correct(try_u, along) && try_u[1 - fixed] >= -1e-12 && try_u[1 - fixed] <= 1 + 1e-12)
-          ue = try_u;
-        m.pts.push_back(ue);
-        m.status = "edge";
-        return m;
-      }
-      const double d0 = std::hypot(uc[0] - u0[0], uc[1] - u0[1]);
-      farthest = std::max(farthest, d0);
-      if (farthest > 3 * opt_.max_step && d0 < 1.5 * h) {
-        m.pts.push_back(u0);
-        m.status = "closed";
-        return m;
-      }
-      m.pts.push_back(uc);
-      u = uc;
-      t = tn;
-      h = std::min(h * 1.3, opt_.max_step);
-    }
+  for (std::size_t k = 0; k + 1 < us.size(); ++k) {
+    const double la = c.first_lyapunov[k], lb = c.first_lyapunov[k + 1];
+    if (!std::isfinite(la) || !std::isfinite(lb) || la == 0 || lb == 0 ||
+        std::signbit(la) == std::signbit(lb))
+      continue;
+    U at{};
+    if (!locate_on_chord(kernel, us[k], us[k + 1], la, lb, l1_test, opt.bautin_lambda_tol,
+                         cp.newton, at))
+      continue;
+    const LyapunovResult l = kernel.lyapunov(at);
+    if (l.status != LyapunovStatus::ok) continue;
+    c.bautin.push_back({param_of(ax, ay, at), l.omega, l.l1, l.scale, k});
   }
-
-  // l1, omega and criticality at every point; Bautin points between sign changes.
-  void annotate(const std::vector<U>& us, HopfCurve& c) const {
-    c.omega.clear();
-    c.first_lyapunov.clear();
-    c.criticality.clear();
-    c.bautin.clear();
-    for (const U& u : us) {
-      const LyapunovResult l = lyapunov(u);
-      const bool good = l.status == LyapunovStatus::ok;
-      c.omega.push_back(good ? l.omega : std::numeric_limits<double>::quiet_NaN());
-      c.first_lyapunov.push_back(good ? l.l1 : std::numeric_limits<double>::quiet_NaN());
-      c.criticality.push_back(good ? l.criticality : Criticality::degenerate);
+  // An l1 exactly zero at a point of the curve is a Bautin point too.
+  for (std::size_t k = 0; k < us.size(); ++k)
+    if (c.first_lyapunov[k] == 0) {
+      const LyapunovResult l = kernel.lyapunov(us[k]);
+      c.bautin.push_back({param_of(ax, ay, us[k]), l.omega, 0.0, l.scale, k});
     }
-    for (std::size_t k = 0; k + 1 < us.size(); ++k) {
-      const double la = c.first_lyapunov[k], lb = c.first_lyapunov[k + 1];
-      if (!std::isfinite(la) || !std::isfinite(lb) || la == 0 || lb == 0 ||
-          std::signbit(la) == std::signbit(lb))
-        continue;
-      BautinPoint b;
-      b.segment = k;
-      if (refine_bautin(us[k], us[k + 1], la, lb, b)) c.bautin.push_back(b);
-    }
-    // An l1 exactly zero at a point of the curve is a Bautin point too.
-    for (std::size_t k = 0; k < us.size(); ++k)
-      if (c.first_lyapunov[k] == 0) {
-        const LyapunovResult l = lyapunov(us[k]);
-        c.bautin.push_back({param(us[k]), l.omega, 0.0, l.scale, k});
-      }
-  }
-
- private:
-  const HopfCurveKernel& k_;
-  CurveAxis ax_, ay_;
-  HopfCurveOptions opt_;
-};
+}
 
 }  // namespace
 
-
 // Continue the Hopf curve of x' = f(x, p), p = (p1, p2), through (or near) `seed` inside the
-// window ax x ay, both ways until it leaves the window or closes. f(x, p): generic callable on
-// FieldVec<T, N> x (lyapunov.hpp) and std::array<S, 2> p; eq(p): the equilibrium as a generic
-// callable on std::array<S, 2>, returning FieldVec<S, N>. Numerical trouble ends the curve with a status; nothing is thrown.
+// window ax x ay, both ways until it leaves the window or closes, on the continuation engine
+// (continuation.hpp). Numerical trouble ends the curve with a status; nothing is thrown.
 HopfCurve continue_hopf_curve(const HopfCurveKernel& kernel, const CurveAxis& ax,
                               const CurveAxis& ay, const std::array<double, 2>& seed,
                               const HopfCurveOptions& opt) {
-  HopfCurveTracer tr(kernel, ax, ay, opt);
+  const ContinuationParams cp = continuation_params(opt);
   HopfCurve c;
   U u{ax.coord(seed[0]), ay.coord(seed[1])};
-  auto e = tr.eval(u);
-  const double g = std::hypot(e.g[0], e.g[1]);
-  if (!(g > 0) || !tr.correct(u, U{e.g[0] / g, e.g[1] / g})) {
-    c.end_status = "bad seed";
+  if (!correct_seed(kernel, u, cp.newton, c.stats)) {
+    c.ends = {CurveEnd::bad_seed, CurveEnd::bad_seed};
     return c;
   }
-  e = tr.eval(u);
-  auto fwd = tr.march(u, e, +1.0);
-  std::vector<U> pts;
-  if (fwd.status == "closed") {
-    pts = std::move(fwd.pts);
-    c.closed = true;
-    c.end_status = "closed";
-  } else {
-    auto bwd = tr.march(u, e, -1.0);
-    pts.assign(bwd.pts.rbegin(), bwd.pts.rend());
-    pts.insert(pts.end(), fwd.pts.begin() + 1, fwd.pts.end());
-    c.end_status = bwd.status == fwd.status ? fwd.status : bwd.status + "/" + fwd.status;
-  }
-  c.steps = pts.size() - 1;
-  for (const U& p : pts) c.points.push_back(tr.param(p));
-  tr.annotate(pts, c);
+  PlaneCurve pc = continue_plane_curve(kernel, u, cp);
+  c.stats += pc.stats;
+  c.closed = pc.closed;
+  c.ends = pc.ends;
+  c.steps = pc.points.size() - 1;
+  for (const U& p : pc.points) c.points.push_back(param_of(ax, ay, p));
+  annotate(kernel, ax, ay, opt, pc.points, c);
   return c;
 }
 
@@ -238,16 +96,13 @@ HopfCurve continue_hopf_curve(const HopfCurveKernel& kernel, const CurveAxis& ax
 HopfCurve annotate_hopf_curve(const HopfCurveKernel& kernel, const CurveAxis& ax,
                               const CurveAxis& ay, const std::vector<std::array<double, 2>>& points,
                               const HopfCurveOptions& opt) {
-  HopfCurveTracer tr(kernel, ax, ay, opt);
   HopfCurve c;
   c.points = points;
-  std::vector<std::array<double, 2>> us;
+  std::vector<U> us;
   for (const auto& p : points) us.push_back({ax.coord(p[0]), ay.coord(p[1])});
-  tr.annotate(us, c);
+  annotate(kernel, ax, ay, opt, us, c);
   return c;
 }
-
-
 
 std::array<std::size_t, 2> validate_plane(const Parameters& base, const ParamRange& x,
                                           const ParamRange& y, std::string_view what) {

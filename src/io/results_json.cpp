@@ -147,6 +147,11 @@ nlohmann::json to_json(const HopfScan& s) {
           {"failed_samples", s.failed_samples}};
 }
 
+nlohmann::json to_json(const ContinuationStats& s) {
+  return {{"evaluations", s.evaluations}, {"newton_iterations", s.newton_iterations},
+          {"steps", s.steps}, {"rejected", s.rejected}};
+}
+
 nlohmann::json to_json(const StabilityChart& c, const ParameterSet& params) {
   auto axis = [&params](const ParamRange& r) {
     const ParameterInfo& info = params.info(params.index(r.param));
@@ -163,7 +168,7 @@ nlohmann::json to_json(const StabilityChart& c, const ParameterSet& params) {
     for (const auto& p : b.points) pts.push_back({p[0], p[1]});
     nlohmann::json branch = {{"kind", to_string(b.kind)},
                              {"closed", b.closed},
-                             {"end_status", b.end_status},
+                             {"end_status", to_string(b.ends)},
                              {"points", pts}};
     if (!b.first_lyapunov.empty()) {
       nlohmann::json l1 = nlohmann::json::array(), crit = nlohmann::json::array();
@@ -179,7 +184,7 @@ nlohmann::json to_json(const StabilityChart& c, const ParameterSet& params) {
   }
   nlohmann::json special = nlohmann::json::array();
   for (const auto& sp : c.special_points)
-    special.push_back({{"type", sp.type}, {"x", sp.x}, {"y", sp.y}, {"omega", sp.omega},
+    special.push_back({{"type", to_string(sp.type)}, {"x", sp.x}, {"y", sp.y}, {"omega", sp.omega},
                        {"branch", sp.branch}});
   std::map<int, std::size_t> counts;
   for (auto l : c.labels) ++counts[l];
@@ -189,7 +194,8 @@ nlohmann::json to_json(const StabilityChart& c, const ParameterSet& params) {
   return {{"x", axis(c.x)},          {"y", axis(c.y)},
           {"boundaries", branches},  {"regions", regions},
           {"special_points", special}, {"polynomial_trusted", c.polynomial_trusted},
-          {"degree", c.degree}};
+          {"degree", c.degree},      {"evaluations", c.evaluations},
+          {"stats", to_json(c.stats)}};
 }
 
 nlohmann::json to_json(const EigenTrack& t) {
@@ -222,9 +228,10 @@ nlohmann::json to_json(const HopfCurve& c, const std::string& x, const std::stri
                                        ? nlohmann::json(to_string(c.criticality[k]))
                                        : nlohmann::json(nullptr)}});
   for (const auto& b : c.bautin)
-    special.push_back({{"type", "bautin"}, {"x", b.param[0]}, {"y", b.param[1]}, {"omega", b.omega}});
-  return {{"x", x}, {"y", y}, {"end_status", c.end_status}, {"closed", c.closed},
-          {"steps", c.steps}, {"points", pts}, {"special_points", special}};
+    special.push_back({{"type", to_string(ChartPointType::bautin)}, {"x", b.param[0]}, {"y", b.param[1]}, {"omega", b.omega}});
+  return {{"x", x}, {"y", y}, {"end_status", to_string(c.ends)}, {"closed", c.closed},
+          {"steps", c.steps}, {"points", pts}, {"special_points", special},
+          {"stats", to_json(c.stats)}};
 }
 
 }  // namespace stickslip

@@ -11,8 +11,9 @@
 //
 // Boundaries: every branch of the zero set of Delta_(n-1) (the Hopf boundary, Delta_2 = l1 l2 - l0)
 // and of l0 (a real eigenvalue through 0) inside the window, traced by pseudo-arclength
-// continuation in window coordinates u in [0,1]^2 (linear or logarithmic per axis), so folds of
-// the curve, where it turns back in x or in y, are followed. Seeds are the sign changes of the
+// continuation in window coordinates u in [0,1]^2 (linear or logarithmic per axis; the engine of
+// continuation.hpp, the one the Hopf curves use), so folds of the curve, where it turns back in x
+// or in y, are followed. Seeds are the sign changes of the
 // grid; each branch is traced both ways from its seed until it leaves the window (the end point is
 // placed on the window edge) or closes on itself. Gradients come from automatic differentiation.
 //
@@ -27,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "stickslip/bifurcation/continuation.hpp"
 #include "stickslip/bifurcation/lyapunov.hpp"
 #include "stickslip/bifurcation/scan.hpp"
 
@@ -51,16 +53,22 @@ struct BoundaryBranch {
   BoundaryKind kind = BoundaryKind::hopf;
   std::vector<std::array<double, 2>> points;  ///< (x, y) in parameter units
   bool closed = false;                         ///< a closed curve inside the window
-  std::string end_status;                      ///< "edge", "closed" or why tracing stopped
+  CurveEnds ends;                              ///< why tracing stopped at each end (continuation.hpp)
   /// Hopf branches: l1 at each point (aligned with points; NaN where not computable, e.g. a
   /// neutral saddle). Empty for other kinds or when ChartOptions::lyapunov is false.
   std::vector<double> first_lyapunov;
   std::vector<Criticality> criticality;        ///< aligned with first_lyapunov
 };
 
-/// A codimension-two point found on a boundary (type "bautin": l1 = 0 on a Hopf branch).
+/// The codimension-two points a chart locates on its boundaries.
+enum class ChartPointType {
+  bautin  ///< l1 = 0 on a Hopf branch (generalized Hopf)
+};
+const char* to_string(ChartPointType t);  ///< "bautin"
+
+/// A codimension-two point found on a boundary.
 struct ChartSpecialPoint {
-  std::string type;    ///< "bautin"
+  ChartPointType type = ChartPointType::bautin;
   double x = 0, y = 0; ///< parameter values
   double omega = 0;    ///< [rad/s]
   std::size_t branch = 0;  ///< index into StabilityChart::boundaries
@@ -73,7 +81,8 @@ struct StabilityChart {
   std::vector<std::int8_t> labels;  ///< y-major: labels[j * x.n + i] at (x.at(i), y.at(j))
   std::vector<BoundaryBranch> boundaries;
   std::vector<ChartSpecialPoint> special_points;
-  std::size_t evaluations = 0;
+  std::size_t evaluations = 0;     ///< of the boundary functions: region map, seeds and tracing
+  ContinuationStats stats;          ///< the boundary tracing (continuation.hpp), all branches
   std::int8_t label(std::size_t i, std::size_t j) const { return labels[j * x.n + i]; }
 };
 

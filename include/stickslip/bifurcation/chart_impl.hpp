@@ -12,6 +12,7 @@
 #include "stickslip/bifurcation/chart.hpp"
 #include "stickslip/bifurcation/hopf_curve.hpp"
 #include "stickslip/linear/analysis.hpp"
+#include "stickslip/linear/liu.hpp"
 #include "stickslip/sweep/staged.hpp"
 
 namespace stickslip {
@@ -69,14 +70,7 @@ class ModelChartKernel final : public ChartKernel {
   bool side_ok(const std::array<double, 2>& pt) const override {
     auto p = promote(model_, base_.data(), ix_, pt[0]);
     p[iy_] = pt[1];
-    const auto c = generic::model_coefficients(model_, p.data());
-    const auto d = hurwitz_determinants(c);
-    const int nn = model_.size();
-    for (int j = 1; j <= nn; ++j)
-      if (!(c(j) > 0)) return false;
-    for (int k = 1; k <= nn - 2; ++k)
-      if (!(d(k - 1) > 0)) return false;
-    return true;
+    return liu_side_conditions(generic::model_coefficients(model_, p.data()));
   }
   HopfCurve annotate(const std::vector<std::array<double, 2>>& points) const override {
     return generic::annotate_hopf_curve(model_, base_, x_, y_, points, {});

@@ -6,9 +6,8 @@
 // function theorem for its derivatives, model/concept.hpp), the Hopf curve is the zero set of the scalar
 //   Delta(p1, p2) = Delta_(n-1)( J(x_e(p), p) )
 // (Hurwitz determinant, polynomial.hpp; Liu's condition (Z), liu.hpp), a curve in the plane. It is
-// followed by pseudo-arclength continuation in window coordinates u in [0,1]^2 (linear or
-// logarithmic per axis): Euler predictor along the tangent t = perp(grad Delta), Newton corrector
-// across it, step halving on failure or on a turn of more than ~11 degrees, growth by 1.3 on success,
+// followed by the continuation engine of continuation.hpp in window coordinates u in [0,1]^2
+// (linear or logarithmic per axis), the same engine that traces the stability chart's boundaries,
 // so folds of the curve (turning points in p1 or p2) are followed. Gradients of Delta come from
 // automatic differentiation through x_e(p) and J (nested Dual).
 //
@@ -24,30 +23,19 @@
 
 #include <algorithm>
 #include <array>
-#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "stickslip/bifurcation/continuation.hpp"
 #include "stickslip/bifurcation/lyapunov.hpp"
 #include "stickslip/bifurcation/scan.hpp"
 #include "stickslip/linear/polynomial.hpp"
 #include "stickslip/model/concept.hpp"
 
 namespace stickslip {
-
-/// One axis of the continuation window: [from, to], linear or logarithmic.
-struct CurveAxis {
-  double from = 0, to = 1;
-  bool log = false;
-  double value(double u) const { return log ? from * std::pow(to / from, u) : from + (to - from) * u; }
-  double dvalue(double u) const { return log ? value(u) * std::log(to / from) : to - from; }
-  double coord(double v) const {
-    return log ? std::log(v / from) / std::log(to / from) : (v - from) / (to - from);
-  }
-};
 
 struct HopfCurveOptions {
   double max_step = 0.01;           ///< largest continuation step [window units]
@@ -72,21 +60,17 @@ struct HopfCurve {
   std::vector<Criticality> criticality;       ///< aligned with points
   std::vector<BautinPoint> bautin;            ///< sign changes of l1, refined
   bool closed = false;
-  std::string end_status;  ///< "edge", "closed", "step size collapse", "max_points", "bad seed"
-  std::size_t steps = 0;   ///< accepted continuation steps
+  CurveEnds ends;          ///< why each end stopped (to_string(ends): "edge", "edge/max_points", ...)
+  std::size_t steps = 0;   ///< accepted continuation steps (points - 1)
+  ContinuationStats stats; ///< evaluations of Delta, Newton iterations, steps, rejections
 };
 
 /// What the tracer needs of a system x' = f(x, p) in a window: Delta and its gradient in window
 /// coordinates, and l1 at a point (window coordinates u). The tracer is compiled once, in the
 /// library, against this interface; FieldCurveKernel adapts templated callables.
-class HopfCurveKernel {
+class HopfCurveKernel : public PlaneCurveProblem {
  public:
-  struct Eval {
-    double f = 0;
-    std::array<double, 2> g{0, 0};
-  };
-  virtual ~HopfCurveKernel() = default;
-  virtual Eval eval(const std::array<double, 2>& u) const = 0;
+  /// l1 (lyapunov.hpp) at window point u; eval(u) (PlaneCurveProblem) is Delta and its gradient.
   virtual LyapunovResult lyapunov(const std::array<double, 2>& u) const = 0;
 };
 

@@ -48,10 +48,15 @@ nlohmann::json to_json(const LinearAnalysis& a, const ModelInfo& model);
 nlohmann::json to_json(const HopfScan& s);
 nlohmann::json to_json(const HopfPoint& h);
 
+/// The counters of a traced curve or chart (continuation.hpp): evaluations, newton_iterations,
+/// steps, rejected.
+nlohmann::json to_json(const ContinuationStats& s);
+
 /// chart: x, y axes, boundaries [{kind, closed, end_status, points: [[x, y], ...]; Hopf branches
 /// also first_lyapunov: [l1 or null per point], criticality: ["supercritical" | "subcritical" |
 /// "degenerate" or null per point]}], the region counts (cells per label), and special_points
-/// [{type: "bautin", x, y, omega, branch}], polynomial_trusted, degree.
+/// [{type: "bautin", x, y, omega, branch}], polynomial_trusted, degree, evaluations (of the
+/// boundary functions) and stats (the tracing's counters).
 nlohmann::json to_json(const StabilityChart& c, const ParameterSet& params);
 
 /// eigen: param (as the range spells it), range {from, to, n}, branches [{branch (1-based),
@@ -61,7 +66,7 @@ nlohmann::json to_json(const EigenTrack& t);
 
 /// hopf-curve: x, y (the names as given), end_status, closed, steps, points [{x, y, omega,
 /// first_lyapunov, criticality}] (null where not computable), special_points [{type: "bautin",
-/// x, y, omega}].
+/// x, y, omega}], stats.
 nlohmann::json to_json(const HopfCurve& c, const std::string& x, const std::string& y);
 
 }  // namespace stickslip

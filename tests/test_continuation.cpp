@@ -1,0 +1,150 @@
+// The continuation engine (bifurcation/continuation.hpp) on curves whose zero sets are known in
+// closed form: a circle (closed), a line across the window (two edge ends, exact end points), a
+// parabola that folds back in u0 (followed through the turn), a field that is NaN beyond a line
+// (step size collapse), a seed with no gradient, and the chord locator against an exact zero.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "stickslip/bifurcation/continuation.hpp"
+
+namespace stickslip {
+namespace {
+
+struct Circle final : PlaneCurveProblem {
+  double cx = 0.5, cy = 0.5, r = 0.3;
+  Eval eval(const WindowPoint& u) const override {
+    const double dx = u[0] - cx, dy = u[1] - cy;
+    return {dx * dx + dy * dy - r * r, {2 * dx, 2 * dy}};
+  }
+};
+
+// u1 = 0.2 + 0.5 u0: enters at u0 = 0 (u1 = 0.2) and leaves at u0 = 1 (u1 = 0.7).
+struct Line final : PlaneCurveProblem {
+  Eval eval(const WindowPoint& u) const override { return {u[1] - 0.2 - 0.5 * u[0], {-0.5, 1.0}}; }
+};
+
+// u0 = 0.8 - 3 (u1 - 0.5)^2: a fold in u0 at u1 = 0.5 (the curve turns back in u0).
+struct Parabola final : PlaneCurveProblem {
+  Eval eval(const WindowPoint& u) const override {
+    const double d = u[1] - 0.5;
+    return {u[0] - 0.8 + 3 * d * d, {1.0, 6 * d}};
+  }
+};
+
+// The line u1 = 0.5, NaN for u0 > 0.6: the march to the right must stop with a step collapse.
+struct BrokenLine final : PlaneCurveProblem {
+  Eval eval(const WindowPoint& u) const override {
+    if (u[0] > 0.6) return {std::nan(""), {std::nan(""), std::nan("")}};
+    return {u[1] - 0.5, {0.0, 1.0}};
+  }
+};
+
+TEST(Continuation, CircleClosesOnItselfWithEveryPointOnIt) {
+  const Circle c;
+  const ContinuationParams cp;
+  const PlaneCurve pc = continue_plane_curve(c, {0.8, 0.5}, cp);
+  EXPECT_TRUE(pc.closed);
+  EXPECT_EQ(pc.ends, (CurveEnds{CurveEnd::closed, CurveEnd::closed}));
+  EXPECT_EQ(to_string(pc.ends), "closed");
+  // Closed form: (u0 - 0.5)^2 + (u1 - 0.5)^2 = 0.09 at every point (Newton tolerance 1e-14).
+  for (const auto& p : pc.points) EXPECT_NEAR(std::hypot(p[0] - 0.5, p[1] - 0.5), 0.3, 1e-13);
+  // The closing point is the start itself; the steps cover the circumference 2 pi r at a step
+  // of at most max_step (after the ramp from first_step), so at least 2 pi 0.3 / 0.01 = 188.5.
+  EXPECT_EQ(pc.points.front(), pc.points.back());
+  EXPECT_GE(pc.points.size(), 189u);
+  EXPECT_LE(pc.points.size(), 220u);
+  EXPECT_EQ(pc.stats.steps + 1, pc.points.size());
+  EXPECT_EQ(pc.stats.rejected, 0u);  // a radius of 30 steps turns 1.9 degrees per step
+  EXPECT_GT(pc.stats.newton_iterations, pc.stats.steps);  // at least one update per step
+  EXPECT_GE(pc.stats.evaluations, pc.stats.newton_iterations);
+}
+
+TEST(Continuation, LineEndsOnBothEdgesExactly) {
+  const Line l;
+  ContinuationParams cp;
+  const PlaneCurve pc = continue_plane_curve(l, {0.5, 0.45}, cp);
+  EXPECT_FALSE(pc.closed);
+  EXPECT_EQ(to_string(pc.ends), "edge");
+  ASSERT_GE(pc.points.size(), 3u);
+  // Ends on the edges u0 = 0 and u0 = 1, at the line's values there (0.2 and 0.7).
+  const auto a = pc.points.front(), b = pc.points.back();
+  EXPECT_DOUBLE_EQ(std::min(a[0], b[0]), 0.0);
+  EXPECT_DOUBLE_EQ(std::max(a[0], b[0]), 1.0);
+  const auto& lo = a[0] < b[0] ? a : b;
+  const auto& hi = a[0] < b[0] ? b : a;
+  EXPECT_NEAR(lo[1], 0.2, 1e-15);
+  EXPECT_NEAR(hi[1], 0.7, 1e-15);
+  // Monotone along the line, no point twice.
+  for (std::size_t k = 1; k < pc.points.size(); ++k)
+    EXPECT_GT(std::abs(pc.points[k][0] - pc.points[k - 1][0]), 0.0);
+  EXPECT_EQ(pc.stats.steps + 1, pc.points.size());
+}
+
+TEST(Continuation, FollowsTheCurveThroughAFold) {
+  const Parabola p;
+  const PlaneCurve pc = continue_plane_curve(p, {0.8 - 3 * 0.04, 0.3}, ContinuationParams{});
+  EXPECT_EQ(to_string(pc.ends), "edge");
+  // Both branches of the parabola are traced: u1 from below 0.5 to above it, through the fold at
+  // u0 = 0.8, where u0 turns back. The ends are on the edges u1 = 0 and u1 = 1, where
+  // u0 = 0.8 - 3 0.25 = 0.05.
+  double max_u0 = 0;
+  for (const auto& q : pc.points) {
+    EXPECT_NEAR(q[0], 0.8 - 3 * (q[1] - 0.5) * (q[1] - 0.5), 1e-13);
+    max_u0 = std::max(max_u0, q[0]);
+  }
+  EXPECT_NEAR(max_u0, 0.8, 1e-4);  // the fold is passed within one step
+  const auto a = pc.points.front(), b = pc.points.back();
+  EXPECT_DOUBLE_EQ(std::min(a[1], b[1]), 0.0);
+  EXPECT_DOUBLE_EQ(std::max(a[1], b[1]), 1.0);
+  EXPECT_NEAR(a[0], 0.05, 1e-14);
+  EXPECT_NEAR(b[0], 0.05, 1e-14);
+}
+
+TEST(Continuation, NaNBeyondALineIsAStepCollapseOnThatSideOnly) {
+  const BrokenLine l;
+  ContinuationParams cp;
+  cp.min_step = 1e-6;
+  const PlaneCurve pc = continue_plane_curve(l, {0.3, 0.5}, cp);
+  // dir = +1 marches along (-g_y, g_x) = (-1, 0): to the left edge; backward to the right, into NaN.
+  EXPECT_EQ(pc.ends.forward, CurveEnd::edge);
+  EXPECT_EQ(pc.ends.backward, CurveEnd::step_collapse);
+  EXPECT_EQ(to_string(pc.ends), "step size collapse/edge");
+  EXPECT_GT(pc.stats.rejected, 0u);
+  // The last point before the NaN region is within a step of u0 = 0.6.
+  EXPECT_LE(pc.points.front()[0], 0.6);
+  EXPECT_GT(pc.points.front()[0], 0.6 - 0.0101);
+}
+
+TEST(Continuation, ASeedWithoutAGradientIsABadSeed) {
+  const Circle c;
+  const PlaneCurve pc = continue_plane_curve(c, {0.5, 0.5}, ContinuationParams{});  // the centre
+  EXPECT_TRUE(pc.points.empty());
+  EXPECT_EQ(to_string(pc.ends), "bad seed");
+  WindowPoint u{0.5, 0.5};
+  ContinuationStats st;
+  EXPECT_FALSE(correct_seed(c, u, NewtonParams{}, st));
+  WindowPoint v{0.85, 0.52};  // near the circle: onto it along the gradient
+  EXPECT_TRUE(correct_seed(c, v, NewtonParams{}, st));
+  EXPECT_NEAR(std::hypot(v[0] - 0.5, v[1] - 0.5), 0.3, 1e-15);
+}
+
+TEST(Continuation, LocatorFindsTheZeroOfATestFunctionOnTheCurve) {
+  const Circle c;
+  // Two points of the circle on either side of u0 = 0.5 (top half): the test u0 - 0.5 vanishes at
+  // the top, (0.5, 0.8), exactly.
+  const double a = 0.1;
+  const WindowPoint ua{0.5 - 0.3 * std::sin(a), 0.5 + 0.3 * std::cos(a)};
+  const WindowPoint ub{0.5 + 0.3 * std::sin(2 * a), 0.5 + 0.3 * std::cos(2 * a)};
+  auto test = [](const WindowPoint& u) { return u[0] - 0.5; };
+  WindowPoint at{};
+  ASSERT_TRUE(locate_on_chord(c, ua, ub, test(ua), test(ub), test, 1e-12, NewtonParams{}, at));
+  EXPECT_NEAR(at[0], 0.5, 1e-12);
+  EXPECT_NEAR(at[1], 0.8, 1e-12);
+  // NaN inside the bracket is numerical trouble: false, nothing thrown.
+  auto bad = [](const WindowPoint&) { return std::nan(""); };
+  EXPECT_FALSE(locate_on_chord(c, ua, ub, -1.0, 1.0, bad, 1e-12, NewtonParams{}, at));
+}
+
+}  // namespace
+}  // namespace stickslip
