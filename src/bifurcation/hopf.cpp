@@ -3,22 +3,20 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stickslip/linear/spectrum.hpp"
 #include "stickslip/model/model_concept.hpp"
 
 namespace stickslip {
 
 void classify_candidate(HopfPoint& h) {
-  // omega: the pair closest to the imaginary axis with positive imaginary part.
+  // omega: the critical pair, closest to the imaginary axis with positive imaginary part.
   double best = INFINITY, rho = 1.0;
-  std::size_t k = h.eigenvalues.size();
-  for (std::size_t i = 0; i < h.eigenvalues.size(); ++i) {
-    const auto& e = h.eigenvalues[i];
-    rho = std::max(rho, std::abs(e));
-    if (e.imag() > 0 && std::abs(e.real()) < best) {
-      best = std::abs(e.real());
-      h.omega = e.imag();
-      k = i;
-    }
+  for (const auto& e : h.eigenvalues) rho = std::max(rho, std::abs(e));
+  const long critical = critical_pair_index(h.eigenvalues);
+  const std::size_t k = critical < 0 ? h.eigenvalues.size() : std::size_t(critical);
+  if (critical >= 0) {
+    best = std::abs(h.eigenvalues[k].real());
+    h.omega = h.eigenvalues[k].imag();
   }
   h.crossing = k < h.eigenvalues.size() && eigenvalues_ok(h.eigenvalues) &&
                best <= crossing_tol * rho;

@@ -111,36 +111,20 @@ LyapunovResult to_dynamic(const FirstLyapunov<N>& r) {
 
 // ---- derivatives of a vector field by nested automatic differentiation ----------------------
 
-/// A = df/dx at x (forward mode, one pass with N seeds; chunks of ad_chunk seeds for a run-time
-/// dimension), for any scalar S of x (a nested Dual gives the derivatives of A with respect to
-/// whatever S carries, e.g. parameters).
+/// A = df/dx at x for a field written on containers (FieldVec), by core/autodiff.hpp's
+/// forward_jacobian, for any scalar of x.
 template <int N, class F, class X>
 Eigen::Matrix<typename X::value_type, N, N> ad_jacobian(F&& f, const X& x) {
-  using S = typename X::value_type;
   const Eigen::Index n = static_cast<Eigen::Index>(x.size());
-  Eigen::Matrix<S, N, N> a(n, n);
-  if constexpr (N != Eigen::Dynamic) {
-    using D = Dual<S, N>;
-    std::array<D, N> xd;
-    for (int i = 0; i < N; ++i) xd[i] = seed<S, N>(x[i], i);
-    const std::array<D, N> r = f(xd);
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) a(i, j) = r[i].der[j];
-  } else {
-    using D = Dual<S, ad_chunk>;
-    std::vector<D> xd(x.size());
-    for (Eigen::Index c0 = 0; c0 < n; c0 += ad_chunk) {
-      for (Eigen::Index i = 0; i < n; ++i) {
-        xd[i] = D(x[i]);
-        if (i >= c0 && i < c0 + ad_chunk) xd[i].der[i - c0] = S(1.0);
-      }
-      const std::vector<D> r = f(xd);
-      for (Eigen::Index i = 0; i < n; ++i)
-        for (Eigen::Index j = c0; j < std::min<Eigen::Index>(n, c0 + ad_chunk); ++j)
-          a(i, j) = r[i].der[j - c0];
-    }
-  }
-  return a;
+  return forward_jacobian<N>(
+      [&](const auto* xd, auto* out) {
+        using D = std::remove_cv_t<std::remove_pointer_t<decltype(xd)>>;
+        auto in = detail::field_vec<D, N>(n);
+        for (Eigen::Index i = 0; i < n; ++i) in[std::size_t(i)] = xd[i];
+        const auto r = f(in);
+        for (Eigen::Index i = 0; i < n; ++i) out[i] = r[std::size_t(i)];
+      },
+      x.data(), n);
 }
 
 /// B(u, v) = d^2/ds dt f(x + s u + t v) at 0 (second derivative, a symmetric bilinear form).

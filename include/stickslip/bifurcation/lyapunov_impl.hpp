@@ -19,9 +19,7 @@ FirstLyapunov<N> first_lyapunov_from(const Eigen::Matrix<double, N, N>& a,
   const EigenDecomposition<N> es = eigen_decomposition<N>(a, true);
   if (!es.ok) return r;
   const auto& ev = es.values;
-  Eigen::Index k = -1;
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (ev(i).imag() > 0 && (k < 0 || std::abs(ev(i).real()) < std::abs(ev(k).real()))) k = i;
+  const Eigen::Index k = critical_pair_index(ev);
   if (k < 0) {
     r.status = LyapunovStatus::no_hopf_pair;
     return r;

@@ -13,8 +13,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <utility>
+#include <vector>
 
 namespace stickslip {
 
@@ -265,6 +269,48 @@ Dual<S, N> seed(const S& x, int i) {
   Dual<S, N> d(x);
   d.der[static_cast<std::size_t>(i)] = S(1.0);
   return d;
+}
+
+/// Seeds per pass of the chunked forward mode (run-time dimensions).
+inline constexpr int ad_chunk = 8;
+
+/// J = df/dx at x (n x n; row i, column j: d f_i / d x_j) by forward-mode automatic
+/// differentiation, for any scalar S of x (a nested Dual gives the derivatives of J with respect
+/// to whatever S carries, e.g. parameters). The one Jacobian of the library: the state Jacobian of
+/// a model (model/concept.hpp), of a field in lyapunov.hpp, periodic.hpp and the Hopf curves.
+/// eval(in, out) evaluates the function at the n seeded inputs `in` into the n outputs `out`
+/// (pointers to Dual<S, N> for a fixed N: one pass; to Dual<S, ad_chunk> for N = Eigen::Dynamic:
+/// passes of ad_chunk seeds).
+template <int N, class S, class Eval>
+Eigen::Matrix<S, N, N> forward_jacobian(Eval&& eval, const S* x, Eigen::Index n) {
+  Eigen::Matrix<S, N, N> jac(n, n);
+  if constexpr (N != Eigen::Dynamic) {
+    using D = Dual<S, N>;
+    // The seeds built in one initialiser (not assigned into default-constructed Duals): GCC then
+    // keeps them in registers instead of storing scalars and reloading them as vectors (a
+    // store-forwarding stall per seed, visible in the Hopf scan's benchmark, docs/decisions.md).
+    const std::array<D, N> xd = [&]<std::size_t... I>(std::index_sequence<I...>) {
+      return std::array<D, N>{seed<S, N>(x[I], int(I))...};
+    }(std::make_index_sequence<N>{});
+    std::array<D, N> fd;
+    eval(xd.data(), fd.data());
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) jac(i, j) = fd[std::size_t(i)].der[j];
+  } else {
+    using D = Dual<S, ad_chunk>;
+    std::vector<D> xd(static_cast<std::size_t>(n)), fd(static_cast<std::size_t>(n));
+    for (Eigen::Index c0 = 0; c0 < n; c0 += ad_chunk) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        xd[std::size_t(i)] = D(x[i]);
+        if (i >= c0 && i < c0 + ad_chunk) xd[std::size_t(i)].der[i - c0] = S(1.0);
+      }
+      eval(xd.data(), fd.data());
+      const Eigen::Index nc = std::min<Eigen::Index>(ad_chunk, n - c0);
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < nc; ++j) jac(i, c0 + j) = fd[std::size_t(i)].der[j];
+    }
+  }
+  return jac;
 }
 
 /// The plain value of a possibly nested Dual.

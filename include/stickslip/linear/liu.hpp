@@ -1,6 +1,6 @@
 // Liu's criterion for a simple Hopf bifurcation from the coefficients of the characteristic
 // polynomial, without eigenvalues (W. M. Liu, "Criterion of Hopf bifurcations without using
-// eigenvalues", J. Math. Anal. Appl. 182 (1994) 250-256; paper Eq. 14; MODEL.md).
+// eigenvalues", J. Math. Anal. Appl. 182 (1994) 250-256; paper Eq. 14; docs/model.md).
 //
 // For a_0 lambda^n + a_1 lambda^(n-1) + ... + a_n with coefficients depending on mu, a simple Hopf
 // bifurcation occurs at mu0 iff
@@ -29,6 +29,20 @@ struct LiuResult {
   double transversality = 0;          ///< d Delta_(n-1) / d mu at mu0
   std::string reason;                 ///< empty if hopf, else the conditions that fail
 };
+
+/// Liu's side conditions (C) and (D) on the coefficients c of a polynomial (highest power first,
+/// a_0 = 1): every a_1 .. a_n > 0 and Delta_1 .. Delta_(n-2) > 0. Where they hold, a zero of
+/// Delta_(n-1) is a Hopf point (the chart's hopf branches); where they fail, a neutral saddle.
+template <class V>
+bool liu_side_conditions(const V& c) {
+  const Eigen::Index n = c.size() - 1;
+  for (Eigen::Index j = 1; j <= n; ++j)
+    if (!(c(j) > 0)) return false;
+  const auto d = hurwitz_determinants(c);
+  for (Eigen::Index k = 1; k <= n - 2; ++k)
+    if (!(d(k - 1) > 0)) return false;
+  return true;
+}
 
 /// Evaluate Liu's conditions at mu0. `coeffs(mu)` must accept double and Dual<double, 1> and return
 /// an Eigen vector of the polynomial's coefficients, highest power first (a_0 = 1).

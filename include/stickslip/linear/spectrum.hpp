@@ -6,7 +6,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <complex>
+#include <cstddef>
 #include <limits>
 
 namespace stickslip {
@@ -27,6 +29,26 @@ extern template EigenDecomposition<3> eigen_decomposition_compiled<3>(const Eige
 extern template EigenDecomposition<Eigen::Dynamic> eigen_decomposition_compiled<Eigen::Dynamic>(
     const Eigen::MatrixXd&, bool);
 }  // namespace detail
+
+/// The critical pair of a spectrum at a (candidate) Hopf point: the index of the eigenvalue with
+/// positive imaginary part closest to the imaginary axis (the first of equals), -1 when no
+/// eigenvalue is complex. One rule for the Hopf scan (hopf.cpp), l1 (lyapunov_impl.hpp) and the
+/// start of a cycle branch (periodic.hpp). `values`: anything with size() and operator[] or
+/// operator() of std::complex<double> (an Eigen vector, a std::vector).
+template <class V>
+long critical_pair_index(const V& values) {
+  long k = -1;
+  double best = 0;
+  const long n = static_cast<long>(values.size());
+  for (long i = 0; i < n; ++i) {
+    const std::complex<double> e = values[static_cast<std::size_t>(i)];
+    if (e.imag() > 0 && (k < 0 || std::abs(e.real()) < best)) {
+      k = i;
+      best = std::abs(e.real());
+    }
+  }
+  return k;
+}
 
 /// Eigenvalues (and eigenvectors if `vectors`) of a by Eigen::EigenSolver.
 template <int N>

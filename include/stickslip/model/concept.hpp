@@ -53,9 +53,6 @@
 
 namespace stickslip {
 
-/// Seeds per pass of the chunked forward mode (run-time dimensions).
-inline constexpr int ad_chunk = 8;
-
 template <class T, int Dim>
 using StateVec = Eigen::Matrix<T, Dim, 1>;
 template <class T, int Dim>
@@ -142,35 +139,8 @@ StateVec<T, M::dim> evaluate(const M& model, const S* p, const StateVec<T, M::di
 /// Fixed dimension: one pass with Dual<S, n>; run-time dimension: passes of ad_chunk seeds.
 template <class M, class S>
 StateMat<S, M::dim> state_jacobian(const M& model, const S* p, const S* w) {
-  const int n = model.size();
-  StateMat<S, M::dim> jac(n, n);
-  if constexpr (M::dim != Eigen::Dynamic) {
-    using D = Dual<S, M::dim>;
-    // The seeds built in one initialiser (not assigned into default-constructed Duals): GCC then
-    // keeps them in registers instead of storing scalars and reloading them as vectors (a
-    // store-forwarding stall per seed; 8% of the Hopf scan, bench/README.md).
-    const std::array<D, M::dim> wd = [&]<std::size_t... I>(std::index_sequence<I...>) {
-      return std::array<D, M::dim>{seed<S, M::dim>(w[I], int(I))...};
-    }(std::make_index_sequence<M::dim>{});
-    std::array<D, M::dim> fd;
-    model.rhs(p, wd.data(), fd.data());
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) jac(i, j) = fd[i].der[j];
-  } else {
-    using D = Dual<S, ad_chunk>;
-    std::vector<D> wd(n), fd(n);
-    for (int c0 = 0; c0 < n; c0 += ad_chunk) {
-      for (int i = 0; i < n; ++i) {
-        wd[i] = D(w[i]);
-        if (i >= c0 && i < c0 + ad_chunk) wd[i].der[i - c0] = S(1.0);
-      }
-      model.rhs(p, wd.data(), fd.data());
-      const int nc = std::min(ad_chunk, n - c0);
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < nc; ++j) jac(i, c0 + j) = fd[i].der[j];
-    }
-  }
-  return jac;
+  return forward_jacobian<M::dim>([&](const auto* wd, auto* fd) { model.rhs(p, wd, fd); }, w,
+                                  model.size());
 }
 
 /// f, df/dw and df/dmu at (w, mu), where mu is parameter `which` (one evaluation with n + 1 seeds
