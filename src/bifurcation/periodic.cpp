@@ -75,48 +75,5 @@ void validate(const CycleOptions& o, int dim) {
   }
 }
 
-void classify_multipliers(const Eigen::MatrixXd& monodromy, CyclePoint& p, double log_det,
-                          double det_sign) {
-  p.multipliers.clear();
-  if (!monodromy.allFinite()) {
-    p.trivial = -1;
-    p.stable = false;
-    return;
-  }
-  Eigen::EigenSolver<Eigen::MatrixXd> es(monodromy, /*computeEigenvectors=*/false);
-  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) p.multipliers.push_back(es.eigenvalues()(i));
-  std::sort(p.multipliers.begin(), p.multipliers.end(),
-            [](auto a, auto b) { return std::abs(a) > std::abs(b); });
-  p.trivial = 0;
-  for (std::size_t i = 1; i < p.multipliers.size(); ++i)
-    if (std::abs(p.multipliers[i] - 1.0) < std::abs(p.multipliers[p.trivial] - 1.0)) p.trivial = int(i);
-  p.trivial_error = std::abs(p.multipliers[p.trivial] - 1.0);
-  const Eigen::Index n = monodromy.rows();
-  if (std::isfinite(log_det) && (n == 2 || n == 3)) {
-    // Deflate the trivial multiplier 1 exactly (see the header).
-    const double det = det_sign * std::exp(log_det);
-    std::vector<std::complex<double>> m{1.0};
-    if (n == 2) {
-      m.push_back(det);
-    } else {
-      const double b = monodromy.trace() - 1.0;
-      const std::complex<double> disc = std::sqrt(std::complex<double>(b * b - 4 * det));
-      // The root of larger modulus from the trace, the other from the product (no cancellation).
-      const std::complex<double> big = 0.5 * (b + (b >= 0 ? disc : -disc));
-      m.push_back(big);
-      m.push_back(std::abs(big) > 0 ? std::complex<double>(det) / big : std::complex<double>(0.0));
-      if (disc.imag() != 0) m.back() = std::conj(big);
-    }
-    std::sort(m.begin(), m.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
-    p.multipliers = m;
-    p.trivial = 0;
-    // The trivial one is the exact 1 we put in (first of equal moduli if ties: pick the exact 1).
-    for (std::size_t i = 0; i < m.size(); ++i)
-      if (m[i] == std::complex<double>(1.0)) p.trivial = int(i);
-  }
-  p.stable = true;
-  for (std::size_t i = 0; i < p.multipliers.size(); ++i)
-    if (int(i) != p.trivial && std::abs(p.multipliers[i]) >= 1.0) p.stable = false;
-}
 
 }  // namespace stickslip

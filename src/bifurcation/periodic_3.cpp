@@ -1,6 +1,6 @@
 // The collocation code for n = 3 (declared extern in periodic.hpp; one dimension per
 // translation unit so that the build runs them in parallel).
-#include "stickslip/bifurcation/periodic_impl.hpp"
+#include "cycle_driver.hpp"
 
 namespace stickslip {
 template CycleBranch continue_cycles_kernel<3>(const CollocationKernel<3>&, const HopfStart&,

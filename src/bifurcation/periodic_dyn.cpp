@@ -1,6 +1,6 @@
 // The collocation code for n = Eigen::Dynamic (declared extern in periodic.hpp; one dimension per
 // translation unit so that the build runs them in parallel).
-#include "stickslip/bifurcation/periodic_impl.hpp"
+#include "cycle_driver.hpp"
 
 namespace stickslip {
 template CycleBranch continue_cycles_kernel<Eigen::Dynamic>(const CollocationKernel<Eigen::Dynamic>&, const HopfStart&,

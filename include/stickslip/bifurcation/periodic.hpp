@@ -61,6 +61,7 @@
 #include <vector>
 
 #include "stickslip/bifurcation/collocation.hpp"
+#include "stickslip/bifurcation/floquet.hpp"
 #include "stickslip/bifurcation/lyapunov.hpp"
 #include "stickslip/core/autodiff.hpp"
 #include "stickslip/linear/spectrum.hpp"
@@ -201,17 +202,7 @@ struct CycleSolve {
 /// @throws InputError naming the option for values out of range.
 void validate(const CycleOptions& opt, int dim);
 
-/// Multipliers from the monodromy matrix M, the trivial one identified, and stability.
-/// For dim <= 3 the nontrivial multipliers are computed by deflating the trivial multiplier 1
-/// exactly: dim 2: m = det M; dim 3: m^2 - (tr M - 1) m + det M = 0, with det M from
-/// log_det / det_sign (the product of the factors' determinants, Liouville's formula for the
-/// discrete map). That keeps them accurate when M has entries of size 1e12 (canard cycles), where
-/// the eigenvalues of the formed product lose the small multipliers to rounding; the eigenvalues of
-/// M are still computed, and |their member nearest 1 - 1| is trivial_error. For dim > 3: the
-/// eigenvalues of M. Sorted by decreasing modulus.
-void classify_multipliers(const Eigen::MatrixXd& monodromy, CyclePoint& point,
-                          double log_det = std::numeric_limits<double>::quiet_NaN(),
-                          double det_sign = 1.0);
+/// classify_multipliers and the test functions of the special points: floquet.hpp.
 
 /// df/dw at (w, mu) by automatic differentiation of the templated field (field(u, mu) on
 /// FieldVec<T, N>).
@@ -231,11 +222,7 @@ template <int N, class F>
 HopfStart hopf_start(const F& field, const Eigen::VectorXd& equilibrium, double mu) {
   const Eigen::Matrix<double, N, N> j = field_jacobian<N>(field, equilibrium, mu);
   const EigenDecomposition<N> es = eigen_decomposition<N>(j, true);
-  int best = -1;
-  for (int i = 0; es.ok && i < int(j.rows()); ++i)
-    if (es.values(i).imag() > 0 &&
-        (best < 0 || std::abs(es.values(i).real()) < std::abs(es.values(best).real())))
-      best = i;
+  const long best = es.ok ? critical_pair_index(es.values) : -1;
   if (best < 0) throw InputError("hopf_start: the Jacobian has no complex eigenvalue pair");
   HopfStart h;
   h.equilibrium = equilibrium;
@@ -247,7 +234,7 @@ HopfStart hopf_start(const F& field, const Eigen::VectorXd& equilibrium, double 
 
 /// The vector field as the collocation needs it: f and its derivatives with respect to the
 /// (scaled) state and the parameter, and the plain value. The collocation code is compiled once
-/// per dimension against this interface (periodic_impl.hpp); FieldKernel adapts a templated
+/// per dimension against this interface (src/bifurcation/collocation_problem.hpp); FieldKernel adapts a templated
 /// field.
 template <int N>
 class CollocationKernel {
@@ -326,7 +313,7 @@ class FieldKernel final : public CollocationKernel<N> {
   const F& field_;
 };
 
-/// The cores of the functions below (periodic_impl.hpp), compiled for N = 2, 3 and Eigen::Dynamic
+/// The cores of the functions below (src/bifurcation/cycle_driver.hpp), compiled for N = 2, 3 and Eigen::Dynamic
 /// in the library; other fixed sizes go through the run-time-sized core (AsDynamicField).
 template <int N>
 CycleBranch continue_cycles_kernel(const CollocationKernel<N>& field, const HopfStart& start,
