@@ -45,7 +45,7 @@ std::string_view status_name(IntegrationStatus s) {
 namespace integration {
 
 void validate_options(const Eigen::VectorXd& w0, Eigen::Index n, double t0, double t_end,
-                      const IntegrateOptions& o) {
+                      const IntegrateOptions& options) {
   if (w0.size() != n)
     throw InputError(fmt::format("initial state has {} components (allowed: {})", w0.size(), n));
   for (Eigen::Index i = 0; i < n; ++i)
@@ -55,24 +55,24 @@ void validate_options(const Eigen::VectorXd& w0, Eigen::Index n, double t0, doub
   if (!std::isfinite(t_end) || !(t_end > t0))
     throw InputError(fmt::format("t_end = {} is out of range (allowed: finite, t_end > t0 = {})",
                                  t_end, t0));
-  if (!(o.rtol >= 1e-14 && o.rtol <= 1e-2))
-    throw InputError(fmt::format("rtol = {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", o.rtol));
-  if (!o.atol.empty() && static_cast<Eigen::Index>(o.atol.size()) != n)
+  if (!(options.rtol >= 1e-14 && options.rtol <= 1e-2))
+    throw InputError(fmt::format("rtol = {} is out of range (allowed: 1e-14 <= rtol <= 1e-2)", options.rtol));
+  if (!options.atol.empty() && static_cast<Eigen::Index>(options.atol.size()) != n)
     throw InputError(fmt::format("atol has {} entries (allowed: none, or one per state: {})",
-                                 o.atol.size(), n));
-  for (std::size_t i = 0; i < o.atol.size(); ++i)
-    if (!std::isfinite(o.atol[i]))
-      throw InputError(fmt::format("atol[{}] = {} is not finite (negative: default)", i, o.atol[i]));
-  if (!(o.h_max > 0))
-    throw InputError(fmt::format("h_max = {} is out of range (allowed: h_max > 0)", o.h_max));
-  if (!(o.h_initial >= 0) || !std::isfinite(o.h_initial))
-    throw InputError(fmt::format("h_initial = {} is out of range (allowed: >= 0, 0 = automatic)", o.h_initial));
-  if (o.fixed_step && !(o.h_initial > 0))
+                                 options.atol.size(), n));
+  for (std::size_t i = 0; i < options.atol.size(); ++i)
+    if (!std::isfinite(options.atol[i]))
+      throw InputError(fmt::format("atol[{}] = {} is not finite (negative: default)", i, options.atol[i]));
+  if (!(options.h_max > 0))
+    throw InputError(fmt::format("h_max = {} is out of range (allowed: h_max > 0)", options.h_max));
+  if (!(options.h_initial >= 0) || !std::isfinite(options.h_initial))
+    throw InputError(fmt::format("h_initial = {} is out of range (allowed: >= 0, 0 = automatic)", options.h_initial));
+  if (options.fixed_step && !(options.h_initial > 0))
     throw InputError("fixed_step needs h_initial > 0 (the step size)");
-  if (o.max_steps < 1)
-    throw InputError(fmt::format("max_steps = {} is out of range (allowed: >= 1)", o.max_steps));
-  for (std::size_t s = 0; s < o.sections.size(); ++s) {
-    const Section& sec = o.sections[s];
+  if (options.max_steps < 1)
+    throw InputError(fmt::format("max_steps = {} is out of range (allowed: >= 1)", options.max_steps));
+  for (std::size_t s = 0; s < options.sections.size(); ++s) {
+    const Section& sec = options.sections[s];
     if (sec.component < 0 || sec.component >= n)
       throw InputError(fmt::format("section {} component = {} is out of range (allowed: 0 .. {}, "
                                    "the state's components)", s, sec.component, n - 1));
@@ -82,14 +82,14 @@ void validate_options(const Eigen::VectorXd& w0, Eigen::Index n, double t0, doub
       throw InputError(fmt::format("section {} direction = {} is out of range (allowed: -1, 0, +1)",
                                    s, sec.direction));
   }
-  if (o.output == OutputMode::uniform) {
-    if (!(o.output_step > 0) || !std::isfinite(o.output_step))
-      throw InputError(fmt::format("output step = {} is out of range (allowed: > 0)", o.output_step));
-    const double rows = std::floor((t_end - t0) / o.output_step) + 1;
-    if (rows > static_cast<double>(o.max_samples))
+  if (options.output == OutputMode::uniform) {
+    if (!(options.output_step > 0) || !std::isfinite(options.output_step))
+      throw InputError(fmt::format("output step = {} is out of range (allowed: > 0)", options.output_step));
+    const double rows = std::floor((t_end - t0) / options.output_step) + 1;
+    if (rows > static_cast<double>(options.max_samples))
       throw InputError(fmt::format(
           "output step = {} gives {} rows on [{}, {}], more than the limit max_samples = {}",
-          o.output_step, rows, t0, t_end, o.max_samples));
+          options.output_step, rows, t0, t_end, options.max_samples));
   }
 }
 
@@ -119,21 +119,21 @@ struct LinearWrap {
 Eigen::VectorXd physical_scales(const Parameters& p) { return p.model().impl().scales(p); }
 
 IntegrationResult integrate(const Parameters& p, const Eigen::VectorXd& w0, double t0, double t_end,
-                            const IntegrateOptions& o, const StepObserver& observer) {
-  return p.model().impl().integrate(p, w0, t0, t_end, o, observer);
+                            const IntegrateOptions& options, const StepObserver& observer) {
+  return p.model().impl().integrate(p, w0, t0, t_end, options, observer);
 }
 
 IntegrationResult integrate(const LinearSystem& sys, const Eigen::VectorXd& w0, double t0,
-                            double t_end, const IntegrateOptions& o, const StepObserver& observer) {
+                            double t_end, const IntegrateOptions& options, const StepObserver& observer) {
   const integration::LinearWrap wrap{sys.a, sys.switching_value, sys.scales[1]};
   const integration::Vec<3> start = w0.size() == 3 ? integration::Vec<3>(w0) : integration::Vec<3>::Zero();
-  if (w0.size() != 3) integration::validate_options(w0, 3, t0, t_end, o);
+  if (w0.size() != 3) integration::validate_options(w0, 3, t0, t_end, options);
   const integration::Vec<3> scales = sys.scales;
   auto call = [&](const integration::StepViewT<3>& v) {
     return integration::call_public_observer(observer, v);
   };
   return integration::integrate_system(
-      wrap, scales, start, t0, t_end, o,
+      wrap, scales, start, t0, t_end, options,
       observer ? integration::ObserverRef<3>::of(call) : integration::ObserverRef<3>{});
 }
 

@@ -27,16 +27,17 @@ template <class Sys>
 class Tracker {
  public:
   static constexpr int dim = Sys::dim;
-  using W = Vec<dim>;
+  using State = Vec<dim>;
   static constexpr double inf = std::numeric_limits<double>::infinity();
 
   /// `rate[i]`: the state that is state i's time derivative, or -1 (ModelInfo::states);
   /// `contacts`: the number of contacts (switching functions 0 .. contacts-1 are relative
   /// velocities).
-  Tracker(const Sys& sys, const W& eq, bool eq_stable, const W& scales, std::vector<int> rate,
-          int contacts, double stick_threshold, const AttractorOptions& o, double t0,
+  Tracker(const Sys& sys, const State& eq, bool eq_stable, const State& scales, std::vector<int> rate,
+          int contacts, double stick_threshold, const AttractorOptions& options, double t0,
           int section_index)
-      : sys_(sys), o_(o), t_measure_(t0 + o.transient), section_(section_index), scales_(scales),
+      : sys_(sys), options_(options), t_measure_(t0 + options.transient), section_(section_index),
+        scales_(scales),
         eq_(eq), rate_(std::move(rate)), contacts_(contacts), thr_(stick_threshold),
         eq_stable_(eq_stable), g_(std::size_t(sys.switching_count())), cur_(Interval(eq.size())) {
     cur_.t_start = t0;
@@ -61,16 +62,16 @@ class Tracker {
       cur_ = Interval(eq_.size());
       cur_.t_start = e.t;
       th_a = th_e;
-      if (decided_) return !o_.stop_when_converged;
+      if (decided_) return !options_.stop_when_converged;
     }
     accumulate(d, th_a, 1.0);
     const double t1 = d.t1();
     last_eq_distance_ = distance<dim>(v.w1, eq_, scales_);
-    if (!decided_ && eq_stable_ && t1 >= t_measure_ && last_eq_distance_ < o_.equilibrium_tol) {
+    if (!decided_ && eq_stable_ && t1 >= t_measure_ && last_eq_distance_ < options_.equilibrium_tol) {
       decide(AttractorKind::equilibrium, t1,
-             fmt::format("within {} of the equilibrium", o_.equilibrium_tol));
+             fmt::format("within {} of the equilibrium", options_.equilibrium_tol));
     }
-    return !(decided_ && o_.stop_when_converged);
+    return !(decided_ && options_.stop_when_converged);
   }
 
   void finish(SimulationResult& r) const {
@@ -86,15 +87,15 @@ class Tracker {
   // Measures accumulated between two section returns.
   struct Interval {
     double t_start = 0.0, t_end = 0.0;
-    W min, max;
+    State min, max;
     double min_vr = inf;  // smallest contact relative velocity at the points seen
     double stick_time = 0.0;
     int switchings = 0;
-    explicit Interval(Eigen::Index n) : min(W::Constant(n, inf)), max(W::Constant(n, -inf)) {}
+    explicit Interval(Eigen::Index n) : min(State::Constant(n, inf)), max(State::Constant(n, -inf)) {}
   };
   struct Return {
     double t;
-    W w;
+    State w;
     Interval interval;  // the interval that ends at this return
   };
 
@@ -105,7 +106,7 @@ class Tracker {
     message_ = std::move(msg);
   }
 
-  void update(const W& w) {
+  void update(const State& w) {
     for (Eigen::Index i = 0; i < w.size(); ++i) {
       cur_.min[i] = std::min(cur_.min[i], w[i]);
       cur_.max[i] = std::max(cur_.max[i], w[i]);
@@ -116,7 +117,7 @@ class Tracker {
     }
   }
   // |v_r| - threshold of the contact nearest to sticking (< 0: some contact sticks).
-  double stick_gap(const W& s) const {
+  double stick_gap(const State& s) const {
     sys_.switching(s, g_.data());
     double m = inf;
     for (int c = 0; c < contacts_; ++c) m = std::min(m, std::abs(g_[std::size_t(c)]));
@@ -129,7 +130,7 @@ class Tracker {
     constexpr int n = 6;
     const Eigen::Index nw = eq_.size();
     std::array<double, n + 1> th{};
-    std::array<W, n + 1> w;
+    std::array<State, n + 1> w;
     for (int i = 0; i <= n; ++i) {
       th[i] = a + (b - a) * i / n;
       w[i] = d.at_theta(th[i]);
@@ -141,7 +142,7 @@ class Tracker {
         const int r = rate_[std::size_t(c)];
         if (r < 0) continue;
         if ((w[i][r] < 0) != (w[i + 1][r] < 0)) {
-          const double t = locate(d, [r](const W& s) { return s[r]; }, th[i], th[i + 1]);
+          const double t = locate(d, [r](const State& s) { return s[r]; }, th[i], th[i + 1]);
           update(d.at_theta(t));
         }
       }
@@ -152,7 +153,7 @@ class Tracker {
         if (g0 < 0 && g1 < 0) {
           cur_.stick_time += dt;
         } else if ((g0 < 0) != (g1 < 0)) {
-          const double t = locate(d, [this](const W& s) { return stick_gap(s); }, th[i], th[i + 1]);
+          const double t = locate(d, [this](const State& s) { return stick_gap(s); }, th[i], th[i + 1]);
           cur_.stick_time += (g0 < 0 ? t - th[i] : th[i + 1] - t) * d.h;
         }
       }
@@ -174,7 +175,7 @@ class Tracker {
   }
 
   void on_return(double t, const Eigen::VectorXd& wv) {
-    const W w = wv;
+    const State w = wv;
     if (t < t_measure_ || decided_) {
       if (t >= t_measure_) returns_.push_back({t, w, cur_});
       return;
@@ -188,7 +189,7 @@ class Tracker {
       const double r1 = dd[0] / dd[1], r2 = dd[1] / dd[2], r3 = dd[2] / dd[3];
       if (dd[0] < 1e-2 && r1 < 1 && r2 < 1 && r3 < 1 && std::abs(r1 - r2) < 0.02 * (1 - r1) + 1e-3 &&
           std::abs(r2 - r3) < 0.02 * (1 - r1) + 1e-3 &&
-          dd[0] * r1 / (1 - r1) < std::max(1e-2, o_.equilibrium_tol)) {
+          dd[0] * r1 / (1 - r1) < std::max(1e-2, options_.equilibrium_tol)) {
         decide(AttractorKind::equilibrium, t,
                fmt::format("returns decay geometrically to the equilibrium (ratio {:.6g} per return)", r1));
         return;
@@ -200,7 +201,7 @@ class Tracker {
     // decide, however slow the decay (near a Hopf point r -> 1). For a subcritical Hopf point the
     // cubic term slows the decay by the factor 1 - (r / r_u)^2 (r_u the unstable cycle's radius),
     // so agreement within 10 % also places the trajectory at r < 0.32 r_u, well inside the basin.
-    if (o_.linear_rate_decides && k >= 2 && eq_stable_ && leading_re_ < 0) {
+    if (options_.linear_rate_decides && k >= 2 && eq_stable_ && leading_re_ < 0) {
       double dd[3];
       for (int j = 0; j < 3; ++j) dd[j] = distance<dim>(returns_[k - j].w, eq_, scales_);
       const double p1 = leading_re_ * (returns_[k].t - returns_[k - 1].t);
@@ -216,22 +217,22 @@ class Tracker {
         }
       }
     }
-    for (int m = 1; m <= o_.max_multiplicity; ++m) {
+    for (int m = 1; m <= options_.max_multiplicity; ++m) {
       if (k < 2 * m) break;
       const double dk = distance<dim>(returns_[k].w, returns_[k - m].w, scales_);
       const double dk1 = distance<dim>(returns_[k - 1].w, returns_[k - 1 - m].w, scales_);
-      if (!(dk < o_.cycle_tol && dk1 < o_.cycle_tol)) continue;
+      if (!(dk < options_.cycle_tol && dk1 < options_.cycle_tol)) continue;
       const double r = dk1 > 0 ? dk / dk1 : 0.0;
-      const bool drift_ok = r < 1 ? dk * r / (1 - r) < o_.cycle_tol : dk < 0.1 * o_.cycle_tol;
+      const bool drift_ok = r < 1 ? dk * r / (1 - r) < options_.cycle_tol : dk < 0.1 * options_.cycle_tol;
       if (!drift_ok) continue;
       // A "cycle" that is the equilibrium seen at rounding level is the equilibrium.
-      if (distance<dim>(w, eq_, scales_) < 10 * o_.equilibrium_tol) {
+      if (distance<dim>(w, eq_, scales_) < 10 * options_.equilibrium_tol) {
         if (eq_stable_) decide(AttractorKind::equilibrium, t, "section returns sit on the equilibrium");
         return;
       }
       build_cycle(k, m, dk);
       decide(AttractorKind::cycle, t,
-             fmt::format("period-{} cycle: returns agree to {:.3g} (tolerance {})", m, dk, o_.cycle_tol));
+             fmt::format("period-{} cycle: returns agree to {:.3g} (tolerance {})", m, dk, options_.cycle_tol));
       return;
     }
   }
@@ -264,11 +265,11 @@ class Tracker {
   }
 
   const Sys& sys_;
-  AttractorOptions o_;
+  AttractorOptions options_;
   double t_measure_;
   int section_;
-  W scales_;
-  W eq_;
+  State scales_;
+  State eq_;
   std::vector<int> rate_;
   int contacts_;
   double thr_;
@@ -294,14 +295,14 @@ template <class M>
 SimulationResult simulate(const M& model, const double* p, const Eigen::VectorXd& w0, double t0,
                           double t_end, const IntegrateOptions& options, const AttractorOptions& a) {
   using namespace integration;
-  using W = Vec<M::dim>;
+  using State = Vec<M::dim>;
   validate(a);
   if (w0.size() != model.size())
     throw InputError(fmt::format("initial state has {} components (allowed: {}, the model's "
                                  "states)", w0.size(), model.size()));
   const ModelSystem<M> sys(model, p);
-  const W scales = state_scales(model, p);
-  W eq(model.size());
+  const State scales = state_scales(model, p);
+  State eq(model.size());
   const bool has_eq = equilibrium_of(model, p, eq.data());
   // Only a linearly stable equilibrium (all Re lambda < 0 of the AD Jacobian) can be the
   // attractor: a start at or near an unstable one must not be reported as converged. Without an
@@ -315,9 +316,9 @@ SimulationResult simulate(const M& model, const double* p, const Eigen::VectorXd
   } else {
     eq = w0;
   }
-  IntegrateOptions o = options;
-  o.sections.push_back({0, eq[0], +1});
-  const int section_index = static_cast<int>(o.sections.size()) - 1;
+  IntegrateOptions with_section = options;  // plus the Poincare section x = x_e, upward
+  with_section.sections.push_back({0, eq[0], +1});
+  const int section_index = static_cast<int>(with_section.sections.size()) - 1;
   std::vector<int> rate;
   for (const StateInfo& s : model.info().states) rate.push_back(s.rate);
   int contacts = 0;
@@ -328,14 +329,14 @@ SimulationResult simulate(const M& model, const double* p, const Eigen::VectorXd
                                   section_index);
   tracker.set_leading_rate(leading_re);
   SimulationResult r;
-  const W start = w0;
+  const State start = w0;
   auto observe = [&tracker](const StepViewT<M::dim>& v) { return tracker.on_step(v); };
-  r.integration = integrate_system(sys, scales, start, t0, t_end, o,
+  r.integration = integrate_system(sys, scales, start, t0, t_end, with_section,
                                    ObserverRef<M::dim>::of(observe));
   tracker.finish(r);
   r.equilibrium = has_eq ? Eigen::VectorXd(eq)
                          : Eigen::VectorXd::Constant(model.size(), std::numeric_limits<double>::quiet_NaN());
-  const W wend = r.integration.w;
+  const State wend = r.integration.w;
   r.equilibrium_distance = has_eq ? distance<M::dim>(wend, eq, scales) : std::numeric_limits<double>::quiet_NaN();
   if (!r.integration.ok() && r.attractor == AttractorKind::undecided)
     r.message = fmt::format("integration failed ({}): {}", status_name(r.integration.status),

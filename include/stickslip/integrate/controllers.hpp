@@ -20,10 +20,10 @@ namespace stickslip::integration {
 template <int Dim>
 class ErrorNorm {
  public:
-  using W = Eigen::Matrix<double, Dim, 1>;
-  ErrorNorm(const W& atol, double rtol) : atol_(atol), rtol_(rtol) {}
+  using State = Eigen::Matrix<double, Dim, 1>;
+  ErrorNorm(const State& atol, double rtol) : atol_(atol), rtol_(rtol) {}
 
-  double operator()(const W& e, const W& w0, const W& w1) const {
+  double operator()(const State& e, const State& w0, const State& w1) const {
     const Eigen::Index n = atol_.size();
     double s = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -35,11 +35,11 @@ class ErrorNorm {
   }
   double atol(Eigen::Index i) const { return atol_[i]; }
   double rtol() const { return rtol_; }
-  const W& atol() const { return atol_; }
+  const State& atol() const { return atol_; }
   Eigen::Index size() const { return atol_.size(); }
 
  private:
-  W atol_;
+  State atol_;
   double rtol_;
 };
 
@@ -48,7 +48,7 @@ class ErrorNorm {
 template <int Dim, class Rhs>
 double initial_step(const ErrorNorm<Dim>& nrm, const Eigen::Matrix<double, Dim, 1>& w0,
                     const Eigen::Matrix<double, Dim, 1>& f0, double q, double hmax, Rhs&& rhs) {
-  using W = Eigen::Matrix<double, Dim, 1>;
+  using State = Eigen::Matrix<double, Dim, 1>;
   const Eigen::Index n = w0.size();
   double d0 = 0, d1 = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -60,7 +60,7 @@ double initial_step(const ErrorNorm<Dim>& nrm, const Eigen::Matrix<double, Dim, 
   d1 = std::sqrt(d1 / static_cast<double>(n));
   double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
   h0 = std::min(h0, hmax);
-  W w1(n), f1(n);
+  State w1(n), f1(n);
   for (Eigen::Index i = 0; i < n; ++i) w1[i] = w0[i] + h0 * f0[i];
   rhs(w1, f1);
   double d2 = 0;
@@ -74,8 +74,8 @@ double initial_step(const ErrorNorm<Dim>& nrm, const Eigen::Matrix<double, Dim, 
   return std::min({100 * h0, h1, hmax});
 }
 
-/// x^(1/8) by three square roots: exact to rounding, and a third of the cost of std::pow, which
-/// showed up at 5% of a DOP853 run (the controller calls it on every step).
+/// x^(1/8) by three square roots: exact to rounding and cheaper than std::pow, which the
+/// controller would otherwise call on every step.
 inline double root8(double x) { return std::sqrt(std::sqrt(std::sqrt(x))); }
 
 /// dopri5: Gustafsson's PI controller, beta = 0.04 (Hairer's DOPRI5): growth <= 10, shrink <= 5.

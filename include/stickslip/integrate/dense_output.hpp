@@ -15,16 +15,16 @@ namespace stickslip {
 
 template <int Dim>
 struct DenseOutput {
-  using W = Eigen::Matrix<double, Dim, 1>;
+  using State = Eigen::Matrix<double, Dim, 1>;
   double t0 = 0.0;
   double h = 0.0;
-  std::array<W, 8> r{};
+  std::array<State, 8> r{};
 
   void resize(Eigen::Index n) {
-    for (W& c : r) c.setZero(n);
+    for (State& c : r) c.setZero(n);
   }
   /// The state at theta into out (no allocation).
-  void at_theta(double th, W& out) const {
+  void at_theta(double th, State& out) const {
     const double th1 = 1.0 - th;
     const Eigen::Index n = r[0].size();
     if constexpr (Dim == Eigen::Dynamic) out.resize(n);
@@ -35,8 +35,8 @@ struct DenseOutput {
                             th * (r[3][i] +
                                   th1 * (r[4][i] + th * (r[5][i] + th1 * (r[6][i] + th * r[7][i]))))));
   }
-  W at_theta(double th) const {
-    W w(r[0].size());
+  State at_theta(double th) const {
+    State w(r[0].size());
     at_theta(th, w);
     return w;
   }
@@ -49,7 +49,7 @@ struct DenseOutput {
                         th * (r[3][i] +
                               th1 * (r[4][i] + th * (r[5][i] + th1 * (r[6][i] + th * r[7][i]))))));
   }
-  W operator()(double t) const { return at_theta((t - t0) / h); }
+  State operator()(double t) const { return at_theta((t - t0) / h); }
   double t1() const { return t0 + h; }
 };
 

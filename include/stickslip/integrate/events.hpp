@@ -51,16 +51,16 @@ template <class Sys>
 class SwitchingSurfaces {
  public:
   static constexpr int dim = Sys::dim;
-  using W = Eigen::Matrix<double, dim, 1>;
+  using State = Eigen::Matrix<double, dim, 1>;
 
-  SwitchingSurfaces(const Sys& sys, const W& w0) : sys_(sys), g_(sys.switching_count()) {
+  SwitchingSurfaces(const Sys& sys, const State& w0) : sys_(sys), g_(sys.switching_count()) {
     sign_.resize(g_.size());
     values(w0, g_);
     for (std::size_t k = 0; k < g_.size(); ++k) sign_[k] = sign_of(g_[k]);
   }
   std::size_t size() const { return sign_.size(); }
-  void values(const W& w, std::vector<double>& g) const { sys_.switching(w, g.data()); }
-  double value(const W& w, std::size_t k) const {
+  void values(const State& w, std::vector<double>& g) const { sys_.switching(w, g.data()); }
+  double value(const State& w, std::size_t k) const {
     values(w, scratch_);
     return scratch_[k];
   }

@@ -53,7 +53,7 @@ template <class M>
 struct ModelSystem {
   static constexpr int dim = M::dim;
   static constexpr bool has_stage_form = stickslip::detail::HasStageForm<M>;
-  using W = Vec<dim>;
+  using State = Vec<dim>;
   const M* model;
   ParamStore<double, M::num_params> p;
   double du_dlate_ = 0.0;
@@ -62,15 +62,15 @@ struct ModelSystem {
     if constexpr (has_stage_form) du_dlate_ = m.du_dlate(p.data());
   }
   Eigen::Index n() const { return model->size(); }
-  void rhs(const W& w, W& f) const { model->rhs(p.data(), w.data(), f.data()); }
-  Eigen::Matrix<double, dim, dim> jacobian(const W& w) const {
+  void rhs(const State& w, State& f) const { model->rhs(p.data(), w.data(), f.data()); }
+  Eigen::Matrix<double, dim, dim> jacobian(const State& w) const {
     return state_jacobian(*model, p.data(), w.data());
   }
   int switching_count() const { return model->switching_count(); }
-  void switching(const W& w, double* g) const { model->switching(p.data(), w.data(), g); }
+  void switching(const State& w, double* g) const { model->switching(p.data(), w.data(), g); }
   void switching_scales(double* s) const { model->switching_scales(p.data(), s); }
   // The fused stage form of dop853 (Dop853Stepper): f = smooth - late e_y.
-  void stage_form(const W& w, double u, W& f, double& smooth_y, double& late) const
+  void stage_form(const State& w, double u, State& f, double& smooth_y, double& late) const
     requires(has_stage_form)
   {
     const auto s = model->stage_form(p.data(), w.data(), u);
@@ -112,7 +112,7 @@ bool call_public_observer(const StepObserver& observer, const StepViewT<Dim>& v)
 
 /// @throws InputError for options out of range (integrator.hpp, integrate()).
 void validate_options(const Eigen::VectorXd& w0, Eigen::Index n, double t0, double t_end,
-                      const IntegrateOptions& o);
+                      const IntegrateOptions& options);
 
 /// Integrate sys from (t0, w0) to t_end; `scales` are the physical scales of the states (the
 /// default absolute tolerances are rtol times them); observer(StepViewT<Dim>) returns false to
@@ -120,20 +120,20 @@ void validate_options(const Eigen::VectorXd& w0, Eigen::Index n, double t0, doub
 template <class Sys>
 IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
                                    const Vec<Sys::dim>& w0, double t0, double t_end,
-                                   const IntegrateOptions& o, ObserverRef<Sys::dim> observer) {
+                                   const IntegrateOptions& options, ObserverRef<Sys::dim> observer) {
   constexpr int Dim = Sys::dim;
-  using W = Vec<Dim>;
+  using State = Vec<Dim>;
   const Eigen::Index n = sys.n();
-  validate_options(w0, n, t0, t_end, o);
+  validate_options(w0, n, t0, t_end, options);
   IntegrationResult res;
-  IntegrationStats& st = res.stats;
+  IntegrationStats& stats = res.stats;
   res.samples.dim = static_cast<int>(n);
-  W atol(n);
+  State atol(n);
   for (Eigen::Index i = 0; i < n; ++i)
-    atol[i] = (o.atol.empty() || o.atol[std::size_t(i)] < 0) ? o.rtol * scales[i]
-                                                             : o.atol[std::size_t(i)];
-  const ErrorNorm<Dim> norm(atol, o.rtol);
-  Evaluator<Sys> ev(sys, st);
+    atol[i] = (options.atol.empty() || options.atol[std::size_t(i)] < 0) ? options.rtol * scales[i]
+                                                             : options.atol[std::size_t(i)];
+  const ErrorNorm<Dim> norm(atol, options.rtol);
+  Evaluator<Sys> ev(sys, stats);
   Dopri5Stepper<Sys> dopri5(n);
   Dop853Stepper<Sys> dop853(n);
   RosenbrockStepper<Sys, tableaus::Rodas4Tableau> rodas4(n);
@@ -146,9 +146,9 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
   // The implicit method: Rodas5P at tight tolerances, where its order 5 pays (on the stiff
   // variants of S1 and S3 at rtol 1e-8 and 1e-10), rodas4 above (at rtol 1e-6 it is the faster and
   // the more accurate one; bench/README.md).
-  const Method implicit_method = o.rtol <= 1e-8 ? Method::rodas5p : Method::rodas4;
-  Method method = o.method == Method::automatic ? explicit_method : o.method;
-  const bool automatic = o.method == Method::automatic;
+  const Method implicit_method = options.rtol <= 1e-8 ? Method::rodas5p : Method::rodas4;
+  Method method = options.method == Method::automatic ? explicit_method : options.method;
+  const bool automatic = options.method == Method::automatic;
   auto order_of = [](Method m) {
     return m == Method::dop853 ? 7.0 : (m == Method::dopri5 || m == Method::rodas5p ? 4.0 : 3.0);
   };
@@ -161,38 +161,38 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     }
   };
   double t = t0;
-  W w = w0;
-  W f(n);
+  State w = w0;
+  State f(n);
   ev.rhs(w, f);
   // f's y component as smooth - late when dop853 computed it in stage form (Dop853Stepper).
   double f_smooth_y = n > 1 ? f[1] : 0.0, f_late = 0.0;
-  double h = o.h_initial > 0
-                 ? o.h_initial
-                 : initial_step<Dim>(norm, w, f, order_of(method), std::min(o.h_max, t_end - t0),
-                                     [&](const W& x, W& fx) { ev.rhs(x, fx); });
-  h = std::min({h, o.h_max, t_end - t0});
+  double h = options.h_initial > 0
+                 ? options.h_initial
+                 : initial_step<Dim>(norm, w, f, order_of(method), std::min(options.h_max, t_end - t0),
+                                     [&](const State& x, State& fx) { ev.rhs(x, fx); });
+  h = std::min({h, options.h_max, t_end - t0});
 
   // Event bookkeeping: the last non-zero sign of each event function (0: not yet known, so a
   // function that starts at zero does not fire at t0).
   SwitchingSurfaces<Sys> surfaces(sys, w);
-  const std::size_t nsw = o.locate_switching ? surfaces.size() : 0;
+  const std::size_t nsw = options.locate_switching ? surfaces.size() : 0;
   std::vector<double> sw_tol(surfaces.size()), g1(surfaces.size()), g0(surfaces.size());
   {
     std::vector<double> s(surfaces.size());
     if (!s.empty()) sys.switching_scales(s.data());
-    for (std::size_t k = 0; k < s.size(); ++k) sw_tol[k] = o.rtol * s[k];
+    for (std::size_t k = 0; k < s.size(); ++k) sw_tol[k] = options.rtol * s[k];
   }
-  const std::size_t nsec = o.sections.size();
+  const std::size_t nsec = options.sections.size();
   std::vector<int> sec_sign(nsec);
   for (std::size_t s = 0; s < nsec; ++s)
-    sec_sign[s] = sign_of(w[o.sections[s].component] - o.sections[s].value);
+    sec_sign[s] = sign_of(w[options.sections[s].component] - options.sections[s].value);
 
   // Output
   std::size_t next_sample = 0;
-  W sample(n);
+  State sample(n);
   auto emit_uniform = [&](const DenseOutput<Dim>* d, double upto, bool include_end) {
     while (true) {
-      const double ts = t0 + static_cast<double>(next_sample) * o.output_step;
+      const double ts = t0 + static_cast<double>(next_sample) * options.output_step;
       if (ts > t_end * (1 + 1e-15) + 1e-300) break;
       if (ts > upto || (!include_end && ts == upto)) break;
       if (d)
@@ -203,8 +203,8 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
       ++next_sample;
     }
   };
-  if (o.output == OutputMode::every_step) res.samples.push(t, w.data());
-  if (o.output == OutputMode::uniform) emit_uniform(nullptr, t0, true);
+  if (options.output == OutputMode::every_step) res.samples.push(t, w.data());
+  if (options.output == OutputMode::uniform) emit_uniform(nullptr, t0, true);
 
   PiController pi;
   RodasController rodas_ctrl;
@@ -222,17 +222,22 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
   double h_before_landing = 0.0;
   const double uround = std::numeric_limits<double>::epsilon();
   std::vector<Event> step_events;
-  Trial<Dim> tr(n);
-  W state_at(n);
+  StepResult<Dim> result(n);
+  // Hairer's h |lambda| estimate of the last explicit step (the stiffness test of the automatic
+  // method choice).
+  auto explicit_stiffness = [&] {
+    return method == Method::dop853 ? dop853.stiffness() : dopri5.stiffness();
+  };
+  State state_at(n);
 
   res.status = IntegrationStatus::success;
   while (true) {
     const double remaining = t_end - t;
     if (remaining <= 10 * uround * std::max(std::abs(t_end), 1.0)) break;
-    if (st.steps >= o.max_steps) {
+    if (stats.steps >= options.max_steps) {
       res.status = IntegrationStatus::max_steps;
       res.message = fmt::format("{} steps taken without reaching t_end = {} (reached t = {})",
-                                st.steps, t_end, t);
+                                stats.steps, t_end, t);
       break;
     }
     if (h >= remaining * (1 - 1e-12) || t + h >= t_end) h = remaining;
@@ -245,18 +250,18 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
 
     bool ok;
     if (method == Method::dopri5) {
-      dopri5.step(ev, norm, w, f, t, h, tr);
-      ok = finite<Dim>(tr.w1) && std::isfinite(tr.err);
+      dopri5.step(ev, norm, w, f, t, h, result);
+      ok = finite<Dim>(result.w1) && std::isfinite(result.err);
     } else if (method == Method::dop853) {
-      dop853.step(ev, norm, w, f, f_smooth_y, f_late, t, h, tr, o.fused_stages);
-      ok = finite<Dim>(tr.w1) && std::isfinite(tr.err);
+      dop853.step(ev, norm, w, f, f_smooth_y, f_late, t, h, result, options.fused_stages);
+      ok = finite<Dim>(result.w1) && std::isfinite(result.err);
     } else {
-      ok = (method == Method::rodas5p ? rodas5p.step(ev, norm, w, f, t, h, tr)
-                                      : rodas4.step(ev, norm, w, f, t, h, tr)) &&
-           std::isfinite(tr.err);
+      ok = (method == Method::rodas5p ? rodas5p.step(ev, norm, w, f, t, h, result)
+                                      : rodas4.step(ev, norm, w, f, t, h, result)) &&
+           std::isfinite(result.err);
     }
     if (!ok) {
-      ++st.rejected;
+      ++stats.rejected;
       h *= 0.25;
       last_rejected = true;
       if (h < h_min) {
@@ -269,7 +274,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
 
     // Land on a switching surface: if this trial changes the sign of a switching function,
     // shorten it to end on the earliest such surface.
-    if (nsw > 0) surfaces.values(tr.w1, g1);
+    if (nsw > 0) surfaces.values(result.w1, g1);
     {
       bool any = false;
       for (std::size_t k = 0; k < nsw; ++k)
@@ -286,43 +291,43 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
         double th_land = 2.0;
         for (std::size_t k = 0; k < nsw; ++k) {
           if (surfaces.sign(k) == 0 || sign_of(g1[k]) == surfaces.sign(k)) continue;
-          const double th = locate(dense, [&](const W& x) { return surfaces.value(x, k); }, 0.0, 1.0);
+          const double th = locate(dense, [&](const State& x) { return surfaces.value(x, k); }, 0.0, 1.0);
           const bool near = std::abs(g0[k]) <= sw_tol[k];
           if (!near && th * h > 1e-6 * h_ref && th < 1.0 - 1e-12) th_land = std::min(th_land, th);
         }
         if (th_land <= 1.0 && landing_chain < 2 && landing_tries < 3) {
           if (landing_tries == 0 && landing_chain == 0) h_before_landing = h;
           ++landing_tries;
-          ++st.landings;
+          ++stats.landings;
           h = th_land * h;
           continue;
         }
       }
     }
 
-    if (tr.err > 1.0 && !o.fixed_step) {
+    if (result.err > 1.0 && !options.fixed_step) {
       // Rejected: shrink (no growth right after a rejection).
-      ++st.rejected;
+      ++stats.rejected;
       if (method == Method::dop853)
-        h *= Dop853Controller::rejected(tr.err);
+        h *= Dop853Controller::rejected(result.err);
       else if (method == Method::dopri5)
-        h *= PiController::rejected(tr.err);
+        h *= PiController::rejected(result.err);
       else
-        h *= RodasController::rejected(tr.err, error_exponent(method));
+        h *= RodasController::rejected(result.err, error_exponent(method));
       last_rejected = true;
       continue;
     }
 
     // Accepted step [t, t + h].
-    ++st.steps;
-    (is_implicit(method) ? st.steps_implicit : st.steps_explicit)++;
-    const W& w1 = tr.w1;
+    ++stats.steps;
+    (is_implicit(method) ? stats.steps_implicit : stats.steps_explicit)++;
+    const State& w1 = result.w1;
     step_events.clear();
     for (std::size_t k = 0; k < nsw; ++k) {
       const int s1 = sign_of(g1[k]);
       if (s1 != 0 && surfaces.sign(k) != 0 && s1 != surfaces.sign(k)) {
         const DenseOutput<Dim>& dense = dense_of(method);
-        const double th = locate(dense, [&](const W& x) { return surfaces.value(x, k); }, 0.0, 1.0);
+        const double th = locate(dense, [&](const State& x) { return surfaces.value(x, k); }, 0.0, 1.0);
         dense.at_theta(th, state_at);
         step_events.push_back({EventKind::switching, static_cast<int>(k), s1 > 0 ? 1 : -1,
                                t + th * h, state_at});
@@ -330,8 +335,8 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
       if (s1 != 0) surfaces.set_sign(k, s1);
     }
     for (std::size_t s = 0; s < nsec; ++s) {
-      const Section& sec = o.sections[s];
-      auto g = [&sec](const W& x) { return x[sec.component] - sec.value; };
+      const Section& sec = options.sections[s];
+      auto g = [&sec](const State& x) { return x[sec.component] - sec.value; };
       const int s1 = sign_of(g(w1));
       if (s1 != 0 && sec_sign[s] != 0 && s1 != sec_sign[s]) {
         const int dir = s1 > 0 ? 1 : -1;
@@ -347,14 +352,14 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     }
     std::sort(step_events.begin(), step_events.end(),
               [](const Event& a, const Event& b) { return a.t < b.t; });
-    st.events += static_cast<std::int64_t>(step_events.size());
+    stats.events += static_cast<std::int64_t>(step_events.size());
     for (const Event& e : step_events)
-      if (e.kind == EventKind::section || o.record_switching) res.events.push_back(e);
+      if (e.kind == EventKind::section || options.record_switching) res.events.push_back(e);
 
-    if (o.output == OutputMode::uniform) emit_uniform(&dense_of(method), t + h, true);
+    if (options.output == OutputMode::uniform) emit_uniform(&dense_of(method), t + h, true);
     const double t_new = (h == remaining) ? t_end : t + h;
-    if (o.output == OutputMode::every_step) {
-      if (res.samples.size() < o.max_samples)
+    if (options.output == OutputMode::every_step) {
+      if (res.samples.size() < options.max_samples)
         res.samples.push(t_new, w1.data());
       else
         res.samples_truncated = true;
@@ -365,20 +370,20 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     const double h_taken = h;
     t = t_new;
     w = w1;
-    f = tr.f1;
-    f_smooth_y = method == Method::dop853 ? tr.f1_smooth_y : (n > 1 ? f[1] : 0.0);
-    f_late = method == Method::dop853 ? tr.f1_late : 0.0;
+    f = result.f1;
+    f_smooth_y = method == Method::dop853 ? dop853.next_smooth_y() : (n > 1 ? f[1] : 0.0);
+    f_late = method == Method::dop853 ? dop853.next_late() : 0.0;
     res.last_step = h_taken;
 
     // Next step size: the method's controller.
     double hnew;
     if (method == Method::dopri5)
-      hnew = pi.accepted(h_taken, tr.err);
+      hnew = pi.accepted(h_taken, result.err);
     else if (method == Method::dop853)
-      hnew = Dop853Controller::accepted(h_taken, tr.err_sq);
+      hnew = Dop853Controller::accepted(h_taken, dop853.err_sq());
     else
-      hnew = rodas_ctrl.accepted(h_taken, tr.err, error_exponent(method));
-    if (method != Method::dopri5) pi.note(tr.err);
+      hnew = rodas_ctrl.accepted(h_taken, result.err, error_exponent(method));
+    if (method != Method::dopri5) pi.note(result.err);
     if (last_rejected) hnew = std::min(hnew, h_taken);
     last_rejected = false;
     if (landing_tries > 0) {
@@ -392,12 +397,12 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     }
     for (const Event& e : step_events)
       if (e.kind == EventKind::switching) landing_chain = 0;
-    h = o.fixed_step ? o.h_initial : std::min(hnew, o.h_max);
+    h = options.fixed_step ? options.h_initial : std::min(hnew, options.h_max);
 
     // Automatic method choice: to the implicit method when the explicit steps keep hitting the
     // stability boundary, back when the implicit steps are no longer much longer than the
     // explicit ones.
-    if (automatic && !o.fixed_step) {
+    if (automatic && !options.fixed_step) {
       // Hidden stiffness: Hairer's test estimates h |lambda| from the last two stages, i.e. in
       // the direction the solution moves; a stiff mode that the solution does not excite (a
       // bristle state started exactly at its quasi-steady value, issue 16) still bounds the
@@ -413,12 +418,12 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
       if (hidden_checks >= 100) {
         hidden_checks = 0;
         const double hr = h_taken * stickslip::spectral_radius_of<Dim>(ev.jacobian(w));
-        hidden = hr > 3.0 && tr.stiff < 0.1 * hr;
+        hidden = hr > 3.0 && explicit_stiffness() < 0.1 * hr;
       }
       if (!is_implicit(method)) {
         auto switch_to_implicit = [&] {
           method = implicit_method;
-          ++st.method_switches;
+          ++stats.method_switches;
           rodas_ctrl.reset();
           stiff_count = 0;
           implicit_checks = 0;
@@ -428,14 +433,14 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
         // Hairer's stiffness thresholds: 3.25 (dopri5), 6.1 (dop853).
         if (hidden) {
           switch_to_implicit();
-        } else if (tr.stiff > (method == Method::dop853 ? 6.1 : 3.25)) {
+        } else if (explicit_stiffness() > (method == Method::dop853 ? 6.1 : 3.25)) {
           nonstiff_count = 0;
           if (++stiff_count >= stiff_needed) switch_to_implicit();
         } else if (++nonstiff_count >= 6) {
           stiff_count = 0;
         }
       } else if (++implicit_checks == implicit_trial_steps) {
-        // Trial: the switch pays only if the implicit steps have grown well beyond the explicit
+        // The trial of the switch: it pays only if the implicit steps have grown well beyond the explicit
         // step at the switch; otherwise go back and ask for twice as long a stiff stretch before
         // the next try (up to 100x the first). Why: on S3 the stiff stretches are the late slip
         // phases (|lambda| ~ 500-800, about 0.3 s each), where rodas4's steps reach only 3-5x the
@@ -446,7 +451,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
         // to the equilibrium) passes at once.
         if (h_taken < implicit_gain * h_explicit) {
           method = explicit_method;
-          ++st.method_switches;
+          ++stats.method_switches;
           h = std::min(h, h_explicit);
           stiff_needed = std::min(2 * stiff_needed, 100 * stiff_needed_first);
           stiff_count = 0;
@@ -457,7 +462,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
         if (h * rho < 1.5) {
           if (++easy_count >= 3) {
             method = explicit_method;
-            ++st.method_switches;
+            ++stats.method_switches;
             easy_count = 0;
             stiff_count = 0;
             nonstiff_count = 0;
@@ -472,8 +477,8 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
       break;
     }
   }
-  if (o.output == OutputMode::every_step && res.samples.t.back() != t &&
-      res.samples.size() < o.max_samples)
+  if (options.output == OutputMode::every_step && res.samples.t.back() != t &&
+      res.samples.size() < options.max_samples)
     res.samples.push(t, w.data());
   res.t = t;
   res.w = w;
@@ -488,16 +493,16 @@ namespace stickslip::generic {
 /// Integrate a model at parameters p (integrator.hpp); observer(StepViewT<M::dim>), or empty.
 template <class M>
 IntegrationResult integrate(const M& model, const double* p, const Eigen::VectorXd& w0, double t0,
-                            double t_end, const IntegrateOptions& o,
+                            double t_end, const IntegrateOptions& options,
                             integration::ObserverRef<M::dim> observer = {}) {
-  using W = integration::Vec<M::dim>;
+  using State = integration::Vec<M::dim>;
   if (w0.size() != model.size())
     throw InputError(fmt::format("initial state has {} components (allowed: {}, the model's "
                                  "states)", w0.size(), model.size()));
   const integration::ModelSystem<M> sys(model, p);
-  const W scales = state_scales(model, p);
-  const W start = w0;
-  return integration::integrate_system(sys, scales, start, t0, t_end, o, observer);
+  const State scales = state_scales(model, p);
+  const State start = w0;
+  return integration::integrate_system(sys, scales, start, t0, t_end, options, observer);
 }
 
 }  // namespace stickslip::generic

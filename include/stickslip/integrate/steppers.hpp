@@ -2,10 +2,13 @@
 // output (integrator.hpp lists the methods and their sources; tableaus.hpp has the coefficients).
 //
 // A stepper works on a System (integrate_impl.hpp: a model bound to its parameters): n(), the
-// field rhs(w, f), the AD Jacobian, and optionally the fused stage form. Each step writes a
-// Trial: the end state w1, f(w1) (FSAL), the error norm err (and err^2), and Hairer's stiffness
-// indicator h |lambda|. Each stepper keeps its own stages; the dense output of the last trial is
-// dense() (dop853 computes it only when asked: 3 more f evaluations).
+// field rhs(w, f), the AD Jacobian, and optionally the fused stage form. Each step writes what
+// every method produces into a StepResult: the end state w1, f(w1) (FSAL) and the error norm err.
+// What only some methods have stays in their stepper: Hairer's stiffness indicator h |lambda| of
+// the explicit methods (stiffness()), dop853's err^2 (its controller works from it) and the stage
+// form of f(w1) for its next step. Each stepper keeps its own stages; the dense output of the last
+// step is dense() (dop853 computes it only when asked: 3 more f evaluations). The step-size
+// controllers are in controllers.hpp, one per method, beside the steppers.
 #pragma once
 
 #include <Eigen/Core>
@@ -32,16 +35,12 @@ inline bool finite(const Vec<Dim>& w) {
   return true;
 }
 
-/// What a trial step produced.
+/// What a step of any method produced (accepted or not: the controller decides).
 template <int Dim>
-struct Trial {
-  Vec<Dim> w1, f1;
-  double err = 0.0;     ///< error norm
-  double err_sq = 0.0;  ///< dop853: err^2 (its controller works from it)
-  double stiff = 0.0;   ///< explicit methods: h |lambda| estimate (Hairer)
-  /// dop853 fused: f1[1] = f1_smooth_y - f1_late (the stage form of the next step's first stage).
-  double f1_smooth_y = 0.0, f1_late = 0.0;
-  explicit Trial(Eigen::Index n) : w1(n), f1(n) {}
+struct StepResult {
+  Vec<Dim> w1, f1;      ///< the end state and f there (the next step's first stage, FSAL)
+  double err = 0.0;     ///< error norm (ErrorNorm: <= 1 accepts)
+  explicit StepResult(Eigen::Index n) : w1(n), f1(n) {}
 };
 
 /// The system with the evaluation counters: every f and Jacobian evaluation of a run goes
@@ -51,15 +50,15 @@ template <class Sys>
 class Evaluator {
  public:
   static constexpr int dim = Sys::dim;
-  using W = Vec<dim>;
+  using State = Vec<dim>;
   using J = Eigen::Matrix<double, dim, dim>;
   Evaluator(const Sys& sys, IntegrationStats& stats) : sys_(sys), stats_(stats) {}
 
-  void rhs(const W& w, W& f) {
+  void rhs(const State& w, State& f) {
     ++stats_.f_evals;
     sys_.rhs(w, f);
   }
-  const J& jacobian(const W& w0) {
+  const J& jacobian(const State& w0) {
     if (!jac_valid_ || w0 != jac_at_) {
       jac_ = sys_.jacobian(w0);
       ++stats_.jacobian_evals;
@@ -76,7 +75,7 @@ class Evaluator {
   Sys sys_;
   IntegrationStats& stats_;
   J jac_;
-  W jac_at_;
+  State jac_at_;
   bool jac_valid_ = false;
 };
 
@@ -86,17 +85,17 @@ template <class Sys>
 class Dopri5Stepper {
  public:
   static constexpr int dim = Sys::dim;
-  using W = Vec<dim>;
+  using State = Vec<dim>;
   explicit Dopri5Stepper(Eigen::Index n)
       : y_(n), y6_(n), k2_(n), k3_(n), k4_(n), k5_(n), k6_(n), k7_(n), e_(n) {
     dense_.resize(n);
   }
 
-  [[gnu::flatten]] void step(Evaluator<Sys>& ev, const ErrorNorm<dim>& norm, const W& w0,
-                             const W& k1, double t0, double h, Trial<dim>& tr) {
+  [[gnu::flatten]] void step(Evaluator<Sys>& ev, const ErrorNorm<dim>& norm, const State& w0,
+                             const State& k1, double t0, double h, StepResult<dim>& result) {
     using namespace tableaus::dopri5_tableau;
     const Eigen::Index n = w0.size();
-    W &y = y_, &y6 = y6_, &k2 = k2_, &k3 = k3_, &k4 = k4_, &k5 = k5_, &k6 = k6_, &k7 = k7_;
+    State &y = y_, &y6 = y6_, &k2 = k2_, &k3 = k3_, &k4 = k4_, &k5 = k5_, &k6 = k6_, &k7 = k7_;
     for (Eigen::Index i = 0; i < n; ++i) y[i] = w0[i] + h * a21 * k1[i];
     ev.rhs(y, k2);
     for (Eigen::Index i = 0; i < n; ++i) y[i] = w0[i] + h * (a31 * k1[i] + a32 * k2[i]);
@@ -109,22 +108,22 @@ class Dopri5Stepper {
     for (Eigen::Index i = 0; i < n; ++i)
       y6[i] = w0[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
     ev.rhs(y6, k6);
-    W& w1 = tr.w1;
+    State& w1 = result.w1;
     for (Eigen::Index i = 0; i < n; ++i)
       w1[i] = w0[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
     ev.rhs(w1, k7);
-    tr.f1 = k7;
-    W& e = e_;
+    result.f1 = k7;
+    State& e = e_;
     for (Eigen::Index i = 0; i < n; ++i)
       e[i] = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
-    tr.err = norm(e, w0, w1);
+    result.err = norm(e, w0, w1);
     // Hairer's stiffness test: h * |k7 - k6| / |w1 - y6| estimates h * |lambda|.
     double num = 0, den = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
       num += (k7[i] - k6[i]) * (k7[i] - k6[i]);
       den += (w1[i] - y6[i]) * (w1[i] - y6[i]);
     }
-    tr.stiff = den > 0 ? h * std::sqrt(num / den) : 0.0;
+    stiffness_ = den > 0 ? h * std::sqrt(num / den) : 0.0;
     DenseOutput<dim>& d = dense_;
     d.t0 = t0;
     d.h = h;
@@ -140,10 +139,13 @@ class Dopri5Stepper {
     }
   }
   const DenseOutput<dim>& dense(Evaluator<Sys>&) { return dense_; }
+  /// Hairer's stiffness indicator h |lambda| of the last step (|k7 - k6| / |w1 - y6|).
+  double stiffness() const { return stiffness_; }
 
  private:
-  W y_, y6_, k2_, k3_, k4_, k5_, k6_, k7_, e_;
+  State y_, y6_, k2_, k3_, k4_, k5_, k6_, k7_, e_;
   DenseOutput<dim> dense_;
+  double stiffness_ = 0.0;
 };
 
 // ---- dop853 ------------------------------------------------------------------------------------
@@ -154,31 +156,31 @@ using namespace tableaus::dop853_tableau;
 // coefficients (24 of the 90 in the stages, the weights and the error estimator) are skipped, and
 // the newest stage k[S-1] is added last, so that only one multiply and one add wait for the
 // evaluation that produced it; the stages are a latency chain, and f is cheap.
-template <int S, int J, class W>
-inline void add(W& acc, const std::array<W, 16>& k, Eigen::Index n) {
+template <int S, int J, class State>
+inline void add(State& acc, const std::array<State, 16>& k, Eigen::Index n) {
   constexpr double c = a[S][J];
   if constexpr (c != 0.0)
     for (Eigen::Index i = 0; i < n; ++i) acc[i] += c * k[J][i];
 }
 // The sum without the newest stage: w0 + h sum_{j < S-1} a[S][j] k[j] (the fused stage chain
 // adds k[S-1] itself; stage() adds it here).
-template <int S, class W, int... J>
-inline void base(const W& w0, double h, const std::array<W, 16>& k, W& acc, W& y,
+template <int S, class State, int... J>
+inline void base(const State& w0, double h, const std::array<State, 16>& k, State& acc, State& y,
                  std::integer_sequence<int, J...>) {
   const Eigen::Index n = w0.size();
   for (Eigen::Index i = 0; i < n; ++i) acc[i] = 0.0;
   (add<S, J>(acc, k, n), ...);
   for (Eigen::Index i = 0; i < n; ++i) y[i] = w0[i] + h * acc[i];
 }
-template <int S, class W>
-inline void stage(const W& w0, double h, const std::array<W, 16>& k, W& acc, W& y) {
+template <int S, class State>
+inline void stage(const State& w0, double h, const std::array<State, 16>& k, State& acc, State& y) {
   base<S>(w0, h, k, acc, y, std::make_integer_sequence<int, S - 1>{});
   const double h_last = h * a[S][S - 1];
   for (Eigen::Index i = 0; i < w0.size(); ++i) y[i] += h_last * k[S - 1][i];
 }
 // sum_j c[j] k[j][i] over the non-zero c[j] (the error estimator).
-template <const double (&C)[12], class W, int... J>
-inline double dot(const std::array<W, 16>& k, Eigen::Index i, std::integer_sequence<int, J...>) {
+template <const double (&C)[12], class State, int... J>
+inline double dot(const std::array<State, 16>& k, Eigen::Index i, std::integer_sequence<int, J...>) {
   double acc = 0.0;
   ((C[J] != 0.0 ? acc += C[J] * k[J][i] : acc), ...);
   return acc;
@@ -189,12 +191,12 @@ template <class Sys>
 class Dop853Stepper {
  public:
   static constexpr int dim = Sys::dim;
-  using W = Vec<dim>;
+  using State = Vec<dim>;
   /// Systems that offer the stage form of f (the belt with lugre) get the fused stage chain.
   static constexpr bool has_stage_form = Sys::has_stage_form;
 
   explicit Dop853Stepper(Eigen::Index n) : y_(n), acc_(n), w0_(n) {
-    for (W& s : k_) s.setZero(n);
+    for (State& s : k_) s.setZero(n);
     dense_.resize(n);
   }
 
@@ -202,14 +204,14 @@ class Dop853Stepper {
   /// the stage values around a call). k1 = f(w0), given as k1_smooth_y - k1_late in its y
   /// component when the previous step computed it in stage form (otherwise k1_smooth_y = k1[1],
   /// k1_late = 0). fuse: the fused chain, if Sys offers it.
-  [[gnu::flatten]] void step(Evaluator<Sys>& ev, const ErrorNorm<dim>& norm, const W& w0,
-                             const W& k1, double k1_smooth_y, double k1_late, double t0, double h,
-                             Trial<dim>& tr, bool fuse) {
+  [[gnu::flatten]] void step(Evaluator<Sys>& ev, const ErrorNorm<dim>& norm, const State& w0,
+                             const State& k1, double k1_smooth_y, double k1_late, double t0, double h,
+                             StepResult<dim>& result, bool fuse) {
     using namespace dop853_detail;
     auto& k = k_;
     k[0] = k1;
-    W& y = y_;
-    W& w1 = tr.w1;
+    State& y = y_;
+    State& w1 = result.w1;
     if constexpr (has_stage_form) {
       if (fuse) {
         // Fused stage chain. Stage s has the argument y = base + c k[s-1] with c = h a[s][s-1],
@@ -218,36 +220,37 @@ class Dop853Stepper {
         // scaled_vr(base[1] + c smooth_y) + (c / v_s) late: the same numbers to rounding, but only
         // a multiply and an add stand between the division that ends `late` and the next exp
         // (in the field's own order: a subtraction, a multiply, an add, a subtraction and a
-        // multiply). The stages are one latency chain, so this is ~10% of a step; the generic
+        // multiply). The stages are one latency chain, so every operation on it counts; the generic
         // path below is the same method (test
         // IntegrateFused.AgreesWithTheGenericStageChainAtFixedSteps).
         const Sys& sys = ev.system();
-        std::array<double, 13> sm{}, lt{};
-        sm[0] = k1_smooth_y;
-        lt[0] = k1_late;
-        auto argument = [&]<int S>(std::integral_constant<int, S>, W& arg) {
-          W& basev = acc_;  // reuses the accumulator's storage: base() writes acc first
-          W tmp(w0.size());
+        // Per stage, f's y component as smooth_y - late (the model's stage form).
+        std::array<double, 13> smooth_y{}, late{};
+        smooth_y[0] = k1_smooth_y;
+        late[0] = k1_late;
+        auto argument = [&]<int S>(std::integral_constant<int, S>, State& arg) {
+          State& basev = acc_;  // reuses the accumulator's storage: base() writes acc first
+          State tmp(w0.size());
           base<S>(w0, h, k, tmp, basev, std::make_integer_sequence<int, S - 1>{});
           const double c = h * a[S][S - 1];
           arg[0] = basev[0] + c * k[S - 1][0];
           arg[2] = basev[2] + c * k[S - 1][2];
-          const double b1 = basev[1] + c * sm[S - 1];
-          arg[1] = b1 - c * lt[S - 1];
-          return sys.scaled_vr(b1) + (c * sys.du_dlate()) * lt[S - 1];
+          const double b1 = basev[1] + c * smooth_y[S - 1];
+          arg[1] = b1 - c * late[S - 1];
+          return sys.scaled_vr(b1) + (c * sys.du_dlate()) * late[S - 1];
         };
-        auto eval = [&](int s, const W& arg, double u) {
+        auto eval = [&](int s, const State& arg, double u) {
           ++ev.stats().f_evals;
-          sys.stage_form(arg, u, k[s], sm[s], lt[s]);
+          sys.stage_form(arg, u, k[s], smooth_y[s], late[s]);
         };
         [&]<int... S>(std::integer_sequence<int, S...>) {
           ((eval(S + 1, y, argument(std::integral_constant<int, S + 1>{}, y))), ...);
         }(std::make_integer_sequence<int, 11>{});
         const double u1 = argument(std::integral_constant<int, 12>{}, w1);
-        finish(ev, norm, w0, y, t0, h, tr, [&] {
+        finish(ev, norm, w0, y, t0, h, result, [&] {
           eval(12, w1, u1);
-          tr.f1_smooth_y = sm[12];
-          tr.f1_late = lt[12];
+          next_smooth_y_ = smooth_y[12];
+          next_late_ = late[12];
         });
         return;
       }
@@ -256,10 +259,10 @@ class Dop853Stepper {
       ((stage<S + 1>(w0, h, k, acc_, y), ev.rhs(y, k[S + 1])), ...);
     }(std::make_integer_sequence<int, 11>{});
     stage<12>(w0, h, k, acc_, w1);
-    finish(ev, norm, w0, y, t0, h, tr, [&] {
+    finish(ev, norm, w0, y, t0, h, result, [&] {
       ev.rhs(w1, k[12]);
-      tr.f1_smooth_y = k[12][1];
-      tr.f1_late = 0.0;
+      next_smooth_y_ = k[12][1];
+      next_late_ = 0.0;
     });
   }
 
@@ -269,17 +272,25 @@ class Dop853Stepper {
     if (pending_) compute_dense(ev);
     return dense_;
   }
+  /// Hairer's stiffness indicator h |lambda| of the last step (|k13 - k12| / |w1 - y|).
+  double stiffness() const { return stiffness_; }
+  /// err^2 of the last step (Dop853Controller works from it).
+  double err_sq() const { return err_sq_; }
+  /// f(w1)'s y component in stage form, smooth_y - late (the next step's k1_smooth_y, k1_late;
+  /// late = 0 when the step did not use the fused chain).
+  double next_smooth_y() const { return next_smooth_y_; }
+  double next_late() const { return next_late_; }
 
  private:
   // The rest of a step once w1 is known: y is the argument of stage 11, eval_f1 sets k[12] =
   // f(w1).
   template <class EvalF1>
-  [[gnu::always_inline]] void finish(Evaluator<Sys>&, const ErrorNorm<dim>& norm, const W& w0,
-                                     const W& y, double t0, double h, Trial<dim>& tr,
+  [[gnu::always_inline]] void finish(Evaluator<Sys>&, const ErrorNorm<dim>& norm, const State& w0,
+                                     const State& y, double t0, double h, StepResult<dim>& result,
                                      EvalF1&& eval_f1) {
     using namespace dop853_detail;
     auto& k = k_;
-    const W& w1 = tr.w1;
+    const State& w1 = result.w1;
     const Eigen::Index n = w0.size();
     // Error: the embedded 5th-order estimate alone, not Hairer's blend err5^2 / sqrt(err5^2 +
     // 0.01 err3^2) (Solving ODEs I, Eq. II.10.9). Why: on the stick-slip cycle the blend, which is
@@ -297,18 +308,18 @@ class Dop853Stepper {
           1.0 / (norm.atol(i) + norm.rtol() * std::max(std::abs(w0[i]), std::abs(y[i])));
       err5 += (s5 * inv_sk) * (s5 * inv_sk);
     }
-    tr.err_sq = h * h * (err5 * (1.0 / static_cast<double>(n)));
-    tr.err = std::sqrt(tr.err_sq);
+    err_sq_ = h * h * (err5 * (1.0 / static_cast<double>(n)));
+    result.err = std::sqrt(err_sq_);
     eval_f1();
-    tr.f1 = k[12];
+    result.f1 = k[12];
     double num = 0, den = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
       num += (k[12][i] - k[11][i]) * (k[12][i] - k[11][i]);
       den += (w1[i] - y[i]) * (w1[i] - y[i]);
     }
-    tr.stiff = den > 0 ? h * std::sqrt(num / den) : 0.0;
+    stiffness_ = den > 0 ? h * std::sqrt(num / den) : 0.0;
     w0_ = w0;
-    w1_ = &tr.w1;
+    w1_ = &result.w1;
     dense_.t0 = t0;
     dense_.h = h;
     pending_ = true;
@@ -317,10 +328,10 @@ class Dop853Stepper {
   void compute_dense(Evaluator<Sys>& ev) {
     using namespace dop853_detail;
     auto& k = k_;
-    const W& w0 = w0_;
+    const State& w0 = w0_;
     const double h = dense_.h;
     const Eigen::Index n = w0.size();
-    W& y = y_;
+    State& y = y_;
     for (int s = 13; s < 16; ++s) {
       for (Eigen::Index i = 0; i < n; ++i) {
         double acc = 0.0;
@@ -330,7 +341,7 @@ class Dop853Stepper {
       ev.rhs(y, k[s]);
     }
     DenseOutput<dim>& dn = dense_;
-    const W& w1 = *w1_;
+    const State& w1 = *w1_;
     for (Eigen::Index i = 0; i < n; ++i) {
       const double ydiff = w1[i] - w0[i];
       const double bspl = h * k[0][i] - ydiff;
@@ -347,11 +358,12 @@ class Dop853Stepper {
     pending_ = false;
   }
 
-  std::array<W, 16> k_;  // stages (kept for the lazy dense output)
-  W y_, acc_, w0_;
-  const W* w1_ = nullptr;  // the trial's end state (the Trial outlives the dense call)
+  std::array<State, 16> k_;  // stages (kept for the lazy dense output)
+  State y_, acc_, w0_;
+  const State* w1_ = nullptr;  // the step's end state (the StepResult outlives the dense call)
   bool pending_ = false;   // dense coefficients not yet computed
   DenseOutput<dim> dense_;
+  double stiffness_ = 0.0, err_sq_ = 0.0, next_smooth_y_ = 0.0, next_late_ = 0.0;
 };
 
 // ---- rodas4, rodas5p ---------------------------------------------------------------------------
@@ -364,16 +376,16 @@ template <class Sys, class Tableau>
 class RosenbrockStepper {
  public:
   static constexpr int dim = Sys::dim;
-  using W = Vec<dim>;
+  using State = Vec<dim>;
   using Mat = Eigen::Matrix<double, dim, dim>;
   explicit RosenbrockStepper(Eigen::Index n) : y_(n), fs_(n) {
-    for (W& s : u_) s.setZero(n);
+    for (State& s : u_) s.setZero(n);
     dense_.resize(n);
   }
 
   /// Returns false when the result is not finite (a singular system included).
-  bool step(Evaluator<Sys>& ev, const ErrorNorm<dim>& norm, const W& w0, const W& f0, double t0,
-            double h, Trial<dim>& tr) {
+  bool step(Evaluator<Sys>& ev, const ErrorNorm<dim>& norm, const State& w0, const State& f0, double t0,
+            double h, StepResult<dim>& result) {
     const Eigen::Index n = w0.size();
     const Mat& jac = ev.jacobian(w0);
     Mat m = -jac;
@@ -382,8 +394,8 @@ class RosenbrockStepper {
     ++ev.stats().lu_decompositions;
     const double ih = 1.0 / h;
     auto& u = u_;
-    W r(n);
-    auto solve_into = [&](int s, const W& fs) {
+    State r(n);
+    auto solve_into = [&](int s, const State& fs) {
       for (Eigen::Index i = 0; i < n; ++i) {
         double acc = 0.0;
         for (int j = 0; j < s; ++j) acc += Tableau::c[s][j] * u[j][i];
@@ -392,7 +404,7 @@ class RosenbrockStepper {
       u[s] = lu.solve(r);
     };
     solve_into(0, f0);
-    W& y = y_;
+    State& y = y_;
     for (int s = 1; s < Tableau::stages; ++s) {
       for (Eigen::Index i = 0; i < n; ++i) {
         if (s < Tableau::explicit_stages) {
@@ -406,11 +418,11 @@ class RosenbrockStepper {
       ev.rhs(y, fs_);
       solve_into(s, fs_);
     }
-    const W& e = u[Tableau::stages - 1];
-    for (Eigen::Index i = 0; i < n; ++i) tr.w1[i] = y[i] + e[i];
-    if (!finite<dim>(tr.w1) || !finite<dim>(e)) return false;
-    tr.err = norm(e, w0, tr.w1);
-    ev.rhs(tr.w1, tr.f1);
+    const State& e = u[Tableau::stages - 1];
+    for (Eigen::Index i = 0; i < n; ++i) result.w1[i] = y[i] + e[i];
+    if (!finite<dim>(result.w1) || !finite<dim>(e)) return false;
+    result.err = norm(e, w0, result.w1);
+    ev.rhs(result.w1, result.f1);
     DenseOutput<dim>& d = dense_;
     d.t0 = t0;
     d.h = h;
@@ -422,7 +434,7 @@ class RosenbrockStepper {
       for (std::size_t mrow = 0; mrow < rows; ++mrow)
         for (std::size_t j = 0; j < cols; ++j) dd[mrow] += Tableau::dense[mrow][j] * u[j][i];
       d.r[0][i] = w0[i];
-      d.r[1][i] = tr.w1[i] - w0[i];
+      d.r[1][i] = result.w1[i] - w0[i];
       if constexpr (rows == 2) {
         // RODAS 4(3): 3rd-order dense output, r2, r3 from Hairer's d2j, d3j.
         d.r[2][i] = dd[0];
@@ -442,8 +454,8 @@ class RosenbrockStepper {
   const DenseOutput<dim>& dense(Evaluator<Sys>&) { return dense_; }
 
  private:
-  std::array<W, Tableau::stages> u_;
-  W y_, fs_;
+  std::array<State, Tableau::stages> u_;
+  State y_, fs_;
   DenseOutput<dim> dense_;
 };
 
