@@ -4,6 +4,9 @@
 // tools/ci.sh skips the label "reproduce" in the sanitized build (tests/CMakeLists.txt).
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -102,4 +105,13 @@ TEST_F(Reproduce, ReportStatesTheParametersItUsed) {
   EXPECT_EQ(s["study"]["not_used"]["vb"].get<double>(), 0.0);
   EXPECT_EQ(s["study"]["vb_sec_4_2"].get<double>(), 1.75e-3);
   EXPECT_EQ(s["parameters"]["sigma1"].get<double>(), 100.0);  // used: the study runs at sigma1 = 100
+  // Every number of the report comes from the data: the check of the cycle branch names the Hopf
+  // point of these parameters, not Table 1's 86.7572 (study/reproduce.hpp).
+  const double hopf = s["cycles"]["hopf"]["value"].get<double>();
+  EXPECT_GT(std::abs(hopf - 86.7572), 1e-2) << "sigma1 = 100 moves the Hopf point";
+  const std::string computed = s["checks"].back()["computed"].get<std::string>();
+  if (computed.rfind("subcritical", 0) == 0) {
+    EXPECT_NE(computed.find(fmt::format("(sigma2 > {:.4f})", hopf)), std::string::npos) << computed;
+  }
+  EXPECT_EQ(report.find("86.7572"), std::string::npos) << report;
 }

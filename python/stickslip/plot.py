@@ -221,12 +221,18 @@ def bifurcation_diagram(ax, sweep_up=None, sweep_down=None, hopf=None, param_ran
     return ax
 
 
-def reproduce(folder):
-    """Draw every figure of ``stickslip reproduce`` from the data in ``folder``."""
-    plt.rcParams.update(STYLE)
-    with open(os.path.join(folder, "summary.json")) as f:
-        summary = json.load(f)
+def _study(summary):
+    """The study's points from its summary.json: v_b of Sec. 4.2, S1-S3 by name, the Hopf point."""
+    vb = summary.get("study", {}).get("vb_sec_4_2", 1.75e-3)
+    points = [(p["point"], p["sigma2"]) for p in summary.get("phase_portraits", [])]
+    s2 = dict(points).get("S2", 86.76)
+    hopf = [h["value"] for h in summary.get("hopf", {}).get("hopf_points", [])]
+    mark = min(hopf, key=lambda v: abs(v - s2)) if hopf else None
+    return vb, points, mark
 
+
+def reproduce_fig2_fig3(folder, summary):
+    """Figs. 2, 3: Delta_1 and Delta_2 against sigma2, one curve per belt speed."""
     for stem, ylabel, title in (
         ("fig2_delta1", "Delta_1 = l2 [1/s]", "Fig. 2: Delta_1 against sigma2"),
         ("fig3_delta2", "Delta_2 = l1 l2 - l0 [1/s^3]", "Fig. 3: Delta_2 against sigma2"),
@@ -238,6 +244,10 @@ def reproduce(folder):
                        cbar_label="belt speed v_b [m/s]", symlog=stem == "fig3_delta2")
         save(fig, os.path.join(folder, stem))
 
+
+def reproduce_fig4(folder, summary):
+    """Fig. 4: the stability chart with its Hopf boundary, S1-S3 and the Bautin point."""
+    vb, points, _ = _study(summary)
     header, cols = read_csv(os.path.join(folder, "fig4_region_map.csv"))
     xs, ys = np.unique(cols[0]), np.unique(cols[1])
     labels = cols[2].reshape(len(ys), len(xs))
@@ -254,65 +264,86 @@ def reproduce(folder):
                             else (xcol[sel], ycol[sel], l1col[sel]))
     bautin = [(f"Bautin point ({sp['x']:.4f}, {sp['y']:.4e})", sp["x"], sp["y"], "*")
               for sp in summary.get("chart", {}).get("special_points", []) if sp.get("type") == "bautin"]
-    vb = 1.75e-3
     fig, ax = plt.subplots()
     stability_chart(ax, xs, ys, labels, branches,
-                    points=[("S1", 100.0, vb), ("S2", 86.76, vb), ("S3", 50.0, vb)],
+                    points=[(name, s2, vb) for name, s2 in points],
                     xlabel="viscous damping sigma2 [N s/m]", ylabel="belt speed v_b [m/s]",
                     title="Fig. 4: stability chart", bautin=bautin)
     save(fig, os.path.join(folder, "fig4_chart"))
 
+
+def reproduce_fig8_fig9(folder, summary):
+    """Figs. 8, 9: real and imaginary parts of the eigenvalues against sigma2."""
+    vb, _, mark = _study(summary)
     header, cols = read_csv(os.path.join(folder, "fig8_9_eigenvalues.csv"))
     roots = np.stack([cols[1 + 2 * i] + 1j * cols[2 + 2 * i] for i in range((len(cols) - 1) // 2)],
                      axis=1)
-    hopf = [h["value"] for h in summary["hopf"]["hopf_points"]]
-    mark = min(hopf, key=lambda v: abs(v - 86.76)) if hopf else None
-    for stem, part, title in (("fig8_real", "real", "Fig. 8: real parts, v_b = 1.75e-3 m/s"),
-                              ("fig9_imag", "imag", "Fig. 9: imaginary parts, v_b = 1.75e-3 m/s")):
+    for stem, part, title in (("fig8_real", "real", f"Fig. 8: real parts, v_b = {vb:g} m/s"),
+                              ("fig9_imag", "imag", f"Fig. 9: imaginary parts, v_b = {vb:g} m/s")):
         fig, ax = plt.subplots()
         eigenvalue_parts(ax, cols[0], roots, part, "sigma2 [N s/m]", mark=mark, title=title)
         save(fig, os.path.join(folder, stem))
 
-    vb = 1.75e-3  # the paper's belt speed for Figs. 5-9 (Sec. 4.2)
-    for stem, name, s2 in (("fig5_phase_S1", "S1", 100.0), ("fig6_phase_S2", "S2", 86.76),
-                           ("fig7_phase_S3", "S3", 50.0)):
+
+def reproduce_fig5_fig7(folder, summary):
+    """Figs. 5-7: the phase portraits at S1, S2, S3."""
+    vb, points, _ = _study(summary)
+    for k, (name, s2) in enumerate(points):
+        stem = f"fig{5 + k}_phase_{name}"
         path = os.path.join(folder, stem + ".csv")
         if not os.path.exists(path):
             continue
         header, cols = read_csv(path)
         fig, ax = plt.subplots()
         phase_portrait(ax, cols[1], cols[2], t=cols[0], v_belt=vb, tail=10.0,
-                       title=f"Fig. {stem[3]}: {name}, sigma2 = {s2:g}, v_b = 1.75e-3 m/s")
+                       title=f"Fig. {5 + k}: {name}, sigma2 = {s2:g}, v_b = {vb:g} m/s")
         save(fig, os.path.join(folder, stem))
 
-    coarse = os.path.join(folder, "bifurcation_sweep_coarse.csv")
-    if os.path.exists(coarse):
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
-        for ax, path, rng in ((axes[0], coarse, (40.0, 120.0)),
-                              (axes[1], os.path.join(folder, "bifurcation_sweep_fine.csv"), (86.5, 87.1))):
-            header, c = read_csv(path)
-            up = c[1] == 1
-            ok = (c[4] == 0) & (c[3] != 2)  # drop failed and undecided points
-            branches, specials = [], []
-            cyc = os.path.join(folder, "cycle_branch.csv")
-            if os.path.exists(cyc):
-                h, b = read_csv(cyc)
-                names = [x.split(" [")[0] for x in h]
-                stab = b[names.index("stable")] > 0.5
-                branches.append((b[names.index("sigma2")], b[names.index("amplitude")], stab))
-                for sp in summary.get("cycles", {}).get("special_points", []):
-                    specials.append((sp["type"], sp["value"], sp["amplitude"]))
-            bifurcation_diagram(ax, (c[0][up & ok], c[2][up & ok]), (c[0][~up & ok], c[2][~up & ok]),
-                                hopf=mark, param_range=rng, branches=branches,
-                                special_points=specials,
-                                title="near the Hopf point" if rng[0] > 80 else "sigma2 in [40, 120]",
-                                # the full range has room under the stick-slip branch
-                                legend_loc="lower left",
-                                legend_anchor=None if rng[0] > 80 else (0.02, 0.08))
-            ax.set_xlim(*rng)
-        fig.suptitle("Bifurcation diagram: amplitude of x against sigma2, v_b = 1.75e-3 m/s")
-        fig.tight_layout()
-        save(fig, os.path.join(folder, "bifurcation_diagram"))
+
+def reproduce_bifurcation_diagram(folder, summary):
+    """The brute-force sweeps up and down with the cycle branch, its fold and grazing."""
+    vb, _, mark = _study(summary)
+    sweeps = summary.get("sweeps", [])
+    if not sweeps or not os.path.exists(os.path.join(folder, sweeps[0]["file"])):
+        return
+    fig, axes = plt.subplots(1, len(sweeps), figsize=(11, 4.4))
+    for k, (ax, sw) in enumerate(zip(np.atleast_1d(axes), sweeps)):
+        rng = (sw["from"], sw["to"])
+        header, c = read_csv(os.path.join(folder, sw["file"]))
+        up = c[1] == 1
+        ok = (c[4] == 0) & (c[3] != 2)  # drop failed and undecided points
+        branches, specials = [], []
+        cyc = os.path.join(folder, "cycle_branch.csv")
+        if os.path.exists(cyc):
+            h, b = read_csv(cyc)
+            names = [x.split(" [")[0] for x in h]
+            stab = b[names.index("stable")] > 0.5
+            branches.append((b[names.index("sigma2")], b[names.index("amplitude")], stab))
+            for sp in summary.get("cycles", {}).get("special_points", []):
+                specials.append((sp["type"], sp["value"], sp["amplitude"]))
+        near = k > 0  # the first sweep spans the whole range, the next ones zoom in
+        bifurcation_diagram(ax, (c[0][up & ok], c[2][up & ok]), (c[0][~up & ok], c[2][~up & ok]),
+                            hopf=mark, param_range=rng, branches=branches,
+                            special_points=specials,
+                            title="near the Hopf point" if near else f"sigma2 in [{rng[0]:g}, {rng[1]:g}]",
+                            # the full range has room under the stick-slip branch
+                            legend_loc="lower left",
+                            legend_anchor=None if near else (0.02, 0.08))
+        ax.set_xlim(*rng)
+    fig.suptitle(f"Bifurcation diagram: amplitude of x against sigma2, v_b = {vb:g} m/s")
+    fig.tight_layout()
+    save(fig, os.path.join(folder, "bifurcation_diagram"))
+
+
+def reproduce(folder):
+    """Draw every figure of ``stickslip reproduce`` from the data in ``folder`` (one function per
+    figure above; each takes the folder and its summary.json)."""
+    plt.rcParams.update(STYLE)
+    with open(os.path.join(folder, "summary.json")) as f:
+        summary = json.load(f)
+    for draw in (reproduce_fig2_fig3, reproduce_fig4, reproduce_fig8_fig9, reproduce_fig5_fig7,
+                 reproduce_bifurcation_diagram):
+        draw(folder, summary)
 
 
 def _column(header, cols, name):

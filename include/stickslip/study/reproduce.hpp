@@ -1,0 +1,114 @@
+// The paper's study, recomputed (what `stickslip reproduce` writes): every figure's data and every
+// check of a claim or number of the paper against ours, as data; the report's text is rendered
+// from them (reproduce_report), and the figures are drawn from the CSV files by
+// python/stickslip/plot.py, one function per figure.
+//
+// The study (the paper, Secs. 4.1, 4.2; docs/model.md, "What the paper reports"):
+//   Figs. 2, 3  Delta_1 = l2 and Delta_2 = l1 l2 - l0 against sigma2 in [0, 200] (401 samples),
+//               one curve per v_b = v_s .. 3 v_s in steps of v_s / 10;
+//   Fig. 4      the stability chart in (sigma2, v_b), [0, 200] x [v_s, 3 v_s], 201 x 201;
+//   Sec. 4.2    S1, S3 (sigma2 = 100, 50) analysed at v_b = 1.75e-3 m/s; the Hopf point near the
+//               paper's S2 = 86.76 (Liu's criterion on [0, 200], 2001 samples), its omega and l1;
+//   Figs. 8, 9  the tracked eigenvalues against sigma2 at v_b = 1.75e-3;
+//   Figs. 5-7   phase portraits at S1, S2, S3 from x0 = 0.01, y0 = v_b, z0 = 1.1e-5 over 200 s;
+//   and what the paper could not do: brute-force sweeps of sigma2 up and down (hysteresis), and the
+//   branch of periodic orbits from the Hopf point to sigma2 = 50 (its stability and fold): two
+//   independent tests of the paper's "supercritical".
+// sigma2 and v_b are set by the study; every other parameter is the caller's (the report names
+// those that differ from Table 1).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "stickslip/bifurcation/chart.hpp"
+#include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/bifurcation/hopf.hpp"
+#include "stickslip/integrate/attractor.hpp"
+#include "stickslip/integrate/sweep.hpp"
+#include "stickslip/linear/analysis.hpp"
+#include "stickslip/linear/eigen_track.hpp"
+
+namespace stickslip {
+
+/// One claim or number of the paper against ours.
+struct StudyCheck {
+  std::string figure;    ///< where the paper says it ("Fig. 4", "Sec. 4.2", "(paper's claim)")
+  std::string claim;
+  std::string paper;     ///< the paper's value or verdict
+  std::string computed;  ///< ours, with the numbers that decide it
+  bool agrees = false;
+};
+
+/// The points of the paper's Hopf study (Sec. 4.2).
+struct PaperPoints {
+  double vb = 1.75e-3;   ///< [m/s]
+  double s1 = 100, s2 = 86.76, s3 = 50;  ///< sigma2 of S1 (stable), S2 (boundary), S3 (unstable)
+};
+
+/// What the study takes from the caller's parameters.
+struct StudyParameters {
+  std::string line;  ///< "paper Table 1", or "paper Table 1 except k = 120 (Table 1: 100)"
+  struct Differ {
+    std::string name;
+    double value, table1;
+  };
+  std::vector<Differ> differ;  ///< parameters that differ from Table 1 (the model's defaults)
+  struct NotUsed {
+    std::string name;
+    double value;
+  };
+  std::vector<NotUsed> not_used;  ///< the caller's sigma2 and v_b, which the study sets itself
+};
+
+struct PhasePortrait {
+  std::string name;  ///< "S1", "S2", "S3"
+  std::string file;  ///< its CSV file, "fig5_phase_S1.csv", ...
+  double sigma2 = 0;
+  SimulationResult result;  ///< uniform samples every 5 ms over 200 s
+};
+
+struct BruteForceSweep {
+  double from = 0, to = 0;
+  std::size_t n = 0;
+  std::string file;  ///< its CSV file
+  SweepResult result;
+};
+
+struct ReproduceStudy {
+  Parameters params;  ///< the caller's
+  PaperPoints paper;
+  StudyParameters note;
+  // Figs. 2, 3
+  std::vector<double> sigma2;       ///< the axis (401 samples on [0, 200])
+  std::vector<double> belt_speeds;  ///< one curve each
+  std::vector<std::vector<double>> delta1, delta2;  ///< [speed][sample]
+  StabilityChart chart;             ///< Fig. 4
+  LinearAnalysis s1, s3;            ///< Sec. 4.2
+  HopfScan hopf;                    ///< in sigma2 on [0, 200] at v_b
+  double s2_hopf = 0, omega = 0;    ///< the Hopf point nearest the paper's S2 and its omega
+  EigenTrack track;                 ///< Figs. 8, 9
+  std::vector<PhasePortrait> phase;  ///< Figs. 5-7
+  std::vector<BruteForceSweep> sweeps;  ///< coarse [40, 120] and fine around the Hopf point
+  bool hysteresis = false;          ///< equilibrium and cycle coexist on a sweep grid
+  double coexist_from = 0, coexist_to = 0;  ///< where (grid points)
+  CycleRun cycles;                  ///< the branch from the Hopf point to sigma2 = 50
+  std::vector<StudyCheck> checks;   ///< in the report's order
+};
+
+/// @throws InputError unless p's model has the parameters sigma2, vb and vs (the study's axes).
+void require_paper_parameters(const Parameters& p);
+
+/// Compute the study for the caller's parameters p (a model with sigma2, v_b and v_s).
+/// progress(f), f in [0, 1], after each part. @throws InputError if the model lacks them.
+ReproduceStudy reproduce_study(const Parameters& p, const std::function<void(double)>& progress = {});
+
+/// report.md: the parameters used, the table of checks and the figures, every number from the
+/// study.
+std::string reproduce_report(const ReproduceStudy& s);
+
+/// The checks as the console lines of `stickslip reproduce` ("[ok] Fig. 2: ...").
+std::string reproduce_text(const ReproduceStudy& s);
+
+}  // namespace stickslip
