@@ -32,23 +32,29 @@ option(STICKSLIP_HEAVY_TESTS "Build the tests labelled heavy (tests/test_cycle_c
 # refuse to run as several processes.
 option(STICKSLIP_MPI "Distribute basin and map over MPI processes (Open MPI)" ON)
 option(STICKSLIP_COMPILED_TESTS "Build tests/test_model_compiled.cpp (label compiled)" ON)
+# Results against stored answer files (tests/answers/, label "answers"): the normal build's
+# arithmetic is the one to check; the sanitized CI build neither builds nor runs them.
+option(STICKSLIP_ANSWER_TESTS "Build tests/test_answers.cpp and the config answer comparisons" ON)
 
 # Every script and test uses Debian's interpreter: it is the one that has python3-numpy,
 # python3-matplotlib and python3-pytest. The python3 first on PATH may be another one.
 set(STICKSLIP_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy and matplotlib")
 
 # --- dependencies (all Debian packages; see tools/setup.sh) -------------------------------
-# Eigen 3.4: fixed-size linear algebra, eigenvalues (EigenSolver) and forward-mode automatic
-# differentiation (unsupported/Eigen/AutoDiff) used to derive every Jacobian from the one
-# templated vector field. PUBLIC: the public headers are templates on Eigen types.
+# Eigen 3.4: fixed-size linear algebra, eigenvalues (EigenSolver), LU and QR. The forward-mode
+# automatic differentiation that derives every Jacobian from the one templated vector field is
+# core/autodiff.hpp's own nesting dual numbers (docs/numerics.md says why not Eigen's
+# AutoDiffScalar). PUBLIC: the public headers are templates on Eigen types.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Boost (headers only): toms748 bracketed root refinement for Hopf points. PUBLIC because the
 # header-only templates that refine roots include it.
 find_package(Boost 1.74 REQUIRED)
-# fmt: shortest round-trip formatting of doubles in CSV/JSON writers. PRIVATE to the library.
+# fmt: shortest round-trip formatting of doubles in CSV/JSON writers and the messages of errors.
+# PUBLIC: the templated algorithm headers a model of one's own instantiates (model/model_impl.hpp,
+# integrate/integrate_impl.hpp, linear/liu.hpp, ...) format their messages with it.
 find_package(fmt REQUIRED)
-# nlohmann-json: the JSON summaries (a public contract, docs/json.md). PUBLIC: io/json.hpp
-# returns nlohmann::json objects.
+# nlohmann-json: the JSON summaries (a public contract, docs/json.md). PUBLIC: io/output.hpp,
+# io/integrate_json.hpp and integrate/basin.hpp return nlohmann::json objects.
 find_package(nlohmann_json 3.10 REQUIRED)
 # toml++: config files with file/line diagnostics. PRIVATE to the library.
 find_package(tomlplusplus REQUIRED)

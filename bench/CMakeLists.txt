@@ -4,7 +4,16 @@ find_package(benchmark REQUIRED)
 # SUNDIALS CVODE and Boost.Odeint are the reference integrators the simulation benchmarks compare
 # against in the same binary (issue: work-precision); they are used by benchmarks only.
 find_package(SUNDIALS QUIET)
-file(GLOB STICKSLIP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+set(STICKSLIP_BENCH_SOURCES
+  bench_basin.cpp
+  bench_core.cpp
+  bench_integrate.cpp
+  bench_lyapunov.cpp
+  bench_model_file.cpp
+  bench_models.cpp
+  bench_periodic.cpp
+  bench_python_overhead.cpp
+)
 foreach(src ${STICKSLIP_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

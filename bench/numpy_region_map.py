@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The 1000 x 1000 region map of the paper's Fig. 4 window written with vectorised numpy from the
-closed forms of MODEL.md Eq. 12 (delta = 1): the reference that bench/bench_core.cpp runs side by
+closed forms of docs/model.md Eq. 12 (delta = 1): the reference that bench/bench_core.cpp runs side by
 side with stickslip::region_map.
 
 Labels as in include/stickslip/bifurcation/chart.hpp: 0 stable, 1 + i when Routh-Hurwitz condition

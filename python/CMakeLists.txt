@@ -16,7 +16,20 @@ find_package(pybind11 CONFIG REQUIRED)
 set(STICKSLIP_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/stickslip)
 
 # One binding file per area (bind_*.cpp, each self-registering; see src/bindings.hpp).
-file(GLOB STICKSLIP_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+set(STICKSLIP_PY_SOURCES
+  src/bind_analyze.cpp
+  src/bind_basin.cpp
+  src/bind_chart.cpp
+  src/bind_cycles.cpp
+  src/bind_eigen.cpp
+  src/bind_hopf.cpp
+  src/bind_hopf_curve.cpp
+  src/bind_model.cpp
+  src/bind_parameters.cpp
+  src/bind_simulate.cpp
+  src/bind_sweep.cpp
+  src/module.cpp
+)
 # NO_EXTRAS: no link-time optimisation (it triples the link time on CI); the module is a thin
 # layer and the work runs in libstickslip, compiled with the project's flags.
 pybind11_add_module(stickslip_python MODULE NO_EXTRAS ${STICKSLIP_PY_SOURCES})

@@ -1,9 +1,64 @@
-# The library: one source per public header (include/stickslip/<concept>/<name>.hpp).
-file(GLOB_RECURSE STICKSLIP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# The library: one source per public header (include/stickslip/<concept>/<name>.hpp), listed
+# (not globbed) so that a new file is a reviewed change to this list; *_2, *_3, *_dyn are the
+# instantiations of a templated algorithm for 2, 3 and run-time-size states.
+set(STICKSLIP_SOURCES
+  bifurcation/chart.cpp
+  bifurcation/collocation.cpp
+  bifurcation/continuation.cpp
+  bifurcation/cycles.cpp
+  bifurcation/cyclic_solver_2.cpp
+  bifurcation/cyclic_solver_3.cpp
+  bifurcation/cyclic_solver_dyn.cpp
+  bifurcation/floquet.cpp
+  bifurcation/hopf.cpp
+  bifurcation/hopf_curve.cpp
+  bifurcation/lyapunov.cpp
+  bifurcation/lyapunov_2.cpp
+  bifurcation/lyapunov_3.cpp
+  bifurcation/lyapunov_dyn.cpp
+  bifurcation/periodic.cpp
+  bifurcation/periodic_2.cpp
+  bifurcation/periodic_3.cpp
+  bifurcation/periodic_dyn.cpp
+  bifurcation/scan.cpp
+  integrate/attractor.cpp
+  integrate/basin.cpp
+  integrate/integrator.cpp
+  integrate/simulate_request.cpp
+  integrate/sweep.cpp
+  io/chart_tables.cpp
+  io/config.cpp
+  io/integrate_json.cpp
+  io/output.cpp
+  io/results_json.cpp
+  linear/analysis.cpp
+  linear/eigen_track.cpp
+  linear/polynomial.cpp
+  linear/spectrum_2.cpp
+  linear/spectrum_3.cpp
+  linear/spectrum_dyn.cpp
+  model/parameters.cpp
+  model/registry.cpp
+  models/belt_dahl.cpp
+  models/belt_elastoplastic.cpp
+  models/belt_lugre.cpp
+  models/belt_lugre_vd.cpp
+  models/chain_dahl.cpp
+  models/chain_elastoplastic.cpp
+  models/chain_lugre.cpp
+  models/chain_lugre_vd.cpp
+  models/compiled_model.cpp
+  models/file_model.cpp
+  models/friction_laws.cpp
+  models/model_file.cpp
+  study/reproduce.cpp
+  sweep/chunks.cpp
+  sweep/staged.cpp
+)
 add_library(stickslip ${STICKSLIP_SOURCES})
 if(STICKSLIP_QUICK_MODEL_TUS)
-  file(GLOB STICKSLIP_DYNAMIC_MODEL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/models/chain_*.cpp
-       ${CMAKE_CURRENT_SOURCE_DIR}/models/file_model.cpp)
+  set(STICKSLIP_DYNAMIC_MODEL_SOURCES ${STICKSLIP_SOURCES})
+  list(FILTER STICKSLIP_DYNAMIC_MODEL_SOURCES INCLUDE REGEX "^models/(chain_.*|file_model)\\.cpp$")
   set_source_files_properties(${STICKSLIP_DYNAMIC_MODEL_SOURCES} PROPERTIES COMPILE_OPTIONS -O0)
 endif()
 add_library(stickslip::stickslip ALIAS stickslip)

@@ -2,13 +2,52 @@
 # failing compile in one area does not hide the others. Registered with CTest by discovery.
 find_package(GTest REQUIRED)
 include(GoogleTest)
-file(GLOB STICKSLIP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+set(STICKSLIP_TEST_SOURCES
+  test_answers.cpp
+  test_autodiff.cpp
+  test_basin.cpp
+  test_chart.cpp
+  test_cli.cpp
+  test_cli_hardening.cpp
+  test_cli_reproduce.cpp
+  test_config.cpp
+  test_config_tables.cpp
+  test_continuation.cpp
+  test_cycle_accuracy.cpp
+  test_cycle_convergence.cpp
+  test_cyclic_solver.cpp
+  test_golden.cpp
+  test_hopf.cpp
+  test_hopf_curve.cpp
+  test_integrate.cpp
+  test_integrate_attractor.cpp
+  test_integrate_cli.cpp
+  test_integrate_fused.cpp
+  test_integrate_highorder.cpp
+  test_linear.cpp
+  test_lyapunov.cpp
+  test_model.cpp
+  test_model_compiled.cpp
+  test_model_file.cpp
+  test_models.cpp
+  test_periodic.cpp
+  test_periodic_belt.cpp
+  test_periodic_bifurcations.cpp
+  test_periodic_cli.cpp
+  test_properties.cpp
+  test_robustness.cpp
+  test_simulate_request.cpp
+  test_staged.cpp
+)
 foreach(src ${STICKSLIP_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   if(NOT STICKSLIP_HEAVY_TESTS AND name STREQUAL "test_cycle_convergence")
     continue()
   endif()
   if(NOT STICKSLIP_COMPILED_TESTS AND name STREQUAL "test_model_compiled")
+    continue()
+  endif()
+  if(NOT STICKSLIP_ANSWER_TESTS AND name STREQUAL "test_answers")
     continue()
   endif()
   add_executable(${name} ${src})
@@ -30,6 +69,10 @@ foreach(src ${STICKSLIP_TEST_SOURCES})
     set(labels LABELS reproduce)
   elseif(name STREQUAL "test_cycle_convergence")
     set(labels LABELS heavy)
+  elseif(name STREQUAL "test_answers")
+    # Label "answers": results against stored answer files (tests/answers/); the numbers are the
+    # normal build's to check, the sanitized run skips them (tools/ci.sh).
+    set(labels LABELS answers)
   elseif(name STREQUAL "test_model_compiled")
     # Label "compiled": each test compiles a model file's C++ (about 20 s; the sanitized run
     # skips them, tools/ci.sh); the lock keeps two from compiling the same model at once.

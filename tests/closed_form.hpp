@@ -1,4 +1,4 @@
-// Test oracle: the characteristic coefficients of the belt oscillator in closed form (MODEL.md
+// Test oracle: the characteristic coefficients of the belt oscillator in closed form (docs/model.md
 // Eq. 12, delta = 1), written independently of the library (which derives them from the one vector
 // field by automatic differentiation), and a plain bisection (no code shared with Boost's TOMS 748
 // that the library uses). Shared by test_linear.cpp, test_hopf.cpp and test_chart.cpp.
@@ -13,7 +13,7 @@
 
 namespace stickslip::testing_oracle {
 
-/// lambda^3 + l2 lambda^2 + l1 lambda + l0 (MODEL.md Eq. 12).
+/// lambda^3 + l2 lambda^2 + l1 lambda + l0 (docs/model.md Eq. 12).
 struct ClosedForm {
   double l2, l1, l0;
   double delta2() const { return l1 * l2 - l0; }  ///< Hurwitz determinant Delta_2

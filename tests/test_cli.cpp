@@ -113,7 +113,7 @@ TEST_F(Cli, AnalyzeJsonMatchesTheLibrary) {
     EXPECT_EQ(j["eigenvalues"][i]["im"].get<double>(), a.eigenvalues[i].imag());
   }
   EXPECT_EQ(j["stable"].get<bool>(), false);  // paper S3 (sigma2 = 50): unstable
-  // Closed form (MODEL.md Eq. 12) of l0 = sigma0 k vb / (m g): an independent check of the file.
+  // Closed form (docs/model.md Eq. 12) of l0 = sigma0 k vb / (m g): an independent check of the file.
   const double g = 1 + 0.5 * std::exp(-1.75);
   expect_rel(j["characteristic"][3].get<double>(), 1e5 * 100 * 1.75e-3 / g, 1e-12, "l0");
   // --out has the tables and the summary with the same numbers.

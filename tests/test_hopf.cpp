@@ -1,5 +1,5 @@
 // Hopf points (bifurcation/hopf.hpp) against the paper (Sec. 4.2: sigma2 = 86.76 at vb = 1.75e-3)
-// and against an independent bisection on the closed form of MODEL.md Eq. 12 (Delta_2 = l1 l2 - l0,
+// and against an independent bisection on the closed form of docs/model.md Eq. 12 (Delta_2 = l1 l2 - l0,
 // Eq. 13), which is typed here and shares no code with the library.
 #include <gtest/gtest.h>
 
@@ -53,7 +53,7 @@ TEST(Hopf, PaperHopfPointInSigma2AtVb175e3) {
 
 TEST(Hopf, TwoSignChangesInVbLogRangeBothFound) {
   // At sigma2 = 100, Delta_2(vb) has two zeros on [1e-6, 1e-2]: the rising branch of the
-  // boundary at small vb and the falling one near 1.6e-3 (closed form, MODEL.md Eq. 12; the
+  // boundary at small vb and the falling one near 1.6e-3 (closed form, docs/model.md Eq. 12; the
   // boundary sigma2_ZP(vb) has a maximum near vb = 5.5e-5). Log spacing is needed to resolve the
   // small root.
   const Parameters base = Parameters().with("sigma2", 100.0);

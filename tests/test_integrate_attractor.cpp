@@ -11,7 +11,7 @@
 using namespace stickslip;
 
 namespace {
-// The paper's points at v_b = 1.75e-3 (MODEL.md): S1 sigma2 = 100 (stable), S3 sigma2 = 50 (unstable).
+// The paper's points at v_b = 1.75e-3 (docs/model.md): S1 sigma2 = 100 (stable), S3 sigma2 = 50 (unstable).
 Parameters s1() { return Parameters().with("sigma2", 100.0); }
 Parameters s3() { return Parameters().with("sigma2", 50.0); }
 
@@ -28,7 +28,7 @@ SimulationResult run(const Parameters& p, Method m, double rtol, double t_end, b
 }  // namespace
 
 TEST(Attractor, S1ConvergesToAnalyticEquilibrium) {
-  // Oracle: the closed form of MODEL.md Eq. 4, 5 (stickslip::equilibrium) and the Routh-Hurwitz
+  // Oracle: the closed form of docs/model.md Eq. 4, 5 (stickslip::equilibrium) and the Routh-Hurwitz
   // verdict of analyze() (stable at S1, paper Fig. 5).
   const Parameters p = s1();
   const LinearAnalysis lin = analyze(p);

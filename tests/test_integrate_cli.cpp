@@ -79,7 +79,7 @@ TEST(CliSimulate, RowLimitCanBeRaised) {
 }
 
 TEST(CliSimulate, GoldenS1AndS3) {
-  // S1 (sigma2 = 100): the final state is the analytic equilibrium (MODEL.md Eq. 4, 5).
+  // S1 (sigma2 = 100): the final state is the analytic equilibrium (docs/model.md Eq. 4, 5).
   const CliRun r1 = run("simulate --set sigma2=100 --t-end 100 --rtol 1e-10 --json --quiet");
   ASSERT_EQ(r1.status, 0);
   const auto j1 = nlohmann::json::parse(r1.out);

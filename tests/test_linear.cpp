@@ -1,6 +1,6 @@
 // Jacobian, characteristic polynomial, Hurwitz determinants, Routh-Hurwitz verdict and Liu's
 // criterion (model/concept.hpp, polynomial.hpp, analysis.hpp, liu.hpp).
-// Oracles: central finite differences of the belt's vector field (models/belt.hpp); MODEL.md Eqs. 9 and 12 (closed forms);
+// Oracles: central finite differences of the belt's vector field (models/belt.hpp); docs/model.md Eqs. 9 and 12 (closed forms);
 // Eigen's eigenvalues (det(lambda I - A) = prod (lambda - lambda_i)); direct determinants of the
 // Hurwitz matrix; polynomials built from known roots; a hand-derived fourth-order Hopf example.
 #include <gtest/gtest.h>
@@ -22,7 +22,7 @@ using namespace stickslip;
 
 namespace {
 
-// Closed forms of MODEL.md Eq. 12 (delta = 1): tests/closed_form.hpp.
+// Closed forms of docs/model.md Eq. 12 (delta = 1): tests/closed_form.hpp.
 using testing_oracle::ClosedForm;
 using testing_oracle::closed_form;
 
@@ -137,7 +137,7 @@ TEST(Jacobian, MatchesCentralFiniteDifferencesOfTheField) {
 }
 
 TEST(Jacobian, MatchesEq9Entries) {
-  // MODEL.md Eq. 9 at the equilibrium: j21 = -k/m, j22 = (sigma1 j32 - sigma2)/m,
+  // docs/model.md Eq. 9 at the equilibrium: j21 = -k/m, j22 = (sigma1 j32 - sigma2)/m,
   // j23 = (sigma0 + sigma1 j33)/m, j32 = -vb g'(vb)/g(vb), j33 = -sigma0 vb / g(vb)
   std::mt19937_64 rng(7);
   for (int s = 0; s < 200; ++s) {
@@ -163,7 +163,7 @@ TEST(Jacobian, MatchesEq9Entries) {
 }
 
 TEST(Characteristic, CoefficientsMatchEq12ClosedFormsOnRandomSamples) {
-  // MODEL.md Eq. 12 (delta = 1), 2000 log-uniform samples around Table 1. The scale of each
+  // docs/model.md Eq. 12 (delta = 1), 2000 log-uniform samples around Table 1. The scale of each
   // comparison is the largest term of its closed form (l2 and l1 are differences of terms that
   // can cancel).
   std::mt19937_64 rng(1234567);

@@ -273,9 +273,9 @@ double l1_from_oracle(const FiniteDifferenceOracle& o, const Eigen::Vector3d& sc
 }
 
 TEST(FirstLyapunov, BeltOscillatorMatchesFiniteDifferences) {
-  // Default parameters (paper Table 1, MODEL.md), v_b = 1.75e-3 m/s, at the Hopf point S2 found
+  // Default parameters (paper Table 1, docs/model.md), v_b = 1.75e-3 m/s, at the Hopf point S2 found
   // by the Hopf scan (sigma2 ~ 86.76, paper Sec. 4) and at two other points of the Hopf curve.
-  // delta = 2 (Gaussian Stribeck curve, MODEL.md) takes the exp(delta log|v/vs|) branch of the
+  // delta = 2 (Gaussian Stribeck curve, docs/model.md) takes the exp(delta log|v/vs|) branch of the
   // model through the nested duals.
   for (const auto& [vb, delta] : {std::array<double, 2>{1.75e-3, 1.0}, {1.2e-3, 1.0}, {2.6e-3, 1.0},
                                   std::array<double, 2>{1.75e-3, 2.0}}) {

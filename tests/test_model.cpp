@@ -1,5 +1,5 @@
 // Parameters (model/parameters.hpp), the Stribeck curve and the sliding equilibrium
-// (models/belt.hpp, models/lugre.hpp, linear/analysis.hpp) against MODEL.md.
+// (models/belt.hpp, models/lugre.hpp, linear/analysis.hpp) against docs/model.md.
 #include <gtest/gtest.h>
 
 #include "input_error.hpp"
@@ -34,7 +34,7 @@ void expect_rejected(const std::string& which, double value, const std::string& 
 }  // namespace
 
 TEST(Parameters, DefaultsAreTable1) {
-  // MODEL.md Table 1 (sigma1 = sqrt(1e5), vb = 1.75e-3 of the Hopf study, delta = 1)
+  // docs/model.md Table 1 (sigma1 = sqrt(1e5), vb = 1.75e-3 of the Hopf study, delta = 1)
   const Parameters p;
   EXPECT_EQ(p["m"], 1.0);
   EXPECT_EQ(p["k"], 100.0);
@@ -92,7 +92,7 @@ TEST(Parameters, WithReturnsAModifiedCopy) {
 }
 
 TEST(Parameters, NamesAndAliases) {
-  // The ten names of MODEL.md's table, in its order.
+  // The ten names of docs/model.md's table, in its order.
   const char* names[] = {"m", "k", "sigma0", "sigma1", "sigma2", "Fc", "Fs", "vs", "vb", "delta"};
   const ParameterSet& set = Parameters().set();
   ASSERT_EQ(set.size(), std::size(names));
@@ -121,7 +121,7 @@ double stribeck(const Parameters& p, double v) {
 }  // namespace
 
 TEST(Model, StribeckCurveDelta1And2) {
-  // MODEL.md: g(v) = Fc + (Fs - Fc) exp(-|v/vs|^delta)
+  // docs/model.md: g(v) = Fc + (Fs - Fc) exp(-|v/vs|^delta)
   for (double delta : {1.0, 2.0, 0.5, 1.7}) {
     const Parameters p = Parameters().with("delta", delta);
     for (double v : {0.0, 1e-4, 1e-3, 2.5e-3, -1.3e-3, 1e-2}) {
@@ -135,7 +135,7 @@ TEST(Model, StribeckCurveDelta1And2) {
 }
 
 TEST(Model, EquilibriumMatchesEq5AndIsAZeroOfTheField) {
-  // MODEL.md Eq. 5: z_e = g(vb)/sigma0, x_e = (g(vb) + sigma2 vb)/k, y_e = 0
+  // docs/model.md Eq. 5: z_e = g(vb)/sigma0, x_e = (g(vb) + sigma2 vb)/k, y_e = 0
   for (double delta : {1.0, 2.0})
     for (double vb : {1e-4, 1.75e-3, 3e-3, 0.05})
       for (double sigma2 : {0.0, 0.4, 86.76}) {
@@ -186,7 +186,7 @@ TEST(Model, EquilibriumAtNonPositiveBeltSpeedThrowsAndSaysWhy) {
 }
 
 TEST(Model, VectorFieldAtAnArbitraryStateMatchesMODELmd) {
-  // MODEL.md System, typed here as the oracle at one state with v_r > 0 and one with v_r < 0.
+  // docs/model.md System, typed here as the oracle at one state with v_r > 0 and one with v_r < 0.
   const Parameters p = Parameters().with("sigma2", 2.0);
   for (const Eigen::Vector3d& w : {Eigen::Vector3d{0.01, 1.75e-3 * 0.3, 1.2e-5},
                                   Eigen::Vector3d{-0.02, 4e-3, -7e-6}}) {

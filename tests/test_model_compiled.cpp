@@ -88,7 +88,7 @@ TEST(CompiledModel, PaperFileMatchesTheBuiltInHopfPointL1AndSimulation) {
   const HopfScan hb = hopf_points(b, r), hf = hopf_points(f, r);
   ASSERT_EQ(hb.points.size(), 1u);
   ASSERT_EQ(hf.points.size(), 1u);
-  // Paper S2: sigma2 = 86.7572 (MODEL.md); the compiled file's to 1e-10 of the built-in's.
+  // Paper S2: sigma2 = 86.7572 (docs/model.md); the compiled file's to 1e-10 of the built-in's.
   EXPECT_NEAR(hb.points[0].value, 86.7572, 1e-4);
   EXPECT_LT(rel(hf.points[0].value, hb.points[0].value), 1e-10);
   EXPECT_LT(rel(hf.points[0].omega, hb.points[0].omega), 1e-10);

@@ -67,7 +67,7 @@ TEST(ModelFile, PaperModelMatchesTheBuiltInHopfPointAndL1) {
   const HopfScan hb = hopf_points(b, r), hf = hopf_points(f, r);
   ASSERT_EQ(hb.points.size(), 1u);
   ASSERT_EQ(hf.points.size(), 1u);
-  // Paper S2: sigma2 = 86.7572 (MODEL.md); ours and the file's to 1e-10.
+  // Paper S2: sigma2 = 86.7572 (docs/model.md); ours and the file's to 1e-10.
   EXPECT_NEAR(hb.points[0].value, 86.7572, 1e-4);
   EXPECT_LT(rel(hf.points[0].value, hb.points[0].value), 1e-10);
   EXPECT_LT(rel(hf.points[0].omega, hb.points[0].omega), 1e-10);

@@ -16,7 +16,7 @@ using testing_input::error_of;
 TEST(SimulateRequest, DefaultsAreThePapersInitialStateAndTheCliDefaults) {
   const Parameters p;  // Table 1, vb = 1.75e-3
   const SimulateSetup s = prepare_simulation(p, SimulateRequest{});
-  // MODEL.md: x0 = 0.01 m, y0 = v_b, z0 = 1.1e-5 m.
+  // docs/model.md: x0 = 0.01 m, y0 = v_b, z0 = 1.1e-5 m.
   EXPECT_EQ(s.w0[0], 0.01);
   EXPECT_EQ(s.w0[1], 1.75e-3);
   EXPECT_EQ(s.w0[2], 1.1e-5);

@@ -36,7 +36,7 @@ cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
   -DSTICKSLIP_BUILD_BENCH=OFF -DSTICKSLIP_BUILD_PYTHON=OFF -DSTICKSLIP_FUZZ=ON \
   -DSTICKSLIP_QUICK_MODEL_TUS=ON -DSTICKSLIP_QUICK_CALLERS=ON -DSTICKSLIP_HEAVY_TESTS=OFF \
-  -DSTICKSLIP_COMPILED_TESTS=OFF -DSTICKSLIP_MPI=OFF \
+  -DSTICKSLIP_COMPILED_TESTS=OFF -DSTICKSLIP_MPI=OFF -DSTICKSLIP_ANSWER_TESTS=OFF \
   -DSTICKSLIP_PYTHON=/usr/bin/python3 >&2
 cmake --build "$asan" -j "$(nproc)" >&2
 stage "sanitized build"
@@ -51,11 +51,14 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 # cycles against the belt's, the paper's model file's fold against the built-in's); the cycle code
 # runs here in
 # PeriodicBelt.StableStickSlipCyclesMatchSimulation, the chain's code in the other BeltChain tests.
+# Label "answers": results against the stored answer files (tests/answers/): the normal build's
+# arithmetic is the one to check (not built here: -DSTICKSLIP_ANSWER_TESTS=OFF; the config runs
+# that produce them still run here).
 # Label "compiled": the compiled backend of model files compiles C++ at run time (20-40 s each,
 # minutes with the sanitizers); its generator and loader run in the normal build's tests.
 # -g0: no debug info (16% of the build's time); a report still names the functions, rebuild with
 # -gline-tables-only for line numbers.
-ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy|compiled" \
+ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy|compiled|answers" \
   -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles|ModelFile\.PaperModelMatchesTheBuiltInFoldOfCycles)$"
 stage "sanitized tests"
 

@@ -3,8 +3,23 @@
 # fuzz harness (fuzz/fuzz_cli.cpp) links the same commands; objects, not a static library, because
 # the commands register themselves from static initialisers that a linker would drop.
 find_package(CLI11 REQUIRED)  # command line parsing, --help (PRIVATE to the tool)
-file(GLOB STICKSLIP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM STICKSLIP_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+set(STICKSLIP_CLI_SOURCES
+  cmd_analyze.cpp
+  cmd_basin.cpp
+  cmd_chart.cpp
+  cmd_cycles.cpp
+  cmd_eigen.cpp
+  cmd_hopf.cpp
+  cmd_hopf_curve.cpp
+  cmd_map.cpp
+  cmd_models.cpp
+  cmd_reproduce.cpp
+  cmd_simulate.cpp
+  cmd_sweep.cpp
+  commands.cpp
+  distributed.cpp
+  staging.cpp
+)
 add_library(stickslip_cli_commands OBJECT ${STICKSLIP_CLI_SOURCES})
 target_link_libraries(stickslip_cli_commands PUBLIC stickslip::stickslip CLI11::CLI11 fmt::fmt
                       Threads::Threads)

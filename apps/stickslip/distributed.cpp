@@ -260,8 +260,7 @@ void worker(int threads, const std::function<std::string(std::size_t)>& compute)
     const std::size_t load = pool.load();
     if (no_more && load == 0) break;
     // One chunk in reserve beyond the threads: a thread that finishes finds the next chunk here
-    // instead of waiting a round trip to the master (two polling sleeps: measured 1.7 ms per
-    // chunk, 6 % of a 32-sample chunk near S2, without the reserve).
+    // instead of waiting a round trip to the master (two polling sleeps; docs/basin.md, cost model).
     const std::size_t depth = std::size_t(threads) + 1;
     if (!no_more && !asked && load < depth) {
       const std::int32_t want = std::int32_t(depth - load);

@@ -1,4 +1,4 @@
-"""stickslip.analyze: values against the paper's closed forms (MODEL.md), arrays (shapes, dtypes,
+"""stickslip.analyze: values against the paper's closed forms (docs/model.md), arrays (shapes, dtypes,
 read-only views), and parity with `stickslip analyze --json`."""
 import math
 
@@ -10,7 +10,7 @@ from conftest import cli_error, cli_json, without_run_metadata
 
 
 def closed_form(p):
-    """MODEL.md, Eqs. 5 and 12 (delta = 1): equilibrium and l2, l1, l0 written out by hand."""
+    """docs/model.md, Eqs. 5 and 12 (delta = 1): equilibrium and l2, l1, l0 written out by hand."""
     beta = p.vb / p.vs
     alpha = (p.Fs - p.Fc) / p.Fc
     e = math.exp(-beta)
@@ -31,7 +31,7 @@ def test_values_match_closed_form(sigma2, stable):
     np.testing.assert_allclose(a.coefficients, coeffs, rtol=1e-11)
     l2, l1, l0 = coeffs[1:]
     np.testing.assert_allclose(a.hurwitz, [l2, l1 * l2 - l0, l0 * (l1 * l2 - l0)], rtol=1e-9)
-    # Jacobian structure (MODEL.md Eq. 8): first row (0, 1, 0), j21 = -k/m, j31 = 0.
+    # Jacobian structure (docs/model.md Eq. 8): first row (0, 1, 0), j21 = -k/m, j31 = 0.
     np.testing.assert_array_equal(a.jacobian[0], [0.0, 1.0, 0.0])
     assert a.jacobian[1, 0] == -p.k / p.m and a.jacobian[2, 0] == 0.0
     # The eigenvalues are roots of the closed-form polynomial (an independent check of both).
@@ -63,7 +63,7 @@ def test_conditions_and_repr():
     names = [c.name for c in a.conditions]
     assert names == ["l0 > 0", "l1 > 0", "l2 > 0", "Delta_2 > 0"]
     # At S3 (sigma2 = 50) l1 = k/m + (sigma0 vb / (m g)) (sigma2 - Fc alpha e^-beta / vs) < 0
-    # (MODEL.md Eq. 12: sigma2 - 86.9 < 0 dominates k/m), so l1 > 0 is the first to fail.
+    # (docs/model.md Eq. 12: sigma2 - 86.9 < 0 dominates k/m), so l1 > 0 is the first to fail.
     assert a.failed_condition == "l1 > 0" and not a.conditions[1].holds
     assert "unstable (l1 > 0 fails)" in repr(a)
     assert "stable" in repr(ss.analyze(ss.Parameters(sigma2=100)))

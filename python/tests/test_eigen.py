@@ -14,7 +14,7 @@ def test_tracks_are_the_analyze_spectra():
         a = ss.analyze(ss.Parameters(sigma2=t.values[k]))
         np.testing.assert_allclose(np.sort_complex(t.roots[k]), np.sort_complex(a.eigenvalues),
                                    rtol=1e-12)
-    # MODEL.md / paper Fig. 8: a complex pair crosses the imaginary axis near sigma2 = 86.76
+    # docs/model.md / paper Fig. 8: a complex pair crosses the imaginary axis near sigma2 = 86.76
     # while the real root stays negative.
     re = t.roots.real
     crossing = [i for i in range(3) if re[:, i].max() > 0 and re[:, i].min() < 0]

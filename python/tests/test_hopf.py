@@ -7,7 +7,7 @@ from conftest import cli_error, cli_json, without_run_metadata
 
 
 def test_paper_hopf_point():
-    # Paper Sec. 4.2 / MODEL.md: at vb = 1.75e-3 the boundary point S2 is sigma2 = 86.76.
+    # Paper Sec. 4.2 / docs/model.md: at vb = 1.75e-3 the boundary point S2 is sigma2 = 86.76.
     s = ss.hopf_points(ss.Parameters(vb=1.75e-3), "sigma2", 0, 200, n=2001)
     assert len(s) == 1 and s.points[0].is_hopf
     h = s.points[0]

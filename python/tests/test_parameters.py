@@ -13,7 +13,7 @@ NAMES = ("m", "k", "sigma0", "sigma1", "sigma2", "Fc", "Fs", "vs", "vb", "delta"
 
 
 def test_defaults_are_table1():
-    # Paper Table 1 (MODEL.md), sigma1 = sqrt(1e5) (the extracted table lost the root),
+    # Paper Table 1 (docs/model.md), sigma1 = sqrt(1e5) (the extracted table lost the root),
     # vb = 1.75e-3 m/s (the paper's Hopf study), delta = 1.
     p = ss.Parameters()
     assert p.as_dict() == {"m": 1.0, "k": 100.0, "sigma0": 1e5, "sigma1": math.sqrt(1e5),

@@ -13,7 +13,7 @@ S3 = ss.Parameters(sigma2=50)   # left of S2: unstable equilibrium, stick-slip c
 def test_s1_settles_on_the_analytic_equilibrium():
     r = ss.simulate(S1, t_end=60, stop_when_converged=True)
     assert r.attractor == "equilibrium" and r.status in ("success", "stopped")
-    # Oracle: the closed-form equilibrium of analyze() (MODEL.md Eq. 5), not the integrator.
+    # Oracle: the closed-form equilibrium of analyze() (docs/model.md Eq. 5), not the integrator.
     eq = ss.analyze(S1).equilibrium
     np.testing.assert_allclose(r.equilibrium, eq, rtol=1e-12)
     np.testing.assert_allclose(r.final_state, eq, rtol=1e-4, atol=1e-8)  # y decays to 0: absolute
@@ -25,7 +25,7 @@ def test_s3_ends_on_a_stick_slip_cycle():
     assert r.attractor == "cycle", r
     c = r.cycle
     # Stick-slip: during sticking the mass moves with the belt, so v_r = vb - y reaches ~0 and
-    # y never exceeds vb by more than the integration tolerance (MODEL.md, LuGre: sticking).
+    # y never exceeds vb by more than the integration tolerance (docs/model.md, LuGre: sticking).
     assert abs(c.min_vr) < 5e-2 * S3.vb and c.stick_fraction > 0
     assert c.period > 0 and c.amplitude > 0 and c.switchings >= 2
     # The samples over the last period span the reported extremes of x.

@@ -1,5 +1,5 @@
 // A consumer of the installed stickslip package: the Hopf point of the paper's Sec. 4.2
-// (vb = 1.75e-3 m/s, sigma2 swept; expected sigma2 = 86.76, MODEL.md "What the paper reports"),
+// (vb = 1.75e-3 m/s, sigma2 swept; expected sigma2 = 86.76, docs/model.md "What the paper reports"),
 // the stability on either side of it, and the JSON form. Exit 0 only if the numbers are right.
 #include <cmath>
 #include <cstdio>

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Stored answers for tests/test_cli.cpp: Hopf points from the closed forms of MODEL.md Eq. 12
+"""Stored answers for tests/test_cli.cpp: Hopf points from the closed forms of docs/model.md Eq. 12
 (delta = 1, Table 1), computed in 50-digit arithmetic with mpmath. Independent of the C++ code.
 Run: /usr/bin/python3 tests/data/make_hopf_answers.py > tests/data/hopf_answers.json"""
 import json

@@ -1,5 +1,5 @@
 !---------------------------------------------------------------------------------------------
-! AUTO-07p model of the belt oscillator with LuGre friction (docs/periodic.md, MODEL.md), used
+! AUTO-07p model of the belt oscillator with LuGre friction (docs/periodic.md, docs/model.md), used
 ! to cross-check stickslip's cycle branch. Scaled state (as stickslip scales its unknowns):
 !   x = 1e-2 U(1) [m], y = 1e-1 U(2) [m/s], z = 1e-5 U(3) [m].
 ! PAR(1) = sigma2, PAR(2) = v_b; the other parameters are the paper's Table 1, delta = 1.

@@ -73,7 +73,7 @@ class CyclicBorderedSolver {
 };
 
 // Out of the class, so that the explicit instantiations below are the only ones: instantiating
-// Eigen's fixed-size Householder machinery costs ~20 s of compile time per translation unit.
+// Eigen's fixed-size Householder machinery is expensive to compile in every translation unit.
 template <int N, int B>
 bool CyclicBorderedSolver<N, B>::factorize(const std::vector<Block>& blocks, const Block& closing,
                                         const Border& border) {
