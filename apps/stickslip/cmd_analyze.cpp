@@ -47,9 +47,9 @@ void setup(CLI::App& app) {
     const Eigen::Index n = a.coefficients.size() - 1;
     text += fmt::format("characteristic polynomial: lambda^{}", n);
     for (Eigen::Index i = 1; i <= n; ++i) {
-      const Eigen::Index power = n - i;
+      const Eigen::Index degree = n - i;
       text += fmt::format(" + {}{}", a.coefficients(i),
-                          power == 0 ? "" : power == 1 ? " lambda" : fmt::format(" lambda^{}", power));
+                          degree == 0 ? "" : degree == 1 ? " lambda" : fmt::format(" lambda^{}", degree));
     }
     text += "\n";
     for (int k = 0; k < a.hurwitz.size(); ++k)

@@ -36,14 +36,6 @@ class BoundaryProblem final : public PlaneCurveProblem {
   bool hopf_;
 };
 
-ContinuationParams continuation_params(const ChartOptions& o) {
-  ContinuationParams cp;
-  cp.max_step = o.max_step;
-  cp.min_step = o.min_step;
-  cp.max_points = o.max_points;
-  return cp;
-}
-
 }  // namespace
 
 void trace_boundaries(const ChartKernel& kernel, StabilityChart& chart, const ChartOptions& opt) {

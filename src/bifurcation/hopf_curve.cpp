@@ -12,14 +12,6 @@ namespace {
 
 using U = WindowPoint;
 
-ContinuationParams continuation_params(const HopfCurveOptions& o) {
-  ContinuationParams cp;
-  cp.max_step = o.max_step;
-  cp.min_step = o.min_step;
-  cp.max_points = o.max_points;
-  return cp;
-}
-
 std::array<double, 2> param_of(const CurveAxis& ax, const CurveAxis& ay, const U& u) {
   return {ax.value(u[0]), ay.value(u[1])};
 }

@@ -76,6 +76,17 @@ struct ContinuationParams {
   NewtonParams newton;
 };
 
+/// The step limits of an algorithm's options (ChartOptions, HopfCurveOptions: max_step, min_step,
+/// max_points) on the engine's defaults for the rest.
+template <class Options>
+ContinuationParams continuation_params(const Options& o) {
+  ContinuationParams cp;
+  cp.max_step = o.max_step;
+  cp.min_step = o.min_step;
+  cp.max_points = o.max_points;
+  return cp;
+}
+
 /// What a march cost (reported by charts and Hopf curves as the cycle branches report theirs).
 struct ContinuationStats {
   std::size_t evaluations = 0;        ///< F and grad F evaluations
