@@ -33,6 +33,10 @@ set(STICKSLIP_PY_SOURCES
 # NO_EXTRAS: no link-time optimisation (it triples the link time on CI); the module is a thin
 # layer and the work runs in libstickslip, compiled with the project's flags.
 pybind11_add_module(stickslip_python MODULE NO_EXTRAS ${STICKSLIP_PY_SOURCES})
+# One precompiled header for the bindings: pybind11 is most of each file's compile time.
+target_precompile_headers(stickslip_python PRIVATE
+  <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h> <pybind11/complex.h>
+  <nlohmann/json.hpp> <fmt/format.h> <Eigen/Core>)
 set_target_properties(stickslip_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${STICKSLIP_PYTHON_PACKAGE_DIR})
@@ -75,7 +79,7 @@ if(STICKSLIP_BUILD_TESTS)
     if(TARGET stickslip_cli)
       list(APPEND env "STICKSLIP_CLI=$<TARGET_FILE:stickslip_cli>")
     endif()
-    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120 COST 10)
     if(name STREQUAL "test_model_file")  # compiles a model file (tests/CMakeLists.txt, "compiled")
       set_tests_properties(python_${name} PROPERTIES RESOURCE_LOCK model_cache LABELS compiled)
     endif()

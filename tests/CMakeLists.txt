@@ -69,6 +69,9 @@ foreach(src ${STICKSLIP_TEST_SOURCES})
     set(labels LABELS reproduce)
   elseif(name STREQUAL "test_cycle_convergence")
     set(labels LABELS heavy)
+  elseif(name STREQUAL "test_properties" OR name STREQUAL "test_periodic_belt")
+    # The longest in the sanitized build (10-40 s): started first (configs.cmake: COST).
+    set(labels COST 20)
   elseif(name STREQUAL "test_answers")
     # Label "answers": results against stored answer files (tests/answers/); the numbers are the
     # normal build's to check, the sanitized run skips them (tools/ci.sh).

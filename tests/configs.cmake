@@ -49,6 +49,11 @@ if(TARGET stickslip_cli)
         list(APPEND update_commands COMMAND compare_answers ${run_dir}/summary.json ${answer}
                     --update --ignore ${STICKSLIP_ANSWER_IGNORE})
       endif()
+      # The reproduce runs first (COST: CTest starts the costliest first when it has no timings of
+      # its own, as on a fresh machine), so that the longest do not run alone at the end.
+      if(cmd_name STREQUAL "reproduce")
+        set_tests_properties(config_${cfg_name}_${cmd_name} PROPERTIES COST 100)
+      endif()
       # One reproduce (Table 1) is enough in the sanitized build, where each takes a minute.
       if(cmd_name STREQUAL "reproduce" AND NOT cfg_name STREQUAL "table1")
         set_tests_properties(config_${cfg_name}_${cmd_name} PROPERTIES LABELS reproduce)

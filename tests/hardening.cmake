@@ -6,6 +6,7 @@ if(TARGET stickslip_cli)
            COMMAND ${STICKSLIP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py
                    $<TARGET_FILE:stickslip_cli> ${PROJECT_BINARY_DIR}/kill_test --budget 30
                    --part simulate)
+  set_tests_properties(cli_kill_test PROPERTIES COST 60)  # started early (configs.cmake: COST)
   # reproduce killed while plot.py draws (label "reproduce": a minute in the sanitized build).
   add_test(NAME cli_kill_test_reproduce
            COMMAND ${STICKSLIP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py

@@ -19,7 +19,8 @@ set_tests_properties(user_model_configure PROPERTIES FIXTURES_REQUIRED consumer_
                      FIXTURES_SETUP user_model_configured RESOURCE_LOCK stickslip_consumer)
 set_tests_properties(user_model_build PROPERTIES
                      FIXTURES_REQUIRED "consumer_installed;user_model_configured"
-                     FIXTURES_SETUP user_model_built TIMEOUT 600 RESOURCE_LOCK stickslip_consumer)
+                     FIXTURES_SETUP user_model_built TIMEOUT 600 RESOURCE_LOCK stickslip_consumer
+                     COST 60)
 set_tests_properties(user_model_oracle PROPERTIES
                      FIXTURES_REQUIRED "consumer_installed;user_model_built" TIMEOUT 300)
 # The example's build is a compile of every generic algorithm for its model (40 s in the

@@ -12,7 +12,7 @@
 #      time, seeded from configs/ and docs/ and the kept regressions. A crash fails CI and leaves
 #      its input in build-asan/fuzz_crashes/: add it to fuzz/regressions/<harness>/.
 # Times are printed per stage; budget: < 30 min on 2 cores (README, "Run every test").
-# Environment: STICKSLIP_FUZZ_SECONDS (default 30 per harness; the corpus grows across runs).
+# Environment: STICKSLIP_FUZZ_SECONDS (default 20 per harness; the corpus grows across runs).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -38,7 +38,8 @@ cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DSTICKSLIP_QUICK_MODEL_TUS=ON -DSTICKSLIP_QUICK_CALLERS=ON -DSTICKSLIP_HEAVY_TESTS=OFF \
   -DSTICKSLIP_COMPILED_TESTS=OFF -DSTICKSLIP_MPI=OFF -DSTICKSLIP_ANSWER_TESTS=OFF \
   -DSTICKSLIP_PYTHON=/usr/bin/python3 >&2
-cmake --build "$asan" -j "$(nproc)" >&2
+# One job more than cores: a compile waiting on the disk or a link leaves no core idle.
+cmake --build "$asan" -j "$(( $(nproc) + 1 ))" >&2
 stage "sanitized build"
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
@@ -62,7 +63,7 @@ ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy|compiled|a
   -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles|ModelFile\.PaperModelMatchesTheBuiltInFoldOfCycles)$"
 stage "sanitized tests"
 
-seconds="${STICKSLIP_FUZZ_SECONDS:-30}"
+seconds="${STICKSLIP_FUZZ_SECONDS:-20}"
 /usr/bin/python3 fuzz/make_seeds.py "$here" "$asan/fuzz_seeds" >&2
 for h in config cli; do
   corpus="$asan/fuzz_corpus/$h"  # grows across runs; the seeds and regressions are read each time

@@ -24,6 +24,13 @@ add_library(stickslip_cli_commands OBJECT ${STICKSLIP_CLI_SOURCES})
 target_link_libraries(stickslip_cli_commands PUBLIC stickslip::stickslip CLI11::CLI11 fmt::fmt
                       Threads::Threads)
 target_include_directories(stickslip_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# One precompiled header for the commands: CLI11 (header-only in Debian's 2.1), nlohmann-json, fmt
+# and the result headers are most of each command's compile time (18 s a file without it).
+target_precompile_headers(stickslip_cli_commands PRIVATE
+  <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/format.h> <Eigen/Core>
+  "${PROJECT_SOURCE_DIR}/include/stickslip/io/results_json.hpp"
+  "${PROJECT_SOURCE_DIR}/include/stickslip/io/integrate_json.hpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/commands.hpp")
 # MPI (its C API, through CMake's CXX component; top-level option STICKSLIP_MPI): only
 # distributed.cpp calls it.
 if(STICKSLIP_MPI)
@@ -31,7 +38,7 @@ if(STICKSLIP_MPI)
   if(MPI_CXX_FOUND)
     target_link_libraries(stickslip_cli_commands PUBLIC MPI::MPI_CXX)
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/distributed.cpp PROPERTIES
-                                COMPILE_DEFINITIONS STICKSLIP_HAVE_MPI)
+                                COMPILE_DEFINITIONS STICKSLIP_HAVE_MPI SKIP_PRECOMPILE_HEADERS ON)
     set(STICKSLIP_HAVE_MPI ON CACHE INTERNAL "the CLI runs under mpirun")
   else()
     message(WARNING "STICKSLIP_MPI: no MPI found (install openmpi-bin libopenmpi-dev); basin and map use threads only")
