@@ -23,7 +23,7 @@ option(STICKSLIP_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; tools/ci.s
 # library's code; the CLI commands stay at -O1: reproduce computes in cmd_reproduce.cpp and took
 # 163 s instead of 65 at -O0), and no binaries for the tests it does not run (label "heavy").
 option(STICKSLIP_QUICK_MODEL_TUS "Compile src/models/chain_*.cpp and file_model.cpp at -O0" OFF)
-option(STICKSLIP_QUICK_CALLERS "Compile the tests at -O0 (their run time is in the library)" OFF)
+option(STICKSLIP_QUICK_CALLERS "Compile the tests and the CLI commands at -O0 (their run time is in the library)" OFF)
 option(STICKSLIP_HEAVY_TESTS "Build the tests labelled heavy (tests/test_cycle_convergence.cpp)" ON)
 # The compiled backend's tests compile model files at run time (20-40 s each): the sanitized CI
 # run neither builds nor runs them (label "compiled").

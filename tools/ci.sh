@@ -38,15 +38,14 @@ cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DSTICKSLIP_QUICK_MODEL_TUS=ON -DSTICKSLIP_QUICK_CALLERS=ON -DSTICKSLIP_HEAVY_TESTS=OFF \
   -DSTICKSLIP_COMPILED_TESTS=OFF -DSTICKSLIP_MPI=OFF -DSTICKSLIP_ANSWER_TESTS=OFF \
   -DSTICKSLIP_PYTHON=/usr/bin/python3 >&2
-# One job more than cores: a compile waiting on the disk or a link leaves no core idle.
-cmake --build "$asan" -j "$(( $(nproc) + 1 ))" >&2
+cmake --build "$asan" -j "$(nproc)" >&2
 stage "sanitized build"
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 # Without the labels "reproduce" (tests that run `reproduce` several times, 35x slower here, a
 # minute each; one reproduce run, config_table1_reproduce, stays) and "heavy" (the cycle branches'
 # convergence study, tests/test_cycle_convergence.cpp, and the user-model example's build: five
-# minutes here; their code runs here through the other cycle tests and the consumer build).
+# minutes here; their code runs here through the other cycle tests and examples).
 # Also without four whole-branch runs (70-85 s each here: the S2 branch's fold and grazing against
 # the golden values, the same branch through the CLI, the one-block chain's charts, curves and
 # cycles against the belt's, the paper's model file's fold against the built-in's); the cycle code
@@ -57,10 +56,12 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 # that produce them still run here).
 # Label "compiled": the compiled backend of model files compiles C++ at run time (20-40 s each,
 # minutes with the sanitizers); its generator and loader run in the normal build's tests.
+# Also without the installed package's consumer build (consumer_*: the normal tests build and run
+# it against the same sources).
 # -g0: no debug info (16% of the build's time); a report still names the functions, rebuild with
 # -gline-tables-only for line numbers.
 ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy|compiled|answers" \
-  -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles|ModelFile\.PaperModelMatchesTheBuiltInFoldOfCycles)$"
+  -E "^(Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles|ModelFile\.PaperModelMatchesTheBuiltInFoldOfCycles|consumer_.*)$"
 stage "sanitized tests"
 
 seconds="${STICKSLIP_FUZZ_SECONDS:-20}"

@@ -37,5 +37,4 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTICKSLIP_PYTHON=/usr/bin/python3 >&2
-# One job more than cores: a compile waiting on the disk or a link leaves no core idle.
-cmake --build "$build" -j "$(( $(nproc) + 1 ))" >&2
+cmake --build "$build" -j "$(nproc)" >&2

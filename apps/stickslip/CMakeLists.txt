@@ -48,6 +48,12 @@ else()
   set(STICKSLIP_HAVE_MPI OFF CACHE INTERNAL "")
 endif()
 target_compile_options(stickslip_cli_commands PRIVATE ${STICKSLIP_WARNINGS})
+# The sanitized CI build compiles the callers at -O0 (top-level STICKSLIP_QUICK_CALLERS): the
+# commands only parse, call the library and write files; reproduce's computation is the library's
+# (study/reproduce.hpp), which keeps the build's -O1.
+if(STICKSLIP_QUICK_CALLERS)
+  target_compile_options(stickslip_cli_commands PRIVATE -O0)
+endif()
 target_compile_definitions(stickslip_cli_commands PRIVATE
   STICKSLIP_PYTHON="${STICKSLIP_PYTHON}"
   STICKSLIP_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
