@@ -80,7 +80,7 @@ void BM_StabilityChart401(benchmark::State& state) {
     const StabilityChart c = stability_chart(p, x, y, opt);
     points = 0;
     for (const auto& b : c.boundaries) points += b.points.size();
-    evaluations = c.evaluations;
+    evaluations = c.stats.evaluations;
     benchmark::DoNotOptimize(c.labels.data());
   }
   state.counters["boundary_points"] = static_cast<double>(points);

@@ -4,6 +4,8 @@
 // (step size collapse), a seed with no gradient, and the chord locator against an exact zero.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <cmath>
 
 #include "stickslip/bifurcation/continuation.hpp"
@@ -138,12 +140,78 @@ TEST(Continuation, LocatorFindsTheZeroOfATestFunctionOnTheCurve) {
   const WindowPoint ub{0.5 + 0.3 * std::sin(2 * a), 0.5 + 0.3 * std::cos(2 * a)};
   auto test = [](const WindowPoint& u) { return u[0] - 0.5; };
   WindowPoint at{};
-  ASSERT_TRUE(locate_on_chord(c, ua, ub, test(ua), test(ub), test, 1e-12, NewtonParams{}, at));
+  ContinuationStats st;
+  ASSERT_TRUE(locate_on_chord(c, ua, ub, test(ua), test(ub), test, 1e-12, NewtonParams{}, at, st));
   EXPECT_NEAR(at[0], 0.5, 1e-12);
   EXPECT_NEAR(at[1], 0.8, 1e-12);
+  EXPECT_GT(st.evaluations, 0u);  // the trials' correctors count
   // NaN inside the bracket is numerical trouble: false, nothing thrown.
   auto bad = [](const WindowPoint&) { return std::nan(""); };
-  EXPECT_FALSE(locate_on_chord(c, ua, ub, -1.0, 1.0, bad, 1e-12, NewtonParams{}, at));
+  EXPECT_FALSE(locate_on_chord(c, ua, ub, -1.0, 1.0, bad, 1e-12, NewtonParams{}, at, st));
+}
+
+// The engine's locator on a function with a known zero: s^3 - 2 on [1, 2] has its zero at 2^(1/3).
+// Illinois converges superlinearly (order ~1.44): the bracket reaches 1e-13 well within 40 trials.
+TEST(Continuation, IllinoisLocatorConvergesToTheZeroAndStopsOnAFailedTrial) {
+  auto f = [](double s) { return s * s * s - 2.0; };
+  double last = 0;
+  auto trial = [&](double s) -> std::optional<double> {
+    last = s;
+    return f(s);
+  };
+  LocatorParams lp;
+  lp.max_iterations = 40;
+  lp.width_tol = 1e-13;
+  lp.residual_tol = 0;  // the bracket or an exact zero decides
+  const Located at = locate_zero(trial, 1.0, 2.0, f(1.0), f(2.0), lp);
+  EXPECT_TRUE(at.refined);
+  EXPECT_LT(at.trials, 12);  // 8 here; plain regula falsi needs 33 to reach 1e-13 of the zero
+  EXPECT_NEAR(last, std::cbrt(2.0), 1e-13);
+  // A trial whose corrector fails ends the location, unrefined.
+  int calls = 0;
+  auto failing = [&](double s) -> std::optional<double> {
+    if (++calls == 3) return std::nullopt;
+    return f(s);
+  };
+  const Located stopped = locate_zero(failing, 1.0, 2.0, f(1.0), f(2.0), lp);
+  EXPECT_FALSE(stopped.refined);
+  EXPECT_EQ(stopped.trials, 2);
+}
+
+// Sign changes counted against the last value above the noise floor: values at rounding level
+// neither start nor end a bracket, and a change across them is not adjacent.
+TEST(Continuation, TestFunctionWatchSkipsTheNoiseFloor) {
+  TestFunctionWatch w(1e-10);
+  EXPECT_FALSE(w.update(1.0, 0));
+  EXPECT_FALSE(w.update(0.5, 1));
+  const auto c1 = w.update(-0.5, 2);  // adjacent: between points 1 and 2
+  ASSERT_TRUE(c1);
+  EXPECT_TRUE(c1->adjacent);
+  EXPECT_EQ(c1->since, 1u);
+  EXPECT_FALSE(w.update(1e-12, 3));   // noise: skipped
+  EXPECT_FALSE(w.update(std::nan(""), 4));
+  const auto c2 = w.update(0.25, 5);  // the change since point 2, across the skipped ones
+  ASSERT_TRUE(c2);
+  EXPECT_FALSE(c2->adjacent);
+  EXPECT_EQ(c2->since, 2u);
+}
+
+// The step rule of the cycle branches: grow after an easy correction, shrink after a hard one,
+// within [min_step, max_step]; with newton_max_iterations = 0 (plane curves) always grow.
+TEST(Continuation, StepPolicyGrowsAndShrinksByTheCorrectorsIterations) {
+  StepPolicy p;
+  p.max_step = 1.0;
+  p.min_step = 0.1;
+  p.growth = 2.0;
+  p.newton_max_iterations = 8;
+  EXPECT_DOUBLE_EQ(p.accepted(0.3, 4), 0.6);   // 2 * 4 <= 8: grow
+  EXPECT_DOUBLE_EQ(p.accepted(0.8, 2), 1.0);   // capped at max_step
+  EXPECT_DOUBLE_EQ(p.accepted(0.3, 5), 0.3);   // in between: keep
+  EXPECT_DOUBLE_EQ(p.accepted(0.3, 6), 0.21);  // 4 * 6 >= 3 * 8: shrink by 0.7
+  EXPECT_DOUBLE_EQ(p.accepted(0.12, 7), 0.1);  // not below min_step
+  EXPECT_DOUBLE_EQ(p.rejected(0.3), 0.15);
+  p.newton_max_iterations = 0;
+  EXPECT_DOUBLE_EQ(p.accepted(0.3, 100), 0.6);
 }
 
 }  // namespace

@@ -101,10 +101,10 @@ void setup(py::module_& m) {
         for (std::size_t i = 0; i < c->chart.boundaries.size(); ++i) out.push_back({c, i});
         return out;
       })
-      .def_property_readonly("evaluations", [](const Chart& c) { return c.chart.evaluations; },
+      .def_property_readonly("evaluations", [](const Chart& c) { return c.chart.stats.evaluations; },
                              "of the boundary functions: region map, seed grid and tracing")
       .def_property_readonly("stats", [](const Chart& c) { return to_python(to_json(c.chart.stats)); },
-                             "the boundary tracing's counters: dict {evaluations, newton_iterations, "
+                             "counters: dict {evaluations (as .evaluations), the tracing's newton_iterations, "
                              "steps, rejected}")
       .def_property_readonly("degree", [](const Chart& c) { return c.chart.degree; },
                              "n, the degree of the characteristic polynomial (for label_name)")

@@ -63,7 +63,7 @@ void setup(py::module_& m) {
       .def_property_readonly("end_status", [](const Curve& c) { return to_string(c.curve.ends); },
                              "why each end stopped: 'edge', 'closed', 'step size collapse', 'max_points' or 'bad seed' "
                              "('edge/max_points' when the two ends differ)")
-      .def_property_readonly("steps", [](const Curve& c) { return c.curve.steps; })
+      .def_property_readonly("steps", [](const Curve& c) { return c.curve.stats.steps; })
       .def_property_readonly("stats", [](const Curve& c) { return to_python(to_json(c.curve.stats)); },
                              "the tracing's counters: dict {evaluations, newton_iterations, steps, rejected}")
       .def("__len__", [](const Curve& c) { return c.curve.points.size(); })

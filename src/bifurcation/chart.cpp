@@ -52,7 +52,7 @@ void trace_boundaries(const ChartKernel& kernel, StabilityChart& chart, const Ch
     for (std::size_t j = 0; j < ns_y; ++j)
       for (std::size_t i = 0; i < ns_x; ++i)
         grid[j * ns_x + i] = problem.value({uat(i, ns_x), uat(j, ns_y)});
-    chart.evaluations += ns_x * ns_y;
+    chart.stats.evaluations += ns_x * ns_y;
     std::vector<char> covered((ns_x - 1) * (ns_y - 1), 0);
     auto cell_of = [&](const U& u) {
       const auto ci = std::min<std::size_t>(ns_x - 2, std::size_t(std::max(0.0, u[0]) * double(ns_x - 1)));
@@ -77,7 +77,7 @@ void trace_boundaries(const ChartKernel& kernel, StabilityChart& chart, const Ch
       auto f1 = [&](double s) {
         U u = a;
         u[c] = s;
-        ++chart.evaluations;
+        ++chart.stats.evaluations;
         return problem.value(u);
       };
       std::uintmax_t it = 100;
@@ -95,7 +95,6 @@ void trace_boundaries(const ChartKernel& kernel, StabilityChart& chart, const Ch
       }
       const PlaneCurve pc = continue_plane_curve(problem, s, cp);
       chart.stats += pc.stats;
-      chart.evaluations += pc.stats.evaluations;
       if (pc.points.size() < 2) {
         covered[cell_of(s)] = 1;
         return;

@@ -1,7 +1,6 @@
 #include "stickslip/bifurcation/continuation.hpp"
 
 #include <algorithm>
-#include <boost/math/tools/roots.hpp>
 #include <cmath>
 
 namespace stickslip {
@@ -48,49 +47,47 @@ void onto_edge(const PlaneCurveProblem& p, U& u, int fixed, const NewtonParams& 
   }
 }
 
-// One direction of the march (dir = +1: along perp(grad F) = (-g_y, g_x); -1: the other way).
-// pts starts with u0; returns why it stopped.
-CurveEnd march(const PlaneCurveProblem& p, const U& u0, const Eval& e0, double dir,
-               const ContinuationParams& cp, std::vector<U>& pts, ContinuationStats& stats) {
-  pts.push_back(u0);
-  U u = u0;
-  const double g0 = std::hypot(e0.g[0], e0.g[1]);
-  U t{-dir * e0.g[1] / g0, dir * e0.g[0] / g0};
-  double h = cp.max_step * cp.first_step, farthest = 0;
-  while (true) {
-    if (pts.size() >= cp.max_points) return CurveEnd::max_points;
-    U uc{u[0] + h * t[0], u[1] + h * t[1]};
-    const U n{t[1], -t[0]};  // the corrector moves across the predicted direction
+// One direction of a plane curve on the engine's march (dir = +1: along perp(grad F) =
+// (-g_y, g_x); -1: the other way). pts starts with u0; the march ends on the window's edge, back
+// at its start, at max_points or at a step collapse.
+class PlaneMarch {
+ public:
+  PlaneMarch(const PlaneCurveProblem& p, const U& u0, const Eval& e0, double dir,
+             const ContinuationParams& cp, std::vector<U>& pts, ContinuationStats& stats)
+      : p_(p), cp_(cp), pts_(pts), stats_(stats), u0_(u0), u_(u0) {
+    pts_.push_back(u0);
+    const double g0 = std::hypot(e0.g[0], e0.g[1]);
+    t_ = {-dir * e0.g[1] / g0, dir * e0.g[0] / g0};
+  }
+
+  bool trial(double h, int&) {
+    uc_ = {u_[0] + h * t_[0], u_[1] + h * t_[1]};
+    const U n{t_[1], -t_[0]};  // the corrector moves across the predicted direction
     Eval ec;
-    bool ok = correct_along(p, uc, n, cp.newton, stats, ec);
-    U tn{0, 0};
-    if (ok) {
-      const double g = std::hypot(ec.g[0], ec.g[1]);
-      tn = {-ec.g[1] / g, ec.g[0] / g};
-      if (tn[0] * t[0] + tn[1] * t[1] < 0) tn = {-tn[0], -tn[1]};
-      const double moved = std::hypot(uc[0] - u[0], uc[1] - u[1]);
-      // Turn control: a turn sharper than acos(min_cos) per step, or a corrector that moved the
-      // point far from the prediction, means the step was too long for the curvature. `!(g > 0)`
-      // also rejects a NaN gradient, whose tangent would pass the comparisons.
-      if (!(g > 0) || !(tn[0] * t[0] + tn[1] * t[1] >= cp.min_cos) || moved > 2 * h) ok = false;
-    }
-    if (!ok) {
-      ++stats.rejected;
-      h *= 0.5;
-      if (h < cp.min_step) return CurveEnd::step_collapse;
-      continue;
-    }
-    if (!(uc[0] >= 0 && uc[0] <= 1 && uc[1] >= 0 && uc[1] <= 1)) {
+    if (!correct_along(p_, uc_, n, cp_.newton, stats_, ec)) return false;
+    const double g = std::hypot(ec.g[0], ec.g[1]);
+    // `!(g > 0)` also rejects a NaN gradient, whose tangent would pass the turn control.
+    if (!(g > 0)) return false;
+    tn_ = {-ec.g[1] / g, ec.g[0] / g};
+    if (tn_[0] * t_[0] + tn_[1] * t_[1] < 0) tn_ = {-tn_[0], -tn_[1]};
+    // A corrector that moved the point far from the prediction: the step was too long for the
+    // curvature (as a turn sharper than acos(min_cos), which the engine tests).
+    return std::hypot(uc_[0] - u_[0], uc_[1] - u_[1]) <= 2 * h;
+  }
+  double turn_cos() const { return tn_[0] * t_[0] + tn_[1] * t_[1]; }
+
+  std::optional<CurveEnd> accept(double h, int) {
+    if (!(uc_[0] >= 0 && uc_[0] <= 1 && uc_[1] >= 0 && uc_[1] <= 1)) {
       // The end on the window edge: the first crossing of the chord u -> uc, then onto F = 0
       // along the edge.
       double lam = 1;
       int fixed = 0;
       double edge = 0;
       for (int c = 0; c < 2; ++c) {
-        const double d = uc[std::size_t(c)] - u[std::size_t(c)];
+        const double d = uc_[std::size_t(c)] - u_[std::size_t(c)];
         if (d == 0) continue;
         for (double b : {0.0, 1.0}) {
-          const double l = (b - u[std::size_t(c)]) / d;
+          const double l = (b - u_[std::size_t(c)]) / d;
           if (l >= 0 && l < lam) {
             lam = l;
             fixed = c;
@@ -98,28 +95,48 @@ CurveEnd march(const PlaneCurveProblem& p, const U& u0, const Eval& e0, double d
           }
         }
       }
-      U ue{u[0] + lam * (uc[0] - u[0]), u[1] + lam * (uc[1] - u[1])};
+      U ue{u_[0] + lam * (uc_[0] - u_[0]), u_[1] + lam * (uc_[1] - u_[1])};
       ue[std::size_t(fixed)] = edge;
-      onto_edge(p, ue, fixed, cp.newton, stats);
+      onto_edge(p_, ue, fixed, cp_.newton, stats_);
       // A march that starts on the edge (a seed on the grid's border) leaves at once: its edge
       // point is the start itself, which must not be listed twice.
-      if (std::hypot(ue[0] - u[0], ue[1] - u[1]) > 1e-12) pts.push_back(ue);
-      ++stats.steps;
+      if (std::hypot(ue[0] - u_[0], ue[1] - u_[1]) > 1e-12) pts_.push_back(ue);
       return CurveEnd::edge;
     }
-    const double d0 = std::hypot(uc[0] - u0[0], uc[1] - u0[1]);
-    farthest = std::max(farthest, d0);
-    if (farthest > 3 * cp.max_step && d0 < 1.5 * h) {
-      pts.push_back(u0);
-      ++stats.steps;
+    const double d0 = std::hypot(uc_[0] - u0_[0], uc_[1] - u0_[1]);
+    farthest_ = std::max(farthest_, d0);
+    if (farthest_ > 3 * cp_.max_step && d0 < 1.5 * h) {
+      pts_.push_back(u0_);
       return CurveEnd::closed;
     }
-    pts.push_back(uc);
-    ++stats.steps;
-    u = uc;
-    t = tn;
-    h = std::min(h * cp.growth, cp.max_step);
+    pts_.push_back(uc_);
+    u_ = uc_;
+    t_ = tn_;
+    return std::nullopt;
   }
+  CurveEnd collapsed() const { return CurveEnd::step_collapse; }
+  CurveEnd out_of_steps() const { return CurveEnd::max_points; }
+
+ private:
+  const PlaneCurveProblem& p_;
+  const ContinuationParams& cp_;
+  std::vector<U>& pts_;
+  ContinuationStats& stats_;
+  U u0_, u_, t_{0, 0}, uc_{0, 0}, tn_{0, 0};
+  double farthest_ = 0;
+};
+
+CurveEnd march_one_way(const PlaneCurveProblem& p, const U& u0, const Eval& e0, double dir,
+               const ContinuationParams& cp, std::vector<U>& pts, ContinuationStats& stats) {
+  PlaneMarch m(p, u0, e0, dir, cp, pts, stats);
+  StepPolicy policy;
+  policy.max_step = cp.max_step;
+  policy.min_step = cp.min_step;
+  policy.growth = cp.growth;
+  policy.min_cos = cp.min_cos;
+  // pts holds the start and one point per accepted step: max_points - 1 steps.
+  return stickslip::march(m, policy, cp.max_step * cp.first_step,
+                          cp.max_points == 0 ? 0 : cp.max_points - 1, stats);
 }
 
 }  // namespace
@@ -161,7 +178,7 @@ PlaneCurve continue_plane_curve(const PlaneCurveProblem& problem, const WindowPo
     return c;
   }
   std::vector<U> fwd;
-  const CurveEnd fwd_end = march(problem, seed, e, +1.0, params, fwd, c.stats);
+  const CurveEnd fwd_end = march_one_way(problem, seed, e, +1.0, params, fwd, c.stats);
   if (fwd_end == CurveEnd::closed) {
     c.points = std::move(fwd);
     c.closed = true;
@@ -169,7 +186,7 @@ PlaneCurve continue_plane_curve(const PlaneCurveProblem& problem, const WindowPo
     return c;
   }
   std::vector<U> bwd;
-  const CurveEnd bwd_end = march(problem, seed, e, -1.0, params, bwd, c.stats);
+  const CurveEnd bwd_end = march_one_way(problem, seed, e, -1.0, params, bwd, c.stats);
   c.points.assign(bwd.rbegin(), bwd.rend());
   c.points.insert(c.points.end(), fwd.begin() + 1, fwd.end());
   c.ends = {bwd_end, fwd_end};
@@ -178,37 +195,30 @@ PlaneCurve continue_plane_curve(const PlaneCurveProblem& problem, const WindowPo
 
 bool locate_on_chord(const PlaneCurveProblem& problem, const WindowPoint& ua, const WindowPoint& ub,
                      double fa, double fb, const std::function<double(const WindowPoint&)>& test,
-                     double lambda_tol, const NewtonParams& newton, WindowPoint& out) {
+                     double lambda_tol, const NewtonParams& newton, WindowPoint& out,
+                     ContinuationStats& stats) {
   const U d{ub[0] - ua[0], ub[1] - ua[1]};
   const double len = std::hypot(d[0], d[1]);
   if (!(len > 0)) return false;
   const U n{-d[1] / len, d[0] / len};
-  bool ok = true;
-  ContinuationStats stats;
-  auto on_curve = [&](double lam) {
+  bool failed = false;
+  auto trial = [&](double lam) -> std::optional<double> {
     U u{ua[0] + lam * d[0], ua[1] + lam * d[1]};
     Eval at;
-    if (!correct_along(problem, u, n, newton, stats, at)) ok = false;
-    return u;
-  };
-  auto test_at = [&](double lam) {
-    const double v = test(on_curve(lam));
-    if (!std::isfinite(v)) ok = false;
+    if (!correct_along(problem, u, n, newton, stats, at)) {
+      failed = true;
+      return std::nullopt;
+    }
+    out = u;
+    const double v = test(u);
+    if (!std::isfinite(v)) failed = true;
     return v;
   };
-  std::uintmax_t iters = 200;
-  const int bits = std::clamp(static_cast<int>(-std::log2(lambda_tol)), 8, 52);
-  double lam = 0;
-  try {
-    const auto [lo, hi] = boost::math::tools::toms748_solve(
-        test_at, 0.0, 1.0, fa, fb, boost::math::tools::eps_tolerance<double>(bits), iters);
-    lam = 0.5 * (lo + hi);
-  } catch (const std::exception&) {
-    return false;  // a NaN test value inside the bracket: numerical trouble, not an error
-  }
-  if (!ok) return false;
-  out = on_curve(lam);
-  return ok;
+  LocatorParams lp;
+  lp.max_iterations = 100;
+  lp.width_tol = lambda_tol;
+  const Located at = locate_zero(trial, 0.0, 1.0, fa, fb, lp);
+  return !failed && at.trials > 0;
 }
 
 }  // namespace stickslip

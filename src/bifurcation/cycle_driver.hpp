@@ -1,225 +1,240 @@
-// The driver of a cycle branch (periodic.hpp): pseudo-arclength steps of the collocation problem
-// (collocation_problem.hpp) with step control and turn control, the mesh adaptation and the
-// alignment with the crossings, the special points (folds, period doublings, tori, grazing) as
-// sign changes of their test functions (floquet.hpp) located by an Illinois iteration along the
-// arclength, and the parameter end. Compiled in src/bifurcation/periodic_{2,3,dyn}.cpp. A private
+// The driver of a cycle branch (periodic.hpp) on the continuation engine (continuation.hpp):
+// pseudo-arclength steps of the collocation problem (collocation_problem.hpp) under the engine's
+// step and turn control, the mesh adaptation and the alignment with the crossings, the special
+// points (folds, period doublings, tori, grazing) as sign changes of their test functions
+// (floquet.hpp) located by the engine's locate_zero along the arclength, and the parameter end. Compiled in src/bifurcation/periodic_{2,3,dyn}.cpp. A private
 // header of the library.
 #pragma once
 
 #include "collocation_problem.hpp"
+#include "stickslip/bifurcation/continuation.hpp"
+
+#include <optional>
 
 namespace stickslip {
 
 namespace detail {
 
+// A cycle branch as a problem of the engine's march (continuation.hpp): the trial is one
+// pseudo-arclength step of the bordered collocation Newton; accepting a point aligns its mesh
+// with the crossings, measures it, watches its four test functions (the events), and ends the
+// branch at the parameter end or the period limit.
 template <int N>
-CycleBranch run_continuation(CollocationProblem<N>& prob, Eigen::VectorXd x,
-                             Eigen::VectorXd tangent, Eigen::VectorXd phase_ref,
-                             const CycleOptions& opt, bool from_hopf) {
+class CycleMarch {
+ public:
   using Vec = Eigen::VectorXd;
-  const auto clock_start = std::chrono::steady_clock::now();
-  CycleBranch br;
-  double ds = opt.ds;
-  tangent /= prob.norm(tangent);
-  bool have_point = false;
-  int since_adapt = 0;
-  std::array<double, 4> tests_prev{};
-  std::array<double, 4> ref_value{};
-  std::array<int, 4> ref_index{-1, -1, -1, -1};
-  std::vector<std::array<double, 4>> point_tests;
-  auto finish = [&](CycleStatus s, std::string msg) {
-    br.status = s;
-    br.message = std::move(msg);
-    br.factorizations = prob.factorizations();
-    br.estimate_iterations = prob.estimate_iterations();
-    br.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-    return br;
-  };
-  // One pseudo-arclength step of size h from (x, tangent); phase reference ref.
-  auto step = [&](double h, const Vec& ref, Vec& xn, Vec& tn, int& iters) {
-    xn = x + h * tangent;
-    const Vec a = prob.weighted(tangent);
-    const bool ok = prob.newton(xn, prob.phase_row(ref), a, a.dot(x) + h, iters, &tn);
-    br.newton_iterations += iters;
-    if (ok) tn /= prob.norm(tn);
-    return ok;
-  };
-  auto point_at = [&](const Vec& xn, const Vec& tn, double h, int iters) {
-    CyclePoint p = prob.measure(xn, true);
-    p.param_rate = tn(prob.imu());
-    p.ds = h;
-    p.newton_iterations = iters;
-    return p;
-  };
 
-  while (br.steps < opt.max_steps) {
-    Vec xn, tn;
-    int iters = 0;
-    const Vec& ref = (from_hopf && !have_point) ? phase_ref : x;
-    if (!step(ds, ref, xn, tn, iters) ||
-        (have_point && prob.weighted(tn).dot(tangent) < opt.min_cos)) {
-      ++br.rejected;
-      ds *= 0.5;
-      if (ds < opt.ds_min) {
-        if (!have_point) return finish(CycleStatus::start_failed, "no first cycle converged");
-        br.last = prob.orbit(x);
-        return finish(CycleStatus::step_too_small,
-                      "continuation step below ds_min at param " + format_double(x(prob.imu())));
-      }
-      continue;
-    }
-    ++br.steps;
+  CycleMarch(CollocationProblem<N>& prob, Vec x, Vec tangent, Vec phase_ref, const CycleOptions& opt,
+             bool from_hopf, CycleBranch& br)
+      : prob_(prob), opt_(opt), br_(br), x_(std::move(x)), tangent_(std::move(tangent)),
+        phase_ref_(std::move(phase_ref)), from_hopf_(from_hopf),
+        watch_{TestFunctionWatch(opt.fold_noise), TestFunctionWatch(), TestFunctionWatch(),
+               TestFunctionWatch()} {
+    tangent_ /= prob_.norm(tangent_);
+  }
+
+  bool trial(double h, int& iterations) {
+    const Vec& ref = (from_hopf_ && !have_point_) ? phase_ref_ : x_;
+    return step(h, ref, xn_, tn_, iterations);
+  }
+  double turn_cos() const {
+    return have_point_ ? prob_.weighted(tn_).dot(tangent_) : std::numeric_limits<double>::infinity();
+  }
+  CycleStatus collapsed() {
+    if (!have_point_) return finish(CycleStatus::start_failed, "no first cycle converged");
+    br_.last = prob_.orbit(x_);
+    return finish(CycleStatus::step_too_small,
+                  "continuation step below ds_min at param " + format_double(x_(prob_.imu())));
+  }
+  CycleStatus out_of_steps() {
+    br_.last = prob_.orbit(x_);
+    return finish(CycleStatus::max_steps, "max_steps reached");
+  }
+
+  std::optional<CycleStatus> accept(double ds, int iters) {
     // Mesh points onto the new orbit's crossings of the switching surfaces (the previous point
     // and the tangents follow onto the new mesh): the point's digits come back (collocation.hpp).
     int crossings = 0;
     double offset = 0;
-    br.newton_iterations += prob.align(xn, {&tn, &x, &tangent}, crossings, offset);
+    br_.newton_iterations += prob_.align(xn_, {&tn_, &x_, &tangent_}, crossings, offset);
     if (crossings > 0) {
-      tn /= prob.norm(tn);
-      tangent /= prob.norm(tangent);
+      tn_ /= prob_.norm(tn_);
+      tangent_ /= prob_.norm(tangent_);
     }
-    CyclePoint p = point_at(xn, tn, ds, iters);
+    CyclePoint p = point_at(xn_, tn_, ds, iters);
     p.crossings = crossings;
     p.kink_offset = offset;
-    prob.estimate(xn, p);
-    const std::array<double, 4> tests = cycle_test_functions(p, opt.trivial_tol);
+    prob_.estimate(xn_, p);
+    const std::array<double, 4> tests = cycle_test_functions(p, opt_.trivial_tol);
+    if (opt_.detect) watch_events(p, tests, ds);
+    if (auto end = parameter_end(ds)) return end;
 
-    // Special points between the previous point and this one (refined on the old mesh). A sign
-    // change counts against the last value above the noise floor of its test function (the fold
-    // test d mu / ds is at rounding level along nearly vertical stretches, e.g. canard explosions);
-    // it is refined by Illinois when that value is the previous point's, else the point of
-    // smallest |test| since then is reported, unrefined.
-    const std::size_t here = br.points.size();  // index this point will have
-    if (opt.detect) {
-      for (int e = 0; e < 4; ++e) {
-        const double noise = e == 0 ? opt.fold_noise : 0.0;
-        if (!std::isfinite(tests[e]) || std::abs(tests[e]) <= noise) continue;
-        if (ref_index[e] < 0 || (ref_value[e] > 0) == (tests[e] > 0)) {
-          ref_value[e] = tests[e];
-          ref_index[e] = int(here);
-          continue;
-        }
-        CyclePoint best = p;
-        Vec best_x;  // the state of a refined point (for its error estimate)
-        bool refined = false;
-        const bool adjacent = ref_index[e] == int(here) - 1;
-        if (adjacent) {
-          // Illinois on s in [0, ds].
-          double s0 = 0, s1 = ds, f0 = tests_prev[e], f1 = tests[e];
-          if (std::abs(f0) < std::abs(f1)) best = br.points.back();
-          int side = 0;
-          for (int k = 0; k < opt.refine_max_iter; ++k) {
-            const double s = (s0 * f1 - s1 * f0) / (f1 - f0);
-            Vec xs, ts;
-            int its = 0;
-            if (!step(s, x, xs, ts, its)) break;
-            CyclePoint ps = point_at(xs, ts, s, its);
-            const double fs = cycle_test_functions(ps, opt.trivial_tol)[e];
-            best = ps;
-            best_x = xs;
-            if (!std::isfinite(fs)) break;
-            if (std::abs(fs) < 1e-12 * (std::abs(tests_prev[e]) + std::abs(tests[e])) ||
-                std::abs(s1 - s0) < opt.refine_tol * ds) {
-              refined = true;
-              break;
-            }
-            if ((fs > 0) == (f1 > 0)) {
-              s1 = s;
-              f1 = fs;
-              if (side == -1) f0 *= 0.5;
-              side = -1;
-            } else {
-              s0 = s;
-              f0 = fs;
-              if (side == 1) f1 *= 0.5;
-              side = 1;
-            }
-            if (k == opt.refine_max_iter - 1) refined = std::abs(s1 - s0) < 1e3 * opt.refine_tol * ds;
-          }
-        } else {
-          double smallest = std::abs(tests[e]);
-          for (std::size_t q = std::size_t(ref_index[e]) + 1; q < here; ++q)
-            if (std::abs(point_tests[q][e]) < smallest) {
-              smallest = std::abs(point_tests[q][e]);
-              best = br.points[q];
-            }
-        }
-        ref_value[e] = tests[e];
-        ref_index[e] = int(here);
-        const auto type = static_cast<CycleEvent>(e);
-        if (type == CycleEvent::torus && !has_complex_nontrivial_pair_on_circle(best)) continue;
-        if (best_x.size() > 0) prob.estimate(best_x, best);
-        br.special.push_back({type, best, here == 0 ? 0 : here - 1, refined});
-      }
-    }
-
-    // End of the requested range: a last point exactly at param_end (fixed-parameter Newton).
-    // Also on the first step (from the start guess: the Hopf point or the given orbit), which
-    // can pass an end close to the start.
-    const double mu0 = x(prob.imu()), mu1 = xn(prob.imu());
-    if (std::isfinite(opt.param_end) && (mu0 - opt.param_end) * (mu1 - opt.param_end) <= 0 &&
-        mu1 != mu0) {
-      const double frac = (opt.param_end - mu0) / (mu1 - mu0);
-      Vec xe = x + frac * (xn - x);
-      Vec a = Vec::Zero(prob.nv());
-      a(prob.imu()) = 1;
-      int its = 0;
-      bool ok = prob.newton(xe, prob.phase_row(have_point ? x : xn), a, opt.param_end, its, nullptr);
-      if (!ok) {
-        // Interpolating can fail: the start guess is no cycle (at a Hopf point it is the
-        // equilibrium plus a small eigenvector ripple), or the step was long and the two orbits
-        // differ in shape (e.g. where a stick phase appears), so that even a guess 99% of the
-        // way to the new orbit is outside Newton's basin. Start again from the new orbit.
-        br.newton_iterations += its;
-        xe = xn;
-        ok = prob.newton(xe, prob.phase_row(xn), a, opt.param_end, its, nullptr);
-      }
-      if (ok) {
-        br.newton_iterations += its;
-        int crossings_e = 0;
-        double offset_e = 0;
-        br.newton_iterations += prob.align(xe, {}, crossings_e, offset_e);
-        CyclePoint pe = prob.measure(xe, true);
-        pe.param_rate = tn(prob.imu());
-        pe.ds = frac * ds;
-        pe.newton_iterations = its;
-        pe.crossings = crossings_e;
-        pe.kink_offset = offset_e;
-        prob.estimate(xe, pe);
-        br.points.push_back(pe);
-        if (opt.keep_orbits) br.orbits.push_back(prob.orbit(xe));
-        br.last = prob.orbit(xe);
-        return finish(CycleStatus::reached_end, "reached param_end");
-      }
-    }
-
-    br.points.push_back(p);
-    if (opt.on_point) opt.on_point(p);
-    point_tests.push_back(tests);
-    if (opt.keep_orbits) br.orbits.push_back(prob.orbit(xn));
-    tests_prev = tests;
-    have_point = true;
-    x = xn;
-    tangent = tn;
-    if (p.period > opt.period_max) {
-      br.last = prob.orbit(x);
+    br_.points.push_back(p);
+    if (opt_.on_point) opt_.on_point(p);
+    point_tests_.push_back(tests);
+    if (opt_.keep_orbits) br_.orbits.push_back(prob_.orbit(xn_));
+    tests_prev_ = tests;
+    have_point_ = true;
+    x_ = xn_;
+    tangent_ = tn_;
+    if (p.period > opt_.period_max) {
+      br_.last = prob_.orbit(x_);
       return finish(CycleStatus::period_limit, "period above period_max");
     }
-    if (opt.adapt_every > 0 && ++since_adapt >= opt.adapt_every) {
-      since_adapt = 0;
-      const std::vector<double> nm = prob.adapted(x);
-      Vec xa = prob.remesh(x, nm), ta = prob.remesh(tangent, nm);
-      prob.set_mesh(nm);
-      x = xa;
-      tangent = ta / prob.norm(ta);
+    if (opt_.adapt_every > 0 && ++since_adapt_ >= opt_.adapt_every) {
+      since_adapt_ = 0;
+      const std::vector<double> nm = prob_.adapted(x_);
+      Vec xa = prob_.remesh(x_, nm), ta = prob_.remesh(tangent_, nm);
+      prob_.set_mesh(nm);
+      x_ = xa;
+      tangent_ = ta / prob_.norm(ta);
     }
-    if (2 * iters <= opt.newton_max_iter)
-      ds = std::min(ds * opt.grow, opt.ds_max);
-    else if (4 * iters >= 3 * opt.newton_max_iter)
-      ds = std::max(ds * 0.7, opt.ds_min);
+    return std::nullopt;
   }
-  br.last = prob.orbit(x);
-  return finish(CycleStatus::max_steps, "max_steps reached");
+
+  CycleStatus finish(CycleStatus s, std::string msg) {
+    br_.status = s;
+    br_.message = std::move(msg);
+    return s;
+  }
+
+ private:
+  // One pseudo-arclength step of size h from (x, tangent); phase reference ref.
+  bool step(double h, const Vec& ref, Vec& xn, Vec& tn, int& iters) {
+    xn = x_ + h * tangent_;
+    const Vec a = prob_.weighted(tangent_);
+    const bool ok = prob_.newton(xn, prob_.phase_row(ref), a, a.dot(x_) + h, iters, &tn);
+    br_.newton_iterations += iters;
+    if (ok) tn /= prob_.norm(tn);
+    return ok;
+  }
+  CyclePoint point_at(const Vec& xn, const Vec& tn, double h, int iters) {
+    CyclePoint p = prob_.measure(xn, true);
+    p.param_rate = tn(prob_.imu());
+    p.ds = h;
+    p.newton_iterations = iters;
+    return p;
+  }
+
+  // The events: folds, period doublings, tori and grazing between the previous point and this
+  // one (refined on the old mesh). A sign change is counted against the last value above the noise
+  // floor of its test function (TestFunctionWatch); when that value is the previous point's it is
+  // located by locate_zero on the step length s in [0, ds], each trial a step of length s from the
+  // previous point; else the point of smallest |test| since then is reported, unrefined.
+  void watch_events(const CyclePoint& p, const std::array<double, 4>& tests, double ds) {
+    const std::size_t here = br_.points.size();  // index this point will have
+    for (int e = 0; e < 4; ++e) {
+      const auto change = watch_[std::size_t(e)].update(tests[std::size_t(e)], here);
+      if (!change) continue;
+      CyclePoint best = p;
+      Vec best_x;  // the state of a refined point (for its error estimate)
+      bool refined = false;
+      if (change->adjacent) {
+        if (std::abs(tests_prev_[std::size_t(e)]) < std::abs(tests[std::size_t(e)]))
+          best = br_.points.back();
+        auto trial = [&](double s) -> std::optional<double> {
+          Vec xs, ts;
+          int its = 0;
+          if (!step(s, x_, xs, ts, its)) return std::nullopt;
+          best = point_at(xs, ts, s, its);
+          best_x = xs;
+          return cycle_test_functions(best, opt_.trivial_tol)[std::size_t(e)];
+        };
+        LocatorParams lp;
+        lp.max_iterations = opt_.refine_max_iter;
+        lp.width_tol = opt_.refine_tol * ds;
+        refined = locate_zero(trial, 0.0, ds, tests_prev_[std::size_t(e)], tests[std::size_t(e)], lp)
+                      .refined;
+      } else {
+        double smallest = std::abs(tests[std::size_t(e)]);
+        for (std::size_t q = change->since + 1; q < here; ++q)
+          if (std::abs(point_tests_[q][std::size_t(e)]) < smallest) {
+            smallest = std::abs(point_tests_[q][std::size_t(e)]);
+            best = br_.points[q];
+          }
+      }
+      const auto type = static_cast<CycleEvent>(e);
+      if (type == CycleEvent::torus && !has_complex_nontrivial_pair_on_circle(best)) continue;
+      if (best_x.size() > 0) prob_.estimate(best_x, best);
+      br_.special.push_back({type, best, here == 0 ? 0 : here - 1, refined});
+    }
+  }
+
+  // The parameter end, a boundary event: a last point exactly at param_end (fixed-parameter
+  // Newton from the chord's point at param_end). Also on the first step (from the start guess: the
+  // Hopf point or the given orbit), which can pass an end close to the start.
+  std::optional<CycleStatus> parameter_end(double ds) {
+    const double mu0 = x_(prob_.imu()), mu1 = xn_(prob_.imu());
+    if (!(std::isfinite(opt_.param_end) && (mu0 - opt_.param_end) * (mu1 - opt_.param_end) <= 0 &&
+          mu1 != mu0))
+      return std::nullopt;
+    const double frac = (opt_.param_end - mu0) / (mu1 - mu0);
+    Vec xe = x_ + frac * (xn_ - x_);
+    Vec a = Vec::Zero(prob_.nv());
+    a(prob_.imu()) = 1;
+    int its = 0;
+    bool ok = prob_.newton(xe, prob_.phase_row(have_point_ ? x_ : xn_), a, opt_.param_end, its, nullptr);
+    if (!ok) {
+      // Interpolating can fail: the start guess is no cycle (at a Hopf point it is the
+      // equilibrium plus a small eigenvector ripple), or the step was long and the two orbits
+      // differ in shape (e.g. where a stick phase appears), so that even a guess 99% of the
+      // way to the new orbit is outside Newton's basin. Start again from the new orbit.
+      br_.newton_iterations += its;
+      xe = xn_;
+      ok = prob_.newton(xe, prob_.phase_row(xn_), a, opt_.param_end, its, nullptr);
+    }
+    if (!ok) return std::nullopt;
+    br_.newton_iterations += its;
+    int crossings_e = 0;
+    double offset_e = 0;
+    br_.newton_iterations += prob_.align(xe, {}, crossings_e, offset_e);
+    CyclePoint pe = prob_.measure(xe, true);
+    pe.param_rate = tn_(prob_.imu());
+    pe.ds = frac * ds;
+    pe.newton_iterations = its;
+    pe.crossings = crossings_e;
+    pe.kink_offset = offset_e;
+    prob_.estimate(xe, pe);
+    br_.points.push_back(pe);
+    if (opt_.keep_orbits) br_.orbits.push_back(prob_.orbit(xe));
+    br_.last = prob_.orbit(xe);
+    return finish(CycleStatus::reached_end, "reached param_end");
+  }
+
+  CollocationProblem<N>& prob_;
+  const CycleOptions& opt_;
+  CycleBranch& br_;
+  Vec x_, tangent_, phase_ref_, xn_, tn_;
+  bool from_hopf_;
+  bool have_point_ = false;
+  int since_adapt_ = 0;
+  std::array<TestFunctionWatch, 4> watch_;  // indexed by CycleEvent
+  std::array<double, 4> tests_prev_{};
+  std::vector<std::array<double, 4>> point_tests_;
+};
+
+template <int N>
+CycleBranch run_continuation(CollocationProblem<N>& prob, Eigen::VectorXd x,
+                             Eigen::VectorXd tangent, Eigen::VectorXd phase_ref,
+                             const CycleOptions& opt, bool from_hopf) {
+  const auto clock_start = std::chrono::steady_clock::now();
+  CycleBranch br;
+  CycleMarch<N> m(prob, std::move(x), std::move(tangent), std::move(phase_ref), opt, from_hopf, br);
+  StepPolicy policy;
+  policy.max_step = opt.ds_max;
+  policy.min_step = opt.ds_min;
+  policy.growth = opt.grow;
+  policy.min_cos = opt.min_cos;
+  policy.newton_max_iterations = opt.newton_max_iter;
+  policy.shrink = 0.7;
+  ContinuationStats stats;
+  march(m, policy, opt.ds, std::size_t(opt.max_steps), stats);
+  br.steps = int(stats.steps);
+  br.rejected = int(stats.rejected);
+  br.factorizations = prob.factorizations();
+  br.estimate_iterations = prob.estimate_iterations();
+  br.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  return br;
 }
 
 template <int N>

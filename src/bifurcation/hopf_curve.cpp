@@ -43,7 +43,7 @@ void annotate(const HopfCurveKernel& kernel, const CurveAxis& ax, const CurveAxi
       continue;
     U at{};
     if (!locate_on_chord(kernel, us[k], us[k + 1], la, lb, l1_test, opt.bautin_lambda_tol,
-                         cp.newton, at))
+                         cp.newton, at, c.stats))
       continue;
     const LyapunovResult l = kernel.lyapunov(at);
     if (l.status != LyapunovStatus::ok) continue;
@@ -76,7 +76,6 @@ HopfCurve continue_hopf_curve(const HopfCurveKernel& kernel, const CurveAxis& ax
   c.stats += pc.stats;
   c.closed = pc.closed;
   c.ends = pc.ends;
-  c.steps = pc.points.size() - 1;
   for (const U& p : pc.points) c.points.push_back(param_of(ax, ay, p));
   annotate(kernel, ax, ay, opt, pc.points, c);
   return c;

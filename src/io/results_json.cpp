@@ -194,7 +194,7 @@ nlohmann::json to_json(const StabilityChart& c, const ParameterSet& params) {
   return {{"x", axis(c.x)},          {"y", axis(c.y)},
           {"boundaries", branches},  {"regions", regions},
           {"special_points", special}, {"polynomial_trusted", c.polynomial_trusted},
-          {"degree", c.degree},      {"evaluations", c.evaluations},
+          {"degree", c.degree},      {"evaluations", c.stats.evaluations},
           {"stats", to_json(c.stats)}};
 }
 
@@ -230,7 +230,7 @@ nlohmann::json to_json(const HopfCurve& c, const std::string& x, const std::stri
   for (const auto& b : c.bautin)
     special.push_back({{"type", to_string(ChartPointType::bautin)}, {"x", b.param[0]}, {"y", b.param[1]}, {"omega", b.omega}});
   return {{"x", x}, {"y", y}, {"end_status", to_string(c.ends)}, {"closed", c.closed},
-          {"steps", c.steps}, {"points", pts}, {"special_points", special},
+          {"steps", c.stats.steps}, {"points", pts}, {"special_points", special},
           {"stats", to_json(c.stats)}};
 }
 

@@ -81,8 +81,9 @@ struct StabilityChart {
   std::vector<std::int8_t> labels;  ///< y-major: labels[j * x.n + i] at (x.at(i), y.at(j))
   std::vector<BoundaryBranch> boundaries;
   std::vector<ChartSpecialPoint> special_points;
-  std::size_t evaluations = 0;     ///< of the boundary functions: region map, seeds and tracing
-  ContinuationStats stats;          ///< the boundary tracing (continuation.hpp), all branches
+  /// The boundary functions' evaluations (region map, seed grid, seeds and tracing), the tracing's
+  /// Newton iterations, steps and rejections (continuation.hpp), all branches.
+  ContinuationStats stats;
   std::int8_t label(std::size_t i, std::size_t j) const { return labels[j * x.n + i]; }
 };
 

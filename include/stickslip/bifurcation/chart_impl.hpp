@@ -197,7 +197,7 @@ StabilityChart stability_chart(const M& model, const Parameters& base, const Par
       if (polynomial_root_error(characteristic_polynomial(jac), eigenvalues(jac)) > polynomial_tol)
         chart.polynomial_trusted = false;
     }
-  chart.evaluations = x.n * y.n;
+  chart.stats.evaluations = x.n * y.n;
   if (!opt.trace_boundaries) return chart;
   const ModelChartKernel<M> kernel(model, base, x, y, axes[0], axes[1]);
   trace_boundaries(kernel, chart, opt);

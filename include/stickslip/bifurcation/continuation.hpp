@@ -1,35 +1,47 @@
-// One pseudo-arclength continuation engine for the curves stickslip traces in a plane of two
-// parameters: the stability chart's boundaries (chart.hpp: Delta_(n-1) = 0 and l0 = 0) and the
-// Hopf curves (hopf_curve.hpp: Delta_(n-1) = 0 with l1 along it). A problem supplies a scalar
-// F(u) and its gradient in window coordinates u in [0, 1]^2 (linear or logarithmic per axis,
-// CurveAxis); the engine owns the rest:
+// One pseudo-arclength continuation engine for every curve stickslip traces: the stability
+// chart's boundaries (chart.hpp: Delta_(n-1) = 0 and l0 = 0), the Hopf curves (hopf_curve.hpp:
+// Delta_(n-1) = 0 with l1 along it) and the cycle branches (periodic.hpp). The shape is
+// BifurcationKit.jl's continuation(problem, PALC, ContinuationPar{NewtonPar}, events):
 //
+//   march         the loop every curve runs on (template below): a trial step of size h from the
+//                 current point (the problem's predictor and corrector), the turn control
+//                 cos(t_k, t_(k+1)) >= min_cos, on failure h halved (StepPolicy::rejected) down to
+//                 min_step, on success the problem's accept (its events and ends) and the next h
+//                 (StepPolicy::accepted: fixed growth, or by the corrector's iterations)
+//   events        test functions watched for sign changes against the last value above their noise
+//                 floor (TestFunctionWatch), each zero located by one locator: locate_zero, an
+//                 Illinois iteration on the step length, every trial corrected onto the curve
+//
+// A problem supplies its residual, its Jacobian and its corrector; the engine owns the loop, the
+// step control and the location of events. Two problems run on it:
+//
+// Plane curves (continue_plane_curve): a scalar F(u) and its gradient in window coordinates
+// u in [0, 1]^2 (linear or logarithmic per axis, CurveAxis):
 //   predictor   u_pred = u_k + h t_k, t_k the unit tangent perp(grad F) oriented along the march
 //   corrector   Newton on F along the normal n = perp(t_k) of the prediction:
-//               u <- u - (F / (grad F . n)) n, until |step| < NewtonParams::tolerance
-//   step control  halve h on a failed corrector, on a turn with cos(t_k, t_(k+1)) < min_cos or on a
-//               corrector that moved the point more than 2 h; grow h by `growth` up to max_step
-//               after an accepted step; give up below min_step (CurveEnd::step_collapse)
-//   events      the window's edge (the end point placed on the edge, F = 0 solved along it), a
+//               u <- u - (F / (grad F . n)) n, until |step| < NewtonParams::tolerance; a corrector
+//               that moved the point more than 2 h is a rejected step
+//   ends        the window's edge (the end point placed on the edge, F = 0 solved along it), a
 //               closed curve (back within 1.5 h of the start after having been 3 max_step away),
 //               max_points
+// The curve is marched both ways from a seed on F = 0 (one way if it closes). Special points on a
+// traced curve (the Bautin points, l1 = 0 on a Hopf curve) are located between two consecutive
+// points by locate_on_chord: locate_zero on the chord, each trial corrected onto F = 0.
 //
-// The curve is marched both ways from a seed on F = 0 (one way if it closes). This is the shape
-// of BifurcationKit.jl's continuation(problem, PALC, ContinuationPar{NewtonPar}): the problem is
-// the residual and its derivative, the parameters are plain structs with their defaults here.
-// Special points on a traced curve (the Bautin points, l1 = 0 on a Hopf curve) are zeros of a
-// test function between two consecutive points: locate_on_chord finds them with TOMS 748 on the
-// chord, each trial corrected onto F = 0 by the same corrector.
-//
-// The cycle branches (periodic.hpp) have their own driver for now: their corrector is the bordered
-// collocation Newton with chord reuse, and their events (folds, period doublings, tori, grazing)
-// are located by an Illinois iteration along the arclength (docs/architecture.md).
+// Cycle branches (src/bifurcation/cycle_driver.hpp): the bordered collocation Newton with chord
+// reuse as the corrector (collocation_problem.hpp), the step grown or shrunk by its iterations;
+// folds, period doublings, tori and grazing are TestFunctionWatch events (floquet.hpp's test
+// functions) located by locate_zero along the arclength; the parameter end is a boundary event
+// (docs/architecture.md).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,6 +114,138 @@ struct ContinuationStats {
   }
 };
 
+/// Step-size control of a march (ContinuationPar's dsmin, dsmax and its step rule).
+struct StepPolicy {
+  double max_step = 0.01;
+  double min_step = 1e-9;
+  double growth = 1.3;
+  /// The smallest cosine between successive tangents (turn control; -inf: none).
+  double min_cos = -std::numeric_limits<double>::infinity();
+  /// 0: grow by `growth` after every accepted step. Else grow when the corrector took at most
+  /// half of these iterations, shrink by `shrink` when it took three quarters or more.
+  int newton_max_iterations = 0;
+  double shrink = 0.7;
+
+  /// The step after a rejected trial.
+  double rejected(double h) const { return 0.5 * h; }
+  /// The step after an accepted one that took `iterations` corrector iterations.
+  double accepted(double h, int iterations) const {
+    if (newton_max_iterations == 0) return std::min(h * growth, max_step);
+    if (2 * iterations <= newton_max_iterations) return std::min(h * growth, max_step);
+    if (4 * iterations >= 3 * newton_max_iterations) return std::max(h * shrink, min_step);
+    return h;
+  }
+};
+
+/// The march every curve runs on. Problem (the curve's state lives in it):
+///   bool trial(double h, int& iterations)  predict from the current point with step h and
+///                                           correct; false: the corrector failed
+///   double turn_cos() const                 cosine between the trial's tangent and the current
+///                                           one (+inf where there is no current tangent yet)
+///   std::optional<End> accept(double h, int iterations)
+///                                           make the trial the current point; its events and
+///                                           ends; an End stops the march
+///   End collapsed() const                   the step fell below policy.min_step
+///   End out_of_steps() const                max_steps accepted steps taken
+/// Counts accepted and rejected steps into stats.
+template <class Problem>
+auto march(Problem& problem, const StepPolicy& policy, double h, std::size_t max_steps,
+           ContinuationStats& stats) -> decltype(problem.collapsed()) {
+  std::size_t steps = 0;
+  while (true) {
+    if (steps >= max_steps) return problem.out_of_steps();
+    int iterations = 0;
+    if (!problem.trial(h, iterations) || problem.turn_cos() < policy.min_cos) {
+      ++stats.rejected;
+      h = policy.rejected(h);
+      if (h < policy.min_step) return problem.collapsed();
+      continue;
+    }
+    ++stats.steps;
+    ++steps;
+    if (auto end = problem.accept(h, iterations)) return *end;
+    h = policy.accepted(h, iterations);
+  }
+}
+
+/// Sign changes of one test function along a march, counted against the last value above its
+/// noise floor (a test at rounding level, e.g. the fold test d mu / ds along the nearly vertical
+/// stretch of a canard explosion, neither starts nor ends a bracket). Values that are not finite
+/// are skipped.
+class TestFunctionWatch {
+ public:
+  explicit TestFunctionWatch(double noise = 0) : noise_(noise) {}
+  struct Change {
+    std::size_t since;  ///< index of the point with the last value of the other sign
+    bool adjacent;      ///< since == index - 1: a bracket of one step, for locate_zero
+  };
+  /// The value at point `index`; a Change when its sign differs from the reference's.
+  std::optional<Change> update(double value, std::size_t index) {
+    if (!std::isfinite(value) || std::abs(value) <= noise_) return std::nullopt;
+    const bool changed = have_ && (value_ > 0) != (value > 0);
+    const Change c{index_, have_ && index_ + 1 == index};
+    have_ = true;
+    value_ = value;
+    index_ = index;
+    if (!changed) return std::nullopt;
+    return c;
+  }
+
+ private:
+  double noise_;
+  bool have_ = false;
+  double value_ = 0;
+  std::size_t index_ = 0;
+};
+
+/// The locator of every event: a zero of a test function between two points of a curve.
+struct LocatorParams {
+  int max_iterations = 16;
+  double width_tol = 1e-6;     ///< stop when the bracket is narrower than this (in s)
+  double residual_tol = 1e-12; ///< or |test| below this times |f0| + |f1|
+};
+struct Located {
+  bool refined = false;  ///< the bracket or the test value met its tolerance
+  int trials = 0;
+};
+/// Illinois (the regula falsi that halves the value kept twice on one side) on s in [s0, s1],
+/// test values f0, f1 of opposite signs there. trial(s) corrects the point at s onto the curve and
+/// returns its test value (std::nullopt where the corrector fails; the caller keeps the point).
+/// Stops at the first failed or non-finite trial, unrefined.
+template <class Trial>
+Located locate_zero(Trial&& trial, double s0, double s1, double f0, double f1,
+                    const LocatorParams& lp) {
+  Located out;
+  const double scale = std::abs(f0) + std::abs(f1);
+  int side = 0;
+  for (int k = 0; k < lp.max_iterations; ++k) {
+    const double s = (s0 * f1 - s1 * f0) / (f1 - f0);
+    const std::optional<double> value = trial(s);
+    if (!value) break;
+    ++out.trials;
+    const double fs = *value;
+    if (!std::isfinite(fs)) break;
+    // An exact zero ends it whatever the tolerances (it would become both ends of the bracket).
+    if (fs == 0 || std::abs(fs) < lp.residual_tol * scale || std::abs(s1 - s0) < lp.width_tol) {
+      out.refined = true;
+      break;
+    }
+    if ((fs > 0) == (f1 > 0)) {
+      s1 = s;
+      f1 = fs;
+      if (side == -1) f0 *= 0.5;
+      side = -1;
+    } else {
+      s0 = s;
+      f0 = fs;
+      if (side == 1) f1 *= 0.5;
+      side = 1;
+    }
+    if (k == lp.max_iterations - 1) out.refined = std::abs(s1 - s0) < 1e3 * lp.width_tol;
+  }
+  return out;
+}
+
 using WindowPoint = std::array<double, 2>;
 
 /// One axis of the continuation window: [from, to], linear or logarithmic; u in [0, 1].
@@ -152,10 +296,12 @@ bool correct_seed(const PlaneCurveProblem& problem, WindowPoint& u, const Newton
 
 /// A zero of test(u) between two consecutive points ua, ub of a curve (test of opposite signs
 /// fa, fb there): u(lambda) = ua + lambda (ub - ua) corrected onto F = 0 along the chord's normal,
-/// lambda by TOMS 748 to a relative tolerance lambda_tol. `test` returns NaN where it cannot be
+/// lambda by locate_zero to a bracket of lambda_tol. `test` returns NaN where it cannot be
 /// evaluated; the point found is returned in `out`. False: a trial failed (corrector, NaN).
+/// The correctors' evaluations and iterations count into stats.
 bool locate_on_chord(const PlaneCurveProblem& problem, const WindowPoint& ua, const WindowPoint& ub,
                      double fa, double fb, const std::function<double(const WindowPoint&)>& test,
-                     double lambda_tol, const NewtonParams& newton, WindowPoint& out);
+                     double lambda_tol, const NewtonParams& newton, WindowPoint& out,
+                     ContinuationStats& stats);
 
 }  // namespace stickslip

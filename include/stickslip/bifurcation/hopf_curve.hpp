@@ -14,7 +14,8 @@
 // At every accepted point l1 is computed (lyapunov.hpp). Where l1 changes sign between two
 // consecutive points, the Bautin point is refined on the chord between them: u(lambda) = u_a +
 // lambda (u_b - u_a), corrected onto Delta = 0 along the chord's normal, and l1(u(lambda)) = 0 is
-// solved by TOMS 748 to |d lambda| <= 1e-12 (so the point is located to ~1e-14 in window units;
+// solved by the engine's locator (locate_zero, Illinois) to |d lambda| <= 1e-12 (so the point is
+// located to ~1e-14 in window units;
 // its distance to the curve is the corrector's, |Delta / grad Delta| <= 1e-13).
 //
 // Points of the curve where the critical pair is not complex (a neutral saddle, Delta = 0 with a real
@@ -61,8 +62,7 @@ struct HopfCurve {
   std::vector<BautinPoint> bautin;            ///< sign changes of l1, refined
   bool closed = false;
   CurveEnds ends;          ///< why each end stopped (to_string(ends): "edge", "edge/max_points", ...)
-  std::size_t steps = 0;   ///< accepted continuation steps (points - 1)
-  ContinuationStats stats; ///< evaluations of Delta, Newton iterations, steps, rejections
+  ContinuationStats stats; ///< evaluations of Delta, Newton iterations, accepted steps, rejections
 };
 
 /// What the tracer needs of a system x' = f(x, p) in a window: Delta and its gradient in window

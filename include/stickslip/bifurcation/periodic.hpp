@@ -31,7 +31,8 @@
 // critical ones unless h |lambda| >> 100 on every interval.)
 //
 // Special points, from sign changes of test functions between consecutive points, refined by the
-// Illinois method on the arclength step from the earlier point:
+// continuation engine's locator (continuation.hpp: locate_zero, the Illinois method) on the
+// arclength step from the earlier point:
 //   fold            mu' (the parameter component of the tangent)
 //   period doubling prod over nontrivial multipliers of (mult + 1)          (real)
 //   torus           prod over pairs of nontrivial multipliers (m_i m_j - 1), reported only if the
