@@ -20,6 +20,7 @@
 #include <cstdlib>
 
 #include "answers/compare.hpp"
+#include "belt_s2_branch.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/models/belt.hpp"
 #include "stickslip/models/lugre.hpp"
@@ -70,17 +71,18 @@ TEST(Answers, CycleBranchAgreesWithAuto07p) {
   opt.ntst = 200;
   opt.param_end = 50;
   opt.keep_orbits = true;
-  const CycleRun r = cycles(Parameters(), "sigma2", 86.76, opt);
+  const CycleRun r = testing_belt::branch_from_s2(opt);
   ASSERT_EQ(r.branch.status, CycleStatus::reached_end) << r.branch.message;
 
   // The fold of cycles: AUTO's BP rows carry it to its 9 printed digits (86.905037821).
   double fold = NAN;
   for (const auto& sp : r.branch.special)
     if (sp.type == CycleEvent::fold) fold = sp.point.param;
-  const BeltLuGre model;
-  const Parameters base;
-  const std::size_t which = base.index("sigma2");
-  const generic::ParamField<BeltLuGre> field{&model, promote<double>(model, base.data()), which};
+  const testing_belt::Sigma2Field belt;
+  const BeltLuGre& model = belt.model;
+  const Parameters& base = belt.base;
+  const std::size_t which = belt.which;
+  const auto& field = belt.field;
 
   std::size_t from = 0, uz = 0;
   for (const auto& row : auto07p.rows) {

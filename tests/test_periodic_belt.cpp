@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "belt_s2_branch.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/models/belt.hpp"
 #include "stickslip/models/lugre.hpp"
@@ -72,12 +73,13 @@ TEST(PeriodicBelt, StableStickSlipCyclesMatchSimulation) {
   opt.ntst = 100;
   opt.param_end = 50;
   opt.keep_orbits = true;
-  const CycleRun r = cycles(Parameters(), "sigma2", 86.76, opt);
+  const CycleRun r = testing_belt::branch_from_s2(opt);
   ASSERT_EQ(r.branch.status, CycleStatus::reached_end) << r.branch.message;
-  const BeltLuGre model;
-  const Parameters base;
-  const std::size_t which = base.index("sigma2");
-  const generic::ParamField<BeltLuGre> field{&model, promote<double>(model, base.data()), which};
+  const testing_belt::Sigma2Field belt;
+  const BeltLuGre& model = belt.model;
+  const Parameters& base = belt.base;
+  const std::size_t which = belt.which;
+  const auto& field = belt.field;
   // sigma2 = 86.85: inside the hysteresis interval (the equilibrium is stable there too);
   // sigma2 = 50: the paper's S3.
   for (double target : {86.85, 50.0}) {
