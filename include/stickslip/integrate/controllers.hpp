@@ -7,6 +7,9 @@
 //   Dop853Controller   Hairer's dop853 controller (beta = 0), safety 0.8 after an accepted step.
 //   RodasController    Hairer & Wanner's RODAS controller with Gustafsson's predictive correction
 //                      (Solving ODEs II, sec. IV.8, Eq. 8.21).
+//   StepSizeControl    the controllers of all methods, chosen per step by the step's method (the
+//                      automatic choice switches between an explicit and an implicit one, and
+//                      each controller keeps its own history across the switches).
 // Each controller proposes the next step after an accepted one and the shrink factor after a
 // rejected one; the driver (integrate_impl.hpp) applies the landings, h_max and t_end.
 #pragma once
@@ -15,7 +18,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stickslip/integrate/integrator.hpp"
+
 namespace stickslip::integration {
+
+/// 1 / (order of the embedded solution + 1): how the error estimate scales with h (dop853, with
+/// its own controller, is not asked).
+inline double error_exponent(Method m) { return m == Method::rodas4 ? 0.25 : 0.2; }
 
 template <int Dim>
 class ErrorNorm {
@@ -144,6 +153,38 @@ class RodasController {
 
  private:
   double h_acc_ = 0.0, err_acc_ = 1e-2;
+};
+
+/// The step-size controller of each method, as Boost.Odeint pairs a stepper with its controller;
+/// here the pair is chosen per step, since the automatic method switches.
+class StepSizeControl {
+ public:
+  /// The next step after an accepted step h of method m with error err; dop853's controller
+  /// takes the squared error err_sq instead (Dop853Controller). dopri5's PI controller hears the
+  /// errors of the other methods' steps too, so that a switch back to it starts from a history.
+  double accepted(Method m, double h, double err, double err_sq) {
+    double hnew;
+    if (m == Method::dopri5)
+      hnew = pi_.accepted(h, err);
+    else if (m == Method::dop853)
+      hnew = Dop853Controller::accepted(h, err_sq);
+    else
+      hnew = rodas_.accepted(h, err, error_exponent(m));
+    if (m != Method::dopri5) pi_.note(err);
+    return hnew;
+  }
+  /// The factor of the step after a rejected step of method m with error err.
+  static double rejected(Method m, double err) {
+    if (m == Method::dop853) return Dop853Controller::rejected(err);
+    if (m == Method::dopri5) return PiController::rejected(err);
+    return RodasController::rejected(err, error_exponent(m));
+  }
+  /// A switch to the implicit method: its controller starts without history.
+  void switched_to_implicit() { rodas_.reset(); }
+
+ private:
+  PiController pi_;
+  RodasController rodas_;
 };
 
 }  // namespace stickslip::integration

@@ -94,9 +94,6 @@ struct ModelSystem {
 
 inline bool is_implicit(Method m) { return m == Method::rodas4 || m == Method::rodas5p; }
 
-/// 1 / (order of the embedded solution + 1): how the error estimate scales with h (dop853, with
-/// its own controller, is not asked).
-inline double error_exponent(Method m) { return m == Method::rodas4 ? 0.25 : 0.2; }
 
 
 /// The public (run-time-sized) view of an internal step, passed to a StepObserver.
@@ -206,8 +203,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
   if (options.output == OutputMode::every_step) res.samples.push(t, w.data());
   if (options.output == OutputMode::uniform) emit_uniform(nullptr, t0, true);
 
-  PiController pi;
-  RodasController rodas_ctrl;
+  StepSizeControl control;
   bool last_rejected = false;
   int stiff_count = 0, nonstiff_count = 0;   // explicit stiffness test
   int implicit_checks = 0, easy_count = 0;   // implicit -> explicit test
@@ -308,12 +304,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     if (result.err > 1.0 && !options.fixed_step) {
       // Rejected: shrink (no growth right after a rejection).
       ++stats.rejected;
-      if (method == Method::dop853)
-        h *= Dop853Controller::rejected(result.err);
-      else if (method == Method::dopri5)
-        h *= PiController::rejected(result.err);
-      else
-        h *= RodasController::rejected(result.err, error_exponent(method));
+      h *= StepSizeControl::rejected(method, result.err);
       last_rejected = true;
       continue;
     }
@@ -376,14 +367,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     res.last_step = h_taken;
 
     // Next step size: the method's controller.
-    double hnew;
-    if (method == Method::dopri5)
-      hnew = pi.accepted(h_taken, result.err);
-    else if (method == Method::dop853)
-      hnew = Dop853Controller::accepted(h_taken, dop853.err_sq());
-    else
-      hnew = rodas_ctrl.accepted(h_taken, result.err, error_exponent(method));
-    if (method != Method::dopri5) pi.note(result.err);
+    double hnew = control.accepted(method, h_taken, result.err, dop853.err_sq());
     if (last_rejected) hnew = std::min(hnew, h_taken);
     last_rejected = false;
     if (landing_tries > 0) {
@@ -424,7 +408,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
         auto switch_to_implicit = [&] {
           method = implicit_method;
           ++stats.method_switches;
-          rodas_ctrl.reset();
+          control.switched_to_implicit();
           stiff_count = 0;
           implicit_checks = 0;
           easy_count = 0;
