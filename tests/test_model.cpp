@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "stickslip/core/autodiff.hpp"
 #include "stickslip/linear/analysis.hpp"
 #include "stickslip/model/parameters.hpp"
 #include "stickslip/models/belt.hpp"
@@ -132,6 +133,31 @@ TEST(Model, StribeckCurveDelta1And2) {
   // g(0) = Fs, g(inf) -> Fc (the physical meaning of the two forces)
   EXPECT_DOUBLE_EQ(stribeck(Parameters(), 0.0), 1.5);
   EXPECT_NEAR(stribeck(Parameters(), 1.0), 1.0, 1e-15);
+}
+
+// At delta = 1 the curve takes a shortcut (r^delta = r); with delta as a dual number it must still
+// carry d g / d delta = -(Fs - Fc) exp(-r) r ln r (the derivative of docs/model.md's g in delta),
+// checked against the closed form and a central difference of the double curve, and its value
+// must keep the double curve's bits.
+TEST(Model, StribeckCurveKeepsItsDeltaDerivativeAtDeltaOne) {
+  using D = Dual<double, 1>;
+  const double fc = 1.0, fs = 1.5;
+  for (double r : {0.3, 1.0, 2.5}) {
+    const D g = models::stribeck_of_ratio(D(fc), D(fs), D(1.0, {1.0}), D(r));
+    const double closed = -(fs - fc) * std::exp(-r) * r * std::log(r);
+    const double h = 1e-6;
+    const double fd = (models::stribeck_of_ratio(fc, fs, 1.0 + h, r) -
+                       models::stribeck_of_ratio(fc, fs, 1.0 - h, r)) / (2 * h);
+    EXPECT_NEAR(g.der[0], closed, 1e-15) << "r " << r;
+    EXPECT_NEAR(g.der[0], fd, 1e-9) << "r " << r;
+    EXPECT_EQ(g.val, models::stribeck_of_ratio(fc, fs, 1.0, r)) << "r " << r;
+  }
+  // A derivative in r alone (delta constant) is the shortcut's: -(Fs - Fc) exp(-r).
+  const D g = models::stribeck_of_ratio(D(fc), D(fs), D(1.0), D(0.7, {1.0}));
+  EXPECT_NEAR(g.der[0], -(fs - fc) * std::exp(-0.7), 1e-15);
+  // At r = 0 (sticking) d/d delta of r^delta is 0 (r ln r -> 0), not the NaN of 0 * log(0).
+  const D g0 = models::stribeck_of_ratio(D(fc), D(fs), D(1.0, {1.0}), D(0.0));
+  EXPECT_EQ(g0.der[0], 0.0);
 }
 
 TEST(Model, EquilibriumMatchesEq5AndIsAZeroOfTheField) {

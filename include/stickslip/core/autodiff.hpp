@@ -131,6 +131,33 @@ template <class T>
 struct is_scalar_class : std::bool_constant<!std::is_arithmetic_v<T>> {};
 }  // namespace detail
 
+/// x == 0 with every derivative zero, through nested Duals.
+template <class T>
+bool is_zero(const T& x) {
+  if constexpr (detail::is_dual<T>::value) {
+    if (!is_zero(x.val)) return false;
+    for (const auto& d : x.der)
+      if (!is_zero(d)) return false;
+    return true;
+  } else {
+    return x == 0.0;
+  }
+}
+
+/// x carries no derivative: a plain number (or another scalar class), or a Dual whose derivatives
+/// are all zero, through nested Duals. Lets a shortcut taken at a special value (delta == 1 in
+/// stribeck.hpp) keep the derivatives it would drop.
+template <class T>
+bool is_constant(const T& x) {
+  if constexpr (detail::is_dual<T>::value) {
+    for (const auto& d : x.der)
+      if (!is_zero(d)) return false;
+    return is_constant(x.val);
+  } else {
+    return true;
+  }
+}
+
 // Operations with the inner scalar when it is a class (a nested Dual or a traced scalar), so
 // that e.g. sigma0 * |v_r| works whatever the parameter scalar is.
 template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>
