@@ -80,14 +80,20 @@ struct LuGre {
     }
     template <class S, class T>
     static void kink_values(const S*, const T&, const T*, T*) {}
-    /// Steady sliding at v != 0: z = sgn(v) g(v) / sigma0 (Eq. 4), F from the rates there.
-    template <class S>
-    static void steady(const S* p, const S& v, S* z, S& force) {
+    /// Steady sliding at v != 0: z = sgn(v) g(v) / sigma0 (Eq. 4), F from Law's rates there. The
+    /// variants (lugre_vd.hpp, elastoplastic.hpp) derive from this At and share its bristle
+    /// state, scales and steady state, with their own rates.
+    template <class Law, class S>
+    static void steady_of(const S* p, const S& v, S* z, S& force) {
       using std::abs;
       const S g = stribeck_of_ratio(p[fc], p[fs], p[delta], abs(v * (1.0 / p[vs])));
       z[0] = v > 0 ? g / p[sigma0] : -(g / p[sigma0]);
       S dz[1];
-      rates(p, v, z, dz, force);
+      Law::rates(p, v, z, dz, force);
+    }
+    template <class S>
+    static void steady(const S* p, const S& v, S* z, S& force) {
+      steady_of<At>(p, v, z, force);
     }
     static void internal_scales(const double* p, double* s) { s[0] = p[fs] / p[sigma0]; }
     static void internal_continuation_scales(const double* p, double* s) { s[0] = p[fc] / p[sigma0]; }

@@ -48,7 +48,7 @@ struct LuGreVd {
   static std::vector<SwitchingInfo> kinks(const std::string&) { return {}; }
 
   template <int Main, int Shape>
-  struct At {
+  struct At : LuGre::At<Main, Shape> {
     using Base = LuGre::At<Main, Shape>;
     static constexpr int vd = Shape + 1;
     static constexpr int kink_count = 0;
@@ -60,23 +60,11 @@ struct LuGreVd {
       const T q = vr * (1.0 / p[vd]);
       force = p[Base::sigma0] * z[0] + p[Base::sigma1] * exp(-(q * q)) * dz[0] + p[Base::sigma2] * vr;
     }
-    template <class S, class T>
-    static void kink_values(const S*, const T&, const T*, T*) {}
+    /// LuGre's steady state (Eq. 4) with these rates; the scales are LuGre's (inherited).
     template <class S>
     static void steady(const S* p, const S& v, S* z, S& force) {
-      using std::abs;
-      const S g = stribeck_of_ratio(p[Base::fc], p[Base::fs], p[Base::delta], abs(v * (1.0 / p[Base::vs])));
-      z[0] = v > 0 ? g / p[Base::sigma0] : -(g / p[Base::sigma0]);
-      S dz[1];
-      rates(p, v, z, dz, force);
+      Base::template steady_of<At>(p, v, z, force);
     }
-    static void internal_scales(const double* p, double* s) { Base::internal_scales(p, s); }
-    static void internal_continuation_scales(const double* p, double* s) {
-      Base::internal_continuation_scales(p, s);
-    }
-    static double force_scale(const double* p) { return Base::force_scale(p); }
-    static double coulomb_force(const double* p) { return Base::coulomb_force(p); }
-    static double speed_scale(const double* p) { return Base::speed_scale(p); }
   };
 };
 
