@@ -61,10 +61,7 @@ class CycleMarch {
       tn_ /= prob_.norm(tn_);
       tangent_ /= prob_.norm(tangent_);
     }
-    CyclePoint p = point_at(xn_, tn_, ds, iters);
-    p.crossings = crossings;
-    p.kink_offset = offset;
-    prob_.estimate(xn_, p);
+    const CyclePoint p = measured(xn_, tn_, ds, iters, crossings, offset);
     const std::array<double, 4> tests = cycle_test_functions(p, opt_.trivial_tol);
     if (opt_.detect) watch_events(p, tests, ds);
     if (auto end = parameter_end(ds)) return end;
@@ -113,6 +110,14 @@ class CycleMarch {
     p.param_rate = tn(prob_.imu());
     p.ds = h;
     p.newton_iterations = iters;
+    return p;
+  }
+  // A point of the branch: measured, its crossings, and its error estimates.
+  CyclePoint measured(const Vec& x, const Vec& t, double h, int iters, int crossings, double offset) {
+    CyclePoint p = point_at(x, t, h, iters);
+    p.crossings = crossings;
+    p.kink_offset = offset;
+    prob_.estimate(x, p);
     return p;
   }
 
@@ -188,14 +193,7 @@ class CycleMarch {
     int crossings_e = 0;
     double offset_e = 0;
     br_.newton_iterations += prob_.align(xe, {}, crossings_e, offset_e);
-    CyclePoint pe = prob_.measure(xe, true);
-    pe.param_rate = tn_(prob_.imu());
-    pe.ds = frac * ds;
-    pe.newton_iterations = its;
-    pe.crossings = crossings_e;
-    pe.kink_offset = offset_e;
-    prob_.estimate(xe, pe);
-    br_.points.push_back(pe);
+    br_.points.push_back(measured(xe, tn_, frac * ds, its, crossings_e, offset_e));
     if (opt_.keep_orbits) br_.orbits.push_back(prob_.orbit(xe));
     br_.last = prob_.orbit(xe);
     return finish(CycleStatus::reached_end, "reached param_end");

@@ -32,9 +32,11 @@ void annotate(const HopfCurveKernel& kernel, const CurveAxis& ax, const CurveAxi
     c.criticality.push_back(good ? l.criticality : Criticality::degenerate);
   }
   const ContinuationParams cp = continuation_params(opt);
+  // The locator returns the point of its last trial, so the last l1 computed is the Bautin point's.
+  LyapunovResult last;
   auto l1_test = [&](const U& u) {
-    const LyapunovResult l = kernel.lyapunov(u);
-    return l.status == LyapunovStatus::ok ? l.l1 : std::numeric_limits<double>::quiet_NaN();
+    last = kernel.lyapunov(u);
+    return last.status == LyapunovStatus::ok ? last.l1 : std::numeric_limits<double>::quiet_NaN();
   };
   for (std::size_t k = 0; k + 1 < us.size(); ++k) {
     const double la = c.first_lyapunov[k], lb = c.first_lyapunov[k + 1];
@@ -45,9 +47,8 @@ void annotate(const HopfCurveKernel& kernel, const CurveAxis& ax, const CurveAxi
     if (!locate_on_chord(kernel, us[k], us[k + 1], la, lb, l1_test, opt.bautin_lambda_tol,
                          cp.newton, at, c.stats))
       continue;
-    const LyapunovResult l = kernel.lyapunov(at);
-    if (l.status != LyapunovStatus::ok) continue;
-    c.bautin.push_back({param_of(ax, ay, at), l.omega, l.l1, l.scale, k});
+    if (last.status != LyapunovStatus::ok) continue;
+    c.bautin.push_back({param_of(ax, ay, at), last.omega, last.l1, last.scale, k});
   }
   // An l1 exactly zero at a point of the curve is a Bautin point too.
   for (std::size_t k = 0; k < us.size(); ++k)

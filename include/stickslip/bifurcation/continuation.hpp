@@ -145,8 +145,8 @@ struct StepPolicy {
 ///   std::optional<End> accept(double h, int iterations)
 ///                                           make the trial the current point; its events and
 ///                                           ends; an End stops the march
-///   End collapsed() const                   the step fell below policy.min_step
-///   End out_of_steps() const                max_steps accepted steps taken
+///   End collapsed()                         the step fell below policy.min_step
+///   End out_of_steps()                      max_steps accepted steps taken
 /// Counts accepted and rejected steps into stats.
 template <class Problem>
 auto march(Problem& problem, const StepPolicy& policy, double h, std::size_t max_steps,

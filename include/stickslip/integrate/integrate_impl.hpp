@@ -94,8 +94,6 @@ struct ModelSystem {
 
 inline bool is_implicit(Method m) { return m == Method::rodas4 || m == Method::rodas5p; }
 
-
-
 /// The public (run-time-sized) view of an internal step, passed to a StepObserver.
 template <int Dim>
 bool call_public_observer(const StepObserver& observer, const StepViewT<Dim>& v) {
