@@ -10,6 +10,12 @@
 
 #include "stickslip/bifurcation/collocation.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/bifurcation/floquet.hpp"
+#include "stickslip/bifurcation/periodic.hpp"
+#include "stickslip/core/autodiff.hpp"
+
+#include <cstdio>
+#include <type_traits>
 
 namespace stickslip {
 namespace {
@@ -118,6 +124,98 @@ TEST(CycleAccuracy, NoEstimateWhenSwitchedOff) {
   // Same points with or without estimates (the estimate leaves the branch alone).
   EXPECT_EQ(e.branch.points.size(), r.branch.points.size());
   EXPECT_EQ(q.period, r.branch.points.back().period);
+}
+
+// Saltation matrices (floquet.hpp), closed forms: S f- = f+ (the flow direction is carried across),
+// a perturbation inside the surface (grad_g . d = 0) passes unchanged, det S = (grad_g . f+) /
+// (grad_g . f-), and S = I where the field is continuous.
+TEST(Floquet, SaltationMatrixCarriesTheFieldAcrossTheSurface) {
+  const Eigen::Vector3d fm(1, 2, 0.5), fp(3, -1, 0.5), g(0.2, 1, 0);
+  const Eigen::MatrixXd s = saltation_matrix(fm, fp, g);
+  EXPECT_LT((s * fm - fp).norm(), 1e-15);
+  const Eigen::Vector3d inside(1, -0.2, 7);  // g . inside = 0
+  EXPECT_LT((s * inside - inside).norm(), 1e-15);
+  EXPECT_NEAR(s.determinant(), g.dot(fp) / g.dot(fm), 1e-15);
+  EXPECT_LT((saltation_matrix(fm, fm, g) - Eigen::Matrix3d::Identity()).norm(), 1e-15);
+}
+
+// The unit circle as the cycle of planar fields that are piecewise smooth across y = 0, in
+// polar form r' = a r (1 - r^2), theta' = w. Guess: the exact circle from angle 0.3 (no crossing at
+// t = 0) on a uniform mesh.
+template <class F>
+CycleSolve circle_cycle(const F& field, double period, double mu, int ntst, bool segments) {
+  PeriodicOrbit g;
+  g.mesh = uniform_mesh(ntst);
+  g.ncol = 4;
+  g.period = period;
+  g.param = mu;
+  g.nodes.resize(2, ntst * 4 + 1);
+  for (int k = 0; k <= ntst * 4; ++k) {
+    // The angle at time fraction t of the exact solution (w = 1 above y = 0, field-dependent below):
+    // the guess only needs to be close; uniform angle is close enough.
+    const double th = 0.3 + 2 * pi * k / (ntst * 4.0);
+    g.nodes.col(k) << std::cos(th), std::sin(th);
+  }
+  CycleOptions o;
+  o.ntst = ntst;
+  o.adapt_every = 0;
+  o.error_estimate = false;
+  o.newton_tol = 1e-12;
+  o.segments = segments;
+  o.switching = [](const Eigen::VectorXd& w, double, Eigen::VectorXd& out) {
+    out.resize(1);
+    out(0) = w(1);
+  };
+  return solve_cycle_at<2>(field, g, mu, o);
+}
+
+double nontrivial_multiplier(const CyclePoint& p) {
+  for (std::size_t i = 0; i < p.multipliers.size(); ++i)
+    if (int(i) != p.trivial) return p.multipliers[i].real();
+  return NAN;
+}
+
+// A continuous field whose Jacobian jumps on y = 0 (LuGre's kind of kink): the radial rate a is
+// mu above and 0.4 below. Exact: T = 2 pi, nontrivial multiplier exp(-2 pi (mu + 0.4)) (the radial
+// variation decays like exp(-2 a t), for pi time units on each side).
+TEST(SegmentedCycle, CircleWithAJumpInTheRadialRateHasTheExactMultiplier) {
+  const auto field = [](const auto& u, const auto& mu) {
+    using T = std::decay_t<decltype(mu)>;
+    const T a = value_of(u[1]) > 0 ? mu : T(0.4);
+    const T q = a * (1.0 - u[0] * u[0] - u[1] * u[1]);
+    return std::array<T, 2>{-u[1] + q * u[0], u[0] + q * u[1]};
+  };
+  const double exact = std::exp(-2 * pi * (0.1 + 0.4));
+  for (bool segments : {true, false}) {
+    const CycleSolve s = circle_cycle(field, 2 * pi, 0.1, 40, segments);
+    ASSERT_TRUE(s.converged) << segments;
+    EXPECT_EQ(s.point.crossings, 2);
+    EXPECT_NEAR(s.point.period, 2 * pi, 1e-11) << segments;
+    EXPECT_NEAR(nontrivial_multiplier(s.point), exact, 1e-9) << segments;
+  }
+}
+
+// A field that jumps on y = 0: the angular speed is 1 above and 2 below (a Filippov field with a
+// transversal crossing, no sliding). Exact: T = pi + pi / 2, nontrivial multiplier exp(-3 pi)
+// (radial rate 1 for all of T). The segments' polynomials never straddle the jump; the saltation
+// matrices diag(1, 1/2) and diag(1, 2) (in (x, y) at (1, 0) and (-1, 0)) carry the flow
+// direction across, so the computed trivial multiplier is 1.
+TEST(SegmentedCycle, CircleWithAJumpInTheSpeedHasTheExactPeriodAndMultipliers) {
+  const auto field = [](const auto& u, const auto& mu) {
+    using T = std::decay_t<decltype(mu)>;
+    const T w = value_of(u[1]) > 0 ? mu : T(2.0);
+    const T q = 1.0 - u[0] * u[0] - u[1] * u[1];
+    return std::array<T, 2>{-w * u[1] + q * u[0], w * u[0] + q * u[1]};
+  };
+  const CycleSolve s = circle_cycle(field, 1.5 * pi, 1.0, 40, true);
+  ASSERT_TRUE(s.converged);
+  EXPECT_EQ(s.point.crossings, 2);
+  EXPECT_NEAR(s.point.period, 1.5 * pi, 1e-11);
+  EXPECT_NEAR(nontrivial_multiplier(s.point), std::exp(-3 * pi), 1e-10);
+  EXPECT_LT(s.point.trivial_error, 1e-8);
+  std::printf("speed jump: T - 1.5 pi = %.3e, multiplier - exp(-3 pi) = %.3e, trivial error %.3e\n",
+              s.point.period - 1.5 * pi, nontrivial_multiplier(s.point) - std::exp(-3 * pi),
+              s.point.trivial_error);
 }
 
 }  // namespace

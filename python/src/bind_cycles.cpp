@@ -106,7 +106,7 @@ void setup(py::module_& m) {
         [](const std::optional<Parameters>& params, const std::string& param, double from_hopf,
            double to, int ntst, int ncol, double ds, double ds_min, double ds_max, int max_steps,
            double newton_tol, int adapt_every, double min_cos, const py::object& model,
-           bool error_estimate) {
+           bool error_estimate, bool segments) {
           const Parameters p = resolve_params(params, model);
           p.index(param);  // unknown names first, as the CLI
           // The CLI's check (apps/stickslip/cmd_cycles.cpp), same message.
@@ -127,6 +127,7 @@ void setup(py::module_& m) {
           o.min_cos = min_cos;
           o.param_end = to;
           o.error_estimate = error_estimate;
+          o.segments = segments;
           {
             py::gil_scoped_release nogil;
             c.result = cycles(p, param, from_hopf, o);
@@ -156,11 +157,13 @@ void setup(py::module_& m) {
         py::arg("max_steps") = d.max_steps, py::arg("newton_tol") = d.newton_tol,
         py::arg("adapt_every") = d.adapt_every, py::arg("min_cos") = d.min_cos, py::kw_only(),
         py::arg("model") = py::none(), py::arg("error_estimate") = d.error_estimate,
+        py::arg("segments") = d.segments,
         "The branch of periodic orbits from the Hopf point of `param` nearest from_hopf up to "
         "`to` (the CLI's `cycles`, same defaults). params None: the model's defaults; model: a "
         "Model or name to re-bind params to. Raises InputError (ValueError) if no Hopf point is "
         "found or for bad options. error_estimate: each point re-solved on the halved mesh for "
-        "period_error, amplitude_error, min_vr_error (about a quarter of the cost).");
+        "period_error, amplitude_error, min_vr_error (about a quarter of the cost). segments: the "
+        "crossings of v_r = 0 as segment ends with event conditions (the CLI's --segments).");
 }
 
 STICKSLIP_PY_BINDING(70, setup);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "stickslip/model/parameters.hpp"
 
@@ -255,8 +256,8 @@ std::vector<double> adapted_mesh(const std::vector<double>& mesh, const Eigen::M
 
 std::vector<double> switching_crossings(const std::vector<double>& mesh,
                                         const Eigen::MatrixXd& nodes, int m,
-                                        const SwitchingValues& g) {
-  std::vector<double> out;
+                                        const SwitchingValues& g, std::vector<int>* which) {
+  std::vector<std::pair<double, int>> out;
   const int ntst = int(mesh.size()) - 1;
   const int per = 4 * m;
   std::vector<Eigen::VectorXd> basis(per + 1);
@@ -281,7 +282,7 @@ std::vector<double> switching_crossings(const std::vector<double>& mesh,
             bb = mid;
         }
         const double t = mesh[j] + (mesh[j + 1] - mesh[j]) * 0.5 * (a + bb);
-        if (t > 0 && t < 1) out.push_back(t);
+        if (t > 0 && t < 1) out.push_back({t, int(c)});
       }
       std::swap(g0, g1);
     }
@@ -289,9 +290,17 @@ std::vector<double> switching_crossings(const std::vector<double>& mesh,
   std::sort(out.begin(), out.end());
   // One crossing found from both sides of a mesh point (a value of exactly 0 there).
   out.erase(std::unique(out.begin(), out.end(),
-                        [](double a, double c) { return std::abs(a - c) < 1e-14; }),
+                        [](const auto& a, const auto& c) {
+                          return a.second == c.second && std::abs(a.first - c.first) < 1e-14;
+                        }),
             out.end());
-  return out;
+  std::vector<double> times;
+  if (which) which->clear();
+  for (const auto& [t, c] : out) {
+    times.push_back(t);
+    if (which) which->push_back(c);
+  }
+  return times;
 }
 
 std::vector<double> snap_mesh(const std::vector<double>& mesh, const std::vector<double>& kinks,

@@ -34,8 +34,16 @@ class CycleMarch {
   }
 
   bool trial(double h, int& iterations) {
-    const Vec& ref = (from_hopf_ && !have_point_) ? phase_ref_ : x_;
-    return step(h, ref, xn_, tn_, iterations);
+    if (step(h, (from_hopf_ && !have_point_) ? phase_ref_ : x_, xn_, tn_, iterations)) return true;
+    if (prob_.ns() == 0) return false;
+    // The segments of x_ may not hold along the whole step: at a grazing two crossings merge and
+    // the event conditions have no solution beyond it. The step again on x_'s mesh as it is,
+    // without anchors; the next point's alignment finds its own segment sequence.
+    prob_.drop_anchors({&x_, &tangent_});
+    int more = 0;
+    const bool ok = step(h, x_, xn_, tn_, more);
+    iterations += more;
+    return ok;
   }
   double turn_cos() const {
     return have_point_ ? prob_.weighted(tn_).dot(tangent_) : std::numeric_limits<double>::infinity();
@@ -52,18 +60,37 @@ class CycleMarch {
   }
 
   std::optional<CycleStatus> accept(double ds, int iters) {
-    // Mesh points onto the new orbit's crossings of the switching surfaces (the previous point
-    // and the tangents follow onto the new mesh): the point's digits come back (collocation.hpp).
+    // The new orbit's crossings of the switching surfaces. Are they its anchors (the segments of
+    // the previous point, carried through the step)? If not (a grazing was passed: crossings
+    // appeared or merged), the events between the two points are found first, on the segments
+    // the two points share, and then the new point gets its own (align: the previous point and
+    // the tangents follow onto its mesh).
+    std::vector<int> which;
+    const std::vector<double> k = prob_.crossings(xn_, &which);
+    const bool change = prob_.segmented() && !prob_.anchored_on(xn_, k, which);
+    if (change && opt_.detect) {
+      const CyclePoint p0 = point_at(xn_, tn_, ds, iters);
+      watch_events(p0, cycle_test_functions(p0, opt_.trivial_tol), ds);
+    }
     int crossings = 0;
     double offset = 0;
-    br_.newton_iterations += prob_.align(xn_, {&tn_, &x_, &tangent_}, crossings, offset);
-    if (crossings > 0) {
+    br_.newton_iterations += prob_.align(xn_, k, which, {&x_}, {&tn_, &tangent_}, crossings, offset);
+    if (change && prob_.ns() > 0) {
+      // The new anchors' rates: the tangent of the extended system (one more factorisation), so
+      // that the next predictor moves the crossings with the orbit.
+      const Vec a = prob_.weighted(tn_);
+      Vec xx = xn_, t;
+      int its = 0;
+      if (prob_.newton(xx, prob_.phase_row(xn_), a, a.dot(xn_), its, &t)) tn_ = t;
+      br_.newton_iterations += its;
+    }
+    if (crossings > 0 || change) {
       tn_ /= prob_.norm(tn_);
       tangent_ /= prob_.norm(tangent_);
     }
     const CyclePoint p = measured(xn_, tn_, ds, iters, crossings, offset);
     const std::array<double, 4> tests = cycle_test_functions(p, opt_.trivial_tol);
-    if (opt_.detect) watch_events(p, tests, ds);
+    if (opt_.detect && !change) watch_events(p, tests, ds);
     if (auto end = parameter_end(ds)) return end;
 
     br_.points.push_back(p);
@@ -80,11 +107,8 @@ class CycleMarch {
     }
     if (opt_.adapt_every > 0 && ++since_adapt_ >= opt_.adapt_every) {
       since_adapt_ = 0;
-      const std::vector<double> nm = prob_.adapted(x_);
-      Vec xa = prob_.remesh(x_, nm), ta = prob_.remesh(tangent_, nm);
-      prob_.set_mesh(nm);
-      x_ = xa;
-      tangent_ = ta / prob_.norm(ta);
+      prob_.adapt(x_, {&tangent_});
+      tangent_ /= prob_.norm(tangent_);
     }
     return std::nullopt;
   }
@@ -98,6 +122,7 @@ class CycleMarch {
  private:
   // One pseudo-arclength step of size h from (x, tangent); phase reference ref.
   bool step(double h, const Vec& ref, Vec& xn, Vec& tn, int& iters) {
+    prob_.sync(x_);  // the arclength weights on x_'s mesh
     xn = x_ + h * tangent_;
     const Vec a = prob_.weighted(tangent_);
     const bool ok = prob_.newton(xn, prob_.phase_row(ref), a, a.dot(x_) + h, iters, &tn);
@@ -192,7 +217,9 @@ class CycleMarch {
     br_.newton_iterations += its;
     int crossings_e = 0;
     double offset_e = 0;
-    br_.newton_iterations += prob_.align(xe, {}, crossings_e, offset_e);
+    std::vector<int> which;
+    const std::vector<double> k = prob_.crossings(xe, &which);
+    br_.newton_iterations += prob_.align(xe, k, which, {}, {}, crossings_e, offset_e);
     br_.points.push_back(measured(xe, tn_, frac * ds, its, crossings_e, offset_e));
     if (opt_.keep_orbits) br_.orbits.push_back(prob_.orbit(xe));
     br_.last = prob_.orbit(xe);
@@ -326,13 +353,15 @@ CycleSolve solve_cycle_at_kernel(const CollocationKernel<N>& field, const Period
     if (!out.converged) break;
     if (pass == 2 || opt.adapt_every == 0) break;
     // Re-adapt the mesh to the converged orbit and solve again.
-    std::vector<double> nm = prob.adapted(x);
-    x = prob.remesh(x, nm);
-    prob.set_mesh(nm);
+    prob.adapt(x, {});
   }
   int crossings = 0;
   double offset = 0;
-  if (out.converged) its += prob.align(x, {}, crossings, offset);
+  if (out.converged) {
+    std::vector<int> which;
+    const std::vector<double> k = prob.crossings(x, &which);
+    its += prob.align(x, k, which, {}, {}, crossings, offset);
+  }
   out.orbit = prob.orbit(x);
   out.point = prob.measure(x, true);
   out.point.newton_iterations = its;

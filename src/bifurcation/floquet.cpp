@@ -54,6 +54,13 @@ void classify_multipliers(const Eigen::MatrixXd& monodromy, CyclePoint& p, doubl
     if (int(i) != p.trivial && std::abs(p.multipliers[i]) >= 1.0) p.stable = false;
 }
 
+Eigen::MatrixXd saltation_matrix(const Eigen::VectorXd& f_minus, const Eigen::VectorXd& f_plus,
+                                 const Eigen::VectorXd& grad_g) {
+  const Eigen::Index n = f_minus.size();
+  // grad_g . f- = 0 is a grazing (tangential) contact: no transversal crossing, no saltation.
+  return Eigen::MatrixXd::Identity(n, n) + (f_plus - f_minus) * grad_g.transpose() / grad_g.dot(f_minus);
+}
+
 std::array<double, 4> cycle_test_functions(const CyclePoint& p, double trivial_tol) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 4> t{p.param_rate, nan, nan, p.grazing_value};

@@ -134,7 +134,8 @@ nlohmann::json cycles_json(const CycleRun& r, std::string_view param, const Cycl
                   {"ds_min", cyc.ds_min}, {"ds_max", cyc.ds_max},
                   {"max_steps", cyc.max_steps}, {"newton_tol", cyc.newton_tol},
                   {"adapt_every", cyc.adapt_every}, {"to", cyc.param_end},
-                  {"error_estimate", cyc.error_estimate}, {"kink_tol", cyc.kink_tol}};
+                  {"error_estimate", cyc.error_estimate}, {"kink_tol", cyc.kink_tol},
+                  {"segments", cyc.segments}};
   return s;
 }
 

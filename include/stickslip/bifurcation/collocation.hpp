@@ -78,10 +78,11 @@ using SwitchingValues = std::function<void(const Eigen::VectorXd& w, Eigen::Vect
 
 /// Times t in (0, 1), sorted, where a component of g(u(t)) changes sign along the piecewise
 /// polynomial: sign changes between 4m samples per interval, each bisected to rounding on the
-/// interval's polynomial. A tangency without a sign change is no crossing.
+/// interval's polynomial. A tangency without a sign change is no crossing. `which` (if given):
+/// the component of g that changes sign at each crossing.
 std::vector<double> switching_crossings(const std::vector<double>& mesh,
                                         const Eigen::MatrixXd& nodes, int m,
-                                        const SwitchingValues& g);
+                                        const SwitchingValues& g, std::vector<int>* which = nullptr);
 
 /// `mesh` moved so that a mesh point lies on each crossing in `kinks` (sorted, in (0, 1)): the
 /// mesh points in `anchors` (one per crossing, when there are as many), else the nearest free

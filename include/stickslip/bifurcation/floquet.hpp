@@ -31,6 +31,19 @@ void classify_multipliers(const Eigen::MatrixXd& monodromy, CyclePoint& point,
                           double log_det = std::numeric_limits<double>::quiet_NaN(),
                           double det_sign = 1.0);
 
+/// The saltation matrix of a transversal crossing of a switching surface g(w) = 0 (Leine &
+/// Nijmeijer, Dynamics and Bifurcations of Non-Smooth Mechanical Systems, Springer 2004, Sec. 3.5;
+/// Mueller, J. Sound Vib. 182 (1995)): a perturbation d- of the state just before the crossing is
+/// d+ = S d- just after it, with
+///     S = I + (f+ - f-) grad_g^T / (grad_g . f-),
+/// f- and f+ the field's one-sided limits at the crossing point. S = I where the field is
+/// continuous across the surface (LuGre's kink at v_r = 0: only its Jacobian jumps);
+/// det S = (grad_g . f+) / (grad_g . f-). The monodromy matrix of a piecewise-smooth orbit is the
+/// product of the smooth pieces' transfer matrices with one S per crossing. The inputs may be in
+/// scaled variables (f / s, grad_g * s componentwise): S then comes out scaled, D^-1 S D.
+Eigen::MatrixXd saltation_matrix(const Eigen::VectorXd& f_minus, const Eigen::VectorXd& f_plus,
+                                 const Eigen::VectorXd& grad_g);
+
 /// The four test functions at a branch point (fold, period doubling, torus, grazing; NaN where
 /// not defined: no multipliers, an inaccurate trivial multiplier, or one above 1e6).
 std::array<double, 4> cycle_test_functions(const CyclePoint& point, double trivial_tol);

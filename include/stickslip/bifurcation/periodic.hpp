@@ -145,6 +145,11 @@ struct CycleOptions {
   bool follow_kinks = true;  ///< false: switching ignored (the mesh of AUTO's adaptation only)
   double kink_tol = 1e-9;   ///< alignment of the crossings with their mesh points (t in [0, 1])
   int kink_passes = 6;      ///< at most this many re-solves per point for the alignment
+  /// The crossings as segment ends (collocation_problem.hpp, docs/periodic.md "Segments"): their
+  /// times are unknowns of Newton's method with one event condition g_c(u(t_k), mu) = 0 each, and
+  /// the monodromy matrix has a saltation matrix at each. Off: the mesh points are moved onto
+  /// the crossings by re-solving (kink_tol, kink_passes).
+  bool segments = false;
   /// Per point, the orbit re-solved on the halved mesh (every other point, the crossings kept):
   /// the differences are the point's error estimates (CyclePoint::period_error, ...).
   bool error_estimate = true;
