@@ -15,6 +15,7 @@ set(STICKSLIP_TEST_SOURCES
   test_continuation.cpp
   test_cycle_accuracy.cpp
   test_cycle_convergence.cpp
+  test_cycle_segments.cpp
   test_cyclic_solver.cpp
   test_golden.cpp
   test_hopf.cpp
@@ -41,7 +42,8 @@ set(STICKSLIP_TEST_SOURCES
 )
 foreach(src ${STICKSLIP_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  if(NOT STICKSLIP_HEAVY_TESTS AND name STREQUAL "test_cycle_convergence")
+  if(NOT STICKSLIP_HEAVY_TESTS AND (name STREQUAL "test_cycle_convergence" OR
+                                    name STREQUAL "test_cycle_segments"))
     continue()
   endif()
   if(NOT STICKSLIP_COMPILED_TESTS AND name STREQUAL "test_model_compiled")
@@ -67,7 +69,7 @@ foreach(src ${STICKSLIP_TEST_SOURCES})
   set(labels "")
   if(name STREQUAL "test_cli_reproduce")
     set(labels LABELS reproduce)
-  elseif(name STREQUAL "test_cycle_convergence")
+  elseif(name STREQUAL "test_cycle_convergence" OR name STREQUAL "test_cycle_segments")
     set(labels LABELS heavy)
   elseif(name STREQUAL "test_properties" OR name STREQUAL "test_periodic_belt")
     # The longest in the sanitized build (10-40 s): started first (configs.cmake: COST).
