@@ -4,7 +4,9 @@
 // when the final orbit is re-solved on a mesh twice as fine), its error estimate and its distance
 // from the event-located simulation. Arguments: ntst, error estimates on (1) or off (0), mesh
 // following the crossings of v_r = 0 (1) or AUTO's adaptation only (0: the algorithm before
-// issue 16, item 12, to compare the model layer's cost with the old main).
+// issue 16, item 12, to compare the model layer's cost with the old main), and the crossings as
+// segment ends with event conditions (1, CycleOptions::segments, the default since issue 17) or
+// mesh points moved onto them by re-solving (0, the fixed-point alignment of issue 16).
 // Results: bench/README.md.
 #include <benchmark/benchmark.h>
 
@@ -23,6 +25,7 @@ void BM_CyclesS2To50(benchmark::State& state) {
   opt.ntst = int(state.range(0));
   opt.error_estimate = state.range(1) != 0;
   opt.follow_kinks = state.range(2) != 0;
+  opt.segments = state.range(3) != 0;
   opt.param_end = 50;
   CycleRun r;
   for (auto _ : state) {
@@ -52,10 +55,18 @@ void BM_CyclesS2To50(benchmark::State& state) {
       s.converged ? std::abs(s.point.period / br.points.back().period - 1) : NAN;
 }
 BENCHMARK(BM_CyclesS2To50)
-    ->Args({100, 1, 1})
-    ->Args({200, 1, 1})
-    ->Args({200, 0, 1})
-    ->Args({200, 0, 0})
+    ->Args({50, 1, 1, 1})
+    ->Args({100, 1, 1, 1})
+    ->Args({200, 1, 1, 1})
+    ->Args({400, 1, 1, 1})
+    ->Args({50, 1, 1, 0})
+    ->Args({100, 1, 1, 0})
+    ->Args({200, 1, 1, 0})
+    ->Args({400, 1, 1, 0})
+    ->Args({100, 0, 1, 1})
+    ->Args({200, 0, 1, 1})
+    ->Args({200, 0, 1, 0})
+    ->Args({200, 0, 0, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
