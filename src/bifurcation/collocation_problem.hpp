@@ -290,11 +290,8 @@ class CollocationProblem {
       for (const Vec* v : tangents) moved.push_back(remesh_tangent(*v, nm, int(anchors.size())));
       const double mu = x(imu());
       set_mesh(nm, anchors, ev);
-      Vec a = Vec::Zero(nv());
-      a(imu()) = 1;
       int its = 0;
-      const Vec ref = xa;
-      const bool ok = newton(xa, phase_row(ref), a, mu, its, nullptr);
+      const bool ok = resolve_at(xa, mu, its);
       total += its;
       if (!ok) {
         set_mesh(old, old_anchors, old_events);
@@ -309,6 +306,15 @@ class CollocationProblem {
       k = this->crossings(x, &which);
       crossings = int(k.size());
     }
+  }
+
+  /// x re-solved at the parameter mu (mu fixed in place of the arclength row; x its own phase
+  /// reference).
+  bool resolve_at(Vec& x, double mu, int& its) {
+    Vec a = Vec::Zero(nv());
+    a(imu()) = 1;
+    const Vec ref = x;
+    return newton(x, phase_row(ref), a, mu, its, nullptr);
   }
 
   /// Without segments: mesh points onto the crossings k (snap_mesh) and x re-solved at its
@@ -333,11 +339,8 @@ class CollocationProblem {
       const std::vector<int> old_hints = hints_;
       const double mu = x(imu());
       set_mesh(nm, anchors);
-      Vec a = Vec::Zero(nv());
-      a(imu()) = 1;
       int its = 0;
-      const Vec ref = xa;
-      const bool ok = newton(xa, phase_row(ref), a, mu, its, nullptr);
+      const bool ok = resolve_at(xa, mu, its);
       total += its;
       if (!ok) {
         set_mesh(old, old_hints);
