@@ -500,10 +500,6 @@ TEST(SegmentedCycle, TwoContactChainConvergesAtOrderTwoM) {
   EXPECT_EQ(sim.cycle.switchings, 8);
   const PeriodicOrbit guess =
       orbit_from_simulation(p, sim.cycle.section_state, sim.cycle.period, 200, 4);
-  // (With segments the periods converge to the same 2.80522151908 s, within 2e-13 at m = 3,
-  // N = 1600, and at order 4 for m = 2; but at m = 3 the crossing detection on the segmented
-  // solution finds 6 or 7 of the 8 crossings, whose event conditions hold to 1e-17: a known
-  // limitation, docs/periodic.md.)
   const FieldOf<ChainLuGre> f(ChainLuGre(2), p, "sigma2");
   CycleOptions o = f.options(200);
   o.adapt_every = 3;  // the reference orbit on an adapted mesh
@@ -537,6 +533,25 @@ TEST(SegmentedCycle, TwoContactChainConvergesAtOrderTwoM) {
       EXPECT_NEAR(observed_order(d[i], d[i + 1]), 2 * m, 0.5) << "m = " << m << ", i = " << i;
     }
   }
+  // With segments: all 8 crossings are segment ends, and the period converges at order 4 for
+  // m = 2 to the same value (measured: differences 5.8e-7, 3.3e-8, 2.1e-9, orders 4.16, 3.96; for
+  // m = 3 from N = 400 the finer difference, 5.5e-13, is too close to the floor for an order).
+  FieldOf<ChainLuGre> fs(ChainLuGre(2), p, "sigma2");
+  fs.segments = true;
+  CycleOptions os = fs.options(200);
+  os.adapt_every = 3;
+  const CycleSolve rs = solve_cycle_at<Eigen::Dynamic>(fs.field, guess, 20.0, os);
+  ASSERT_TRUE(rs.converged);
+  EXPECT_EQ(rs.point.crossings, 8);
+  EXPECT_LT(rs.point.kink_offset, 1e-12);
+  const OrderStudy st = mesh_doubling(fs, rs.orbit, 200, 2, 4);
+  ASSERT_EQ(st.period.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(st.crossings[i], 8) << "N = " << st.ntst[i];
+  const double d0 = std::abs(st.period[0] - st.period[1]), d1 = std::abs(st.period[1] - st.period[2]),
+               d2 = std::abs(st.period[2] - st.period[3]);
+  EXPECT_NEAR(observed_order(d0, d1), 4, 0.5);
+  EXPECT_NEAR(observed_order(d1, d2), 4, 0.5);
+  EXPECT_NEAR(st.period[3], ref.point.period, 1e-8);  // the aligned reference (N = 200, m = 4)
 }
 
 }  // namespace

@@ -262,10 +262,16 @@ std::vector<double> switching_crossings(const std::vector<double>& mesh,
   const int per = 4 * m;
   std::vector<Eigen::VectorXd> basis(per + 1);
   for (int s = 0; s <= per; ++s) basis[s] = lagrange_values(m, double(s) / per);
-  Eigen::VectorXd g0, g1, gc;
+  Eigen::VectorXd g0, g1, gc, last;
   for (int j = 0; j < ntst; ++j) {
     const auto block = nodes.middleCols(j * m, m + 1);
     g(block * basis[0], g0);
+    // A crossing exactly on the mesh point (an anchor of a segmented orbit: g there is ~1e-19):
+    // the two intervals' polynomials evaluate the shared node to rounding, possibly with
+    // opposite signs, so neither interval sees a change of sign. Compare across the mesh point.
+    if (j > 0)
+      for (Eigen::Index c = 0; c < g0.size(); ++c)
+        if ((last(c) < 0) != (g0(c) < 0)) out.push_back({mesh[j], int(c)});
     for (int s = 1; s <= per; ++s) {
       g(block * basis[s], g1);
       for (Eigen::Index c = 0; c < g1.size(); ++c) {
@@ -286,6 +292,7 @@ std::vector<double> switching_crossings(const std::vector<double>& mesh,
       }
       std::swap(g0, g1);
     }
+    last = g0;  // the interval's value at its end (after the swap)
   }
   std::sort(out.begin(), out.end());
   // One crossing found from both sides of a mesh point (a value of exactly 0 there).
