@@ -83,11 +83,15 @@ TEST(PeriodicBelt, StableStickSlipCyclesMatchSimulation) {
   // sigma2 = 86.85: inside the hysteresis interval (the equilibrium is stable there too);
   // sigma2 = 50: the paper's S3.
   for (double target : {86.85, 50.0}) {
-    std::size_t best = 0;
+    // The stable point nearest the target (the search starts from no point: the first point of
+    // the branch, an unstable small cycle, may lie nearer 86.85 than every stable one).
+    std::size_t best = r.branch.points.size();
     for (std::size_t i = 0; i < r.branch.points.size(); ++i)
       if (r.branch.points[i].stable &&
-          std::abs(r.branch.points[i].param - target) < std::abs(r.branch.points[best].param - target))
+          (best == r.branch.points.size() ||
+           std::abs(r.branch.points[i].param - target) < std::abs(r.branch.points[best].param - target)))
         best = i;
+    ASSERT_LT(best, r.branch.points.size()) << "no stable point";
     ASSERT_TRUE(r.branch.points[best].stable);
     CycleOptions fine = opt;
     fine.ntst = 200;
