@@ -563,12 +563,7 @@ class CollocationProblem {
   /// are linear in the state for every model here (v_b - y_i), where the differences are exact
   /// to rounding, and they only enter the Newton Jacobian (the residual is the function itself).
   double switching_gradient(const VecN& v, double mu, int c, VecN& grad, double* dmu) const {
-    Eigen::VectorXd w(nn());
-    auto g = [&](const VecN& vv, double m) {
-      for (int i = 0; i < nn(); ++i) w[i] = scale_[i] * vv[i];
-      opt_.switching(w, m, gbuf_);
-      return gbuf_(c);
-    };
+    auto g = [&](const VecN& vv, double m) { return switching_value(vv, m, c); };
     VecN vp = v;
     for (int i = 0; i < nn(); ++i) {
       const double d = 1e-6 * std::max(1.0, std::abs(v[i]));
@@ -584,6 +579,14 @@ class CollocationProblem {
       *dmu = (g(v, mu + d) - g(v, mu - d)) / (2 * d);
     }
     return g(v, mu);
+  }
+
+  /// Switching function c at the scaled state v.
+  double switching_value(const VecN& v, double mu, int c) const {
+    Eigen::VectorXd w(nn());
+    for (int i = 0; i < nn(); ++i) w[i] = scale_[i] * v[i];
+    opt_.switching(w, mu, gbuf_);
+    return gbuf_(c);
   }
 
   int nt_rows() const { return ntst() * m_ * nn(); }
@@ -721,11 +724,7 @@ class CollocationProblem {
     }
     boundary_rows(x, phase, a, b, res);
     for (int k = 0; k < ns(); ++k) {
-      const VecN vq = v.col(anchors_[k] * m_);
-      Eigen::VectorXd w(nn());
-      for (int c = 0; c < nn(); ++c) w[c] = scale_[c] * vq[c];
-      opt_.switching(w, mu, gbuf_);
-      res(nb() + k) = gbuf_(events_[k]);
+      res(nb() + k) = switching_value(v.col(anchors_[k] * m_), mu, events_[k]);
     }
     return res.allFinite();
   }
