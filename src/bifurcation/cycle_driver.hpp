@@ -40,7 +40,18 @@ class CycleMarch {
     // the event conditions have no solution beyond it. The step again on x_'s mesh as it is,
     // without anchors; the next point's alignment finds its own segment sequence.
     prob_.drop_anchors({&x_, &tangent_});
+    // The anchored tangent's node rates are taken in the frame of a mesh that moves with the
+    // anchors; on the now fixed mesh they are not the branch's direction (measured: a cosine of
+    // 0.897 with the next point's tangent at the canard's top, below min_cos for every step
+    // length). The tangent again, from the system without anchors.
     int more = 0;
+    {
+      const Vec a = prob_.weighted(tangent_);
+      Vec xx = x_, t;
+      if (prob_.newton(xx, prob_.phase_row(x_), a, a.dot(x_), more, &t)) tangent_ = t / prob_.norm(t);
+      iterations += more;
+      more = 0;
+    }
     const bool ok = step(h, x_, xn_, tn_, more);
     iterations += more;
     return ok;
