@@ -415,6 +415,29 @@ TEST(SegmentedCycle, PeriodAndAmplitudeConvergeAtOrderTwoMOnTheS3Cycle) {
   }
 }
 
+// solve_cycle_at from an orbit far from the target parameter: the S3 cycle (sigma2 = 50, the end of
+// the segmented branch) solved at sigma2 = 65, where the stick phase is shorter. Newton from the
+// sigma2 = 50 orbit does not converge at 65 directly; the solve walks there in the parameter
+// (cycle_driver.hpp, walk_to), anchoring the crossings on the way. Oracle: the event-located
+// simulation's period at 65.
+TEST(SegmentedCycle, SolveAtAFarParameterWalksThere) {
+  const CycleRun& run = s2_branch(200, true);
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  const Parameters p = Parameters().with("sigma2", 65.0);
+  const SimulationResult sim = simulated_cycle(p, paper_initial_state(p), 100.0);
+  ASSERT_EQ(sim.attractor, AttractorKind::cycle);
+  FieldOf<BeltLuGre> f(BeltLuGre(), p, "sigma2");
+  f.segments = true;
+  const CycleSolve s = solve_cycle_at<3>(f.field, run.branch.last, 65.0, f.options(200));
+  ASSERT_TRUE(s.converged);
+  EXPECT_EQ(s.orbit.param, 65.0);
+  EXPECT_EQ(s.point.crossings, 2);
+  EXPECT_LT(s.point.kink_offset, 1e-12);
+  EXPECT_TRUE(s.point.stable);
+  // N = 200, m = 4, segmented: ~1e-12 relative in T at 50 (bench/README.md); 1e-10 here.
+  EXPECT_NEAR(s.point.period / sim.cycle.period, 1.0, 1e-10);
+}
+
 // belt_chain of two LuGre blocks. At the default coupling (kc = 20) the stable stick-slip cycle at
 // sigma2 = 50 is the synchronous one (both blocks move as the single belt: their crossings of
 // v_r = 0 coincide, a degenerate case); with kc = 5 at sigma2 = 20 the simulation from an

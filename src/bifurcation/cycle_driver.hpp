@@ -249,6 +249,60 @@ class CycleMarch {
   std::vector<std::array<double, 4>> point_tests_;
 };
 
+// x (an orbit at its own parameter x(imu), or near it) solved at the parameter `param`: directly
+// when Newton converges from x, else by natural continuation in the parameter from x's own value
+// (each step from the secant through the last two orbits, its crossings anchored again (align);
+// a failed step halved, a good one doubled, down to 1e-6 of the distance). A guess from a branch
+// point can lie far from `param` where the orbit changes fast (the stick phase grows): a jump of
+// 1.7 in sigma2 near 60 on the S2 branch, from which Newton does not converge at once. Returns
+// whether x converged at `param`; a failure leaves x at the last parameter reached. `its`
+// accumulates every Newton iteration spent.
+template <int N>
+bool walk_to(CollocationProblem<N>& prob, Eigen::VectorXd& x, double param, int& its) {
+  auto solve = [&](Eigen::VectorXd& y, double mu) {
+    int n = 0;  // (newton counts from 0 each call)
+    const bool ok = prob.resolve_at(y, mu, n);
+    its += n;
+    return ok;
+  };
+  const Eigen::VectorXd x0 = x;
+  if (solve(x, param)) return true;
+  x = x0;
+  double at = x(prob.imu());
+  if (!solve(x, at)) {
+    x = x0;
+    return false;
+  }
+  const double span = param - at;
+  double step = 0.5 * span;
+  Eigen::VectorXd prev;  // the orbit before x on the walk, on x's segments (secant predictor)
+  double at_prev = at;
+  while (at != param) {
+    int crossings = 0;
+    double offset = 0;
+    std::vector<int> which;
+    const std::vector<double> k = prob.crossings(x, &which);
+    const std::vector<int> anchors = prob.anchors();
+    its += prob.align(x, k, which, {}, {}, crossings, offset);
+    if (prob.anchors() != anchors) prev.resize(0);
+    const double to = std::abs(param - at) <= std::abs(step) ? param : at + step;
+    Eigen::VectorXd xt = x;
+    if (prev.size() == x.size()) xt += (to - at) / (at - at_prev) * (x - prev);
+    if (solve(xt, to)) {
+      prev = std::move(x);
+      at_prev = at;
+      x = std::move(xt);
+      at = to;
+      step *= 2;
+    } else {
+      prob.sync(x);
+      step *= 0.5;
+      if (std::abs(step) < 1e-6 * std::abs(span)) return false;
+    }
+  }
+  return true;
+}
+
 template <int N>
 CycleBranch run_continuation(CollocationProblem<N>& prob, Eigen::VectorXd x,
                              Eigen::VectorXd tangent, Eigen::VectorXd phase_ref,
@@ -354,17 +408,15 @@ CycleSolve solve_cycle_at_kernel(const CollocationKernel<N>& field, const Period
     x = prob.remesh(x, nm);
     prob.set_mesh(nm);
   }
-  Eigen::VectorXd a = Eigen::VectorXd::Zero(prob.nv());
-  a(prob.imu()) = 1;
   CycleSolve out;
   int its = 0;
-  for (int pass = 0; pass < 3; ++pass) {
-    const Eigen::VectorXd ref = x;
-    out.converged = prob.newton(x, prob.phase_row(ref), a, param, its, nullptr);
-    if (!out.converged) break;
-    if (pass == 2 || opt.adapt_every == 0) break;
+  out.converged = detail::walk_to(prob, x, param, its);
+  for (int pass = 1; out.converged && pass < 3 && opt.adapt_every != 0; ++pass) {
     // Re-adapt the mesh to the converged orbit and solve again.
     prob.adapt(x, {});
+    int n = 0;
+    out.converged = prob.resolve_at(x, param, n);
+    its += n;
   }
   int crossings = 0;
   double offset = 0;

@@ -395,6 +395,9 @@ CycleBranch continue_cycles(const F& field, const PeriodicOrbit& orbit, double d
 
 /// Solve for the cycle at a fixed parameter value from a guess (e.g. a branch orbit), on the
 /// guess's mesh or, if ntst differs from the guess's, on an adapted mesh of ntst intervals.
+/// When Newton does not converge from the guess directly (a guess far from `param` where the
+/// orbit changes fast), the guess is solved at its own parameter and walked to `param` by
+/// natural continuation (secant predictor, steps halved on failure).
 template <int N, class F>
 CycleSolve solve_cycle_at(const F& field, const PeriodicOrbit& guess, double param,
                           const CycleOptions& opt) {
