@@ -218,5 +218,34 @@ TEST(SegmentedCycle, CircleWithAJumpInTheSpeedHasTheExactPeriodAndMultipliers) {
               s.point.trivial_error);
 }
 
+// A field that jumps on y = 0 with a speed that varies along the lower half: angular speed 1
+// above, 2 + c x below (c = 0.5), radial rate 1 - r^2 on both sides. The orbit is the unit circle,
+// T = pi + pi / sqrt(4 - c^2). Its nontrivial multiplier is exp(-2 T): the radial variation
+// decays like exp(-2 t) on both sides, and a speed change does not change the return map. The
+// two saltation matrices matter here, unlike in the tests above: in the plane the nontrivial
+// multiplier is det M = exp(int div f dt) det S_A det S_B, where int div f dt = -2 T +
+// ln((2 + c) / (2 - c)) (div f = -2 - y w'(x) on the orbit) and det S_A det S_B = (n.f+ / n.f-)
+// at (1, 0) times that at (-1, 0) = (1 / (2 + c)) (2 - c): they cancel only together. Without
+// the saltation matrices the multiplier would be exp(-2 T) (2 + c) / (2 - c), 1.67 times too large.
+TEST(SegmentedCycle, SaltationMatricesGiveTheMultiplierOfAFieldWhoseSpeedVariesAcrossTheJump) {
+  static constexpr double c = 0.5;  // (static: the field lambda reads it without a capture)
+  const auto field = [](const auto& u, const auto& mu) {
+    using T = std::decay_t<decltype(mu)>;
+    const T w = value_of(u[1]) > 0 ? mu : 2.0 + c * u[0];
+    const T q = 1.0 - u[0] * u[0] - u[1] * u[1];
+    return std::array<T, 2>{-w * u[1] + q * u[0], w * u[0] + q * u[1]};
+  };
+  const double period = pi + pi / std::sqrt(4 - c * c);
+  const CycleSolve s = circle_cycle(field, period, 1.0, 40, true);
+  ASSERT_TRUE(s.converged);
+  EXPECT_EQ(s.point.crossings, 2);
+  EXPECT_NEAR(s.point.period, period, 1e-11);
+  EXPECT_NEAR(nontrivial_multiplier(s.point), std::exp(-2 * period), 1e-10);
+  EXPECT_LT(s.point.trivial_error, 1e-8);
+  std::printf("varying speed: T error %.3e, multiplier %.15g (exact %.15g), trivial error %.3e\n",
+              s.point.period - period, nontrivial_multiplier(s.point), std::exp(-2 * period),
+              s.point.trivial_error);
+}
+
 }  // namespace
 }  // namespace stickslip
