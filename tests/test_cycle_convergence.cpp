@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/integrate/attractor.hpp"
@@ -32,10 +33,11 @@ Reference simulated_s3() {
   return {r.cycle.period, r.cycle.amplitude, r.cycle.min_vr};
 }
 
-CyclePoint branch_end(int ntst) {
+CyclePoint branch_end(int ntst, double newton_tol = CycleOptions{}.newton_tol) {
   CycleOptions opt;
   opt.ntst = ntst;
   opt.param_end = 50;
+  opt.newton_tol = newton_tol;
   const CycleRun r = cycles(Parameters(), "sigma2", 86.76, opt);
   EXPECT_EQ(r.branch.status, CycleStatus::reached_end) << r.branch.message;
   return r.branch.points.back();
@@ -62,11 +64,16 @@ TEST(CycleAccuracy, ErrorEstimatesBoundTheErrorAndShrinkWithTheMesh) {
   const Reference sim = simulated_s3();
   double previous = INFINITY;
   for (int ntst : {100, 200, 400}) {
-    const CyclePoint p = branch_end(ntst);
+    const CyclePoint p = branch_end(ntst, 1e-12);
     ASSERT_TRUE(std::isfinite(p.period_error)) << ntst;
     // The simulation's own errors (~1e-14 in T, ~1e-16 m in amplitude and min v_r at rtol 1e-12)
-    // are below every estimate here.
+    // are below every estimate here. Newton to 1e-12: at the default 1e-10 (scaled; the last
+    // iterations are chord steps, linear) the period at N = 400 is converged to only ~1e-11 s,
+    // more than its discretisation error (measured with segments: error 1.6e-11 s, estimate
+    // 1.5e-11 s; with 1e-12: 1.1e-13 s and 7.1e-13 s).
     EXPECT_GE(p.period_error, std::abs(p.period - sim.period)) << ntst;
+    std::printf("N = %d: period error %.3e, estimate %.3e\n", ntst, std::abs(p.period - sim.period),
+                p.period_error);
     EXPECT_GE(cycle_amplitude_error(p), std::abs(cycle_amplitude(p) - sim.amplitude)) << ntst;
     EXPECT_GE(p.grazing_error, std::abs(p.grazing_value - sim.min_vr)) << ntst;
     EXPECT_LT(p.period_error, previous) << ntst;

@@ -523,7 +523,9 @@ TEST(SegmentedCycle, TwoContactChainConvergesAtOrderTwoM) {
   EXPECT_EQ(sim.cycle.switchings, 8);
   const PeriodicOrbit guess =
       orbit_from_simulation(p, sim.cycle.section_state, sim.cycle.period, 200, 4);
-  const FieldOf<ChainLuGre> f(ChainLuGre(2), p, "sigma2");
+  // First the mesh points moved onto the crossings by re-solving (segments off), then segments.
+  FieldOf<ChainLuGre> f(ChainLuGre(2), p, "sigma2");
+  f.segments = false;
   CycleOptions o = f.options(200);
   o.adapt_every = 3;  // the reference orbit on an adapted mesh
   const CycleSolve ref = solve_cycle_at<Eigen::Dynamic>(f.field, guess, 20.0, o);

@@ -42,11 +42,11 @@ void setup(CLI::App& app) {
                 "Skip the per-point error estimates (each point re-solved on the halved mesh: "
                 "period_error, amplitude_error, min_vr_error; about a quarter of the run time)");
   add_number_option(*sub, "--min-cos", a->cyc.min_cos, "Smallest cosine between successive tangents");
-  sub->add_flag("--segments", a->cyc.segments,
-                "Past grazing, collocate the orbit as segments between its crossings of v_r = 0 "
-                "(their times are Newton unknowns with event conditions, saltation matrices in "
-                "the multipliers; docs/periodic.md) instead of moving mesh points onto the "
-                "crossings by re-solving (the default)");
+  sub->add_flag("--segments,!--no-segments", a->cyc.segments,
+                "Past grazing, collocate the orbit as segments between its crossings of v_r = 0: "
+                "their times are Newton unknowns with event conditions, saltation matrices in "
+                "the multipliers (the default; docs/periodic.md). --no-segments: move mesh points "
+                "onto the crossings by re-solving instead");
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
     const Parameters p = resolve(*opt);

@@ -163,7 +163,8 @@ void setup(py::module_& m) {
         "Model or name to re-bind params to. Raises InputError (ValueError) if no Hopf point is "
         "found or for bad options. error_estimate: each point re-solved on the halved mesh for "
         "period_error, amplitude_error, min_vr_error (about a quarter of the cost). segments: the "
-        "crossings of v_r = 0 as segment ends with event conditions (the CLI's --segments).");
+        "crossings of v_r = 0 as segment ends with event conditions (the default; False: mesh "
+        "points moved onto them by re-solving, the CLI's --no-segments).");
 }
 
 STICKSLIP_PY_BINDING(70, setup);

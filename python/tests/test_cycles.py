@@ -89,11 +89,11 @@ def test_error_estimates_per_point():
 
 
 def test_segments_and_the_aligned_mesh_agree_past_grazing():
-    # The crossings of v_r = 0 as segment ends (segments=True) or mesh points moved onto them by
-    # re-solving (the default): both give the event-located simulation's period at sigma2 = 50,
+    # The crossings of v_r = 0 as segment ends (the default) or mesh points moved onto them by
+    # re-solving (segments=False): both give the event-located simulation's period at sigma2 = 50,
     # 2.754838088669713 s (tests/test_cycle_convergence.cpp), to 1e-10.
-    seg = ss.cycles(ss.Parameters(), "sigma2", from_hopf=86.76, to=50, segments=True)
-    old = ss.cycles(ss.Parameters(), "sigma2", from_hopf=86.76, to=50)
+    seg = ss.cycles(ss.Parameters(), "sigma2", from_hopf=86.76, to=50)
+    old = ss.cycles(ss.Parameters(), "sigma2", from_hopf=86.76, to=50, segments=False)
     for b in (seg, old):
         assert b.param[-1] == 50.0
         assert abs(b.period[-1] / 2.754838088669713 - 1) < 1e-10

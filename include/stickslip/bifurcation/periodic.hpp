@@ -139,17 +139,18 @@ struct CycleOptions {
   double trivial_tol = 1e-2;
   /// The field's switching functions g(w, mu, out) (its kinks, e.g. v_r = 0 of each contact);
   /// empty: a smooth field. With them each point's mesh has a point on every crossing of the orbit
-  /// with a switching surface, and the point is re-solved at its parameter until the crossings
-  /// move less than kink_tol (collocation.hpp: the order 2m comes back).
+  /// with a switching surface (collocation.hpp: the order 2m comes back): a segment end (segments)
+  /// or, without segments, a mesh point moved there by re-solving until the crossings move less
+  /// than kink_tol.
   std::function<void(const Eigen::VectorXd& w, double mu, Eigen::VectorXd& out)> switching;
   bool follow_kinks = true;  ///< false: switching ignored (the mesh of AUTO's adaptation only)
   double kink_tol = 1e-9;   ///< alignment of the crossings with their mesh points (t in [0, 1])
   int kink_passes = 6;      ///< at most this many re-solves per point for the alignment
-  /// The crossings as segment ends (collocation_problem.hpp, docs/periodic.md "Segments"): their
-  /// times are unknowns of Newton's method with one event condition g_c(u(t_k), mu) = 0 each, and
-  /// the monodromy matrix has a saltation matrix at each. Off: the mesh points are moved onto
-  /// the crossings by re-solving (kink_tol, kink_passes).
-  bool segments = false;
+  /// The crossings as segment ends (the default; collocation_problem.hpp, docs/periodic.md
+  /// "Segments"): their times are unknowns of Newton's method with one event condition
+  /// g_c(u(t_k), mu) = 0 each, and the monodromy matrix has a saltation matrix at each. Off: the
+  /// mesh points are moved onto the crossings by re-solving (kink_tol, kink_passes).
+  bool segments = true;
   /// Per point, the orbit re-solved on the halved mesh (every other point, the crossings kept):
   /// the differences are the point's error estimates (CyclePoint::period_error, ...).
   bool error_estimate = true;
@@ -170,7 +171,8 @@ struct CyclePoint {
   int newton_iterations = 0;
   int ntst = 0;
   /// Error estimates (CycleOptions::error_estimate): |value - the value on the halved mesh|. When
-  /// the error behaves like C h^p with p >= 1 this bounds it (it is (2^p - 1) times the error);
+  /// the error behaves like C h^p with p >= 1 this bounds it (it is (2^p - 1) times the error),
+  /// down to what newton_tol leaves (about 1e-11 s in the period of S3 at the default 1e-10);
   /// NaN when not estimated (ntst < 4, or the coarse solve failed).
   double period_error = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd max_error, min_error;  ///< of max and min, per component (empty: none)
