@@ -73,6 +73,31 @@ TEST(ConfigTables, SweepAndCyclesTables) {
   EXPECT_EQ(j["status"], "reached_end");
 }
 
+// Flags in a table mean what they mean on the command line: `no_error_estimate = true` acts as
+// --no-error-estimate, `no_segments = true` as --no-segments (both used to store true, the
+// opposite), and the positive spelling takes its value as it is.
+TEST(ConfigTables, NegatingFlagsKeepTheirMeaning) {
+  struct Case {
+    const char* line;
+    bool error_estimate, segments;
+  };
+  for (const Case& c : {Case{"no_error_estimate = true", false, true},
+                        Case{"no_error_estimate = false", true, true},
+                        Case{"no_segments = true", true, false},
+                        Case{"no_segments = false", true, true},
+                        Case{"segments = false", true, false},
+                        Case{"segments = true", true, true}}) {
+    const fs::path cfg = write_config(
+        "flags", std::string("[cycles]\nfrom_hopf = 86.76\nto = 86.8\nntst = 20\n") + c.line + "\n");
+    const auto r = run("cycles --config '" + cfg.string() + "' --json --quiet");
+    ASSERT_EQ(r.status, 0) << c.line << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["options"]["error_estimate"], c.error_estimate) << c.line;
+    EXPECT_EQ(j["options"]["segments"], c.segments) << c.line;
+    fs::remove(cfg);
+  }
+}
+
 TEST(ConfigTables, BadKeysAndValuesNameFileLineAndKey) {
   struct Case {
     std::string text, command, needle;

@@ -166,7 +166,10 @@ void apply_command_table(const CommonOptions& o, const ConfigValues& cfg) {
     if (opt->count() > 0) continue;  // given on the command line
     config_origins().emplace_back("--" + name, fmt::format("{}, [{}] {}", at, table, s.key));
     try {
-      opt->add_result(s.text);
+      // A flag's value goes through the flag's own meaning, as on the command line: for a
+      // negating name (--no-error-estimate, --no-segments) `true` stores false. (add_result of
+      // the raw text stored `true` for `no_segments = true`.)
+      opt->add_result(opt->get_expected_min() == 0 ? opt->get_flag_value(name, s.text) : s.text);
       opt->run_callback();
     } catch (const CLI::Error& e) {
       throw InputError(fmt::format("{}: [{}] {} = {}: {}", at, table, s.key, s.text, e.what()));
