@@ -88,7 +88,8 @@ TEST(ConfigTables, NegatingFlagsKeepTheirMeaning) {
                         Case{"segments = false", true, false},
                         Case{"segments = true", true, true}}) {
     const fs::path cfg = write_config(
-        "flags", std::string("[cycles]\nfrom_hopf = 86.76\nto = 86.8\nntst = 20\n") + c.line + "\n");
+        "flags", std::string("[cycles]\nfrom_hopf = 86.76\nto = 86.8\nntst = 20\n") + c.line +
+                     "\n");
     const auto r = run("cycles --config '" + cfg.string() + "' --json --quiet");
     ASSERT_EQ(r.status, 0) << c.line << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);
