@@ -54,10 +54,11 @@ TEST(CycleAccuracy, PeriodAtS3AgreesWithTheEventLocatedSimulation) {
   // Was 1.3e-7 relative before the mesh followed the crossings (issue 16, item 12).
   EXPECT_NEAR(p.period / sim.period, 1.0, 1e-10);
   EXPECT_NEAR(cycle_amplitude(p) / sim.amplitude, 1.0, 1e-10);
-  // min v_r is an extremum inside the short stretch with v_r < 0 (8 intervals at N = 200): away
-  // from the mesh points the collocation converges like h^(m+1) only, not h^(2m). Its estimate
-  // says so (next test).
-  EXPECT_NEAR(p.grazing_value / sim.min_vr, 1.0, 1e-5);
+  // min v_r is an extremum inside the short stretch with v_r < 0 (8 intervals at N = 200), between
+  // mesh points, where the polynomial converges like h^(m+1) only; its value comes from a Gauss
+  // step from the mesh point before it (order 2m). Measured 2e-12 relative (1e-6 when it was
+  // read from the polynomial).
+  EXPECT_NEAR(p.grazing_value / sim.min_vr, 1.0, 1e-10);
 }
 
 TEST(CycleAccuracy, ErrorEstimatesBoundTheErrorAndShrinkWithTheMesh) {

@@ -408,9 +408,11 @@ TEST(SegmentedCycle, PeriodAndAmplitudeConvergeAtOrderTwoMOnTheS3Cycle) {
                   st.ntst[i + 1], observed_order(et[i], et[i + 1]),
                   observed_order(ea[i], ea[i + 1]));
       EXPECT_NEAR(observed_order(et[i], et[i + 1]), 2 * m, 0.5) << "period, m = " << m;
-      // The amplitude is read from extrema between mesh points: order m + 1 at least (measured
-      // 5.6, 5.6 for m = 2 and 5.3, 6.9 for m = 3, not the mesh points' 2m).
-      EXPECT_GT(observed_order(ea[i], ea[i + 1]), m + 1 - 0.2) << "amplitude, m = " << m;
+      // The amplitude's extrema lie between mesh points, where the polynomial has order m + 1
+      // only; their values come from a Gauss step from the mesh point before each (measure,
+      // collocation_problem.hpp), which keeps 2m (measured 3.95, 3.97 for m = 2 and 6.02, 5.84
+      // for m = 3; the polynomial's own values gave 5.6, 5.6 and 5.3, 6.9).
+      EXPECT_NEAR(observed_order(ea[i], ea[i + 1]), 2 * m, 0.5) << "amplitude, m = " << m;
     }
   }
 }
@@ -545,17 +547,22 @@ TEST(SegmentedCycle, TwoContactChainConvergesAtOrderTwoM) {
   for (const auto& [m, n0, levels] : {std::array{2, 200, 4}, std::array{3, 400, 3}}) {
     const OrderStudy st = mesh_doubling(f, ref.orbit, n0, m, levels);
     ASSERT_EQ(int(st.period.size()), levels);
-    std::vector<double> d;
+    std::vector<double> d, da;
     for (int i = 0; i < levels; ++i) {
       EXPECT_EQ(st.crossings[i], 8) << "N = " << st.ntst[i];
-      std::printf("chain m = %d, N = %d: T = %.16g\n", m, st.ntst[i], st.period[i]);
+      std::printf("chain m = %d, N = %d: T = %.16g, A = %.16g\n", m, st.ntst[i], st.period[i],
+                  st.amplitude[i]);
       if (i > 0) d.push_back(std::abs(st.period[i - 1] - st.period[i]));
+      if (i > 0) da.push_back(std::abs(st.amplitude[i - 1] - st.amplitude[i]));
     }
     for (std::size_t i = 0; i + 1 < d.size(); ++i) {
-      std::printf("chain m = %d: |T_N - T_2N| %.3e, %.3e: order %.2f\n", m, d[i], d[i + 1],
-                  observed_order(d[i], d[i + 1]));
+      std::printf("chain m = %d: |T_N - T_2N| %.3e, %.3e: order %.2f; |A_N - A_2N| %.3e, %.3e: "
+                  "order %.2f\n", m, d[i], d[i + 1], observed_order(d[i], d[i + 1]), da[i],
+                  da[i + 1], observed_order(da[i], da[i + 1]));
       EXPECT_GT(d[i + 1], 1e-13);  // above rounding (T to ~1e-15; measured >= 1.5e-12)
       EXPECT_NEAR(observed_order(d[i], d[i + 1]), 2 * m, 0.5) << "m = " << m << ", i = " << i;
+      EXPECT_GT(da[i + 1], 1e-17);  // above rounding (the amplitude is ~1e-3 m)
+      EXPECT_NEAR(observed_order(da[i], da[i + 1]), 2 * m, 0.5) << "amplitude, m = " << m;
     }
   }
   // With segments: all 8 crossings are segment ends, and the period converges at order 4 for

@@ -90,7 +90,10 @@ TEST(Golden, FoldOfCyclesAndGrazing) {
     if (sp.type == CycleEvent::grazing) {
       grazing = true;
       expect_golden(sp.point.param, 86.90503782068002);
-      expect_golden(sp.point.period, 3.862452317891699, 1e-12);
+      // 3.862452317891699 while max y (the grazing test reads min v_r = v_b - max y) came from
+      // the polynomial between mesh points; from the Gauss step that keeps order 2m the test's
+      // zero moved by ~1e-14 in sigma2, where dT / dsigma2 ~ 1e5 (the canard's top).
+      expect_golden(sp.point.period, 3.8624523165815132, 1e-12);
     }
   }
   EXPECT_TRUE(fold);

@@ -249,7 +249,9 @@ TEST(Periodic, BeltSmallCyclesNearS2) {
   const CycleSolve s = solve_cycle_at<3>(field, r.branch.last, r.branch.last.param, fine);
   ASSERT_TRUE(s.converged);
   EXPECT_NEAR(s.point.period / r.branch.points.back().period, 1.0, 1e-10);
-  // The extrema are read between mesh points, where the error is O(h^(m+1)), not O(h^(2m)).
+  // The extrema lie between mesh points; their values come from a Gauss step from a mesh point
+  // (order 2m, like the period). Measured 8.3e-8 apart: the coarse branch (N = 20) near the Hopf
+  // point, where the cycle is small and the problem ill-conditioned (above).
   EXPECT_NEAR(cycle_amplitude(s.point) / cycle_amplitude(r.branch.points.back()), 1.0, 1e-6);
 }
 

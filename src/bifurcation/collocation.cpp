@@ -393,7 +393,7 @@ Eigen::VectorXd node_integration_weights(const std::vector<double>& mesh,
 }
 
 Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::MatrixXd& nodes,
-                                  int m) {
+                                  int m, Eigen::MatrixXd* where) {
   const int ntst = int(mesh.size()) - 1;
   const int per = 4 * m;
   const int samples = ntst * per;
@@ -409,6 +409,7 @@ Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::
       times[j * per + s] = mesh[j] + (mesh[j + 1] - mesh[j]) * double(s) / per;
     }
   Eigen::MatrixXd out(dim, 2);
+  if (where) where->resize(dim, 2);
   for (Eigen::Index c = 0; c < dim; ++c)
     for (int which = 0; which < 2; ++which) {
       const double sign = which == 0 ? 1.0 : -1.0;
@@ -435,6 +436,10 @@ Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::
       }
       const double best_value = std::max({sign * vals(c, b), f1, f2});
       out(c, which) = sign * best_value;
+      if (where) {
+        const double t = best_value == f1 ? t1 : best_value == f2 ? t2 : times[std::size_t(b)];
+        (*where)(c, which) = t - std::floor(t);
+      }
     }
   return out;
 }

@@ -27,6 +27,7 @@
 // orbit's tangency with the surface).
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <initializer_list>
 
@@ -794,7 +795,14 @@ class CollocationProblem {
     const PeriodicOrbit o = orbit(x);
     p.param = o.param;
     p.period = o.period;
-    const Eigen::MatrixXd ext = piecewise_extrema(o.mesh, o.nodes, o.ncol);
+    // The extrema's times from the polynomials, their values by a Gauss step from the mesh point
+    // before each (gauss_step_to): order 2m, not the polynomials' m + 1 between mesh points.
+    Eigen::MatrixXd where;
+    Eigen::MatrixXd ext = piecewise_extrema(o.mesh, o.nodes, o.ncol, &where);
+    VecN u(nn());
+    for (int c = 0; c < nn(); ++c)
+      for (int e = 0; e < 2; ++e)
+        if (gauss_step_to(x, where(c, e), u)) ext(c, e) = scale_[c] * u[c];
     p.max = ext.col(0);
     p.min = ext.col(1);
     p.ntst = ntst();
@@ -805,6 +813,79 @@ class CollocationProblem {
     }
     if (opt_.grazing) p.grazing_value = opt_.grazing(o, p);
     return p;
+  }
+
+  /// The scaled state at time t in [0, 1] by one Gauss-Legendre step of m stages (order 2m, the
+  /// collocation's own scheme; Hairer, Norsett & Wanner, Solving ODEs I, II.7) from the mesh point
+  /// t_j before t to t, started from the node value there. At the mesh points the collocation is
+  /// superconvergent (error O(h^2m)), between them its polynomial has O(h^(m+1)) only (de Boor &
+  /// Swartz, SIAM J. Numer. Anal. 10 (1973) 582-606); a step from t_j of length at most h keeps
+  /// the mesh points' order. The interval [t_j, t] is inside one smooth piece when the crossings
+  /// are mesh points. Stages by chord iterations on the m n stage equations (the field's Jacobian
+  /// from its automatic differentiation, once); false if they do not converge (`out` unchanged).
+  bool gauss_step_to(const Vec& x, double t, VecN& out) const {
+    const auto v = nodes_of(x);
+    const double period = x(it()), mu = x(imu());
+    const int n = nn();
+    int j = int(std::upper_bound(mesh_.begin(), mesh_.end(), t) - mesh_.begin()) - 1;
+    j = std::clamp(j, 0, ntst() - 1);
+    const double tau = t - mesh_[j], hj = mesh_[j + 1] - mesh_[j];
+    const VecN u0 = v.col(j * m_);
+    if (!(tau > 0)) {
+      out = u0;
+      return true;
+    }
+    const Eigen::VectorXd& c = tab_.gauss;
+    const Eigen::VectorXd& w = tab_.gauss_weights;
+    // Butcher matrix A_ik = integral over [0, c_i] of the Lagrange basis L_k on the Gauss points
+    // (m-point Gauss quadrature on [0, c_i]: exact for L_k's degree m - 1); b = the weights.
+    auto basis = [&](int k, double s) {
+      double r = 1;
+      for (int l = 0; l < m_; ++l)
+        if (l != k) r *= (s - c[l]) / (c[k] - c[l]);
+      return r;
+    };
+    Eigen::MatrixXd A(m_, m_);
+    for (int i = 0; i < m_; ++i)
+      for (int k = 0; k < m_; ++k) {
+        double sum = 0;
+        for (int q = 0; q < m_; ++q) sum += w[q] * basis(k, c[i] * c[q]);
+        A(i, k) = c[i] * sum;
+      }
+    const double step = tau * period;  // dv/dt = T f in the mesh's time (residual: dk - h T f)
+    Eigen::MatrixXd Y(n, m_), F(n, m_);
+    for (int i = 0; i < m_; ++i)  // the start: the collocation polynomial at the stages
+      Y.col(i) = v.middleCols(j * m_, m_ + 1) * lagrange_values(m_, tau * c[i] / hj);
+    VecN f(n), jmu(n), u(n);
+    MatN jv(n, n);
+    // Chord iterations: the stage Jacobian I - step (A kron J) once, at the start (within
+    // O(h^(m+1)) of the stages, so the iterations contract fast); then values only.
+    Eigen::MatrixXd G = Eigen::MatrixXd::Identity(n * m_, n * m_);
+    for (int k = 0; k < m_; ++k) {
+      const VecN yk = Y.col(k);
+      eval(yk, mu, f, jv, jmu);
+      F.col(k) = f;
+      for (int i = 0; i < m_; ++i) G.block(i * n, k * n, n, n) -= step * A(i, k) * jv;
+    }
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(G);
+    Eigen::VectorXd R(n * m_);
+    for (int iter = 0; iter < 20; ++iter) {
+      for (int i = 0; i < m_; ++i)
+        R.segment(i * n, n) = Y.col(i) - u0 - step * F * A.row(i).transpose();
+      const Eigen::VectorXd d = lu.solve(R);
+      if (!d.allFinite()) return false;
+      for (int i = 0; i < m_; ++i) Y.col(i) -= d.segment(i * n, n);
+      for (int k = 0; k < m_; ++k) {  // f(s y) / s: the scaled field (eval's, without AD)
+        u = scale_.cwiseProduct(VecN(Y.col(k)));
+        field_.value(u, mu, f);
+        F.col(k) = f.cwiseQuotient(scale_);
+      }
+      if (d.lpNorm<Eigen::Infinity>() <= 1e-13 * (1 + Y.lpNorm<Eigen::Infinity>())) {
+        out = u0 + step * F * w;
+        return out.allFinite();
+      }
+    }
+    return false;
   }
 
   double period_scale() const { return ts_; }

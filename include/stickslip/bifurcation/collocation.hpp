@@ -106,9 +106,11 @@ Eigen::VectorXd node_integration_weights(const std::vector<double>& mesh,
                                          const CollocationTables& tab);
 
 /// Maximum and minimum of each component of the piecewise polynomial over [0, 1], from a dense
-/// sampling (4m points per interval) refined by a golden-section search around the best sample. Returns a dim x 2 matrix (column 0: max, column 1: min).
+/// sampling (4m points per interval) refined by a golden-section search around the best sample.
+/// Returns a dim x 2 matrix (column 0: max, column 1: min); `where`, if given, gets their times
+/// in [0, 1) (same layout).
 Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::MatrixXd& nodes,
-                                  int m);
+                                  int m, Eigen::MatrixXd* where = nullptr);
 
 /// Condensation of one interval (AUTO's condensation of parameters): the interior columns `ci`
 /// (rows x ni) are factorised by a Householder QR (into `qr`); with Q^T co = [T; B],
