@@ -440,13 +440,6 @@ TEST(SegmentedCycle, SolveAtAFarParameterWalksThere) {
   EXPECT_NEAR(s.point.period / sim.cycle.period, 1.0, 1e-10);
 }
 
-// belt_chain of two LuGre blocks. At the default coupling (kc = 20) the stable stick-slip cycle at
-// sigma2 = 50 is the synchronous one (both blocks move as the single belt: their crossings of
-// v_r = 0 coincide, a degenerate case); with kc = 5 at sigma2 = 20 the simulation from an
-// anti-phase start settles on an asymmetric stable cycle on which each contact crosses v_r = 0
-// at its own times (8 crossings). Oracle: Richardson-style differences |T_N - T_2N| on N, 2N,
-// 4N, 8N (the event-located simulation's period drifts by 3e-7 between 300 s runs there: its
-// section returns do not settle to the accuracy needed).
 // The segmented solution (the crossings' times as Newton unknowns with event conditions) against
 // the aligned one (mesh points moved onto the crossings by re-solving): at a fixed parameter both
 // are the discrete solution with the crossings on mesh points, so on the same meshes their periods
@@ -480,7 +473,7 @@ TEST(SegmentedCycle, SegmentsAndTheAlignedMeshGiveTheSameDiscreteSolution) {
   }
 }
 
-// The branch with segments (CycleOptions::segments, the CLI's --segments) from S2's Hopf point to
+// The branch with segments (CycleOptions::segments, the default) from S2's Hopf point to
 // sigma2 = 50: past the top of the canard explosion every point has its crossings as segment ends
 // to rounding, Newton takes at most 5 iterations there, and the period at 50 is the simulation's
 // to 1e-10; the fold and the grazing point are those of the aligned branch to 1e-11.
@@ -510,6 +503,59 @@ TEST(SegmentedCycle, TheBranchPastGrazingIsSegmented) {
   }
 }
 
+// The S2 branch the other way round: from the stable stick-slip cycle at sigma2 = 50 up towards
+// the canard explosion, where the stretch with v_r < 0 shrinks to a tangency (grazing) and the two
+// crossings merge and vanish: the segmented steps fail there and are retried without anchors
+// (cycle_driver.hpp, trial). The grazing point is that of the branch from the Hopf point
+// (s2_branch(200, true)) to 1e-10 in sigma2.
+TEST(SegmentedCycle, TheBranchFromStickSlipUpToGrazingFindsIt) {
+  const CycleRun& fwd = s2_branch(200, true);
+  ASSERT_EQ(fwd.branch.status, CycleStatus::reached_end) << fwd.branch.message;
+  const Parameters p;
+  FieldOf<BeltLuGre> f(BeltLuGre(), p, "sigma2");
+  f.segments = true;
+  CycleOptions o = f.options(200);
+  o.adapt_every = CycleOptions{}.adapt_every;
+  o.newton_tol = CycleOptions{}.newton_tol;
+  o.param_scale = 0.1 * fwd.hopf.value;  // as cycles() sets it
+  o.max_steps = 80;  // past the grazing (measured: after point 50 or so)
+  const BeltLuGre* mp = &f.model;
+  const auto pb = promote<double>(f.model, p.data());
+  const std::size_t w = f.which;
+  o.grazing = [mp, pb, w](const PeriodicOrbit& orb, const CyclePoint& pt) {
+    return generic::min_relative_velocity(*mp, pb.data(), w, orb, pt);
+  };
+  const CycleBranch up = continue_cycles<3>(f.field, fwd.branch.last, +1.0, o);
+  ASSERT_EQ(up.status, CycleStatus::max_steps) << up.message;
+  double fwd_grazing = NAN;
+  for (const auto& sp : fwd.branch.special)
+    if (sp.type == CycleEvent::grazing) fwd_grazing = sp.point.param;
+  const CycleSpecialPoint* grazing = nullptr;
+  for (const auto& sp : up.special)
+    if (sp.type == CycleEvent::grazing && grazing == nullptr) grazing = &sp;
+  ASSERT_NE(grazing, nullptr);
+  std::printf("up: grazing at %.12f (from the Hopf point: %.12f), after point %zu of %zu\n",
+              grazing->point.param, fwd_grazing, grazing->after, up.points.size());
+  EXPECT_TRUE(grazing->refined);
+  EXPECT_NEAR(grazing->point.param, fwd_grazing, 1e-10);  // measured 7.7e-11
+  // Stick-slip (two crossings, as segment ends) up to the grazing, smooth (none) after it.
+  for (std::size_t i = 0; i <= grazing->after; ++i) {
+    EXPECT_EQ(up.points[i].crossings, 2) << i;
+    // Segment ends to rounding, except on the top of the canard explosion (T from 3.49 to 3.86 s,
+    // docs/periodic.md: J0 is singular to rounding there; measured: 4 points, offsets 1e-4).
+    if (up.points[i].period < 3.45) EXPECT_LT(up.points[i].kink_offset, 1e-12) << i;
+  }
+  ASSERT_LT(grazing->after + 1, up.points.size());
+  EXPECT_EQ(up.points[grazing->after + 1].crossings, 0);
+}
+
+// belt_chain of two LuGre blocks. At the default coupling (kc = 20) the stable stick-slip cycle at
+// sigma2 = 50 is the synchronous one (both blocks move as the single belt: their crossings of
+// v_r = 0 coincide, a degenerate case); with kc = 5 at sigma2 = 20 the simulation from an
+// anti-phase start settles on an asymmetric stable cycle on which each contact crosses v_r = 0
+// at its own times (8 crossings). Oracle: Richardson-style differences |T_N - T_2N| on N, 2N,
+// 4N, 8N (the event-located simulation's period drifts by 3e-7 between 300 s runs there: its
+// section returns do not settle to the accuracy needed).
 TEST(SegmentedCycle, TwoContactChainConvergesAtOrderTwoM) {
   const Model chain = make_model("belt_chain", {{"blocks", "2"}, {"friction", "lugre"}});
   std::vector<double> v = chain.parameter_set().defaults();
