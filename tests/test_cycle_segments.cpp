@@ -41,8 +41,9 @@ using ChainLuGre = models::BeltChain<models::LuGre>;  // belt_chain(friction=lug
 // (sigma2 = 50, Table 1 otherwise; also tests/test_cycle_convergence.cpp).
 constexpr double s3_period = 2.754838088669713;
 
-// The branch from the Hopf point at S2 (sigma2 = 86.7572) down to sigma2 = 50, per mesh size
-// (computed once per process: three tests use it).
+// The branch from the Hopf point at S2 (sigma2 = 86.7572) down to sigma2 = 50, per mesh size,
+// with segments (the default) or with the mesh points moved onto the crossings by re-solving
+// (computed once per process: several tests use it).
 const CycleRun& s2_branch(int ntst, bool segments = false) {
   static std::map<std::pair<int, bool>, CycleRun> cache;
   auto it = cache.find({ntst, segments});
@@ -350,7 +351,7 @@ TEST(SegmentedCycle, MultipliersMatchTheSimulationsMonodromy) {
 TEST(SegmentedCycle, FoldAndGrazingOfS2AgreeUnderMeshDoubling) {
   std::map<CycleEvent, std::vector<double>> at200, at400;
   for (int ntst : {200, 400}) {
-    const CycleRun& run = s2_branch(ntst);
+    const CycleRun& run = s2_branch(ntst, true);  // segments, the default
     EXPECT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
     auto& found = ntst == 200 ? at200 : at400;
     for (const auto& sp : run.branch.special) {
