@@ -160,7 +160,9 @@ struct CycleOptions {
 struct CyclePoint {
   double param = 0;
   double period = 0;
-  Eigen::VectorXd max, min;  ///< extrema of each component over the cycle
+  /// Extrema of each component over the cycle: times on the collocation polynomial, values by a
+  /// Gauss step from the mesh point before each (order 2m, like the period).
+  Eigen::VectorXd max, min;
   std::vector<std::complex<double>> multipliers;  ///< all dim multipliers, decreasing modulus
   int trivial = -1;            ///< index of the trivial multiplier (the one closest to 1)
   double trivial_error = 0;    ///< |trivial multiplier - 1| (accuracy indicator)
