@@ -67,6 +67,21 @@ CollocationTables collocation_tables(int m) {
   }
   // Integral of l_i: Gauss with m points is exact for degree 2m - 1 >= m.
   t.node_weights = t.lval.transpose() * t.gauss_weights;
+  // Butcher matrix A_ik = integral over [0, c_i] of the Lagrange basis L_k on the Gauss points
+  // (m-point Gauss quadrature on [0, c_i]: exact for L_k's degree m - 1).
+  auto basis = [&](int k, double s) {
+    double r = 1;
+    for (int l = 0; l < m; ++l)
+      if (l != k) r *= (s - t.gauss[l]) / (t.gauss[k] - t.gauss[l]);
+    return r;
+  };
+  t.gauss_butcher.resize(m, m);
+  for (int i = 0; i < m; ++i)
+    for (int k = 0; k < m; ++k) {
+      double sum = 0;
+      for (int q = 0; q < m; ++q) sum += t.gauss_weights[q] * basis(k, t.gauss[i] * t.gauss[q]);
+      t.gauss_butcher(i, k) = t.gauss[i] * sum;
+    }
   return t;
 }
 

@@ -309,6 +309,22 @@ class CollocationProblem {
     }
   }
 
+  /// align on the crossings of x's own orbit (crossings()), with no other vectors carried.
+  int align(Vec& x, int& crossings, double& offset) {
+    std::vector<int> which;
+    const std::vector<double> k = this->crossings(x, &which);
+    return align(x, k, which, {}, {}, crossings, offset);
+  }
+
+  /// The tangent t of the branch at x, oriented along `dir`: the bordered system with the
+  /// arclength row <y, dir>_w = <x, dir>_w, solved by Newton from a copy of x (which it leaves
+  /// alone). False if that Newton fails.
+  bool tangent_at(const Vec& x, const Vec& dir, Vec& t, int& its) {
+    const Vec a = weighted(dir);
+    Vec xx = x;
+    return newton(xx, phase_row(x), a, a.dot(x), its, &t);
+  }
+
   /// x re-solved at the parameter mu (mu fixed in place of the arclength row; x its own phase
   /// reference).
   bool resolve_at(Vec& x, double mu, int& its) {
@@ -682,6 +698,14 @@ class CollocationProblem {
     return mono;
   }
 
+  /// The scaled field f(s v, mu) / s at the scaled state v, without derivatives.
+  void value_scaled(const VecN& v, double mu, VecN& r) const {
+    VecN u(nn());
+    for (int c = 0; c < nn(); ++c) u[c] = scale_[c] * v(c);
+    field_.value(u, mu, r);
+    for (int c = 0; c < nn(); ++c) r[c] /= scale_[c];
+  }
+
   /// The saltation matrix (scaled variables) of anchor k's crossing: see monodromy().
   MatN saltation_at(const Vec& x, int k) const {
     const int q = anchors_[k];
@@ -690,10 +714,8 @@ class CollocationProblem {
     constexpr double eps = 1e-8;
     auto field_at = [&](int j, double tau) {
       const VecN vt = v.middleCols(j * m_, m_ + 1) * lagrange_values(m_, tau);
-      VecN u(nn()), r(nn());
-      for (int c = 0; c < nn(); ++c) u[c] = scale_[c] * vt(c);
-      field_.value(u, mu, r);
-      for (int c = 0; c < nn(); ++c) r[c] /= scale_[c];
+      VecN r(nn());
+      value_scaled(vt, mu, r);
       return r;
     };
     const VecN fm = field_at(q - 1, 1 - eps), fp = field_at(q, eps);
@@ -836,27 +858,13 @@ class CollocationProblem {
       return true;
     }
     const Eigen::VectorXd& c = tab_.gauss;
-    const Eigen::VectorXd& w = tab_.gauss_weights;
-    // Butcher matrix A_ik = integral over [0, c_i] of the Lagrange basis L_k on the Gauss points
-    // (m-point Gauss quadrature on [0, c_i]: exact for L_k's degree m - 1); b = the weights.
-    auto basis = [&](int k, double s) {
-      double r = 1;
-      for (int l = 0; l < m_; ++l)
-        if (l != k) r *= (s - c[l]) / (c[k] - c[l]);
-      return r;
-    };
-    Eigen::MatrixXd A(m_, m_);
-    for (int i = 0; i < m_; ++i)
-      for (int k = 0; k < m_; ++k) {
-        double sum = 0;
-        for (int q = 0; q < m_; ++q) sum += w[q] * basis(k, c[i] * c[q]);
-        A(i, k) = c[i] * sum;
-      }
+    const Eigen::VectorXd& w = tab_.gauss_weights;  // the Butcher weights b
+    const Eigen::MatrixXd& A = tab_.gauss_butcher;
     const double step = tau * period;  // dv/dt = T f in the mesh's time (residual: dk - h T f)
     Eigen::MatrixXd Y(n, m_), F(n, m_);
     for (int i = 0; i < m_; ++i)  // the start: the collocation polynomial at the stages
       Y.col(i) = v.middleCols(j * m_, m_ + 1) * lagrange_values(m_, tau * c[i] / hj);
-    VecN f(n), jmu(n), u(n);
+    VecN f(n), jmu(n);
     MatN jv(n, n);
     // Chord iterations: the stage Jacobian I - step (A kron J) once, at the start (within
     // O(h^(m+1)) of the stages, so the iterations contract fast); then values only.
@@ -875,10 +883,9 @@ class CollocationProblem {
       const Eigen::VectorXd d = lu.solve(R);
       if (!d.allFinite()) return false;
       for (int i = 0; i < m_; ++i) Y.col(i) -= d.segment(i * n, n);
-      for (int k = 0; k < m_; ++k) {  // f(s y) / s: the scaled field (eval's, without AD)
-        u = scale_.cwiseProduct(VecN(Y.col(k)));
-        field_.value(u, mu, f);
-        F.col(k) = f.cwiseQuotient(scale_);
+      for (int k = 0; k < m_; ++k) {
+        value_scaled(Y.col(k), mu, f);
+        F.col(k) = f;
       }
       if (d.lpNorm<Eigen::Infinity>() <= 1e-13 * (1 + Y.lpNorm<Eigen::Infinity>())) {
         out = u0 + step * F * w;

@@ -46,9 +46,8 @@ class CycleMarch {
     // length). The tangent again, from the system without anchors.
     int more = 0;
     {
-      const Vec a = prob_.weighted(tangent_);
-      Vec xx = x_, t;
-      if (prob_.newton(xx, prob_.phase_row(x_), a, a.dot(x_), more, &t)) tangent_ = t / prob_.norm(t);
+      Vec t;
+      if (prob_.tangent_at(x_, tangent_, t, more)) tangent_ = t / prob_.norm(t);
       iterations += more;
       more = 0;
     }
@@ -89,10 +88,9 @@ class CycleMarch {
     if (change && prob_.ns() > 0) {
       // The new anchors' rates: the tangent of the extended system (one more factorisation), so
       // that the next predictor moves the crossings with the orbit.
-      const Vec a = prob_.weighted(tn_);
-      Vec xx = xn_, t;
+      Vec t;
       int its = 0;
-      if (prob_.newton(xx, prob_.phase_row(xn_), a, a.dot(xn_), its, &t)) tn_ = t;
+      if (prob_.tangent_at(xn_, tn_, t, its)) tn_ = t;
       br_.newton_iterations += its;
     }
     if (crossings > 0 || change) {
@@ -228,9 +226,7 @@ class CycleMarch {
     br_.newton_iterations += its;
     int crossings_e = 0;
     double offset_e = 0;
-    std::vector<int> which;
-    const std::vector<double> k = prob_.crossings(xe, &which);
-    br_.newton_iterations += prob_.align(xe, k, which, {}, {}, crossings_e, offset_e);
+    br_.newton_iterations += prob_.align(xe, crossings_e, offset_e);
     br_.points.push_back(measured(xe, tn_, frac * ds, its, crossings_e, offset_e));
     if (opt_.keep_orbits) br_.orbits.push_back(prob_.orbit(xe));
     br_.last = prob_.orbit(xe);
@@ -280,10 +276,8 @@ bool walk_to(CollocationProblem<N>& prob, Eigen::VectorXd& x, double param, int&
   while (at != param) {
     int crossings = 0;
     double offset = 0;
-    std::vector<int> which;
-    const std::vector<double> k = prob.crossings(x, &which);
     const std::vector<int> anchors = prob.anchors();
-    its += prob.align(x, k, which, {}, {}, crossings, offset);
+    its += prob.align(x, crossings, offset);
     if (prob.anchors() != anchors) prev.resize(0);
     const double to = std::abs(param - at) <= std::abs(step) ? param : at + step;
     Eigen::VectorXd xt = x;
@@ -383,10 +377,8 @@ CycleBranch continue_cycles_kernel(const CollocationKernel<N>& field, const Peri
   }
   Eigen::VectorXd e = Eigen::VectorXd::Zero(prob.nv());
   e(prob.imu()) = direction >= 0 ? 1.0 : -1.0;
-  const Eigen::VectorXd w = prob.weighted(e);
   Eigen::VectorXd tangent;
-  Eigen::VectorXd xx = x;
-  prob.newton(xx, prob.phase_row(x), w, w.dot(x), its, &tangent);
+  prob.tangent_at(x, e, tangent, its);
   return detail::run_continuation(prob, x, tangent, x, o, false);
 }
 
@@ -420,11 +412,7 @@ CycleSolve solve_cycle_at_kernel(const CollocationKernel<N>& field, const Period
   }
   int crossings = 0;
   double offset = 0;
-  if (out.converged) {
-    std::vector<int> which;
-    const std::vector<double> k = prob.crossings(x, &which);
-    its += prob.align(x, k, which, {}, {}, crossings, offset);
-  }
+  if (out.converged) its += prob.align(x, crossings, offset);
   out.orbit = prob.orbit(x);
   out.point = prob.measure(x, true);
   out.point.newton_iterations = its;

@@ -41,6 +41,9 @@ struct CollocationTables {
   Eigen::MatrixXd lval;           ///< m x (m+1): l_i(c_k), Lagrange basis on the nodes i/m
   Eigen::MatrixXd lder;           ///< m x (m+1): l_i'(c_k) (derivative in the reference coordinate)
   Eigen::VectorXd node_weights;   ///< m+1: integral of l_i over [0, 1] (closed Newton-Cotes)
+  /// m x m: the Gauss-Legendre Runge-Kutta matrix, A_ik = integral over [0, c_i] of L_k, the
+  /// Lagrange basis on the Gauss points (its weights are gauss_weights; order 2m).
+  Eigen::MatrixXd gauss_butcher;
 };
 
 /// Tables for 2 <= m <= 7 (Newton-Cotes weights stay positive up to 7). @throws InputError.
