@@ -9,6 +9,7 @@
 #include <functional>
 
 #include "stickslip/bifurcation/hopf.hpp"
+#include "stickslip/models/file_model.hpp"
 
 using namespace stickslip;
 
@@ -137,4 +138,104 @@ TEST(Hopf, BadRangesThrowInputError) {
   EXPECT_FALSE(msg(range("sigma2", 0, 5, 1)).empty());
   // Fs below Fc at one end
   EXPECT_NE(msg(range("Fs", 0.5, 2)).find("Fs"), std::string::npos);
+}
+
+namespace {
+// x'' + (K + mu N) x = 0 with K = diag(k1, k2) and the circulatory N = [[0, 1], [-1, 0]]: undamped
+// mode coupling (the follower-force model of flutter). The squared frequencies are the eigenvalues
+// of K + mu N, (k1 + k2)/2 +- sqrt(((k2 - k1)/2)^2 - mu^2): real and positive for |mu| <
+// (k2 - k1)/2, where both pairs stay on the imaginary axis, and complex beyond, where the pairs
+// have met at omega^2 = (k1 + k2)/2 and left the axis as +-a +- i b (flutter).
+const char* const mode_coupling = R"toml([model]
+name = "mode_coupling"
+states = ["x1", "x2", "v1", "v2"]
+[model.parameters]
+k1 = 1.0
+k2 = 2.0
+mu = 0.1
+[model.equations]
+x1 = "v1"
+x2 = "v2"
+v1 = "-(k1*x1 + mu*x2)"
+v2 = "-(k2*x2 - mu*x1)"
+[model.equilibrium]
+x1 = "0"
+x2 = "0"
+v1 = "0"
+v2 = "0"
+)toml";
+
+// The undamped oscillator x'' + k x - c x' = 0: Re lambda = c/2.
+const char* const oscillator = R"toml([model]
+name = "oscillator"
+states = ["x", "v"]
+[model.parameters]
+k = 1.0
+c = 0.0
+[model.equations]
+x = "v"
+v = "-k*x + c*v"
+[model.equilibrium]
+x = "0"
+v = "0"
+)toml";
+}  // namespace
+
+TEST(HopfNeutral, UndampedModeCouplingIsOneNeutralIntervalEndingInACoalescence) {
+  const Model m = models::model_from_string(mode_coupling, "mode_coupling.toml");
+  const HopfScan scan = hopf_points(m.defaults(), range("mu", 0, 1, 2001));
+  // Re lambda = 0 identically on [0, 0.5]: no Hopf point, and none beyond (the pairs leave the
+  // axis by colliding, not by crossing it).
+  EXPECT_TRUE(scan.points.empty()) << scan.points.size() << " points, first at " << scan.points[0].value;
+  ASSERT_EQ(scan.neutral.size(), 1u);
+  const NeutralInterval& ni = scan.neutral[0];
+  EXPECT_EQ(ni.pairs, 2);
+  EXPECT_EQ(ni.from, 0.0);
+  EXPECT_EQ(ni.from_end, NeutralEnd::range_end);
+  // The collision at mu = (k2 - k1)/2, omega = sqrt((k1 + k2)/2) (the comment above).
+  EXPECT_EQ(ni.to_end, NeutralEnd::coalescence);
+  EXPECT_NEAR(ni.to, 0.5, 1e-9);
+  ASSERT_EQ(ni.omega_to.size(), 2u);
+  EXPECT_NEAR(ni.omega_to[0], std::sqrt(1.5), 1e-8);
+  EXPECT_NEAR(ni.omega_to[1], std::sqrt(1.5), 1e-8);
+  // At mu = 0 the two frequencies are sqrt(k1) and sqrt(k2).
+  ASSERT_EQ(ni.omega_from.size(), 2u);
+  EXPECT_NEAR(std::min(ni.omega_from[0], ni.omega_from[1]), 1.0, 1e-12);
+  EXPECT_NEAR(std::max(ni.omega_from[0], ni.omega_from[1]), std::sqrt(2.0), 1e-12);
+}
+
+TEST(HopfNeutral, CoalescenceInsideTheRangeIsLocatedFromBothSides) {
+  // mu in [-1, 1]: the neutral interval is [-0.5, 0.5], a collision at each end.
+  const Model m = models::model_from_string(mode_coupling, "mode_coupling.toml");
+  const HopfScan scan = hopf_points(m.defaults(), range("mu", -1, 1, 1001));
+  EXPECT_TRUE(scan.points.empty());
+  ASSERT_EQ(scan.neutral.size(), 1u);
+  EXPECT_EQ(scan.neutral[0].from_end, NeutralEnd::coalescence);
+  EXPECT_EQ(scan.neutral[0].to_end, NeutralEnd::coalescence);
+  EXPECT_NEAR(scan.neutral[0].from, -0.5, 1e-9);
+  EXPECT_NEAR(scan.neutral[0].to, 0.5, 1e-9);
+}
+
+TEST(HopfNeutral, UndampedOscillatorInItsStiffnessIsNeutralUpToZeroFrequency) {
+  // n = 2: Delta_1 = -c = 0 at every sample, so the eigenvalues decide. lambda = +-i sqrt(k) for
+  // k > 0 (on the axis), +-sqrt(-k) for k < 0 (a real pair): the frequency reaches zero at k = 0.
+  const Model m = models::model_from_string(oscillator, "oscillator.toml");
+  const HopfScan scan = hopf_points(m.defaults(), range("k", -1, 1, 400));
+  EXPECT_TRUE(scan.points.empty());
+  ASSERT_EQ(scan.neutral.size(), 1u);
+  EXPECT_EQ(scan.neutral[0].from_end, NeutralEnd::zero_frequency);
+  EXPECT_NEAR(scan.neutral[0].from, 0.0, 1e-9);
+  EXPECT_EQ(scan.neutral[0].to_end, NeutralEnd::range_end);
+  EXPECT_EQ(scan.neutral[0].to, 1.0);
+  EXPECT_NEAR(scan.neutral[0].omega_to[0], 1.0, 1e-12);
+}
+
+TEST(HopfNeutral, ATransversalCrossingOfTheUndampedOscillatorIsAHopfPointNotAnInterval) {
+  // In c the pair crosses at c = 0 with d Re lambda / dc = 1/2: one Hopf point, omega = sqrt(k).
+  const Model m = models::model_from_string(oscillator, "oscillator.toml");
+  const HopfScan scan = hopf_points(m.defaults(), range("c", -1, 1, 2000));
+  EXPECT_TRUE(scan.neutral.empty());
+  ASSERT_EQ(scan.points.size(), 1u);
+  EXPECT_NEAR(scan.points[0].value, 0.0, 1e-12);
+  EXPECT_NEAR(scan.points[0].omega, 1.0, 1e-12);
 }

@@ -79,7 +79,19 @@ void setup(CLI::App& app) {
     }
     for (const auto& h : scan.rejected)
       text += fmt::format("rejected zero: {} = {}: {}\n", a->param, h.value, h.liu.reason);
-    if (scan.points.empty() && scan.rejected.empty())
+    for (const auto& ni : scan.neutral) {
+      auto omegas = [](const std::vector<double>& w) {
+        std::string s;
+        for (double v : w) s += (s.empty() ? "" : ", ") + fmt::format("{}", v);
+        return s;
+      };
+      text += fmt::format("neutral interval: {} in [{}, {}]: {} pair{} on the imaginary axis, no "
+                          "crossing (omega = {} rad/s at {} = {}: {}; omega = {} rad/s at {} = {}: {})\n",
+                          a->param, ni.from, ni.to, ni.pairs, ni.pairs == 1 ? "" : "s",
+                          omegas(ni.omega_from), a->param, ni.from, to_string(ni.from_end),
+                          omegas(ni.omega_to), a->param, ni.to, to_string(ni.to_end));
+    }
+    if (scan.points.empty() && scan.rejected.empty() && scan.neutral.empty())
       text += fmt::format("no zero of Delta_{} for {} in [{}, {}]\n", p.model().dim() - 1, a->param,
                           a->from, a->to);
     out.commit(*opt, summary, text);

@@ -82,6 +82,26 @@ void setup(py::module_& m) {
       .def("to_json", [](const HopfPoint& h) { return to_python(to_json(h)); })
       .def("__repr__", &point_repr);
 
+  py::class_<NeutralInterval>(m, "NeutralInterval",
+                              "A stretch of the parameter over which eigenvalue pairs stay on the "
+                              "imaginary axis (an undamped system): no crossing there.")
+      .def_readonly("start", &NeutralInterval::from, "the parameter at the lower end")
+      .def_readonly("stop", &NeutralInterval::to, "the parameter at the upper end")
+      .def_property_readonly("start_end", [](const NeutralInterval& n) { return to_string(n.from_end); },
+                             "how it ends below: 'range end', 'coalescence of two eigenvalue "
+                             "pairs', 'zero frequency' or 'leaves the axis'")
+      .def_property_readonly("stop_end", [](const NeutralInterval& n) { return to_string(n.to_end); },
+                             "how it ends above (as start_end)")
+      .def_readonly("pairs", &NeutralInterval::pairs, "pairs on the axis over the interval")
+      .def_readonly("omega_start", &NeutralInterval::omega_from,
+                    "each pair's frequency at the lower end [rad/s]")
+      .def_readonly("omega_stop", &NeutralInterval::omega_to,
+                    "each pair's frequency at the upper end [rad/s]")
+      .def("__repr__", [](const NeutralInterval& n) {
+        return fmt::format("NeutralInterval([{}, {}], {} pair(s), ends: {} / {})", format_double(n.from),
+                           format_double(n.to), n.pairs, to_string(n.from_end), to_string(n.to_end));
+      });
+
   py::class_<Scan>(m, "HopfScan",
                    "Every Hopf point of one parameter on a range (crossings of a complex pair) "
                    "and the rejected zeros of Delta_(n-1).")
@@ -97,6 +117,8 @@ void setup(py::module_& m) {
                              "Hopf points (crossings of a complex pair), increasing in value")
       .def_property_readonly("rejected", [](const Scan& s) { return s.scan.rejected; },
                              "zeros of Delta_(n-1) that are no crossing (e.g. neutral saddles)")
+      .def_property_readonly("neutral", [](const Scan& s) { return s.scan.neutral; },
+                             "stretches where pairs stay on the imaginary axis (NeutralInterval)")
       .def_property_readonly("evaluations", [](const Scan& s) { return s.scan.evaluations; },
                              "evaluations of Delta_(n-1)")
       .def_property_readonly("eigen_scan", [](const Scan& s) { return s.scan.eigen_scan; },

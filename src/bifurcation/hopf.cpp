@@ -8,6 +8,16 @@
 
 namespace stickslip {
 
+const char* to_string(NeutralEnd e) {
+  switch (e) {
+    case NeutralEnd::range_end: return "range end";
+    case NeutralEnd::coalescence: return "coalescence of two eigenvalue pairs";
+    case NeutralEnd::zero_frequency: return "zero frequency";
+    case NeutralEnd::leaves_axis: return "leaves the axis";
+  }
+  return "unknown";
+}
+
 void classify_candidate(HopfPoint& h) {
   // omega: the critical pair, closest to the imaginary axis with positive imaginary part.
   double best = INFINITY, rho = 1.0;

@@ -138,8 +138,18 @@ nlohmann::json to_json(const HopfScan& s) {
     j["reason"] = h.liu.reason;
     rej.push_back(j);
   }
+  nlohmann::json neutral = nlohmann::json::array();
+  for (const auto& ni : s.neutral)
+    neutral.push_back({{"from", ni.from},
+                       {"to", ni.to},
+                       {"from_end", to_string(ni.from_end)},
+                       {"to_end", to_string(ni.to_end)},
+                       {"pairs", ni.pairs},
+                       {"omega_from", ni.omega_from},
+                       {"omega_to", ni.omega_to}});
   return {{"hopf_points", pts},
           {"rejected", rej},
+          {"neutral_intervals", neutral},
           {"evaluations", s.evaluations},
           {"eigen_scan", s.eigen_scan},
           {"liu_scan", s.liu_scan},
