@@ -182,3 +182,83 @@ TEST(Chart, BadInputThrows) {
   logx.spacing = Spacing::logarithmic;  // from = 0
   EXPECT_THROW(region_map(base, logx, paper_y), InputError);
 }
+
+namespace {
+// A window of the belt model (delta = 1) whose Hopf boundary Delta_2 = 0 is one smooth curve
+// across it, at parameters other than the paper's.
+struct BoundaryWindow {
+  const char* name;
+  std::vector<std::pair<const char*, double>> set;
+  ParamRange x, y;
+};
+class ChartAcrossWindows : public ::testing::TestWithParam<BoundaryWindow> {};
+}  // namespace
+
+TEST_P(ChartAcrossWindows, TheHopfBoundaryIsOneBranchFromEdgeToEdge) {
+  const BoundaryWindow& w = GetParam();
+  Parameters p;
+  for (const auto& [name, value] : w.set) p = p.with(name, value);
+  const StabilityChart chart = stability_chart(p, w.x, w.y);
+  // One curve, traced across the whole window: not a branch per seed that stops where Newton's
+  // update reaches the rounding noise of Delta_2 (l1 cancels along this boundary, so that noise
+  // is far above the corrector's 1e-14 in window units).
+  ASSERT_EQ(chart.boundaries.size(), 1u) << w.name;
+  const BoundaryBranch& b = chart.boundaries[0];
+  EXPECT_EQ(b.kind, BoundaryKind::hopf);
+  EXPECT_EQ(to_string(b.ends), "edge") << w.name;
+  // Every point on the closed form's curve to 1e-9 of the window: the closed form's own root
+  // along the window axis in which Delta_2 changes faster, by bisection (Delta_2 itself is a poor
+  // measure here: computed from the Jacobian it carries rounding noise of ~1e-8 of its terms,
+  // where sigma1 j33 and j23 nearly cancel).
+  const std::vector<double> v = p.values();
+  const ParameterSet& set = p.set();
+  const std::size_t ix = set.index(w.x.param), iy = set.index(w.y.param);
+  const double wx = w.x.to - w.x.from, wy = w.y.to - w.y.from;
+  for (const auto& pt : b.points) {
+    auto delta = [&](double x, double y) {
+      std::vector<double> q = v;
+      q[ix] = x;
+      q[iy] = y;
+      return closed_form(q).delta2();
+    };
+    const double h = 1e-6;
+    const double dx = (delta(pt[0] + h * wx, pt[1]) - delta(pt[0] - h * wx, pt[1])) / (2 * h);
+    const double dy = (delta(pt[0], pt[1] + h * wy) - delta(pt[0], pt[1] - h * wy)) / (2 * h);
+    const bool along_x = std::abs(dx) > std::abs(dy);
+    auto along = [&](double u) {
+      return along_x ? delta(pt[0] + u * wx, pt[1]) : delta(pt[0], pt[1] + u * wy);
+    };
+    ASSERT_NE(std::signbit(along(-h)), std::signbit(along(h)))
+        << w.name << ": no zero of the closed form within 1e-6 of (" << pt[0] << ", " << pt[1] << ")";
+    EXPECT_LT(std::abs(bisect(along, -h, h)), 1e-9) << w.name << " (" << pt[0] << ", " << pt[1] << ")";
+  }
+  // Both ends on the window's edge.
+  auto on_edge = [&](const std::array<double, 2>& pt) {
+    const double ux = (pt[0] - w.x.from) / (w.x.to - w.x.from), uy = (pt[1] - w.y.from) / (w.y.to - w.y.from);
+    return std::min({std::abs(ux), std::abs(ux - 1), std::abs(uy), std::abs(uy - 1)}) < 1e-9;
+  };
+  EXPECT_TRUE(on_edge(b.points.front())) << w.name;
+  EXPECT_TRUE(on_edge(b.points.back())) << w.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Boundaries, ChartAcrossWindows,
+    ::testing::Values(
+        // Light block on a soft spring, slow Stribeck decay: the boundary runs across the window
+        // as a long smooth curve (closed form: sigma2 from 0.15 at vb ~ 1 to 0.05 at vb ~ 1.45).
+        BoundaryWindow{"soft_spring",
+                       {{"m", 1}, {"k", 1}, {"Fc", 0.5}, {"Fs", 1}, {"vs", 0.5}, {"delta", 1}},
+                       {"vb", 0.8, 2.2, 41, Spacing::linear},
+                       {"sigma2", 0.05, 0.15, 31, Spacing::linear}},
+        // A heavier block on a stiff spring and stiff bristles.
+        BoundaryWindow{"stiff",
+                       {{"m", 2}, {"k", 500}, {"sigma0", 1e6}, {"sigma1", 1000}, {"Fc", 1}, {"Fs", 2},
+                        {"vs", 1e-2}, {"delta", 1}},
+                       {"sigma2", 2, 40, 41, Spacing::linear},
+                       {"vb", 0.012, 0.03, 31, Spacing::linear}},
+        // The paper's block at a lower Stribeck speed.
+        BoundaryWindow{"low_stribeck_speed",
+                       {{"vs", 5e-4}, {"delta", 1}},
+                       {"sigma2", 10, 150, 41, Spacing::linear},
+                       {"vb", 5e-4, 1.2e-3, 31, Spacing::linear}}),
+    [](const ::testing::TestParamInfo<BoundaryWindow>& info) { return std::string(info.param.name); });

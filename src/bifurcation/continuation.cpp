@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace stickslip {
 
@@ -140,6 +141,7 @@ CurveEnd march_one_way(const PlaneCurveProblem& p, const U& u0, const Eval& e0, 
 
 bool correct_along(const PlaneCurveProblem& problem, WindowPoint& u, const WindowPoint& n,
                    const NewtonParams& newton, ContinuationStats& stats, Eval& at) {
+  double last = std::numeric_limits<double>::infinity();
   for (int it = 0; it < newton.max_iterations; ++it) {
     ++stats.newton_iterations;
     const Eval e = evaluate(problem, u, stats);
@@ -148,7 +150,10 @@ bool correct_along(const PlaneCurveProblem& problem, WindowPoint& u, const Windo
     const double s = e.f / gn;
     u[0] -= s * n[0];
     u[1] -= s * n[1];
-    if (std::abs(s) < newton.tolerance) {
+    // Converged, or stalled at F's rounding noise (NewtonParams::noise_tolerance).
+    const bool stalled = std::abs(s) < newton.noise_tolerance && std::abs(s) >= 0.5 * last;
+    last = std::abs(s);
+    if (std::abs(s) < newton.tolerance || stalled) {
       at = evaluate(problem, u, stats);
       return std::isfinite(at.f);
     }

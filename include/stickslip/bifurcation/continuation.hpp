@@ -75,6 +75,11 @@ struct NewtonParams {
   int max_iterations = 16;
   double tolerance = 1e-14;   ///< on the update, in window units
   double max_update = 0.5;    ///< a larger update is a divergence (window units)
+  /// An update below this that is no smaller than half the one before has stopped converging: the
+  /// point is at the rounding noise of F (where F is a difference of large terms, e.g. Delta_2 =
+  /// l1 l2 - l0 with l1 itself cancelling, the noise in the position is well above `tolerance`)
+  /// and counts as converged. Newton on the AD gradient converges quadratically until then.
+  double noise_tolerance = 1e-8;
 };
 
 /// Step control and limits of a march (ContinuationPar).
