@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/bifurcation/hopf.hpp"
 #include "stickslip/models/belt.hpp"
 #include "stickslip/models/lugre.hpp"
 #include "stickslip/bifurcation/periodic.hpp"
@@ -26,6 +27,59 @@ struct HopfNormalForm {
     return {mu * u[0] - u[1] - u[0] * r2, u[0] + mu * u[1] - u[1] * r2};
   }
 };
+
+TEST(Periodic, TheBranchStopsAtAClosedEdgeOfTheParametersValidSetWithAPointOnIt) {
+  // The normal form's cycles r = sqrt(mu) towards an end at mu = 1, but mu may not exceed 0.3:
+  // the branch ends at the edge, with its last cycle there (radius sqrt(0.3)).
+  const HopfNormalForm f;
+  const HopfStart start = hopf_start<2>(f, Eigen::Vector2d::Zero(), 0.0);
+  CycleOptions opt;
+  opt.ntst = 20;
+  opt.ds = 0.05;
+  opt.ds_max = 0.1;
+  opt.param_end = 1.0;
+  opt.param_max = 0.3;
+  const CycleBranch br = continue_cycles<2>(f, start, opt);
+  ASSERT_EQ(br.status, CycleStatus::parameter_bound) << br.message;
+  ASSERT_GT(br.points.size(), 2u);
+  for (const CyclePoint& p : br.points) EXPECT_LE(p.param, 0.3);
+  EXPECT_EQ(br.points.back().param, 0.3);
+  EXPECT_NEAR(0.5 * (br.points.back().max(0) - br.points.back().min(0)), std::sqrt(0.3), 1e-8);
+  // An open edge: no point on it, and none beyond.
+  opt.param_max_open = true;
+  const CycleBranch open = continue_cycles<2>(f, start, opt);
+  ASSERT_EQ(open.status, CycleStatus::parameter_bound) << open.message;
+  for (const CyclePoint& p : open.points) EXPECT_LT(p.param, 0.3);
+}
+
+TEST(Periodic, AHopfPointFarBelowItsParametersScaleStartsABranch) {
+  // A random draw of the belt's parameters whose Stribeck slope at v_b is ~1e-90 (v_b / v_s = 20,
+  // delta = 1.78): Delta_2 vanishes at sigma2 = 0 up to rounding, and the scan on [0, 200] reports
+  // the Hopf point at sigma2 ~ 1.9e-14. cycles() must find it again from that value (its search
+  // window was +-half the value itself, [0.95e-14, 2.8e-14], where Delta_2 is rounding noise),
+  // and the branch must stay in sigma2 >= 0.
+  Parameters p;
+  for (const auto& [name, v] : std::vector<std::pair<const char*, double>>{
+           {"m", 0.6668321059329109},    {"k", 29.204371357447652},   {"sigma0", 10963.617133871869},
+           {"sigma1", 112.40390039992339}, {"Fc", 0.12650975618021576}, {"Fs", 0.2434967522258502},
+           {"vs", 0.000290973032806651},  {"vb", 0.005864266884514545}, {"delta", 1.775696560719342}})
+    p = p.with(name, v);
+  const HopfScan scan = hopf_points(p, ParamRange{"sigma2", 0, 200, 2001, Spacing::linear});
+  ASSERT_EQ(scan.points.size(), 1u);
+  const double hopf = scan.points[0].value;
+  ASSERT_LT(hopf, 1e-12);
+  CycleOptions opt;
+  opt.ntst = 20;
+  opt.max_steps = 60;
+  opt.error_estimate = false;
+  opt.param_end = 10;
+  const CycleRun run = cycles(p, "sigma2", hopf, opt);
+  // Delta_2's slope here is 3.9e5 per unit of sigma2 against terms of 2e4: the two refinements
+  // agree to the rounding of Delta_2 (~1e-17 in sigma2).
+  EXPECT_NEAR(run.hopf.value, hopf, 1e-16);
+  ASSERT_GE(run.branch.points.size(), 2u) << run.branch.message;
+  for (const CyclePoint& pt : run.branch.points) EXPECT_GE(pt.param, -1e-9 * opt.param_end) << pt.param;
+}
 
 TEST(Collocation, GaussPointsAndWeights) {
   // Gauss-Legendre on [0, 1] for m = 2: (1 -+ 1/sqrt(3)) / 2, weights 1/2 (Abramowitz & Stegun 25.4.29).

@@ -9,7 +9,10 @@
 #include "collocation_problem.hpp"
 #include "stickslip/bifurcation/continuation.hpp"
 
+#include <algorithm>
+#include <fmt/format.h>
 #include <optional>
+#include <string>
 
 namespace stickslip {
 
@@ -202,17 +205,52 @@ class CycleMarch {
   // The parameter end, a boundary event: a last point exactly at param_end (fixed-parameter
   // Newton from the chord's point at param_end). Also on the first step (from the start guess: the
   // Hopf point or the given orbit), which can pass an end close to the start.
+  // The edges of the parameter's valid set (CycleOptions::param_min, param_max) end the branch
+  // the same way; past an open edge (no point may lie on it) the branch ends without a point.
   std::optional<CycleStatus> parameter_end(double ds) {
     const double mu0 = x_(prob_.imu()), mu1 = xn_(prob_.imu());
-    if (!(std::isfinite(opt_.param_end) && (mu0 - opt_.param_end) * (mu1 - opt_.param_end) <= 0 &&
-          mu1 != mu0))
-      return std::nullopt;
-    const double frac = (opt_.param_end - mu0) / (mu1 - mu0);
+    if (mu1 == mu0) return std::nullopt;
+    struct End {
+      double value;
+      CycleStatus status;
+      bool open;
+    };
+    std::optional<End> first;
+    double first_frac = 2.0;
+    // `slack`: a bound counts as crossed only beyond it by more than the parameter's rounding
+    // level on the branch (a vertical branch at a bound wanders +-1e-13 about it).
+    auto consider = [&](double v, CycleStatus s, bool open, double slack) {
+      if (!std::isfinite(v)) return;
+      const double side0 = mu0 - v, side1 = mu1 - v;
+      if (slack == 0 ? side0 * side1 > 0
+                     : !(std::abs(side1) > slack && std::signbit(side1) != std::signbit(side0)))
+        return;
+      const double f = std::clamp((v - mu0) / (mu1 - mu0), 0.0, 1.0);
+      if (f < first_frac) {
+        first_frac = f;
+        first = End{v, s, open};
+      }
+    };
+    const double slack = 1e-6 * std::abs(opt_.param_scale);
+    consider(opt_.param_end, CycleStatus::reached_end, false, 0.0);
+    consider(opt_.param_min, CycleStatus::parameter_bound, opt_.param_min_open, slack);
+    consider(opt_.param_max, CycleStatus::parameter_bound, opt_.param_max_open, slack);
+    if (!first) return std::nullopt;
+    const std::string why = first->status == CycleStatus::reached_end
+                                ? std::string("reached param_end")
+                                : fmt::format("reached the edge {} of the parameter's valid set",
+                                              first->value);
+    if (first->open) {
+      br_.last = prob_.orbit(have_point_ ? x_ : xn_);
+      return finish(first->status, why + " (open: no point on it)");
+    }
+    const double end_value = first->value;
+    const double frac = first_frac;
     Vec xe = x_ + frac * (xn_ - x_);
     Vec a = Vec::Zero(prob_.nv());
     a(prob_.imu()) = 1;
     int its = 0;
-    bool ok = prob_.newton(xe, prob_.phase_row(have_point_ ? x_ : xn_), a, opt_.param_end, its, nullptr);
+    bool ok = prob_.newton(xe, prob_.phase_row(have_point_ ? x_ : xn_), a, end_value, its, nullptr);
     if (!ok) {
       // Interpolating can fail: the start guess is no cycle (at a Hopf point it is the
       // equilibrium plus a small eigenvector ripple), or the step was long and the two orbits
@@ -220,7 +258,7 @@ class CycleMarch {
       // way to the new orbit is outside Newton's basin. Start again from the new orbit.
       br_.newton_iterations += its;
       xe = xn_;
-      ok = prob_.newton(xe, prob_.phase_row(xn_), a, opt_.param_end, its, nullptr);
+      ok = prob_.newton(xe, prob_.phase_row(xn_), a, end_value, its, nullptr);
     }
     if (!ok) return std::nullopt;
     br_.newton_iterations += its;
@@ -230,7 +268,7 @@ class CycleMarch {
     br_.points.push_back(measured(xe, tn_, frac * ds, its, crossings_e, offset_e));
     if (opt_.keep_orbits) br_.orbits.push_back(prob_.orbit(xe));
     br_.last = prob_.orbit(xe);
-    return finish(CycleStatus::reached_end, "reached param_end");
+    return finish(first->status, why);
   }
 
   CollocationProblem<N>& prob_;

@@ -1,5 +1,6 @@
 #include "stickslip/bifurcation/cycles.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -7,8 +8,15 @@
 
 namespace stickslip {
 
+double parameter_scale(const Parameters& base, std::size_t which, double near) {
+  const double s = std::max({std::abs(near), std::abs(base.values()[which]),
+                             std::abs(base.set().info(which).default_value)});
+  return s > 0 && std::isfinite(s) ? s : 1.0;
+}
+
 ParamRange hopf_search_range(const Parameters& base, std::size_t which, double near) {
-  const double half = near != 0 ? 0.5 * std::abs(near) : 1.0;
+  const double half =
+      near != 0 ? 0.5 * std::max(std::abs(near), 1e-6 * parameter_scale(base, which, near)) : 1.0;
   ParamRange range{base.name(which), near - half, near + half, 4001, Spacing::linear};
   // Keep the search inside the parameter's valid set (e.g. sigma2 >= 0).
   const ParameterInfo& info = base.set().info(which);

@@ -10,6 +10,7 @@ namespace stickslip {
 const char* to_string(CycleStatus s) {
   switch (s) {
     case CycleStatus::reached_end: return "reached_end";
+    case CycleStatus::parameter_bound: return "parameter_bound";
     case CycleStatus::max_steps: return "max_steps";
     case CycleStatus::step_too_small: return "step_too_small";
     case CycleStatus::period_limit: return "period_limit";
@@ -48,6 +49,7 @@ void validate(const CycleOptions& o, int dim) {
     require(std::isfinite(v), name, v, "a finite number");
   require(std::isnan(o.param_end) || std::isfinite(o.param_end), "param_end", o.param_end,
           "a finite number, or NaN for no end");
+  require(!(o.param_min > o.param_max), "param_min", o.param_min, "<= param_max");
   require(o.ntst >= 2 && o.ntst <= 20000, "ntst", o.ntst, "2..20000");
   require(o.ncol >= 2 && o.ncol <= 7, "ncol", o.ncol, "2..7");
   require(o.ds_min > 0, "ds_min", o.ds_min, "> 0");

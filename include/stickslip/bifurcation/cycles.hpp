@@ -45,7 +45,15 @@ inline double cycle_amplitude_error(const CyclePoint& p) {
   return 0.5 * (p.max_error(0) + p.min_error(0));
 }
 
-/// The parameter range where cycles looks for the Hopf point near `near` (see cycles).
+/// The parameter's typical size: the largest of |near|, |its value in base| and |its default|
+/// (1 where all are 0). A Hopf point can sit at a value far below the parameter's own scale
+/// (sigma2 = 1.9e-14 where the Stribeck slope at v_b has vanished: Delta_2 is then zero at
+/// sigma2 = 0 in exact arithmetic), so widths and steps are taken relative to this, not to |near|.
+double parameter_scale(const Parameters& base, std::size_t which, double near);
+
+/// The parameter range where cycles looks for the Hopf point near `near` (see cycles): near +-
+/// half of max(|near|, 1e-6 parameter_scale) (near = 0: +-1), kept inside the parameter's valid
+/// set.
 ParamRange hopf_search_range(const Parameters& base, std::size_t which, double near);
 
 namespace generic {
@@ -131,7 +139,18 @@ CycleRun cycles(const M& model, const Parameters& base, std::size_t which, doubl
     const auto s = continuation_scales(model, base.data());
     opt.state_scale.assign(s.data(), s.data() + s.size());
   }
-  if (opt.param_scale == 1.0 && best->value != 0) opt.param_scale = 0.1 * std::abs(best->value);
+  // mu_s: a tenth of the Hopf value, but not below the parameter's own scale by more than 1e-3
+  // (a Hopf point at sigma2 = 1.9e-14 would make every parameter step vanish).
+  if (opt.param_scale == 1.0 && best->value != 0)
+    opt.param_scale = 0.1 * std::max(std::abs(best->value), 1e-3 * parameter_scale(base, which, best->value));
+  // The parameter's valid set bounds the branch (CycleOptions::param_min).
+  {
+    const ParameterInfo& pi = base.set().info(which);
+    opt.param_min = pi.min;
+    opt.param_max = pi.max;
+    opt.param_min_open = pi.min_open;
+    opt.param_max_open = pi.max_open;
+  }
   const M* mp = &model;
   const auto pbase = promote<double>(model, base.data());
   opt.grazing = [mp, pbase, which](const PeriodicOrbit& o, const CyclePoint& pt) {

@@ -72,6 +72,7 @@ namespace stickslip {
 
 enum class CycleStatus {
   reached_end,     ///< the parameter reached CycleOptions::param_end (last point exactly there)
+  parameter_bound, ///< the branch reached the edge of the parameter's valid set (param_min, param_max)
   max_steps,       ///< max_steps continuation steps done
   step_too_small,  ///< Newton failed with ds below ds_min
   period_limit,    ///< the period exceeded period_max (approach to a homoclinic orbit?)
@@ -112,6 +113,14 @@ struct CycleOptions {
   double grow = 1.5;              ///< step growth after convergence in <= newton_max_iter/2 iterations
   int max_steps = 2000;
   double param_end = std::numeric_limits<double>::quiet_NaN();  ///< stop there (NaN: never)
+  /// The parameter's valid set (the model's ParameterInfo; cycles() fills it in): the branch
+  /// stops at its edge, with a last point on a closed edge (sigma2 = 0) and none past an open
+  /// one (m > 0), status parameter_bound. A branch can turn towards the edge however far away
+  /// param_end lies: the vertical branch of a degenerate Hopf point at sigma2 = 0 went on to
+  /// sigma2 = -3, values the model refuses everywhere else.
+  double param_min = -std::numeric_limits<double>::infinity();
+  double param_max = std::numeric_limits<double>::infinity();
+  bool param_min_open = false, param_max_open = false;
   double period_max = std::numeric_limits<double>::infinity();  ///< stop beyond this period
   double newton_tol = 1e-10;      ///< max-norm of the scaled Newton update
   int newton_max_iter = 10;
