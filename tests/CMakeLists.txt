@@ -6,6 +6,7 @@ set(STICKSLIP_TEST_SOURCES
   test_answers.cpp
   test_autodiff.cpp
   test_basin.cpp
+  test_basin_cli.cpp
   test_chart.cpp
   test_cli.cpp
   test_cli_hardening.cpp
@@ -87,6 +88,10 @@ foreach(src ${STICKSLIP_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${labels}
                        ENVIRONMENT "STICKSLIP_CACHE_DIR=${PROJECT_BINARY_DIR}/model-cache")
 endforeach()
+# The MPI cases of test_basin_cli.cpp run mpirun (as tests/basin_cli.cmake does).
+if(TARGET test_basin_cli AND STICKSLIP_HAVE_MPI)
+  target_compile_definitions(test_basin_cli PRIVATE STICKSLIP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 # Extra CMake for tests that need more (CLI answer files, Python, the installed package).
 file(GLOB STICKSLIP_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${STICKSLIP_TEST_CMAKE})

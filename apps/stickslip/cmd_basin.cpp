@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -42,8 +43,11 @@ BasinBox parse_box(const std::string& text) {
           parse_finite(text.substr(b + 1), "--box " + text.substr(0, a) + " HI")};
 }
 
-// One column per state name (any order; others are refused), one row per sample.
-std::vector<Eigen::VectorXd> read_initial_states(const std::string& file, const ModelInfo& model) {
+// One column per state name (any order; others are refused), one row per sample; a state without
+// a column starts at the model's initial state (as an unboxed state does), not at 0.
+std::vector<Eigen::VectorXd> read_initial_states(const std::string& file, const Parameters& p) {
+  const ModelInfo& model = p.model().info();
+  const Eigen::VectorXd initial = paper_initial_state(p);
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("--initial-states {}: cannot be read (does it exist?)", file));
   std::string line;
@@ -74,7 +78,7 @@ std::vector<Eigen::VectorXd> read_initial_states(const std::string& file, const 
     if (line.empty() || line == "\r") continue;
     std::stringstream ss(line);
     std::string cell;
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(model.dim());
+    Eigen::VectorXd w = initial;
     std::size_t c = 0;
     while (std::getline(ss, cell, ',')) {
       if (c >= col_state.size())
@@ -106,7 +110,8 @@ void setup(CLI::App& app) {
                                      "states start at the model's initial state)")
       ->take_all();
   sub->add_option("--initial-states", a->initial_states,
-                  "CSV file of initial states (a header of state names, one row per sample) instead of --box");
+                  "CSV file of initial states (a header of state names, one row per sample) instead of --box; "
+                  "a state without a column starts at the model's initial state");
   sub->add_option("--param", a->param, "Parameter of a study (with --from, --to, --n)");
   add_number_option(*sub, "--from", a->from, "First value of the study");
   add_number_option(*sub, "--to", a->to, "Last value of the study");
@@ -120,49 +125,61 @@ void setup(CLI::App& app) {
   add_count_option(*sub, "--chunk", a->chunk, "Samples per unit of work and of the checkpoint", 1, 1'000'000);
   add_count_option(*sub, "--threads", a->threads, "Threads per process (0: all cores, 1 per process under mpirun)",
                    0, 1024);
-  sub->add_option("--checkpoint", a->checkpoint, "Folder that keeps the finished chunks (for --resume)");
+  sub->add_option("--checkpoint", a->checkpoint,
+                  "Folder that keeps the finished chunks (for --resume): new or empty, or this run's "
+                  "(its run.key) with --resume; not inside --out");
   sub->add_flag("--resume", a->resume, "Finish the run of --checkpoint, computing only the unfinished chunks");
   sub->add_option("--plane", a->plane, "The two states of the basin picture, A,B (default: the first two boxed)");
   sub->add_flag("--no-figures", a->no_figures, "Write data only (no matplotlib)");
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
-    const Parameters p = resolve(*opt);
-    const ModelInfo& model = p.model().info();
-    BasinOptions o;
-    o.samples = a->samples;
-    o.seed = static_cast<std::uint64_t>(a->seed);
-    for (const std::string& b : a->boxes) o.boxes.push_back(parse_box(b));
-    if (!a->initial_states.empty()) o.initial_states = read_initial_states(a->initial_states, model);
-    if (!a->param.empty()) {
-      if (std::isnan(a->from) || std::isnan(a->to))
-        throw InputError("--param needs --from and --to (and --n, default 11)");
-      o.param = a->param;
-      o.from = a->from;
-      o.to = a->to;
-      o.n = a->n;
-    }
-    o.t_end = a->t_end;
-    o.integrate.rtol = a->rtol;
-    o.integrate.method = method_from_name(a->method);
-    o.match_tol = a->match_tol;
-    o.chunk = a->chunk;
-    o.threads = default_threads(a->threads);
-    if (a->resume && a->checkpoint.empty()) throw InputError("--resume needs --checkpoint DIR");
-    const BasinPlan plan(p, o);
+    // Every check before any work, on every process (distributed.hpp).
+    std::optional<Parameters> p_;
+    std::optional<BasinPlan> plan_;
     int plane[2] = {-1, -1};
-    if (!a->plane.empty()) {
-      const auto c = a->plane.find(',');
-      if (c == std::string::npos) throw InputError(fmt::format("--plane '{}' is not A,B (two state names)", a->plane));
-      plane[0] = model.state_index(a->plane.substr(0, c));
-      plane[1] = model.state_index(a->plane.substr(c + 1));
-    } else {
-      for (std::size_t b = 0; b < o.boxes.size() && b < 2; ++b) plane[b] = model.state_index(o.boxes[b].state);
-      if (plane[1] < 0) {
-        plane[0] = 0;
-        plane[1] = model.dim() > 1 ? 1 : 0;
-        if (plane[0] == plane[1] && plane[0] >= 0 && !o.boxes.empty()) plane[0] = model.state_index(o.boxes[0].state);
+    check_on_every_process([&] {
+      p_.emplace(resolve(*opt));
+      const Parameters& p = *p_;
+      const ModelInfo& model = p.model().info();
+      BasinOptions o;
+      o.samples = a->samples;
+      o.seed = static_cast<std::uint64_t>(a->seed);
+      for (const std::string& b : a->boxes) o.boxes.push_back(parse_box(b));
+      if (!a->initial_states.empty()) o.initial_states = read_initial_states(a->initial_states, p);
+      if (!a->param.empty()) {
+        if (std::isnan(a->from) || std::isnan(a->to))
+          throw InputError("--param needs --from and --to (and --n, default 11)");
+        o.param = a->param;
+        o.from = a->from;
+        o.to = a->to;
+        o.n = a->n;
       }
-    }
+      o.t_end = a->t_end;
+      o.integrate.rtol = a->rtol;
+      o.integrate.method = method_from_name(a->method);
+      o.match_tol = a->match_tol;
+      o.chunk = a->chunk;
+      o.threads = default_threads(a->threads);
+      check_checkpoint_option(a->checkpoint, a->resume, opt->out);
+      plan_.emplace(p, o);
+      if (!a->plane.empty()) {
+        const auto c = a->plane.find(',');
+        if (c == std::string::npos) throw InputError(fmt::format("--plane '{}' is not A,B (two state names)", a->plane));
+        plane[0] = model.state_index(a->plane.substr(0, c));
+        plane[1] = model.state_index(a->plane.substr(c + 1));
+      } else {
+        for (std::size_t b = 0; b < o.boxes.size() && b < 2; ++b) plane[b] = model.state_index(o.boxes[b].state);
+        if (plane[1] < 0) {
+          plane[0] = 0;
+          plane[1] = model.dim() > 1 ? 1 : 0;
+          if (plane[0] == plane[1] && plane[0] >= 0 && !o.boxes.empty()) plane[0] = model.state_index(o.boxes[0].state);
+        }
+      }
+    });
+    const Parameters& p = *p_;
+    const ModelInfo& model = p.model().info();
+    const BasinPlan& plan = *plan_;
+    const BasinOptions& o = plan.options();
     start_computation();
     const auto chunks = run_plan(plan, "basin", opt->quiet, a->checkpoint, a->resume);
     if (!is_output_rank()) return;  // the other processes of an MPI job write nothing

@@ -5,6 +5,7 @@
 // map.csv (one row per cell), boundaries.csv, summary.json and a figure.
 #include <cmath>
 #include <fmt/format.h>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
@@ -35,10 +36,11 @@ void setup(CLI::App& app) {
   auto a = std::make_shared<MapArgs>();
   sub->add_option("--x", a->x, "x parameter")->capture_default_str();
   sub->add_option("--x-range", a->x_range, "x range A:B")->capture_default_str();
-  add_count_option(*sub, "--nx", a->nx, "Grid points in x", 1, 100'000);
+  add_count_option(*sub, "--nx", a->nx, "Grid points in x (nx * ny <= 100000000)", 2, 100'000);
   sub->add_option("--y", a->y, "y parameter")->capture_default_str();
   sub->add_option("--y-range", a->y_range, "y range C:D")->capture_default_str();
-  add_count_option(*sub, "--ny", a->ny, "Grid points in y (rows: one unit of work each)", 1, 100'000);
+  add_count_option(*sub, "--ny", a->ny, "Grid points in y, the rows (one unit of work each; nx * ny <= 100000000)",
+                   2, 100'000);
   sub->add_flag("--log-x", a->log_x, "Logarithmic x axis");
   sub->add_flag("--log-y", a->log_y, "Logarithmic y axis");
   sub->add_flag("--continue", a->cont, "Start each cell from the previous cell's attractor (rows in "
@@ -52,34 +54,46 @@ void setup(CLI::App& app) {
       ->capture_default_str();
   add_count_option(*sub, "--threads", a->threads, "Threads per process (0: all cores, 1 per process under mpirun)",
                    0, 1024);
-  sub->add_option("--checkpoint", a->checkpoint, "Folder that keeps the finished rows (for --resume)");
+  sub->add_option("--checkpoint", a->checkpoint,
+                  "Folder that keeps the finished rows (for --resume): new or empty, or this run's (its "
+                  "run.key) with --resume; not inside --out");
   sub->add_flag("--resume", a->resume, "Finish the run of --checkpoint, computing only the unfinished rows");
   sub->add_flag("--no-figures", a->no_figures, "Write data only (no matplotlib)");
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
-    const Parameters p = resolve(*opt);
-    const ModelInfo& model = p.model().info();
-    const auto [x0, x1] = parse_range(a->x_range, "--x-range");
-    const auto [y0, y1] = parse_range(a->y_range, "--y-range");
-    MapOptions o;
-    o.x = {a->x, x0, x1, a->nx, a->log_x ? Spacing::logarithmic : Spacing::linear};
-    o.y = {a->y, y0, y1, a->ny, a->log_y ? Spacing::logarithmic : Spacing::linear};
-    o.continue_from_neighbour = a->cont;
-    if (!a->initial.empty()) {
-      Eigen::VectorXd w = paper_initial_state(p);
-      for (const std::string& s : a->initial) {
-        const auto eq = s.find('=');
-        if (eq == std::string::npos) throw InputError(fmt::format("--initial '{}' is not NAME=VALUE", s));
-        w[model.state_index(s.substr(0, eq))] = parse_finite(s.substr(eq + 1), "--initial " + s.substr(0, eq));
+    // Every check before any work, on every process (distributed.hpp).
+    std::optional<Parameters> p_;
+    std::optional<MapPlan> plan_;
+    check_on_every_process([&] {
+      p_.emplace(resolve(*opt));
+      const Parameters& p = *p_;
+      const ModelInfo& model = p.model().info();
+      const auto [x0, x1] = parse_range(a->x_range, "--x-range");
+      const auto [y0, y1] = parse_range(a->y_range, "--y-range");
+      MapOptions o;
+      o.x = {a->x, x0, x1, a->nx, a->log_x ? Spacing::logarithmic : Spacing::linear};
+      o.y = {a->y, y0, y1, a->ny, a->log_y ? Spacing::logarithmic : Spacing::linear};
+      o.continue_from_neighbour = a->cont;
+      if (!a->initial.empty()) {
+        Eigen::VectorXd w = paper_initial_state(p);
+        for (const std::string& s : a->initial) {
+          const auto eq = s.find('=');
+          if (eq == std::string::npos) throw InputError(fmt::format("--initial '{}' is not NAME=VALUE", s));
+          w[model.state_index(s.substr(0, eq))] = parse_finite(s.substr(eq + 1), "--initial " + s.substr(0, eq));
+        }
+        o.w0 = w;
       }
-      o.w0 = w;
-    }
-    o.t_end = a->t_end;
-    o.integrate.rtol = a->rtol;
-    o.integrate.method = method_from_name(a->method);
-    o.threads = default_threads(a->threads);
-    if (a->resume && a->checkpoint.empty()) throw InputError("--resume needs --checkpoint DIR");
-    const MapPlan plan(p, o);
+      o.t_end = a->t_end;
+      o.integrate.rtol = a->rtol;
+      o.integrate.method = method_from_name(a->method);
+      o.threads = default_threads(a->threads);
+      check_checkpoint_option(a->checkpoint, a->resume, opt->out);
+      plan_.emplace(p, o);
+    });
+    const Parameters& p = *p_;
+    const ModelInfo& model = p.model().info();
+    const MapPlan& plan = *plan_;
+    const MapOptions& o = plan.options();
     start_computation();
     const auto chunks = run_plan(plan, "map", opt->quiet, a->checkpoint, a->resume);
     if (!is_output_rank()) return;
@@ -121,17 +135,13 @@ void setup(CLI::App& app) {
     // The chart's traced boundaries on the same ranges, for the figure.
     CsvTable bt;
     std::vector<double> bx, by, bb;
-    try {
-      const StabilityChart ch = stability_chart(p, xr, yr);
-      for (std::size_t b = 0; b < ch.boundaries.size(); ++b)
-        for (const auto& pt : ch.boundaries[b].points) {
-          bx.push_back(pt[0]);
-          by.push_back(pt[1]);
-          bb.push_back(double(b));
-        }
-    } catch (const InputError&) {
-      // A grid of one row or column has no boundary to trace: the figure shows the cells only.
-    }
+    const StabilityChart ch = stability_chart(p, xr, yr);  // the grid was checked as the chart's (MapPlan)
+    for (std::size_t b = 0; b < ch.boundaries.size(); ++b)
+      for (const auto& pt : ch.boundaries[b].points) {
+        bx.push_back(pt[0]);
+        by.push_back(pt[1]);
+        bb.push_back(double(b));
+      }
     bt.add_column(xr.param, "", bx);
     bt.add_column(yr.param, "", by);
     bt.add_column("branch", "", bb);

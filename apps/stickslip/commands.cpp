@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <sstream>
 #include <unistd.h>
 
+#include "distributed.hpp"  // is_output_rank
 #include "staging.hpp"
 #include "stickslip/io/config.hpp"
 #include "stickslip/models/compiled_model.hpp"
@@ -48,7 +50,9 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
   sub.add_option_function<std::string>(
          "--out",
          [&o](const std::string& dir) {
-           check_out_folder(dir);
+           // Under mpirun only rank 0 writes --out: the others' file system (another node's) has
+           // no say in it.
+           if (is_output_rank()) check_out_folder(dir);
            o.out = dir;
          },
          "Folder for the CSV tables and summary.json, replaced as a whole when the run succeeds "
@@ -406,6 +410,10 @@ int run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   app.set_version_flag("--version", std::string("stickslip ") + stickslip::version);
   app.require_subcommand(1);
   for (auto setup : registered_commands()) setup(app);
+  // Under mpirun every process parses the same command line and fails the same way: rank 0 alone
+  // prints the one line (basin and map agree on failures in their checks: distributed.hpp).
+  std::ostringstream silenced;
+  std::ostream& report = is_output_rank() ? err : silenced;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -415,15 +423,15 @@ int run(int argc, char** argv, std::ostream& out, std::ostream& err) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e, out, err);
   } catch (const CLI::ParseError& e) {  // one_line: an argument may hold a newline
-    err << "stickslip: error: " << one_line(e.what()) << "\n";
+    report << "stickslip: error: " + one_line(e.what()) + "\n";  // one write: mpirun relays it whole
     return 2;
   } catch (const InputError& e) {
-    err << "stickslip: error: " << one_line(with_config_origin(e.what())) << "\n";
+    report << "stickslip: error: " + one_line(with_config_origin(e.what())) + "\n";
     return 2;
   } catch (const ParseOnlyStop&) {
     return 0;
   } catch (const std::exception& e) {
-    err << "stickslip: failure: " << one_line(e.what()) << "\n";
+    report << "stickslip: failure: " + one_line(e.what()) + "\n";
     return 1;
   }
   return 0;

@@ -7,8 +7,10 @@
 #include <map>
 
 #include "stickslip/bifurcation/chart.hpp"
+#include "stickslip/bifurcation/hopf_curve.hpp"  // max_plane_cells
 #include "stickslip/core/error.hpp"
 #include "stickslip/integrate/integrate_impl.hpp"  // validate_options
+#include "stickslip/model/model_concept.hpp"
 #include "stickslip/sweep/chunks.hpp"
 #include "stickslip/version.hpp"
 
@@ -33,7 +35,13 @@ double uniform01(std::uint64_t seed, std::uint64_t sample, std::uint64_t state) 
 }
 
 // ---- the bytes of a chunk: 11 doubles per sample, in sample order -------------------------
+// kind, period, amplitude, stick fraction, min v_r, decided_at, t_used, steps, status, linear,
+// 0 (reserved). The layout is here alone: put_sample writes it, get_sample reads and checks it.
 constexpr std::size_t kFields = 11;
+constexpr std::size_t kSampleBytes = kFields * sizeof(double);
+// The last value of AttractorKind and of IntegrationStatus (attractor.hpp, integrator.hpp).
+constexpr int kLastKind = static_cast<int>(AttractorKind::undecided);
+constexpr int kLastStatus = static_cast<int>(IntegrationStatus::non_finite);
 
 void put(std::string& s, double v) {
   char b[sizeof v];
@@ -41,11 +49,18 @@ void put(std::string& s, double v) {
   s.append(b, sizeof v);
 }
 double get(const std::string& s, std::size_t& at) {
-  if (at + sizeof(double) > s.size()) throw InputError("a chunk's bytes are truncated (a damaged checkpoint file?)");
+  if (at + sizeof(double) > s.size()) throw InputError("the bytes are truncated");
   double v;
   std::memcpy(&v, s.data() + at, sizeof v);
   at += sizeof v;
   return v;
+}
+// A field that holds an integer from 0 to `last` (an enum, a flag): anything else is damage.
+int get_integer(const std::string& s, std::size_t& at, const char* what, int last, const char* allowed) {
+  const double v = get(s, at);
+  if (!(v >= 0 && v <= last && v == std::floor(v)))
+    throw InputError(fmt::format("{} {} (allowed: {})", what, v, allowed));
+  return static_cast<int>(v);
 }
 void put_sample(std::string& s, const BasinSample& r) {
   for (double v : {double(static_cast<int>(r.kind)), r.period, r.amplitude, r.stick_fraction, r.min_vr,
@@ -53,9 +68,11 @@ void put_sample(std::string& s, const BasinSample& r) {
                    r.linear ? 1.0 : 0.0, 0.0})
     put(s, v);
 }
+// One sample, every enum and count checked. @throws InputError saying what is wrong.
 BasinSample get_sample(const std::string& s, std::size_t& at) {
   BasinSample r;
-  r.kind = static_cast<AttractorKind>(static_cast<int>(get(s, at)));
+  r.kind = static_cast<AttractorKind>(
+      get_integer(s, at, "kind", kLastKind, "0 equilibrium, 1 cycle, 2 undecided"));
   r.period = get(s, at);
   r.amplitude = get(s, at);
   r.stick_fraction = get(s, at);
@@ -63,10 +80,39 @@ BasinSample get_sample(const std::string& s, std::size_t& at) {
   r.decided_at = get(s, at);
   r.t_used = get(s, at);
   r.steps = get(s, at);
-  r.status = static_cast<IntegrationStatus>(static_cast<int>(get(s, at)));
-  r.linear = get(s, at) != 0.0;
-  (void)get(s, at);
+  r.status = static_cast<IntegrationStatus>(
+      get_integer(s, at, "status", kLastStatus, "0 .. 4, an integration status"));
+  r.linear = get_integer(s, at, "linear-rule flag", 1, "0 or 1") == 1;
+  get_integer(s, at, "reserved field", 0, "0");
+  // A cycle's period divides in the grouping of cycles (assemble), and the step count is a count.
+  if (r.kind == AttractorKind::cycle && !(std::isfinite(r.period) && r.period > 0 && std::isfinite(r.amplitude)))
+    throw InputError(fmt::format("a cycle of period {} and amplitude {} (allowed: a finite period > 0 and a "
+                                 "finite amplitude)", r.period, r.amplitude));
+  if (!(r.steps >= 0 && r.steps == std::floor(r.steps) && std::isfinite(r.steps)))
+    throw InputError(fmt::format("steps {} (allowed: a count, 0 or more)", r.steps));
+  if (!(std::isfinite(r.t_used) && r.t_used >= 0 && std::isfinite(r.decided_at) && r.decided_at >= 0))
+    throw InputError(fmt::format("t_used {} and decided_at {} (allowed: finite times >= 0)", r.t_used,
+                                 r.decided_at));
   return r;
+}
+// The `expected` samples of a chunk, the first of them `first` of the run; `noun` names them in
+// messages ("sample", "cell"). @throws InputError naming the sample and what is wrong.
+std::vector<BasinSample> decode_chunk(const std::string& s, std::size_t expected, std::size_t first,
+                                      const char* noun) {
+  if (s.size() != expected * kSampleBytes)
+    throw InputError(fmt::format("{} bytes (allowed: {}, {} {}s of {} bytes)", s.size(), expected * kSampleBytes,
+                                 expected, noun, kSampleBytes));
+  std::vector<BasinSample> out;
+  out.reserve(expected);
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < expected; ++i) {
+    try {
+      out.push_back(get_sample(s, at));
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{} {}: {}", noun, first + i, e.what()));
+    }
+  }
+  return out;
 }
 
 BasinSample classify(const SimulationResult& s) {
@@ -92,15 +138,31 @@ std::string options_key(const IntegrateOptions& io, const AttractorOptions& a, d
   std::string k = fmt::format("rtol={} method={} max_steps={} t_end={}", key_number(io.rtol),
                               static_cast<int>(io.method), io.max_steps, key_number(t_end));
   for (double v : io.atol) k += fmt::format(" atol={}", key_number(v));
+  k += fmt::format(" h0={} hmax={} fixed={} locate={} fused={}", key_number(io.h_initial), key_number(io.h_max),
+                   io.fixed_step, io.locate_switching, io.fused_stages);
+  for (const Section& s : io.sections)
+    k += fmt::format(" section={}:{}:{}", s.component, key_number(s.value), s.direction);
   k += fmt::format(" cycle_tol={} eq_tol={} mult={} transient={} thr={} linear={}", key_number(a.cycle_tol),
                    key_number(a.equilibrium_tol), a.max_multiplicity, key_number(a.transient),
                    key_number(a.stick_threshold), a.linear_rate_decides);
   return k;
 }
 
+// The model by its label, and by what it computes: two models of one name and one parameter set
+// (two model files, say) whose fields differ get different keys. Their initial state, their
+// scales, and the field and the switching functions at the initial state and at a point 0.37
+// scales away from it in every state, each to the last bit.
 std::string parameters_key(const Parameters& p) {
   std::string k = p.model().label();
   for (std::size_t i = 0; i < p.size(); ++i) k += fmt::format(" {}={}", p.name(i), key_number(p[i]));
+  const ModelConcept& m = p.model().impl();
+  const Eigen::VectorXd w0 = m.initial_state(p), s = m.scales(p);
+  const Eigen::VectorXd w1 = w0 + 0.37 * s;
+  k += "\nfield";
+  for (const Eigen::VectorXd& v : {w0, s, m.rhs(p, w0), m.switching(p, w0), m.rhs(p, w1), m.switching(p, w1)}) {
+    k += " |";
+    for (double x : v) k += " " + key_number(x);
+  }
   return k;
 }
 
@@ -164,13 +226,20 @@ BasinPlan::BasinPlan(const Parameters& base, const BasinOptions& options) : base
     if (o_.n < 1 || o_.n > 100'000)
       throw InputError(fmt::format("--n {} is out of range (allowed: an integer from 1 to 100000)", o_.n));
     const std::size_t ip = base.index(o_.param);  // throws for an unknown name
+    // Every value with the other parameters (a constraint such as Fs >= Fc involves both): a
+    // chunk would fail on the first bad one, after the others were computed.
+    std::vector<double> v = base.values();
     for (std::size_t k = 0; k < o_.n; ++k) {
-      const double v = o_.n == 1 ? o_.from : o_.from + (o_.to - o_.from) * double(k) / double(o_.n - 1);
-      base.set().validate_one(ip, v);
-      values_.push_back(v);
+      v[ip] = o_.n == 1 ? o_.from : o_.from + (o_.to - o_.from) * double(k) / double(o_.n - 1);
+      base.set().validate(v, fmt::format("--param {} = {}", base.name(ip), format_double(v[ip])));
+      values_.push_back(v[ip]);
     }
     o_.param = base.name(ip);
   }
+  if (n_samples_ > max_basin_samples / values_.size())
+    throw InputError(fmt::format("{} samples at each of {} values are {} in all (allowed: samples * n <= {})",
+                                 n_samples_, values_.size(), n_samples_ * values_.size(),
+                                 max_basin_samples));
   chunks_per_point_ = (n_samples_ + o_.chunk - 1) / o_.chunk;
   // The integration options once, here (a bad --rtol is bad input before any chunk runs, on
   // every process, rather than an error inside a chunk that aborts an MPI job).
@@ -196,7 +265,7 @@ std::string BasinPlan::compute_chunk(std::size_t chunk) const {
   const std::size_t i0 = part * o_.chunk, i1 = std::min(n_samples_, i0 + o_.chunk);
   const Parameters p = parameters(point);
   std::string bytes;
-  bytes.reserve((i1 - i0) * kFields * sizeof(double));
+  bytes.reserve((i1 - i0) * kSampleBytes);
   for (std::size_t i = i0; i < i1; ++i) {
     const SimulationResult s = simulate(p, initial_state(i), 0.0, o_.t_end, o_.integrate, o_.attractor);
     put_sample(bytes, classify(s));
@@ -218,6 +287,20 @@ std::string BasinPlan::key() const {
   return k;
 }
 
+std::vector<BasinSample> BasinPlan::decode(std::size_t chunk, const std::string& bytes, const char* where) const {
+  const std::string prefix = *where ? fmt::format("{}: chunk {}: ", where, chunk) : std::string();
+  if (chunk >= chunks())
+    throw InputError(fmt::format("{}not one of the plan's chunks (allowed: 0 .. {})", prefix, chunks() - 1));
+  const std::size_t i0 = (chunk % chunks_per_point_) * o_.chunk, i1 = std::min(n_samples_, i0 + o_.chunk);
+  try {
+    return decode_chunk(bytes, i1 - i0, i0, "sample");
+  } catch (const InputError& e) {
+    throw InputError(prefix + e.what());
+  }
+}
+
+void BasinPlan::check_chunk(std::size_t chunk, const std::string& bytes) const { (void)decode(chunk, bytes, ""); }
+
 BasinResult BasinPlan::assemble(const std::vector<std::string>& chunks) const {
   if (chunks.size() != this->chunks()) throw InputError("basin: the chunks do not match the plan");
   BasinResult r;
@@ -234,12 +317,10 @@ BasinResult BasinPlan::assemble(const std::vector<std::string>& chunks) const {
     BasinPoint bp;
     bp.param_value = values_[pt];
     bp.samples = n_samples_;
-    for (std::size_t c = 0; c < chunks_per_point_; ++c) {
-      const std::string& s = chunks[pt * chunks_per_point_ + c];
-      std::size_t at = 0;
-      while (at < s.size()) bp.results.push_back(get_sample(s, at));
+    for (std::size_t c = pt * chunks_per_point_; c < (pt + 1) * chunks_per_point_; ++c) {
+      const std::vector<BasinSample> d = decode(c, chunks[c], "basin");
+      bp.results.insert(bp.results.end(), d.begin(), d.end());
     }
-    if (bp.results.size() != n_samples_) throw InputError("basin: a chunk holds the wrong number of samples");
     // Clusters of cycles at this value (representative: the first member, in sample order).
     struct Cluster {
       double period, amplitude;
@@ -389,21 +470,32 @@ MapPlan::MapPlan(const Parameters& base, const MapOptions& options) : base_(base
   o_.attractor.linear_rate_decides = true;
   o_.attractor.stop_when_converged = true;
   validate(o_.attractor);
-  ix_ = base.index(o_.x.param);
-  iy_ = base.index(o_.y.param);
+  // The grid is the chart's (the region map of assemble() labels every cell): its rules, checked
+  // here so that a bad grid is refused before any row is computed rather than after the last.
+  for (const ParamRange* r : {&o_.x, &o_.y})
+    if (r->n < 2 || r->n > max_map_axis)
+      throw InputError(fmt::format("{} {} is out of range (allowed: an integer from 2 to {})",
+                                   r == &o_.x ? "--nx" : "--ny", r->n, max_map_axis));
+  if (o_.x.n > max_plane_cells / o_.y.n)
+    throw InputError(fmt::format("--nx {} --ny {}: grid out of range (allowed: nx, ny >= 2 and nx * ny <= {})",
+                                 o_.x.n, o_.y.n, max_plane_cells));
+  // Each range (finite, A < B, positive ends when logarithmic, valid parameters and an
+  // equilibrium at its ends: validate_range, as the region map checks it), then the corners.
+  ix_ = validate_range(o_.x, base, "--x-range", true);
+  iy_ = validate_range(o_.y, base, "--y-range", true);
   if (ix_ == iy_) throw InputError(fmt::format("--x and --y name the same parameter ({})", base.name(ix_)));
   o_.x.param = base.name(ix_);
   o_.y.param = base.name(iy_);
-  for (const ParamRange* r : {&o_.x, &o_.y}) {
-    const char* which = r == &o_.x ? "--nx" : "--ny";
-    if (r->n < 1 || r->n > 100'000)
-      throw InputError(fmt::format("{} {} is out of range (allowed: an integer from 1 to 100000)", which, r->n));
-    if (r->spacing == Spacing::logarithmic && !(r->from > 0 && r->to > 0))
-      throw InputError(fmt::format("a logarithmic axis for {} needs positive ends (got {} .. {})", r->param,
-                                   r->from, r->to));
-    const std::size_t ip = base.index(r->param);
-    for (std::size_t i = 0; i < r->n; ++i) base.set().validate_one(ip, r->at(i));
-  }
+  // Every constraint on the parameters of the library's models is linear (e.g. Fs >= Fc), so the
+  // corners decide for every cell (validate_plane's rule).
+  for (double xv : {o_.x.from, o_.x.to})
+    for (double yv : {o_.y.from, o_.y.to}) {
+      std::vector<double> v = base.values();
+      v[ix_] = xv;
+      v[iy_] = yv;
+      base.set().validate(v, fmt::format("map corner ({}={}, {}={})", o_.x.param, format_double(xv), o_.y.param,
+                                         format_double(yv)));
+    }
   if (!(std::isfinite(o_.t_end) && o_.t_end > 0))
     throw InputError(fmt::format("--t-end {} is out of range (allowed: finite, > 0)", o_.t_end));
   if (o_.threads < 1 || o_.threads > 1024)
@@ -449,6 +541,12 @@ std::string MapPlan::key() const {
                      }());
 }
 
+void MapPlan::check_chunk(std::size_t row, const std::string& bytes) const {
+  if (row >= o_.y.n)
+    throw InputError(fmt::format("row {} is not one of the plan's (allowed: 0 .. {})", row, o_.y.n - 1));
+  (void)decode_chunk(bytes, o_.x.n, 0, "cell");
+}
+
 MapResult MapPlan::assemble(const std::vector<std::string>& chunks) const {
   if (chunks.size() != o_.y.n) throw InputError("map: the chunks do not match the plan");
   MapResult r;
@@ -457,10 +555,15 @@ MapResult MapPlan::assemble(const std::vector<std::string>& chunks) const {
   // The linear stability of each cell: the chart's region map on the same grid.
   const std::vector<std::int8_t> labels = region_map(base_, o_.x, o_.y, 1);
   for (std::size_t j = 0; j < r.ny; ++j) {
-    std::size_t at = 0;
+    std::vector<BasinSample> row;
+    try {
+      row = decode_chunk(chunks[j], r.nx, 0, "cell");
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("map: row {}: {}", j, e.what()));
+    }
     for (std::size_t i = 0; i < r.nx; ++i) {
       MapCell c;
-      c.result = get_sample(chunks[j], at);
+      c.result = row[i];
       c.result.label = c.result.kind == AttractorKind::equilibrium ? 0 : c.result.kind == AttractorKind::cycle ? 1 : -1;
       c.linear_label = labels[j * r.nx + i];
       r.cells.push_back(c);

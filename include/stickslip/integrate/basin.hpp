@@ -37,6 +37,13 @@
 
 namespace stickslip {
 
+/// The most samples of a basin run, samples times values of the study (the master keeps 88 bytes
+/// of each: 8.8 GB), the bound of --samples.
+inline constexpr std::size_t max_basin_samples = 100'000'000;
+/// Grid points per axis of a map: 2 .. this, and nx * ny <= max_plane_cells (the chart's rule,
+/// bifurcation/hopf_curve.hpp: the map's region map is the chart's).
+inline constexpr std::size_t max_map_axis = 100'000;
+
 /// A state's sampling interval: uniform on [lo, hi].
 struct BasinBox {
   std::string state;
@@ -103,7 +110,8 @@ struct BasinResult {
 class BasinPlan {
  public:
   /// @throws InputError for bad options (counts, boxes naming no state or with lo > hi, a study
-  /// parameter unknown or out of range, bad integration or attractor options).
+  /// parameter unknown or out of range at any of its values, more than max_basin_samples in all,
+  /// bad integration or attractor options): everything a chunk could fail on.
   BasinPlan(const Parameters& base, const BasinOptions& options);
   const BasinOptions& options() const { return o_; }
   std::size_t points() const { return values_.size(); }
@@ -115,12 +123,22 @@ class BasinPlan {
   /// Compute one chunk: its samples' results in order, serialized (bytes identical on every
   /// machine of the same build).
   std::string compute_chunk(std::size_t chunk) const;
+  /// Check a chunk's bytes as they are decoded: its size (the chunk's number of samples) and every
+  /// enum and count of each sample (kind, status, flags, steps). @throws InputError naming the
+  /// sample and what is wrong (a checkpoint's ChunkCheck, sweep/chunks.hpp).
+  void check_chunk(std::size_t chunk, const std::string& bytes) const;
   /// All chunks' bytes (in chunk order) into the result, with attractors and labels.
+  /// @throws InputError if a chunk fails check_chunk (naming the chunk).
   BasinResult assemble(const std::vector<std::string>& chunks) const;
-  /// A key of everything the results depend on (checkpoints refuse another run's chunks).
+  /// A key of everything the results depend on (checkpoints refuse another run's chunks): the
+  /// version, the model (its label and its field at two states, so that two model files of one
+  /// name differ), the parameters, the options, the samples and the study's values.
   std::string key() const;
 
  private:
+  /// The samples of one chunk, checked; `where` prefixes messages with the chunk (empty: none).
+  std::vector<BasinSample> decode(std::size_t chunk, const std::string& bytes, const char* where) const;
+
   Parameters base_;
   BasinOptions o_;
   std::vector<double> values_;
@@ -162,11 +180,17 @@ struct MapResult {
 
 class MapPlan {
  public:
-  /// @throws InputError for bad ranges, equal axes, or bad integration or attractor options.
+  /// @throws InputError for a grid the chart refuses (nx, ny from 2 to max_map_axis, nx * ny <=
+  /// max_plane_cells, ranges A < B with valid parameters and an equilibrium at their ends, valid
+  /// parameters at the corners), equal axes, or bad integration or attractor options: everything
+  /// a row or the region map of assemble() could fail on.
   MapPlan(const Parameters& base, const MapOptions& options);
   const MapOptions& options() const { return o_; }
   std::size_t chunks() const { return o_.y.n; }  ///< one row each
   std::string compute_chunk(std::size_t row) const;
+  /// Check a row's bytes (nx cells; BasinPlan::check_chunk). @throws InputError.
+  void check_chunk(std::size_t row, const std::string& bytes) const;
+  /// @throws InputError if a row fails check_chunk (naming the row).
   MapResult assemble(const std::vector<std::string>& chunks) const;
   std::string key() const;
 
