@@ -11,20 +11,27 @@
 //     s < 1 and on the stick-slip cycle for s > 1; with s uniform on [0.3, 1.7] the equilibrium's
 //     fraction is 1/2, within 4 binomial standard errors;
 //   - the same bytes for 1 and 2 threads and after a checkpoint resume;
+//   - bad input refused by the plans before any chunk (the chart's rules for a map's grid), and
+//     chunk bytes refused as they are decoded (each bad enum and count, by hand-set values);
 //   - a map cell classified as equilibrium is linearly stable there (the chart's label);
 //   - two coexisting stable cycles (a model file in polar form: r' = r g(r^2), g(s) = -c (s - 1)
 //     (s - 4) (s - 9) / 36, stable cycles r = 1 and r = 3, the unstable one r = 2 between them):
 //     told apart with their amplitudes, the basin boundary at r0 = 2, the labels the same along
 //     a study of c (which changes the rates, not the cycles).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
 #include <mutex>
 #include <string>
 
 #include "input_error.hpp"
+#include "stickslip/bifurcation/chart.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/integrate/basin.hpp"
 #include "stickslip/linear/analysis.hpp"
@@ -324,4 +331,184 @@ y = "0"
       }
     }
   }
+}
+
+// ---- bad input before any chunk, and chunks checked as they are decoded -------------------------
+
+TEST(Basin, StudyIsCheckedAtEveryValueWithTheOtherParameters) {
+  BasinOptions o = box_around_equilibrium(86.85, 8);
+  o.param = "Fs";  // 1.5, 1.0, 0.5: each in Fs's own range, the last below Fc = 1
+  o.from = 1.5;
+  o.to = 0.5;
+  o.n = 3;
+  EXPECT_EQ(error_of([&] { BasinPlan(Parameters(), o); }),
+            "--param Fs = 0.5: parameter Fs = 0.5 is out of range (allowed: Fs >= Fc = 1 N)");
+  o.param = "sigma2";
+  o.from = 50;
+  o.to = 60;
+  o.n = 2;
+  o.samples = max_basin_samples;
+  EXPECT_EQ(error_of([&] { BasinPlan(Parameters(), o); }),
+            "100000000 samples at each of 2 values are 200000000 in all (allowed: samples * n <= 100000000)");
+}
+
+TEST(AttractorMap, GridIsCheckedAsTheChartsBeforeAnyRow) {
+  MapOptions o;
+  o.x = {"sigma2", 60, 110, 3, Spacing::linear};
+  o.y = {"vb", 1e-3, 3e-3, 3, Spacing::linear};
+  auto error_with = [&](auto change) {
+    MapOptions c = o;
+    change(c);
+    return error_of([&] { MapPlan(Parameters(), c); });
+  };
+  EXPECT_EQ(error_with([](MapOptions& c) { c.x.n = 1; }),
+            "--nx 1 is out of range (allowed: an integer from 2 to 100000)");
+  EXPECT_EQ(error_with([](MapOptions& c) { c.y.n = 100'001; }),
+            "--ny 100001 is out of range (allowed: an integer from 2 to 100000)");
+  EXPECT_EQ(error_with([](MapOptions& c) { c.x.n = c.y.n = 100'000; }),
+            "--nx 100000 --ny 100000: grid out of range (allowed: nx, ny >= 2 and nx * ny <= 100000000)");
+  EXPECT_EQ(error_with([](MapOptions& c) { c.x.from = c.x.to = 2; }),
+            "--x-range for sigma2: 2:2 is empty or inverted (allowed: A < B)");
+  EXPECT_EQ(error_with([](MapOptions& c) {
+              c.y.spacing = Spacing::logarithmic;
+              c.y.from = 0;
+            }),
+            "--y-range for vb: 0:0.003 with logarithmic spacing (allowed: 0 < A < B)");
+  EXPECT_EQ(error_with([](MapOptions& c) { c.y.param = "sigma2"; }),
+            "--x and --y name the same parameter (sigma2)");
+  // Each axis valid with the other parameter at its default, one corner not (Fs >= Fc).
+  EXPECT_EQ(error_with([](MapOptions& c) {
+              c.x = {"Fs", 1.2, 1.5, 3, Spacing::linear};
+              c.y = {"Fc", 0.5, 1.4, 3, Spacing::linear};
+            }),
+            "map corner (Fs=1.2, Fc=1.4): parameter Fs = 1.2 is out of range (allowed: Fs >= Fc = 1.4 N)");
+  // What passes is what the region map of assemble() takes: no error after the rows.
+  const MapPlan plan(Parameters(), o);
+  EXPECT_EQ(region_map(Parameters(), plan.options().x, plan.options().y, 1).size(), 9u);
+}
+
+namespace {
+// Field `field` (basin.cpp's layout: kind, period, amplitude, stick, min v_r, decided_at, t_used,
+// steps, status, linear, reserved) of sample `sample` of a chunk set to `v`.
+std::string with_field(std::string bytes, std::size_t sample, std::size_t field, double v) {
+  std::memcpy(bytes.data() + (sample * 11 + field) * sizeof(double), &v, sizeof v);
+  return bytes;
+}
+}  // namespace
+
+TEST(Basin, ChunkDecodingRefusesEveryBadEnumAndCount) {
+  BasinOptions o = box_around_equilibrium(100.0, 6);
+  o.chunk = 4;  // chunks of 4 and 2 samples
+  const BasinPlan plan(Parameters().with("sigma2", 100.0), o);
+  std::vector<std::string> chunks = {plan.compute_chunk(0), plan.compute_chunk(1)};
+  ASSERT_EQ(chunks[0].size(), 4 * 88u);
+  ASSERT_EQ(chunks[1].size(), 2 * 88u);
+  EXPECT_NO_THROW(plan.check_chunk(0, chunks[0]));
+  EXPECT_NO_THROW(plan.check_chunk(1, chunks[1]));
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {with_field(chunks[1], 1, 0, 7), "sample 5: kind 7 (allowed: 0 equilibrium, 1 cycle, 2 undecided)"},
+      {with_field(chunks[1], 0, 0, -1), "sample 4: kind -1 (allowed: 0 equilibrium, 1 cycle, 2 undecided)"},
+      {with_field(chunks[1], 0, 8, 99), "sample 4: status 99 (allowed: 0 .. 4, an integration status)"},
+      {with_field(chunks[1], 0, 8, std::nan("")), "sample 4: status nan (allowed: 0 .. 4, an integration status)"},
+      {with_field(chunks[1], 1, 9, 2), "sample 5: linear-rule flag 2 (allowed: 0 or 1)"},
+      {with_field(chunks[1], 1, 10, 1), "sample 5: reserved field 1 (allowed: 0)"},
+      {with_field(chunks[1], 0, 7, 2.5), "sample 4: steps 2.5 (allowed: a count, 0 or more)"},
+      {with_field(with_field(chunks[1], 0, 0, 1), 0, 1, 0),
+       "sample 4: a cycle of period 0 and amplitude nan (allowed: a finite period > 0 and a finite amplitude)"},
+      {chunks[1].substr(0, 88), "88 bytes (allowed: 176, 2 samples of 88 bytes)"},
+      {chunks[1] + chunks[1], "352 bytes (allowed: 176, 2 samples of 88 bytes)"},
+  };
+  for (const auto& [bytes, message] : bad) {
+    EXPECT_EQ(error_of([&] { plan.check_chunk(1, bytes); }), message);
+    // assemble() decodes the same way: a damaged value is an error, never counted.
+    EXPECT_EQ(error_of([&] { (void)plan.assemble({chunks[0], bytes}); }), "basin: chunk 1: " + message);
+  }
+  EXPECT_EQ(error_of([&] { plan.check_chunk(2, chunks[1]); }),
+            "not one of the plan's chunks (allowed: 0 .. 1)");
+  // The same bytes moved to the other chunk: the count tells.
+  EXPECT_EQ(error_of([&] { (void)plan.assemble({chunks[1], chunks[0]}); }),
+            "basin: chunk 0: 176 bytes (allowed: 352, 4 samples of 88 bytes)");
+
+  MapOptions mo;
+  mo.x = {"sigma2", 60, 110, 2, Spacing::linear};
+  mo.y = {"vb", 1e-3, 3e-3, 2, Spacing::linear};
+  mo.t_end = 20;
+  const MapPlan map(Parameters(), mo);
+  const std::string row = map.compute_chunk(1);
+  EXPECT_NO_THROW(map.check_chunk(1, row));
+  EXPECT_EQ(error_of([&] { map.check_chunk(1, with_field(row, 1, 8, 5)); }),
+            "cell 1: status 5 (allowed: 0 .. 4, an integration status)");
+  EXPECT_EQ(error_of([&] { (void)map.assemble({map.compute_chunk(0), with_field(row, 0, 0, 3)}); }),
+            "map: row 1: cell 0: kind 3 (allowed: 0 equilibrium, 1 cycle, 2 undecided)");
+}
+
+TEST(Checkpoint, ChunkFilesAreCheckedAndForeignFoldersRefused) {
+  const Parameters p = Parameters().with("sigma2", 100.0);
+  BasinOptions o = box_around_equilibrium(100.0, 8);
+  o.chunk = 4;
+  const BasinPlan plan(p, o);
+  const ChunkCheck check = [&](std::size_t c, const std::string& b) { plan.check_chunk(c, b); };
+  const auto dir = std::filesystem::temp_directory_path() / ("stickslip_checkpoint_rules_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::string bytes0;
+  {
+    Checkpoint cp(dir, plan.key(), false, plan.chunks(), check);
+    bytes0 = plan.compute_chunk(0);
+    cp.store(0, bytes0);
+    // A value the decoder refuses, stored with a valid header: only check_chunk can tell.
+    cp.store(1, with_field(plan.compute_chunk(1), 2, 0, 7));
+  }
+  const std::string where = "--checkpoint " + dir.string() + ": ";
+  EXPECT_EQ(error_of([&] { Checkpoint(dir, plan.key(), true, plan.chunks(), check); }),
+            where + "chunk-00000001.bin holds a bad result: sample 6: kind 7 (allowed: 0 equilibrium, 1 cycle, 2 "
+                    "undecided); remove that file to compute its chunk again");
+  std::filesystem::remove(dir / "chunk-00000001.bin");
+  {
+    const Checkpoint cp(dir, plan.key(), true, plan.chunks(), check);
+    EXPECT_EQ(cp.finished_count(), 1u);
+    EXPECT_EQ(*cp.finished(0), bytes0);
+  }
+  // Another run's key: its run.key, and (a file copied from it) its chunks.
+  EXPECT_NE(error_of([&] { Checkpoint(dir, plan.key() + "x", true, plan.chunks(), check); }).find("another run"),
+            std::string::npos);
+  // Chunks whose run.key is gone are not adopted; nothing is written over them.
+  std::filesystem::remove(dir / "run.key");
+  EXPECT_EQ(error_of([&] { Checkpoint(dir, plan.key(), true, plan.chunks(), check); }),
+            "--checkpoint " + dir.string() +
+                " holds chunk files but no run.key: their run cannot be told, so they are not taken (allowed: a new "
+                "folder, an empty one, or the checkpoint folder of this run, with its run.key)");
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.key"));
+  // Someone else's folder.
+  std::filesystem::remove(dir / "chunk-00000000.bin");
+  std::ofstream(dir / "notes.txt") << "mine\n";
+  EXPECT_EQ(error_of([&] { Checkpoint(dir, plan.key(), false, plan.chunks(), check); }),
+            "--checkpoint " + dir.string() +
+                " is a folder that is not empty and holds no run.key (allowed: a new folder, an empty one, or the "
+                "checkpoint folder of this run, with --resume)");
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.key"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Basin, KeyTellsTwoModelFilesOfOneNameApart) {
+  // The same name, states and parameters; the second field turns the other way.
+  auto file_model = [](const char* y_rate) {
+    return models::model_from_string(fmt::format(R"toml([model]
+name = "turn"
+states = ["x", "y"]
+[model.parameters]
+c = {{value = 1.0}}
+[model.equations]
+x = "-c*x - y"
+y = "{}"
+[model.equilibrium]
+x = "0"
+y = "0"
+)toml", y_rate), "turn.toml");
+  };
+  BasinOptions o;
+  o.samples = 4;
+  o.boxes = {{"x", 0.5, 1.5}};
+  const std::string a = BasinPlan(file_model("x - c*y").defaults(), o).key();
+  EXPECT_EQ(BasinPlan(file_model("x - c*y").defaults(), o).key(), a);
+  EXPECT_NE(BasinPlan(file_model("-x - c*y").defaults(), o).key(), a);
 }
