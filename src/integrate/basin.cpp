@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fmt/format.h>
 #include <map>
+#include <string_view>
 
 #include "stickslip/bifurcation/chart.hpp"
 #include "stickslip/bifurcation/hopf_curve.hpp"  // max_plane_cells
@@ -39,9 +40,11 @@ double uniform01(std::uint64_t seed, std::uint64_t sample, std::uint64_t state) 
 // 0 (reserved). The layout is here alone: put_sample writes it, get_sample reads and checks it.
 constexpr std::size_t kFields = 11;
 constexpr std::size_t kSampleBytes = kFields * sizeof(double);
-// The last value of AttractorKind and of IntegrationStatus (attractor.hpp, integrator.hpp).
+// The last value of AttractorKind and of IntegrationStatus (attractor.hpp, integrator.hpp; a
+// status added there is added here too).
 constexpr int kLastKind = static_cast<int>(AttractorKind::undecided);
 constexpr int kLastStatus = static_cast<int>(IntegrationStatus::non_finite);
+constexpr std::string_view kStatusRange = "0 .. 4, an integration status";
 
 void put(std::string& s, double v) {
   char b[sizeof v];
@@ -56,7 +59,7 @@ double get(const std::string& s, std::size_t& at) {
   return v;
 }
 // A field that holds an integer from 0 to `last` (an enum, a flag): anything else is damage.
-int get_integer(const std::string& s, std::size_t& at, const char* what, int last, const char* allowed) {
+int get_integer(const std::string& s, std::size_t& at, const char* what, int last, std::string_view allowed) {
   const double v = get(s, at);
   if (!(v >= 0 && v <= last && v == std::floor(v)))
     throw InputError(fmt::format("{} {} (allowed: {})", what, v, allowed));
@@ -81,7 +84,7 @@ BasinSample get_sample(const std::string& s, std::size_t& at) {
   r.t_used = get(s, at);
   r.steps = get(s, at);
   r.status = static_cast<IntegrationStatus>(
-      get_integer(s, at, "status", kLastStatus, "0 .. 4, an integration status"));
+      get_integer(s, at, "status", kLastStatus, kStatusRange));
   r.linear = get_integer(s, at, "linear-rule flag", 1, "0 or 1") == 1;
   get_integer(s, at, "reserved field", 0, "0");
   // A cycle's period divides in the grouping of cycles (assemble), and the step count is a count.
