@@ -11,8 +11,10 @@
 // "Samples"); an uninterrupted run's map.csv against a resumed one, byte for byte.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
