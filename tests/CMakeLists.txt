@@ -28,6 +28,7 @@ set(STICKSLIP_TEST_SOURCES
   test_linear.cpp
   test_lyapunov.cpp
   test_model.cpp
+  test_model_cache.cpp
   test_model_compiled.cpp
   test_model_file.cpp
   test_models.cpp

@@ -16,9 +16,13 @@
 // once (tests/CMakeLists.txt), the sanitized CI run skips the label "compiled" (tools/ci.sh).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 #include <string>
 
@@ -240,4 +244,77 @@ TEST(CompiledModel, CliTakesTheBackendFromTheOptionAndTheConfig) {
   EXPECT_EQ(opt.status, 2);
   EXPECT_EQ(opt.err, "stickslip: error: model file " + file + " has no option 'speed' (its options: backend)\n");
   std::filesystem::remove_all(dir);
+}
+
+// An origin with code in it (a newline ends a // comment): no text of the model is in the
+// generated source, so the origin changes nothing: the same object as the plain origin's, and
+// the code in it never runs.
+TEST(CompiledModel, AnOriginWithCodeInItRunsNothingAndLoadsTheSameObject) {
+  const std::filesystem::path marker =
+      std::filesystem::temp_directory_path() / fmt::format("stickslip_injected_{}", ::getpid());
+  std::filesystem::remove(marker);
+  const std::string origin = "every_op.toml\n#include <cstdlib>\nstatic int injected = std::system(\"touch " +
+                             marker.string() + "\");\n//";
+  models::CompileReport plain, hostile;
+  const Model mp = models::model_from_string(every_op, "every_op.toml", models::FileBackend::compiled, &plain);
+  const Model mh = models::model_from_string(every_op, origin, models::FileBackend::compiled, &hostile);
+  EXPECT_FALSE(std::filesystem::exists(marker));
+  EXPECT_EQ(hostile.library, plain.library);
+  EXPECT_TRUE(hostile.cached);
+  EXPECT_EQ(option(mh, "file"), origin);  // the origin is still the model's, in its metadata
+  Eigen::VectorXd w(2);
+  w << 0.3, -0.2;
+  EXPECT_EQ(mh.impl().rhs(mh.defaults(), w), mp.impl().rhs(mp.defaults(), w));
+  std::filesystem::remove(marker);
+}
+
+// A cached object that was truncated (the reported SIGBUS: dlopen maps past the end of the file)
+// is compiled again, found by its record before it is mapped; one that another model's object
+// replaced is refused by the identity it exports before its factory runs. The CLI runs the
+// truncated case (a SIGBUS would end the test program); a stand-in compiler that copies the other
+// model's object makes the foreign case without a second compile.
+TEST(CompiledModel, ATruncatedOrForeignObjectInTheCacheIsNeverRun) {
+  namespace fs = std::filesystem;
+  using stickslip::testing_process::run_process;
+  const std::string file = models_dir + "belt_lugre.toml";
+  models::CompileReport belt, other;
+  (void)models::load_model_file(file, models::FileBackend::compiled, &belt);
+  (void)models::model_from_string(every_op, "every_op.toml", models::FileBackend::compiled, &other);
+  const fs::path t = fs::temp_directory_path() / fmt::format("stickslip_compiled_damage_{}", ::getpid());
+  fs::remove_all(t);
+  fs::create_directories(t / "models");
+  ::chmod(t.c_str(), 0700);
+  ::chmod((t / "models").c_str(), 0700);
+  const fs::path rec = t / "models" / belt.record.filename(), obj = t / "models" / belt.library.filename();
+  fs::copy_file(belt.record, rec);
+  fs::copy_file(belt.library, obj);
+  const std::uintmax_t size = fs::file_size(obj);
+  ASSERT_GT(size, 100000u);
+  fs::resize_file(obj, 100000);
+  const auto r = run_process({STICKSLIP_CLI, "analyze", "--model", file, "--model-option", "backend=compiled",
+                              "--json"}, {"STICKSLIP_CACHE_DIR=" + t.string()});
+  EXPECT_EQ(r.signal, 0);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string entry = (t / "models" / belt.record.stem()).string();
+  EXPECT_NE(r.err.find(fmt::format("stickslip: the compiled model cache entry {}: its object {} has 100000 "
+                                   "bytes (its record: {}); compiling it again\n",
+                                   entry, obj.filename().string(), size)), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("\"backend\":\"compiled\""), std::string::npos);
+
+  const fs::path cxx = t / "copy_other.sh";
+  std::ofstream(cxx) << "#!/bin/sh\nwhile [ $# -gt 1 ]; do\n  if [ \"$1\" = -o ]; then cp '"
+                     << other.library.string() << "' \"$2\"; fi\n  shift\ndone\n";
+  fs::permissions(cxx, fs::perms::owner_all);
+  const char* old = std::getenv("STICKSLIP_CXX");
+  const char* old_dir = std::getenv("STICKSLIP_CACHE_DIR");
+  const std::string saved = old ? old : "", saved_dir = old_dir ? old_dir : "";
+  ::setenv("STICKSLIP_CXX", cxx.c_str(), 1);
+  ::setenv("STICKSLIP_CACHE_DIR", t.c_str(), 1);
+  const std::string err = error_of([&] { models::load_model_file(file, models::FileBackend::compiled); });
+  old ? ::setenv("STICKSLIP_CXX", saved.c_str(), 1) : ::unsetenv("STICKSLIP_CXX");
+  old_dir ? ::setenv("STICKSLIP_CACHE_DIR", saved_dir.c_str(), 1) : ::unsetenv("STICKSLIP_CACHE_DIR");
+  EXPECT_EQ(err.rfind("model file " + file + ": the compiled backend failed: the object it compiled "
+                      "fails its check: its object model-", 0), 0u) << err;
+  EXPECT_NE(err.find(" is not this model's (its embedded key differs)"), std::string::npos) << err;
+  fs::remove_all(t);
 }

@@ -7,8 +7,9 @@
 // and with the same operations, typed double (constants), S (parameter-only) or T (state-
 // dependent), so that every scalar of the library (double, Dual<...> for the Jacobians and l1's
 // derivatives, the region map's traced scalar) runs it. The model type derives from FileModel
-// with a fixed state dimension and parameter count (the algorithms' fixed-size paths: what the
-// interpreter's run-time dimension costs) and, when the file says `exact_equilibrium = true`,
+// with a fixed state dimension (2 to 24 states; other files run in the interpreter) and parameter
+// count (the algorithms' fixed-size paths: what the interpreter's run-time dimension costs) and,
+// when the file says `exact_equilibrium = true`,
 // takes its [model.equilibrium] expressions as the equilibrium in closed form (no Newton; the
 // Hopf scan and the region map then run as for a built-in model).
 //
@@ -16,10 +17,15 @@
 // process (the CLI and the test programs export their symbols; the Python module is promoted to
 // the global scope first), so one copy of the library's code and state is in use.
 //
-// Cache: $STICKSLIP_CACHE_DIR, else $XDG_CACHE_HOME/stickslip, else ~/.cache/stickslip, folder
-// models/. The key covers the generated source, the compiler and its flags, and the build of
-// stickslip that loads it; a changed file, flag or rebuild compiles afresh. The compiler:
-// $STICKSLIP_CXX if set, else the one that built stickslip.
+// Cache: $STICKSLIP_CACHE_DIR, else $XDG_CACHE_HOME/stickslip, else ~/.cache/stickslip, else
+// (no HOME) $TMPDIR/stickslip-cache-UID; folder models/. Both folders must be the user's own and
+// not writable by group or others (created with mode 0700); every file in them is opened without
+// following links. The key is a SHA-1 of the generated source, the compiler and its flags, and the
+// build of stickslip that loads it; a changed file, flag or rebuild compiles afresh. An object is
+// loaded only after its size and SHA-1 match the record written with it, and used only when the
+// identity it exports is this model's key; else it is compiled again. The compiler:
+// $STICKSLIP_CXX if set, else the one that built stickslip; it dies with the process that started
+// it and leaves no temporary file behind (docs/model_files.md, "The compiled backend").
 #pragma once
 
 #include <filesystem>
@@ -32,28 +38,44 @@
 
 namespace stickslip::models {
 
-/// The C++ source of a compiled model (the file comment); `origin` names the file in a comment.
-std::string generate_model_source(const FilePrograms& programs, std::string_view origin);
+/// The state dimensions the compiled backend takes (written with a fixed size, the algorithms'
+/// fixed-size paths); a model file outside this range is evaluated by the interpreter, with a
+/// notice (docs/model_files.md, "Limits": l1's fixed-size code needs two states, and a fixed size
+/// of 100 exceeds Eigen's limit for objects on the stack).
+inline constexpr int compiled_min_fixed_states = 2;
+inline constexpr int compiled_max_fixed_states = 24;
+
+/// The C++ source of a compiled model's programs (the file comment). It holds no text of the
+/// model (no origin, name, state name or unit): numbers, operations and the build's identity only.
+/// @throws InputError for a number of states outside the range above.
+std::string generate_model_source(const FilePrograms& programs);
 
 /// What compile_file_model did: the files in the cache, whether it compiled or found them, and
 /// the compiler's command line.
 struct CompileReport {
-  std::filesystem::path source, library, log;
+  std::filesystem::path source, library, log, record;
   bool cached = false;
   double seconds = 0;  ///< the compiler's wall time (0 when cached)
   std::vector<std::string> command;
+  std::string rebuilt_because;  ///< why a cached entry was not used (empty: none was there, or it was)
+  bool interpreted = false;     ///< outside the states' range: the interpreter, nothing compiled
 };
 
-/// The cache folder (the file comment), created if missing.
+/// The cache folder's models/ (the file comment), created with mode 0700 if missing.
+/// @throws InputError when it or its parent is not a folder owned by the current user, is
+///         writable by group or others, or is a symbolic link (models/), naming the folder, its
+///         owner and mode and what is required.
 std::filesystem::path model_cache_dir();
 
 /// Whether compile_file_model says on stderr that it compiles (one line before, one after; on by
-/// default, off for the CLI's --quiet). Loads from the cache say nothing.
+/// default, off for the CLI's --quiet), that it compiles a damaged entry again, or that it waits for
+/// another process compiling the same model. Loads from the cache say nothing.
 void set_compile_notices(bool on);
 
 /// The compiled Model of a parsed file.
-/// @throws InputError when the compiler fails (with the log's path and its first lines) or the
-///         shared object cannot be loaded.
+/// @throws InputError when the cache folder is refused (model_cache_dir), the compiler fails (with
+///         the log's path and its first lines) or the shared object cannot be loaded;
+///         std::runtime_error when a termination signal interrupts the compiler.
 Model compile_file_model(std::shared_ptr<const ModelInfo> info,
                          std::shared_ptr<const FilePrograms> programs,
                          CompileReport* report = nullptr);
