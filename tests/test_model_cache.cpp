@@ -320,13 +320,13 @@ TEST(ModelCache, AnObjectThatDoesNotMatchItsRecordIsCompiledAgainBeforeItIsLoade
   const fs::path obj = objects[0], rec = records[0];
   const std::string entry = (dir / rec.stem()).string();
   const std::uintmax_t size = fs::file_size(obj);
-  // The record: the key, the object's name, its size and its SHA-1 (coreutils' sha1sum).
-  const auto sum = testing_process::run_process({"/usr/bin/sha1sum", obj.string()});
-  ASSERT_EQ(sum.status, 0) << sum.err;
-  const std::string sha1 = sum.out.substr(0, 40), key = rec.stem().string().substr(6);
-  EXPECT_EQ(obj.filename().string(), "model-" + key + "." + sha1.substr(0, 16) + ".so");
+  // The record: the key, the object's name, its size and its checksum, FNV-1a 64 of the bytes
+  // (the placeholder's, by an independent implementation: Python, FNV's offset basis and prime).
+  EXPECT_EQ(size, 28u);
+  const std::string sum = "a877fb170c3512c2", key = rec.stem().string().substr(6);
+  EXPECT_EQ(obj.filename().string(), "model-" + key + "." + sum + ".so");
   EXPECT_EQ(read_file(rec), fmt::format("stickslip compiled model record 1\nkey {}\nobject {}\nsize {}\n"
-                                        "sha1 {}\n", key, obj.filename().string(), size, sha1));
+                                        "fnv1a64 {}\n", key, obj.filename().string(), size, sum));
   load(err);  // intact: loaded from the cache, not compiled
   EXPECT_EQ(runs(), 1);
 
@@ -344,7 +344,7 @@ TEST(ModelCache, AnObjectThatDoesNotMatchItsRecordIsCompiledAgainBeforeItIsLoade
   std::string bytes = read_file(obj);
   bytes[0] = 'A';  // the same size, other bytes
   write_file(obj, bytes);
-  expect_compiled_again(fmt::format("its object {} does not match the SHA-1 in its record",
+  expect_compiled_again(fmt::format("its object {} does not match the checksum in its record",
                                     obj.filename().string()), 3);
   fs::copy_file(rec, t / "rec");
   fs::remove(rec);

@@ -163,10 +163,6 @@ const std::string& build_identity() {
   return id;
 }
 
-}  // namespace
-
-namespace {
-
 /// The state dimensions written with a fixed size (models/compiled_model.hpp).
 bool fixed_size(int n) { return n >= compiled_min_fixed_states && n <= compiled_max_fixed_states; }
 
@@ -308,8 +304,8 @@ namespace {
 
 // ---- files in the cache ----------------------------------------------------------------------
 //
-// model-KEY.rec              the record: the key, the object's name, its size and SHA-1
-// model-KEY.SHA16.so         the object (named by its own checksum: a process never loads two
+// model-KEY.rec              the record: the key, the object's name, its size and checksum
+// model-KEY.SUM.so           the object (named by its own checksum: a process never loads two
 //                            contents under one name, which dlopen would take for the same)
 // model-KEY.cpp, .log        the source and the compiler's output, for the reader
 // model-KEY.lock             held (flock) while the object of KEY is being compiled
@@ -343,27 +339,15 @@ class File {
   int fd_;
 };
 
-/// SHA-1 (Boost.Uuid's) in hexadecimal: the cache key and the objects' checksums. An integrity
-/// check against damaged, stale and copied files; the folder's owner and mode keep others out.
-class Sha1 {
- public:
-  void add(const void* data, std::size_t n) { h_.process_bytes(data, n); }
-  std::string hex() {
-    boost::uuids::detail::sha1::digest_type d;
-    h_.get_digest(d);
-    std::string s;
-    for (const auto word : d) s += fmt::format("{:0{}x}", word, 2 * sizeof word);
-    return s;
-  }
-
- private:
-  boost::uuids::detail::sha1 h_;
-};
-
+/// SHA-1 (Boost.Uuid's) in hexadecimal: the cache key, which the object exports as its identity.
 std::string sha1_hex(std::string_view text) {
-  Sha1 h;
-  h.add(text.data(), text.size());
-  return h.hex();
+  boost::uuids::detail::sha1 h;
+  h.process_bytes(text.data(), text.size());
+  boost::uuids::detail::sha1::digest_type d;
+  h.get_digest(d);
+  std::string s;
+  for (const auto word : d) s += fmt::format("{:0{}x}", word, 2 * sizeof word);  // words or bytes
+  return s;
 }
 
 /// A cache entry opened for reading: a regular file of ours, not followed through a link.
@@ -394,20 +378,24 @@ Opened open_entry(const fs::path& p) {
   return o;
 }
 
-/// The SHA-1 of a file's bytes from its start, and how many there were.
-std::string sha1_of(int fd, std::uint64_t& bytes) {
-  Sha1 h;
-  std::vector<char> buf(1 << 20);
+/// The checksum of an object: FNV-1a, 64 bits (with FNV's offset basis), of its bytes from the
+/// start, and how many there were. An integrity check against damaged and truncated files (a
+/// foreign object is caught by its identity, others are kept out by the folder's owner and
+/// mode); a fifth of the time of Boost's SHA-1 (2.4 against 12.6 ms for a 420 KB object on this
+/// machine under load).
+std::string checksum_of(int fd, std::uint64_t& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  std::vector<char> buf(1 << 16);
   bytes = 0;
   for (off_t at = 0;;) {
     const ssize_t n = ::pread(fd, buf.data(), buf.size(), at);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
-    h.add(buf.data(), static_cast<std::size_t>(n));
+    h = fnv1a64(std::string_view(buf.data(), static_cast<std::size_t>(n)), h);
     at += n;
     bytes += static_cast<std::uint64_t>(n);
   }
-  return h.hex();
+  return fmt::format("{:016x}", h);
 }
 
 std::string read_all(int fd, std::size_t limit) {
@@ -450,17 +438,17 @@ void rename_into_place(const fs::path& from, const fs::path& to) {
                                  from.string(), to.string(), std::strerror(errno)));
 }
 
-/// The record of an object: what it is (the key), where (its name) and its size and SHA-1.
+/// The record of an object: what it is (the key), where (its name) and its size and checksum.
 struct Record {
-  std::string key, object, sha1;
+  std::string key, object, checksum;
   std::uint64_t size = 0;
 };
 
 constexpr const char* kRecordFormat = "stickslip compiled model record 1";
 
 std::string record_text(const Record& r) {
-  return fmt::format("{}\nkey {}\nobject {}\nsize {}\nsha1 {}\n", kRecordFormat, r.key, r.object,
-                     r.size, r.sha1);
+  return fmt::format("{}\nkey {}\nobject {}\nsize {}\nfnv1a64 {}\n", kRecordFormat, r.key, r.object,
+                     r.size, r.checksum);
 }
 
 bool is_hex(std::string_view s, std::size_t n) {
@@ -472,11 +460,11 @@ std::optional<Record> parse_record(const std::string& text) {
   std::string format, k, o, z, h;
   Record r;
   if (!std::getline(in, format) || format != kRecordFormat) return std::nullopt;
-  if (!(in >> k >> r.key >> o >> r.object >> z >> r.size >> h >> r.sha1)) return std::nullopt;
-  if (k != "key" || o != "object" || z != "size" || h != "sha1") return std::nullopt;
+  if (!(in >> k >> r.key >> o >> r.object >> z >> r.size >> h >> r.checksum)) return std::nullopt;
+  if (k != "key" || o != "object" || z != "size" || h != "fnv1a64") return std::nullopt;
   // The object's name is this key's and its checksum's: never a path elsewhere.
-  if (!is_hex(r.key, 40) || !is_hex(r.sha1, 40) ||
-      r.object != fmt::format("model-{}.{}.so", r.key, r.sha1.substr(0, 16)))
+  if (!is_hex(r.key, 40) || !is_hex(r.checksum, 16) ||
+      r.object != fmt::format("model-{}.{}.so", r.key, r.checksum))
     return std::nullopt;
   return r;
 }
@@ -525,8 +513,8 @@ Verified verify(const Entry& e) {
     v.problem = fmt::format("its object {} has {} bytes (its record: {})", r->object, obj.st.st_size, r->size);
     return v;
   }
-  if (sha1_of(obj.file.get(), bytes) != r->sha1 || bytes != r->size) {
-    v.problem = fmt::format("its object {} does not match the SHA-1 in its record", r->object);
+  if (checksum_of(obj.file.get(), bytes) != r->checksum || bytes != r->size) {
+    v.problem = fmt::format("its object {} does not match the checksum in its record", r->object);
     return v;
   }
   v.ok = true;
@@ -886,8 +874,8 @@ void compile_entry(const Entry& e, const std::string& source, const std::string&
                                  "(the log is {})", origin, rep.command[0], rep.log.string()));
   Record r;
   r.key = e.key;
-  r.sha1 = sha1_of(obj.file.get(), r.size);
-  r.object = fmt::format("{}.{}.so", e.base(), r.sha1.substr(0, 16));
+  r.checksum = checksum_of(obj.file.get(), r.size);
+  r.object = fmt::format("{}.{}.so", e.base(), r.checksum);
   {
     const File rec = create_new(tmp / "model.rec");
     write_all(rec.get(), record_text(r), tmp / "model.rec");

@@ -22,7 +22,7 @@
 // not writable by group or others (created with mode 0700); every file in them is opened without
 // following links. The key is a SHA-1 of the generated source, the compiler and its flags, and the
 // build of stickslip that loads it; a changed file, flag or rebuild compiles afresh. An object is
-// loaded only after its size and SHA-1 match the record written with it, and used only when the
+// loaded only after its size and checksum match the record written with it, and used only when the
 // identity it exports is this model's key; else it is compiled again. The compiler:
 // $STICKSLIP_CXX if set, else the one that built stickslip; it dies with the process that started
 // it and leaves no temporary file behind (docs/model_files.md, "The compiled backend").
