@@ -924,11 +924,12 @@ Model compile_file_model(std::shared_ptr<const ModelInfo> info,
   Entry e;
   e.dir = model_cache_dir();
   // The key: the source (it names the build), the compiler and its flags.
+  CompileReport rep;
+  rep.command = compiler_command("SOURCE", "LIBRARY");  // the one that ran, when it compiles
   std::string keytext = body;
-  for (const std::string& a : compiler_command("SOURCE", "LIBRARY")) keytext += "\n" + a;
+  for (const std::string& a : rep.command) keytext += "\n" + a;
   e.key = sha1_hex(keytext);
   const std::string identity = identity_of(e.key, *programs);
-  CompileReport rep;
   rep.source = e.file(".cpp");
   rep.log = e.file(".log");
   rep.record = e.file(".rec");
