@@ -11,8 +11,13 @@
 //   - the interpreter (file_model.hpp) on a file that uses every operation: the vector field, its
 //     AD Jacobian, the switching functions and the event log of an integration that lands on the
 //     kinks of abs, sign, min and max;
-//   - the cache: a second load compiles nothing; a compiler that fails is one clear InputError.
-// Two compiles (the paper's file, every_op), about 20 s each; the ctest lock "model_cache" keeps them from running twice at
+//   - the cache: a second load compiles nothing; a compiler that fails is one clear InputError;
+//     an origin with code in it loads the plain origin's object and a marker file it would
+//     create stays absent; a truncated object is compiled again (the CLI's exit status 0 and
+//     its notice, not SIGBUS); another model's object is refused by its identity.
+//   (The cache's folders, files and temporary files without a real compile: test_model_cache.cpp.)
+// Three compiles (the paper's file, every_op, the paper's file again after its object is
+// truncated), about 20 s each; the ctest lock "model_cache" keeps them from running twice at
 // once (tests/CMakeLists.txt), the sanitized CI run skips the label "compiled" (tools/ci.sh).
 #include <gtest/gtest.h>
 
