@@ -21,6 +21,7 @@ set(STICKSLIP_SOURCES
   bifurcation/periodic_3.cpp
   bifurcation/periodic_dyn.cpp
   bifurcation/scan.cpp
+  core/input_text.cpp
   integrate/attractor.cpp
   integrate/basin.cpp
   integrate/integrator.cpp

@@ -7,11 +7,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <fmt/format.h>
-#include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
-#include <sys/stat.h>
 #include <toml++/toml.h>
 
 #include "stickslip/models/file_model.hpp"
@@ -24,27 +21,7 @@ std::string where(const std::filesystem::path& file, const toml::source_region& 
   return fmt::format("{}:{}", file.string(), r.begin.line);
 }
 
-}  // namespace
 
-std::string one_line(std::string_view text) {
-  std::string out;
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20 || c == 0x7F)
-          out += fmt::format("\\x{:02x}", c);
-        else
-          out += ch;
-    }
-  }
-  return out;
-}
-
-namespace {
 // The text of a value as written in the file (toml++ columns count code points, 1-based, the end
 // exclusive), for messages about values the parser accepted but changed (underflow to 0).
 std::string source_text(std::string_view doc, const toml::source_region& r) {
@@ -83,8 +60,6 @@ void reject_underflow(std::string_view doc, const std::filesystem::path& file,
   }
 }
 
-// Largest config file read: a config is a few hundred bytes; this bounds what a wrong path (a log,
-// /proc/kmsg's endless neighbours) can make the loader swallow.
 // Two keys of one table that mean the same thing: an error naming both lines (the later one is
 // where the error is).
 [[noreturn]] void throw_conflict(const std::filesystem::path& file, const std::string& table,
@@ -96,43 +71,9 @@ void reject_underflow(std::string_view doc, const std::filesystem::path& file,
                                one_line(a.first), a.second, what));
 }
 
+// Largest config file read: a config is a few hundred bytes; this bounds what a wrong path (a log,
+// /proc/kmsg's endless neighbours) can make the loader swallow.
 constexpr std::size_t max_config_bytes = 1 << 20;
-
-// What a path that is not a regular file is, for the message.
-std::string file_kind(const struct stat& st) {
-  if (S_ISDIR(st.st_mode)) return "a folder";
-  if (S_ISFIFO(st.st_mode)) return "a FIFO (named pipe)";
-  if (S_ISCHR(st.st_mode)) return "a character device";
-  if (S_ISBLK(st.st_mode)) return "a block device";
-  if (S_ISSOCK(st.st_mode)) return "a socket";
-  return "not a regular file";
-}
-
-// The whole file. Read by streaming, never by the size stat() gives: files such as
-// /proc/self/environ report size 0 but have content.
-std::string read_config_text(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  if (name.empty()) throw InputError("config file '': empty path (allowed: a TOML file)");
-  struct stat st {};
-  if (::stat(name.c_str(), &st) != 0)
-    throw InputError(fmt::format("config file {}: cannot be read ({})", name,
-                                 errno == ENOENT ? "no such file" : std::strerror(errno)));
-  if (!S_ISREG(st.st_mode))
-    throw InputError(fmt::format("config file {}: is {}, not a file (allowed: a TOML file)", name,
-                                 file_kind(st)));
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("config file {}: cannot be read ({})", name, std::strerror(errno)));
-  std::string text;
-  char buf[1 << 14];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_config_bytes)
-      throw InputError(fmt::format("config file {}: larger than {} bytes (allowed: a TOML config "
-                                   "file)", name, max_config_bytes));
-  }
-  if (in.bad()) throw InputError(fmt::format("config file {}: cannot be read (read error)", name));
-  return text;
-}
 }  // namespace
 
 const std::vector<std::string>& config_command_tables() {
@@ -144,13 +85,7 @@ const std::vector<std::string>& config_command_tables() {
 }
 
 ConfigValues load_config(const std::filesystem::path& file) {
-  std::string text;
-  try {
-    text = read_config_text(file);
-  } catch (const InputError& e) {
-    throw InputError(one_line(e.what()));  // a path may hold any character
-  }
-  return load_config(text, file);
+  return load_config(read_text_file(file, "config file", max_config_bytes), file);
 }
 
 namespace {

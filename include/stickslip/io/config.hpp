@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "stickslip/core/input_text.hpp"  // one_line: every message of load_config is passed through it
 #include "stickslip/model/parameters.hpp"
 #include "stickslip/model/registry.hpp"
 #include "stickslip/models/file_model.hpp"
@@ -71,10 +72,6 @@ ConfigValues load_config(const std::filesystem::path& file);
 /// harness fuzz/fuzz_config.cpp parses without files).
 ConfigValues load_config(std::string_view text, const std::filesystem::path& file);
 
-/// `text` with control characters as escapes (\n, \t, \r, \xNN), so that a message that quotes
-/// user input stays one line: toml++ quotes what it saw ("saw 'n\n'"), a quoted TOML key or a
-/// command-line argument may hold any character. Every message of load_config is passed through it.
-std::string one_line(std::string_view text);
 
 /// A number as a user writes it (strtod syntax: decimal or hexadecimal, inf, nan; the whole text,
 /// no spaces). A subnormal value (1e-310) is a number; a nonzero value that underflows to 0
