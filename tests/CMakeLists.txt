@@ -30,6 +30,7 @@ set(STICKSLIP_TEST_SOURCES
   test_model.cpp
   test_model_compiled.cpp
   test_model_file.cpp
+  test_model_file_limits.cpp
   test_models.cpp
   test_periodic.cpp
   test_periodic_belt.cpp

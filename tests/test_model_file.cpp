@@ -213,7 +213,7 @@ TEST(ModelFile, ErrorsNameFileLineColumnAndWhatIsAllowed) {
   EXPECT_EQ(error_in(exact + "\n[model.equilibrium]\nx = \"0\"\ny = \"0\"\n"), "");
   // Through the registry: a missing file.
   EXPECT_EQ(error_of([] { make_model("/nonexistent/m.toml"); }),
-            "model file /nonexistent/m.toml: cannot be read (does it exist?)");
+            "model file /nonexistent/m.toml: cannot be read (no such file)");
 }
 
 // The shipped literature models against their closed-form Hopf points (files' comments).

@@ -15,19 +15,19 @@
 
 #include <algorithm>
 #include <boost/spirit/home/x3.hpp>
+#include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <functional>
+#include <deque>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <toml++/toml.h>
 #include <unordered_map>
 
 #include "stickslip/core/error.hpp"
+#include "stickslip/core/input_text.hpp"
 #include "stickslip/models/compiled_model.hpp"
 
 namespace stickslip::models {
@@ -48,7 +48,6 @@ struct Node {
 
 struct Arena {
   std::vector<Node> nodes;
-  const char* begin = nullptr;
   int add(Node n) {
     nodes.push_back(std::move(n));
     return static_cast<int>(nodes.size() - 1);
@@ -60,23 +59,70 @@ struct Arena {
 namespace x3 = boost::spirit::x3;
 struct arena_tag;
 
-// Numbers in C notation without inf and nan (those are names, and unknown ones).
-struct no_inf_nan_policies : x3::ureal_policies<double> {
-  template <class It, class Attr>
-  static bool parse_nan(It&, It const&, Attr&) { return false; }
-  template <class It, class Attr>
-  static bool parse_inf(It&, It const&, Attr&) { return false; }
+// How deep an expression may nest: parentheses, function calls, unary signs and powers each open
+// one level (the operand of `-x`, `x^y`'s exponent, `(x)` and `sin(x)` are one level below their
+// own). Every cycle of the grammar below passes through the rule `unary` (a parenthesis or an
+// argument: expr -> term -> unary; a sign: unary -> unary; an exponent: power -> unary), so the
+// number of `unary` rules active on the parser's stack bounds its recursion; it is counted in
+// ParseState::depth. 256 levels take about 0.5 MB of stack in the Release build and 2.5 MB in the
+// sanitized one (Debug -O1, ASan: larger frames), against 8 MB for a process's main thread; real
+// models nest fewer than 20. Everything after the parser walks the tree with explicit stacks, so
+// long flat sums and products and long chains of definitions have no limit of their own.
+constexpr int max_nesting = 256;
+
+/// The parser's state, reached from the semantic actions through the context (x3::with).
+struct ParseState {
+  Arena& arena;
+  const char* begin;  ///< the expression's first character: offsets are counted from it
+  int depth = 0;      ///< `unary` rules active
 };
-const x3::real_parser<double, no_inf_nan_policies> number_p{};
+
+// Thrown where parsing cannot go on, caught in parse_expression: a number outside the range of a
+// double (1e400, 1e-400), an operand nested deeper than max_nesting.
+struct BadNumber {
+  const char *first, *last;
+};
+struct TooDeep {
+  const char* where;
+};
 
 template <class Ctx>
-Arena& arena_of(Ctx& ctx) {
+ParseState& state_of(Ctx& ctx) {
   return x3::get<arena_tag>(ctx).get();
 }
 template <class Ctx>
 std::size_t offset_of(Ctx& ctx) {
-  return static_cast<std::size_t>(x3::_where(ctx).begin() - arena_of(ctx).begin);
+  return static_cast<std::size_t>(x3::_where(ctx).begin() - state_of(ctx).begin);
 }
+
+/// nesting[p]: p, counted in ParseState::depth while it runs; refused (TooDeep) where the count
+/// would pass max_nesting + 1 (the outermost operand is level 0).
+template <class Subject>
+struct nesting_directive : x3::unary_parser<Subject, nesting_directive<Subject>> {
+  using base_type = x3::unary_parser<Subject, nesting_directive<Subject>>;
+  static bool const is_pass_through_unary = true;
+  static bool const handles_container = Subject::handles_container;
+  constexpr explicit nesting_directive(Subject const& s) : base_type(s) {}
+  template <class It, class Ctx, class RCtx, class Attr>
+  bool parse(It& first, It const& last, Ctx const& ctx, RCtx& rctx, Attr& attr) const {
+    int& depth = state_of(ctx).depth;
+    if (depth > max_nesting) throw TooDeep{first};
+    ++depth;
+    struct Leave {
+      int& d;
+      ~Leave() { --d; }
+    } leave{depth};
+    return this->subject.parse(first, last, ctx, rctx, attr);
+  }
+};
+struct nesting_gen {
+  template <class Subject>
+  constexpr nesting_directive<typename x3::extension::as_parser<Subject>::value_type> operator[](
+      Subject const& subject) const {
+    return nesting_directive<typename x3::extension::as_parser<Subject>::value_type>(x3::as_parser(subject));
+  }
+};
+constexpr nesting_gen nesting{};
 
 x3::rule<class expr_id, int> const expr = "expression";
 x3::rule<class term_id, int> const term = "term";
@@ -84,17 +130,30 @@ x3::rule<class unary_id, int> const unary = "operand";
 x3::rule<class power_id, int> const power = "operand";
 x3::rule<class primary_id, int> const primary = "operand";
 x3::rule<class ident_id, boost::iterator_range<const char*>> const ident = "name";
+x3::rule<class number_id, boost::iterator_range<const char*>> const number = "number";
 x3::rule<class args_id, std::vector<int>> const args = "arguments";
 
+// Character classes spelled out: x3::alpha, digit and space follow the C locale of the process
+// (a Python process sets LC_CTYPE from the environment), names and numbers are ASCII.
+const auto digit_c = x3::char_('0', '9');
+const auto space_c = x3::char_(" \t\n\r\f\v");
+
 // A name as the range of text it spans (x3::raw), so that a message points at its first character.
-const auto ident_def = x3::raw[x3::lexeme[(x3::alpha | x3::char_('_')) >> *(x3::alnum | x3::char_('_'))]];
+const auto ident_def = x3::raw[x3::lexeme[x3::char_("a-zA-Z_") >> *x3::char_("a-zA-Z0-9_")]];
+// A number in C notation without sign, inf and nan (those are names, and unknown ones): 1, 2.5,
+// .5, 1., 1e-3. Its text is converted by std::from_chars (correctly rounded, whatever the locale).
+const auto number_def =
+    x3::raw[x3::lexeme[((+digit_c >> -('.' >> *digit_c)) | ('.' >> +digit_c)) >>
+                       -(x3::char_("eE") >> -x3::char_("+-") >> +digit_c)]];
 
 const auto make_number = [](auto& ctx) {
+  const auto& range = x3::_attr(ctx);
   Node n;
   n.kind = Kind::number;
-  n.value = x3::_attr(ctx);
-  n.offset = offset_of(ctx);
-  x3::_val(ctx) = arena_of(ctx).add(std::move(n));
+  const auto [end, ec] = std::from_chars(range.begin(), range.end(), n.value);
+  if (ec != std::errc() || end != range.end()) throw BadNumber{range.begin(), range.end()};
+  n.offset = static_cast<std::size_t>(range.begin() - state_of(ctx).begin);
+  x3::_val(ctx) = state_of(ctx).arena.add(std::move(n));
 };
 const auto make_name = [](auto& ctx) {
   Node n;
@@ -104,8 +163,8 @@ const auto make_name = [](auto& ctx) {
   const auto& call_args = boost::fusion::at_c<1>(attr);
   n.kind = call_args ? Kind::call : Kind::name;
   if (call_args) n.args = *call_args;
-  n.offset = static_cast<std::size_t>(range.begin() - arena_of(ctx).begin);
-  x3::_val(ctx) = arena_of(ctx).add(std::move(n));
+  n.offset = static_cast<std::size_t>(range.begin() - state_of(ctx).begin);
+  x3::_val(ctx) = state_of(ctx).arena.add(std::move(n));
 };
 const auto pass_through = [](auto& ctx) { x3::_val(ctx) = x3::_attr(ctx); };
 const auto make_neg = [](auto& ctx) {
@@ -113,7 +172,7 @@ const auto make_neg = [](auto& ctx) {
   n.kind = Kind::neg;
   n.args = {x3::_attr(ctx)};
   n.offset = offset_of(ctx);
-  x3::_val(ctx) = arena_of(ctx).add(std::move(n));
+  x3::_val(ctx) = state_of(ctx).arena.add(std::move(n));
 };
 const auto make_binary = [](auto& ctx) {
   Node n;
@@ -121,7 +180,7 @@ const auto make_binary = [](auto& ctx) {
   n.op = boost::fusion::at_c<0>(x3::_attr(ctx));
   n.args = {x3::_val(ctx), boost::fusion::at_c<1>(x3::_attr(ctx))};
   n.offset = offset_of(ctx);
-  x3::_val(ctx) = arena_of(ctx).add(std::move(n));
+  x3::_val(ctx) = state_of(ctx).arena.add(std::move(n));
 };
 const auto make_power = [](auto& ctx) {
   Node n;
@@ -129,19 +188,20 @@ const auto make_power = [](auto& ctx) {
   n.op = '^';
   n.args = {x3::_val(ctx), x3::_attr(ctx)};
   n.offset = offset_of(ctx);
-  x3::_val(ctx) = arena_of(ctx).add(std::move(n));
+  x3::_val(ctx) = state_of(ctx).arena.add(std::move(n));
 };
 
 const auto args_def = '(' > (expr % ',') > ')';
-const auto primary_def = number_p[make_number] | (ident >> -args)[make_name] |
+const auto primary_def = number[make_number] | (ident >> -args)[make_name] |
                          ('(' > expr > ')')[pass_through];
 // x^y binds tighter than unary minus (-x^2 = -(x^2)) and is right-associative; its exponent may
 // carry a sign (x^-2).
 const auto power_def = primary[pass_through] >> -('^' > unary)[make_power];
-const auto unary_def = ('-' > unary)[make_neg] | ('+' > unary)[pass_through] | power[pass_through];
+const auto unary_def =
+    nesting[('-' > unary)[make_neg] | ('+' > unary)[pass_through] | power[pass_through]];
 const auto term_def = unary[pass_through] >> *((x3::char_("*/") > unary)[make_binary]);
 const auto expr_def = term[pass_through] >> *((x3::char_("+-") > term)[make_binary]);
-BOOST_SPIRIT_DEFINE(expr, term, unary, power, primary, ident, args)
+BOOST_SPIRIT_DEFINE(expr, term, unary, power, primary, ident, number, args)
 
 // ---- positions and messages ----------------------------------------------------------------
 
@@ -197,7 +257,11 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 std::string nearest(std::string_view name, const std::vector<std::string>& valid) {
   std::string best;
   std::size_t bd = std::numeric_limits<std::size_t>::max();
+  const std::size_t close = std::max<std::size_t>(1, name.size() / 2);
   for (const auto& v : valid) {
+    // The distance is at least the difference in length: skip what cannot be close enough (a
+    // name of a megabyte against thousands of names would cost minutes).
+    if ((v.size() > name.size() ? v.size() - name.size() : name.size() - v.size()) > close) continue;
     const std::size_t d = edit_distance(name, v);
     if (d < bd) {
       bd = d;
@@ -205,12 +269,110 @@ std::string nearest(std::string_view name, const std::vector<std::string>& valid
     }
   }
   // Close enough to be a typo, and not a one-letter name for another (q for x).
-  return bd <= std::max<std::size_t>(1, name.size() / 2) && bd < name.size() ? best : std::string();
+  return bd <= close && bd < name.size() ? best : std::string();
 }
+/// "a, b, c"; after 20 names, the number of the others.
 std::string join(const std::vector<std::string>& v) {
+  constexpr std::size_t shown = 20;
   std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  for (std::size_t i = 0; i < v.size() && i < shown; ++i) s += (i == 0 ? "" : ", ") + v[i];
+  if (v.size() > shown) s += fmt::format(", ... ({} more)", v.size() - shown);
   return s;
+}
+
+/// The code point of the UTF-8 sequence that starts at p (p < last) and its length in bytes; none
+/// for a byte that starts no well-formed sequence (overlong forms, surrogates and values above
+/// U+10FFFF are not UTF-8 either).
+std::optional<std::pair<char32_t, int>> utf8_at(const char* p, const char* last) {
+  const auto c = static_cast<unsigned char>(*p);
+  if (c < 0x80) return std::pair<char32_t, int>{c, 1};
+  const int len = c >= 0xF8 ? 0 : c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 0;
+  if (len == 0 || last - p < len) return std::nullopt;
+  char32_t cp = c & (0x7Fu >> len);
+  for (int i = 1; i < len; ++i) {
+    const auto b = static_cast<unsigned char>(p[i]);
+    if ((b & 0xC0) != 0x80) return std::nullopt;
+    cp = (cp << 6) | (b & 0x3Fu);
+  }
+  static constexpr char32_t smallest[] = {0, 0, 0x80, 0x800, 0x10000};
+  if (cp < smallest[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return std::nullopt;
+  return std::pair<char32_t, int>{cp, len};
+}
+
+/// Characters beyond ASCII that a message escapes and a unit may not hold: the C1 controls, the
+/// line and paragraph separators (Python's str.splitlines breaks at them), the byte-order mark
+/// (invisible).
+bool unprintable(char32_t cp) { return (cp >= 0x80 && cp <= 0x9F) || cp == 0x2028 || cp == 0x2029 || cp == 0xFEFF; }
+
+/// Text as a message quotes it: one_line's escapes, and the unprintable characters as \uXXXX.
+std::string printable(std::string_view text) {
+  std::string out;
+  std::size_t from = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (static_cast<unsigned char>(text[i]) < 0x80) continue;
+    const auto u = utf8_at(text.data() + i, text.data() + text.size());
+    if (!u || !unprintable(u->first)) continue;
+    out += one_line(text.substr(from, i - from)) + fmt::format("\\u{:04x}", static_cast<std::uint32_t>(u->first));
+    from = i + static_cast<std::size_t>(u->second);
+    i = from - 1;
+  }
+  return out + one_line(text.substr(from));
+}
+
+/// An expression's text as a message quotes it: control characters escaped (a multi-line string
+/// keeps the message one line), a long one cut after 60 bytes (at a character boundary) with the
+/// number of bytes left out, so that a message about a megabyte-long sum stays readable.
+std::string excerpt(std::string_view text) {
+  constexpr std::size_t keep = 60;
+  if (text.size() <= keep + 20) return printable(text);
+  std::size_t cut = keep;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return fmt::format("{}... ({} more bytes)", printable(text.substr(0, cut)), text.size() - cut);
+}
+
+/// The character at p (p < last) as a message shows it: 'c' for printable ASCII, its escape for
+/// a control character, the whole UTF-8 sequence and its code point for any other ('µ' (U+00B5)),
+/// the code point alone for an unprintable one, a byte that starts no UTF-8 sequence as such.
+/// Messages stay valid UTF-8 (pybind11 cannot pass anything else to Python).
+std::string describe_char(const char* p, const char* last) {
+  const auto u = utf8_at(p, last);
+  if (!u) return fmt::format("the byte \\x{:02x} (not UTF-8)", static_cast<unsigned char>(*p));
+  const auto [cp, len] = *u;
+  if (cp < 0x80) return "'" + one_line(std::string_view(p, 1)) + "'";
+  if (cp == 0xFEFF) return "U+FEFF (a byte-order mark, invisible in most editors)";
+  if (unprintable(cp))
+    return fmt::format("U+{:04X} (a control character or line separator)", static_cast<std::uint32_t>(cp));
+  return fmt::format("'{}' (U+{:04X})", std::string_view(p, static_cast<std::size_t>(len)),
+                     static_cast<std::uint32_t>(cp));
+}
+
+/// A name as expressions write one: a letter or _, then letters, digits and _ (ASCII), so that
+/// an expression, `--set NAME=VALUE` and a CSV header (`name [unit]`) can hold it.
+bool is_name(std::string_view s) {
+  auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
+  return !s.empty() && letter(s[0]) &&
+         std::all_of(s.begin(), s.end(), [&](char c) { return letter(c) || (c >= '0' && c <= '9'); });
+}
+void check_name(const Origin& at, const std::string& what, const std::string& name) {
+  if (!is_name(name))
+    fail(at, fmt::format("{} name '{}' is not a name (allowed: a letter or _, then letters, digits "
+                         "and _)", what, printable(name)));
+}
+
+/// A unit goes into CSV headers (`x [m/s]`), JSON and plot labels as written: refused if it holds
+/// what would break one of them: a comma or a double quote (CSV), a dollar sign (matplotlib takes
+/// $...$ for mathematics), a control character, a line separator (one header line) or a
+/// byte-order mark (invisible). Any other printable character is allowed (N*s/m, m/s^2, µm, °C).
+void check_unit(const Origin& at, const std::string& what, const std::string& unit) {
+  const char* last = unit.data() + unit.size();
+  for (const char* p = unit.data(); p != last;) {
+    const auto u = utf8_at(p, last);
+    const char32_t cp = u ? u->first : 0;
+    if (!u || cp < 0x20 || cp == 0x7F || cp == ',' || cp == '"' || cp == '$' || unprintable(cp))
+      fail(at, fmt::format("{} unit \"{}\" holds {} (allowed in a unit: printable characters but , "
+                           "\" and $, e.g. \"N*s/m\")", what, printable(unit), describe_char(p, last)));
+    p += u->second;
+  }
 }
 
 // ---- one parsed expression -------------------------------------------------------------------
@@ -222,29 +384,82 @@ struct Expression {
   Origin at_offset(std::size_t offset) const { return shifted(origin, text, offset); }
 };
 
+/// Of a number out of the range of a double: too large (1e400), else too small (1e-400), by the
+/// decimal exponent of its first nonzero digit (the results differ by hundreds of decades).
+bool too_large(std::string_view t) {
+  long int_digits = 0, frac_zeros = 0;
+  bool point = false, seen = false;
+  std::size_t i = 0;
+  for (; i < t.size() && t[i] != 'e' && t[i] != 'E'; ++i) {
+    if (t[i] == '.') {
+      point = true;
+    } else if (!point) {
+      if (seen || t[i] != '0') {
+        seen = true;
+        ++int_digits;
+      }
+    } else if (!seen) {
+      if (t[i] == '0')
+        ++frac_zeros;
+      else
+        seen = true;
+    }
+  }
+  long exponent = 0;
+  if (i < t.size()) {
+    ++i;
+    const bool negative = i < t.size() && t[i] == '-';
+    if (i < t.size() && (t[i] == '-' || t[i] == '+')) ++i;
+    for (; i < t.size(); ++i) exponent = std::min(exponent * 10 + (t[i] - '0'), 1'000'000L);
+    if (negative) exponent = -exponent;
+  }
+  return (int_digits > 0 ? int_digits - 1 : -(frac_zeros + 1)) + exponent > 0;
+}
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+
 void parse_expression(Expression& e, Arena& arena) {
   const char* first = e.text.data();
   const char* it = first;
   const char* last = first + e.text.size();
-  arena.begin = first;
+  ParseState state{arena, first};
   int root = -1;
   bool ok = false;
   try {
-    ok = x3::phrase_parse(it, last, x3::with<arena_tag>(std::ref(arena))[expr], x3::space, root);
+    ok = x3::phrase_parse(it, last, x3::with<arena_tag>(std::ref(state))[expr], space_c, root);
   } catch (const x3::expectation_failure<const char*>& f) {
-    const std::size_t off = static_cast<std::size_t>(f.where() - first);
-    const std::string got = f.where() == last ? "the end of the expression"
-                                              : fmt::format("'{}'", *f.where());
-    fail(e.at_offset(off), fmt::format("syntax error in \"{}\": expected {}, found {}", e.text,
-                                       f.which() == "')'" ? "')'" : f.which(), got));
+    // Where the skipper stopped: the character that is not what was expected.
+    const char* at = f.where();
+    while (at != last && is_space(*at)) ++at;
+    const std::size_t off = static_cast<std::size_t>(at - first);
+    const std::string got = at == last ? "the end of the expression" : describe_char(at, last);
+    fail(e.at_offset(off), fmt::format("syntax error in \"{}\": expected {}, found {}", excerpt(e.text),
+                                       f.which(), got));
+  } catch (const BadNumber& b) {
+    const std::string_view t(b.first, static_cast<std::size_t>(b.last - b.first));
+    const Origin at = e.at_offset(static_cast<std::size_t>(b.first - first));
+    if (too_large(t))
+      fail(at, fmt::format("the number {} in \"{}\" is out of the range of a double (allowed: a "
+                           "magnitude of at most {})", excerpt(t), excerpt(e.text),
+                           std::numeric_limits<double>::max()));
+    fail(at, fmt::format("the number {} in \"{}\" underflows to 0 (allowed: 0, or a magnitude of at "
+                         "least {})", excerpt(t), excerpt(e.text), std::numeric_limits<double>::denorm_min()));
+  } catch (const TooDeep& d) {
+    const char* at = d.where;
+    while (at != last && is_space(*at)) ++at;
+    fail(e.at_offset(static_cast<std::size_t>(at - first)),
+         fmt::format("\"{}\" nests more than {} levels deep here (allowed: at most {} levels of "
+                     "parentheses, function calls, unary signs and powers)", excerpt(e.text),
+                     max_nesting, max_nesting));
   }
-  while (it != last && std::isspace(static_cast<unsigned char>(*it))) ++it;
+  while (it != last && is_space(*it)) ++it;
   if (!ok || it != last) {
     const std::size_t off = static_cast<std::size_t>(it - first);
     if (it == last)
-      fail(e.at_offset(off), fmt::format("syntax error in \"{}\": expected an expression", e.text));
-    fail(e.at_offset(off), fmt::format("syntax error in \"{}\": unexpected '{}' (allowed: numbers, "
-                                       "names, + - * / ^, parentheses, function calls)", e.text, *it));
+      fail(e.at_offset(off), fmt::format("syntax error in \"{}\": expected an expression", excerpt(e.text)));
+    fail(e.at_offset(off), fmt::format("syntax error in \"{}\": unexpected {} (allowed: numbers, "
+                                       "names, + - * / ^, parentheses, function calls)",
+                                       excerpt(e.text), describe_char(it, last)));
   }
   e.root = root;
 }
@@ -350,14 +565,14 @@ void per_state(FileContents& fc, const toml::table& model, const char* key,
   if (!t) fail(origin_of(fc.file, *node), fmt::format("[model] {} must be a table", key));
   for (const auto& [k, n] : in_file_order(*t)) {
     const std::string name(k->str());
-    const auto it = std::find(fc.states.begin(), fc.states.end(), name);
-    if (it == fc.states.end()) {
+    const auto it = fc.symbols.find(name);
+    if (it == fc.symbols.end() || it->second.kind != SymbolKind::state) {
       const std::string near = nearest(name, fc.states);
       fail(origin_of_key(fc.file, *k),
            fmt::format("[model.{}] has an expression for '{}', which is not a state (states: {}){}",
-                       key, name, join(fc.states), near.empty() ? "" : "; did you mean '" + near + "'?"));
+                       key, printable(name), join(fc.states), near.empty() ? "" : "; did you mean '" + near + "'?"));
     }
-    out[static_cast<std::size_t>(it - fc.states.begin())] =
+    out[static_cast<std::size_t>(it->second.index)] =
         string_expression(fc, *n, fmt::format("[model.{}] {}", key, name));
   }
   if (required)
@@ -377,6 +592,7 @@ void read_parameters(FileContents& fc, const toml::table& model) {
     ParameterInfo p;
     p.name = std::string(k->str());
     const Origin where = origin_of_key(fc.file, *k);
+    check_name(where, "parameter", p.name);
     const std::string what = "parameter " + p.name;
     if (const toml::table* pt = n->as_table()) {
       bool has_value = false;
@@ -385,10 +601,15 @@ void read_parameters(FileContents& fc, const toml::table& model) {
         if (key == "value") {
           p.default_value = number_of(fc, *pn, what + " value");
           has_value = true;
-        } else if (key == "min") {
-          p.min = number_of(fc, *pn, what + " min");
-        } else if (key == "max") {
-          p.max = number_of(fc, *pn, what + " max");
+        } else if (key == "min" || key == "max") {
+          // A NaN bound would make every value out of range; an infinite one is no bound: leave
+          // it out.
+          const double b = number_of(fc, *pn, what + " " + key);
+          if (!std::isfinite(b))
+            fail(origin_of(fc.file, *pn), fmt::format("{} {} = {} is not a finite number (allowed: a "
+                                                       "finite number; leave {} out for no {} bound)", what,
+                                                       key, b, key, key == "min" ? "lower" : "upper"));
+          (key == "min" ? p.min : p.max) = b;
         } else if (key == "min_open" || key == "max_open") {
           const auto* b = pn->as_boolean();
           if (!b) fail(origin_of(fc.file, *pn), what + " " + key + " must be true or false");
@@ -397,10 +618,11 @@ void read_parameters(FileContents& fc, const toml::table& model) {
           const auto* s = pn->as_string();
           if (!s) fail(origin_of(fc.file, *pn), what + " " + key + " must be a string");
           (key == "unit" ? p.unit : p.description) = s->get();
+          if (key == "unit") check_unit(origin_of(fc.file, *pn), what, p.unit);
         } else {
           fail(origin_of_key(fc.file, *pk),
                fmt::format("{} has no key '{}' (allowed: value, unit, min, max, min_open, "
-                           "max_open, description)", what, key));
+                           "max_open, description)", what, printable(key)));
         }
       }
       if (!has_value) fail(where, what + " has no value (e.g. " + p.name + " = {value = 1.0})");
@@ -434,12 +656,12 @@ FileContents read_file(std::string_view text, const std::string& file) {
   } catch (const toml::parse_error& e) {
     const auto& s = e.source();
     fail({file, static_cast<std::size_t>(s.begin.line), static_cast<std::size_t>(s.begin.column)},
-         std::string("malformed TOML: ") + std::string(e.description()));
+         "malformed TOML: " + printable(e.description()));
   }
   for (const auto& [k, n] : doc)
     if (k.str() != "model")
       fail(origin_of_key(file, k), fmt::format("a model file has one table, [model]; '{}' is not "
-                                               "allowed", k.str()));
+                                               "allowed", printable(k.str())));
   const toml::table* model = doc["model"].as_table();
   if (!model) fail({file, 1, 1}, "a model file needs a [model] table (docs/model_files.md)");
   static const std::set<std::string> keys = {"name", "description", "states", "units",
@@ -451,7 +673,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
     if (!keys.count(std::string(k.str()))) {
       std::vector<std::string> valid(keys.begin(), keys.end());
       const std::string near = nearest(k.str(), valid);
-      fail(origin_of_key(file, k), fmt::format("[model] has no key '{}' (allowed: {}){}", k.str(),
+      fail(origin_of_key(file, k), fmt::format("[model] has no key '{}' (allowed: {}){}", printable(k.str()),
                                                join(valid), near.empty() ? "" : "; did you mean '" + near + "'?"));
     }
   auto str = [&](const char* key, std::string& out, bool required) {
@@ -466,7 +688,8 @@ FileContents read_file(std::string_view text, const std::string& file) {
   };
   str("name", fc.name, true);
   str("description", fc.description, false);
-  auto list = [&](const char* key, std::vector<std::string>& out, bool required) {
+  // The strings of a list, each with its position.
+  auto list = [&](const char* key, std::vector<std::string>& out, std::vector<Origin>& at, bool required) {
     const toml::node* n = model->get(key);
     if (!n) {
       if (required) fail({file, 1, 1}, fmt::format("[model] needs '{}' (a list of names)", key));
@@ -478,24 +701,21 @@ FileContents read_file(std::string_view text, const std::string& file) {
       const auto* s = e.as_string();
       if (!s) fail(origin_of(file, e), fmt::format("[model] {} must be a list of strings", key));
       out.push_back(s->get());
+      at.push_back(origin_of(file, e));
     }
   };
-  list("states", fc.states, true);
-  list("units", fc.units, false);
-  const Origin states_at = origin_of(file, *model->get("states"));
-  if (fc.states.empty()) fail(states_at, "[model] states is empty (at least one state)");
+  std::vector<Origin> state_at, unit_at;
+  list("states", fc.states, state_at, true);
+  list("units", fc.units, unit_at, false);
+  if (fc.states.empty()) fail(origin_of(file, *model->get("states")), "[model] states is empty (at least one state)");
   if (!fc.units.empty() && fc.units.size() != fc.states.size())
     fail(origin_of(file, *model->get("units")),
          fmt::format("[model] units has {} entries for {} states", fc.units.size(), fc.states.size()));
   for (std::size_t i = 0; i < fc.states.size(); ++i) {
-    const std::string& s = fc.states[i];
-    const bool is_name = !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_') &&
-                       std::all_of(s.begin(), s.end(), [](char c) {
-                         return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-                       });
-    if (!is_name) fail(states_at, fmt::format("state name '{}' is not a name (letters, digits, _)", s));
-    declare(fc, s, {SymbolKind::state, static_cast<int>(i), states_at});
+    check_name(state_at[i], "state", fc.states[i]);
+    declare(fc, fc.states[i], {SymbolKind::state, static_cast<int>(i), state_at[i]});
   }
+  for (std::size_t i = 0; i < fc.units.size(); ++i) check_unit(unit_at[i], "state " + fc.states[i], fc.units[i]);
   read_parameters(fc, *model);
   if (const toml::node* n = model->get("definitions")) {
     const toml::table* t = n->as_table();
@@ -504,6 +724,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
       Definition d;
       d.name = std::string(k->str());
       d.key = origin_of_key(file, *k);
+      check_name(d.key, "definition", d.name);
       d.expr = string_expression(fc, *v, "definition " + d.name);
       declare(fc, d.name, {SymbolKind::definition, static_cast<int>(fc.defs.size()), d.key});
       fc.defs.push_back(std::move(d));
@@ -520,6 +741,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
     for (const auto& [k, v] : in_file_order(*t)) {
       Switch s;
       s.name = std::string(k->str());
+      check_name(origin_of_key(file, *k), "switching function", s.name);
       if (const toml::table* st = v->as_table()) {
         bool has = false;
         for (const auto& [sk, sn] : in_file_order(*st)) {
@@ -533,6 +755,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
             const auto* u = sn->as_string();
             if (!u) fail(origin_of(file, *sn), "switching " + s.name + " unit must be a string");
             s.unit = u->get();
+            check_unit(origin_of(file, *sn), "switching " + s.name, s.unit);
           } else if (key == "kind") {
             const auto* u = sn->as_string();
             if (!u || (u->get() != "contact" && u->get() != "kink"))
@@ -540,15 +763,14 @@ FileContents read_file(std::string_view text, const std::string& file) {
             s.kind = u->get() == "contact" ? SwitchingKind::contact : SwitchingKind::kink;
           } else {
             fail(origin_of_key(file, *sk), fmt::format("switching {} has no key '{}' (allowed: "
-                                                       "expression, scale, unit, kind)", s.name, key));
+                                                       "expression, scale, unit, kind)", s.name,
+                                                       printable(key)));
           }
         }
         if (!has) fail(origin_of_key(file, *k), "switching " + s.name + " has no expression");
       } else {
         s.expr = string_expression(fc, *v, "switching " + s.name);
       }
-      for (const auto& o : fc.switches)
-        if (o.name == s.name) fail(origin_of_key(file, *k), "switching '" + s.name + "' is defined twice");
       fc.switches.push_back(std::move(s));
     }
   }
@@ -578,107 +800,120 @@ struct Checker {
     v.push_back("pi");
     return v;
   }
-  /// Resolve and check the tree of e. `def` >= 0: inside definition def (may use earlier ones).
-  /// Returns whether it depends on the state.
-  bool check(const Expression& e, int node, int def, bool params_only, const std::string& where) {
-    const Node& n = fc.arena.nodes[static_cast<std::size_t>(node)];
-    switch (n.kind) {
-      case Kind::number: return false;
-      case Kind::neg: return check(e, n.args[0], def, params_only, where);
-      case Kind::binary: {
-        const bool a = check(e, n.args[0], def, params_only, where);
-        const bool b = check(e, n.args[1], def, params_only, where);
-        return a || b;
+  const Node& node(int i) const { return fc.arena.nodes[static_cast<std::size_t>(i)]; }
+  /// Resolve and check the tree of e below `root`. `def` >= 0: inside definition def (may use
+  /// earlier ones). Returns whether it depends on the state. The nodes are visited in the order
+  /// of the text (an explicit stack: a tree may be as deep as a flat sum is long), so the first
+  /// mistake written is the one reported.
+  bool check(const Expression& e, int root, int def, bool params_only, const std::string& where) {
+    bool dep = false;
+    std::vector<int> todo = {root};
+    while (!todo.empty()) {
+      const Node& n = node(todo.back());
+      todo.pop_back();
+      todo.insert(todo.end(), n.args.rbegin(), n.args.rend());
+      if (n.kind == Kind::call) check_call(e, n, where);
+      if (n.kind == Kind::name) dep = check_name(e, n, def, params_only, where) || dep;
+    }
+    return dep;
+  }
+  void check_call(const Expression& e, const Node& n, const std::string& where) const {
+    const auto f = functions().find(n.name);
+    if (f == functions().end()) {
+      std::vector<std::string> names;
+      for (const auto& [k, a] : functions()) names.push_back(k);
+      const std::string near = nearest(n.name, names);
+      fail(e.at_offset(n.offset), fmt::format("unknown function '{}' in {}{} (functions: {})", n.name,
+                                              where, near.empty() ? "" : "; did you mean '" + near + "'?",
+                                              join(names)));
+    }
+    if (static_cast<int>(n.args.size()) != f->second)
+      fail(e.at_offset(n.offset), fmt::format("{} takes {} argument{}, not {}", n.name, f->second,
+                                              f->second == 1 ? "" : "s", n.args.size()));
+  }
+  /// Whether the name depends on the state.
+  bool check_name(const Expression& e, const Node& n, int def, bool params_only,
+                  const std::string& where) const {
+    if (n.name == "pi") return false;
+    const auto s = fc.symbols.find(n.name);
+    if (s == fc.symbols.end()) {
+      const std::vector<std::string> valid = valid_names();
+      const std::string near = nearest(n.name, valid);
+      fail(e.at_offset(n.offset),
+           fmt::format("unknown name '{}' in {}{}", n.name, where,
+                       near.empty() ? " (names: " + join(valid) + ")" : "; did you mean '" + near + "'?"));
+    }
+    const Symbol& sym = s->second;
+    if (sym.kind == SymbolKind::state) {
+      if (params_only)
+        fail(e.at_offset(n.offset), fmt::format("{} may use parameters only, not the state '{}'",
+                                                where, n.name));
+      return true;
+    }
+    if (sym.kind != SymbolKind::definition) return false;  // a parameter
+    const Definition& d = fc.defs[static_cast<std::size_t>(sym.index)];
+    if (def >= 0 && sym.index == def)
+      fail(e.at_offset(n.offset), fmt::format("definition '{}' uses itself", n.name));
+    if (def >= 0 && sym.index > def) {
+      // A cycle if the later one uses this one (directly or through others), else an order error.
+      const std::vector<int> path = chain(sym.index, def);
+      if (!path.empty()) {
+        std::vector<std::string> names = {fc.defs[static_cast<std::size_t>(def)].name};
+        for (const int p : path) names.push_back(fc.defs[static_cast<std::size_t>(p)].name);
+        fail(e.at_offset(n.offset), "cycle of definitions: " + chain_text(names));
       }
-      case Kind::call: {
-        const auto f = functions().find(n.name);
-        if (f == functions().end()) {
-          std::vector<std::string> names;
-          for (const auto& [k, a] : functions()) names.push_back(k);
-          const std::string near = nearest(n.name, names);
-          fail(e.at_offset(n.offset), fmt::format("unknown function '{}' in {}{} (functions: {})",
-                                                  n.name, where,
-                                                  near.empty() ? "" : "; did you mean '" + near + "'?",
-                                                  join(names)));
-        }
-        if (static_cast<int>(n.args.size()) != f->second)
-          fail(e.at_offset(n.offset), fmt::format("{} takes {} argument{}, not {}", n.name, f->second,
-                                                  f->second == 1 ? "" : "s", n.args.size()));
-        bool dep = false;
-        for (int a : n.args) dep = check(e, a, def, params_only, where) || dep;
-        return dep;
+      fail(e.at_offset(n.offset),
+           fmt::format("definition '{}' is used before it is defined (line {}); a definition may "
+                       "use only the ones above it", n.name, d.key.line));
+    }
+    if (params_only && d.uses_state)
+      fail(e.at_offset(n.offset), fmt::format("{} may use parameters only, and '{}' depends on the "
+                                              "state", where, n.name));
+    return d.uses_state;
+  }
+  /// A shortest chain of definitions from `from` to `target`, each using the next (breadth first
+  /// over the definitions, with explicit queues: a chain may be as long as the file); empty if
+  /// `from` does not reach `target`.
+  std::vector<int> chain(int from, int target) const {
+    std::vector<int> parent(fc.defs.size(), -2);  // -2: not reached; -1: the start
+    std::deque<int> queue = {from};
+    parent[static_cast<std::size_t>(from)] = -1;
+    while (!queue.empty()) {
+      const int d = queue.front();
+      queue.pop_front();
+      if (d == target) {
+        std::vector<int> path;
+        for (int p = d; p != -1; p = parent[static_cast<std::size_t>(p)]) path.push_back(p);
+        std::reverse(path.begin(), path.end());
+        return path;
       }
-      case Kind::name: {
-        if (n.name == "pi") return false;
+      std::vector<int> todo = {fc.defs[static_cast<std::size_t>(d)].expr.root};
+      while (!todo.empty()) {
+        const Node& n = node(todo.back());
+        todo.pop_back();
+        todo.insert(todo.end(), n.args.begin(), n.args.end());
+        if (n.kind != Kind::name) continue;
         const auto s = fc.symbols.find(n.name);
-        if (s == fc.symbols.end()) {
-          const std::string near = nearest(n.name, valid_names());
-          fail(e.at_offset(n.offset),
-               fmt::format("unknown name '{}' in {}{}", n.name, where,
-                           near.empty() ? " (names: " + join(valid_names()) + ")"
-                                        : "; did you mean '" + near + "'?"));
-        }
-        const Symbol& sym = s->second;
-        if (sym.kind == SymbolKind::state) {
-          if (params_only)
-            fail(e.at_offset(n.offset), fmt::format("{} may use parameters only, not the state '{}'",
-                                                    where, n.name));
-          return true;
-        }
-        if (sym.kind == SymbolKind::definition) {
-          const Definition& d = fc.defs[static_cast<std::size_t>(sym.index)];
-          if (def >= 0 && sym.index == def)
-            fail(e.at_offset(n.offset), fmt::format("definition '{}' uses itself", n.name));
-          if (def >= 0 && sym.index > def) {
-            // A cycle if the later one uses this one (directly or through others), else an order error.
-            std::vector<std::string> path;
-            if (reaches(sym.index, def, path))
-              fail(e.at_offset(n.offset),
-                   fmt::format("cycle of definitions: {} -> {}", fc.defs[static_cast<std::size_t>(def)].name,
-                               [&] {
-                                 std::string s2;
-                                 for (const auto& p : path) s2 += (s2.empty() ? "" : " -> ") + p;
-                                 return s2;
-                               }()));
-            fail(e.at_offset(n.offset),
-                 fmt::format("definition '{}' is used before it is defined (line {}); a definition may "
-                             "use only the ones above it", n.name, d.key.line));
-          }
-          if (params_only && d.uses_state)
-            fail(e.at_offset(n.offset), fmt::format("{} may use parameters only, and '{}' depends on "
-                                                    "the state", where, n.name));
-          return d.uses_state;
-        }
-        return false;  // parameter
+        if (s == fc.symbols.end() || s->second.kind != SymbolKind::definition) continue;
+        int& seen = parent[static_cast<std::size_t>(s->second.index)];
+        if (seen != -2) continue;
+        seen = d;
+        queue.push_back(s->second.index);
       }
     }
-    return false;
+    return {};
   }
-  /// Does definition `from` use `target` (directly or through other definitions)? path: names.
-  bool reaches(int from, int target, std::vector<std::string>& path) {
-    std::set<int> seen;
-    std::function<bool(int)> dfs = [&](int d) -> bool {
-      path.push_back(fc.defs[static_cast<std::size_t>(d)].name);
-      if (d == target) return true;
-      if (!seen.insert(d).second) {
-        path.pop_back();
-        return false;
+  /// "u -> v -> u"; a long cycle with its middle left out.
+  static std::string chain_text(const std::vector<std::string>& names) {
+    std::string s;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names.size() > 12 && i == 6) {
+        s += fmt::format(" -> ... ({} more) ...", names.size() - 12);
+        i = names.size() - 6;
       }
-      std::vector<int> stack = {fc.defs[static_cast<std::size_t>(d)].expr.root};
-      while (!stack.empty()) {
-        const Node& n = fc.arena.nodes[static_cast<std::size_t>(stack.back())];
-        stack.pop_back();
-        for (int a : n.args) stack.push_back(a);
-        if (n.kind == Kind::name) {
-          const auto s = fc.symbols.find(n.name);
-          if (s != fc.symbols.end() && s->second.kind == SymbolKind::definition && dfs(s->second.index))
-            return true;
-        }
-      }
-      path.pop_back();
-      return false;
-    };
-    return dfs(from);
+      s += (i == 0 ? "" : " -> ") + names[i];
+    }
+    return s;
   }
 };
 
@@ -729,51 +964,86 @@ struct Compiler {
     cse.emplace(key, s);
     return s;
   }
-  std::int32_t compile(const Expression& e, int node) {
-    const Node& n = fc.arena.nodes[static_cast<std::size_t>(node)];
-    switch (n.kind) {
-      case Kind::number: return constant(n.value);
-      case Kind::neg: return emit(FileOp::neg, compile(e, n.args[0]));
-      case Kind::binary: {
-        const std::int32_t a = compile(e, n.args[0]), b = compile(e, n.args[1]);
-        switch (n.op) {
-          case '+': return emit(FileOp::add, a, b);
-          case '-': return emit(FileOp::sub, a, b);
-          case '*': return emit(FileOp::mul, a, b);
-          case '/': return emit(FileOp::div, a, b);
-          default: return emit(FileOp::pow, a, b);
+  /// The slot of the tree of e below `root`. Operands are compiled before their operation and
+  /// left before right, and a definition where it is first used (then its slot is reused), as a
+  /// recursive descent would; the walk keeps its own stack (a tree may be as deep as a flat sum is
+  /// long, a definition may use one that uses another, ..., down a chain as long as the file).
+  std::int32_t compile(const Expression& e, int root) {
+    struct Step {
+      const Expression* e;
+      int node;
+      int def = -1;          ///< >= 0: the value on top of `values` is this definition's
+      bool operands = false; ///< the operands' slots are on `values`: emit the operation
+    };
+    std::vector<Step> todo = {{&e, root}};
+    std::vector<std::int32_t> values;
+    auto pop = [&values] {
+      const std::int32_t v = values.back();
+      values.pop_back();
+      return v;
+    };
+    while (!todo.empty()) {
+      const Step step = todo.back();
+      todo.pop_back();
+      if (step.def >= 0) {
+        def_slot.emplace(step.def, values.back());
+        continue;
+      }
+      const Node& n = fc.arena.nodes[static_cast<std::size_t>(step.node)];
+      if (!n.args.empty() && !step.operands) {
+        todo.push_back({step.e, step.node, -1, true});
+        for (auto a = n.args.rbegin(); a != n.args.rend(); ++a) todo.push_back({step.e, *a});
+        continue;
+      }
+      switch (n.kind) {
+        case Kind::number: values.push_back(constant(n.value)); break;
+        case Kind::neg: values.push_back(emit(FileOp::neg, pop())); break;
+        case Kind::binary: {
+          const std::int32_t b = pop(), a = pop();
+          const FileOp op = n.op == '+' ? FileOp::add : n.op == '-' ? FileOp::sub : n.op == '*' ? FileOp::mul
+                          : n.op == '/' ? FileOp::div : FileOp::pow;
+          values.push_back(emit(op, a, b));
+          break;
+        }
+        case Kind::call: {
+          static const std::map<std::string, FileOp> ops = {
+              {"abs", FileOp::abs},   {"sign", FileOp::sign}, {"exp", FileOp::exp},
+              {"log", FileOp::log},   {"sqrt", FileOp::sqrt}, {"pow", FileOp::pow},
+              {"sin", FileOp::sin},   {"cos", FileOp::cos},   {"tan", FileOp::tan},
+              {"tanh", FileOp::tanh}, {"atan", FileOp::atan}, {"min", FileOp::min},
+              {"max", FileOp::max}};
+          const FileOp op = ops.at(n.name);
+          const std::int32_t b = n.args.size() > 1 ? pop() : none;
+          const std::int32_t a = pop();
+          if ((op == FileOp::abs || op == FileOp::sign) && kinks && depends(a))
+            kinks->push_back({step.e, n.args[0]});
+          if ((op == FileOp::min || op == FileOp::max) && kink_pairs && (depends(a) || depends(b)))
+            kink_pairs->push_back({step.e, {n.args[0], n.args[1]}});
+          values.push_back(emit(op, a, b));
+          break;
+        }
+        case Kind::name: {
+          if (n.name == "pi") {
+            values.push_back(constant(3.14159265358979323846));
+            break;
+          }
+          const Symbol& s = fc.symbols.at(n.name);
+          if (s.kind == SymbolKind::parameter) {
+            values.push_back(s.index);
+          } else if (s.kind == SymbolKind::state) {
+            values.push_back(np() + s.index);
+          } else if (const auto it = def_slot.find(s.index); it != def_slot.end()) {
+            values.push_back(it->second);
+          } else {
+            const Definition& d = fc.defs[static_cast<std::size_t>(s.index)];
+            todo.push_back({nullptr, -1, s.index});
+            todo.push_back({&d.expr, d.expr.root});
+          }
+          break;
         }
       }
-      case Kind::call: {
-        static const std::map<std::string, FileOp> ops = {
-            {"abs", FileOp::abs},   {"sign", FileOp::sign}, {"exp", FileOp::exp},
-            {"log", FileOp::log},   {"sqrt", FileOp::sqrt}, {"pow", FileOp::pow},
-            {"sin", FileOp::sin},   {"cos", FileOp::cos},   {"tan", FileOp::tan},
-            {"tanh", FileOp::tanh}, {"atan", FileOp::atan}, {"min", FileOp::min},
-            {"max", FileOp::max}};
-        const FileOp op = ops.at(n.name);
-        const std::int32_t a = compile(e, n.args[0]);
-        const std::int32_t b = n.args.size() > 1 ? compile(e, n.args[1]) : none;
-        if ((op == FileOp::abs || op == FileOp::sign) && kinks && depends(a))
-          kinks->push_back({&e, n.args[0]});
-        if ((op == FileOp::min || op == FileOp::max) && kink_pairs && (depends(a) || depends(b)))
-          kink_pairs->push_back({&e, {n.args[0], n.args[1]}});
-        return emit(op, a, b);
-      }
-      case Kind::name: {
-        if (n.name == "pi") return constant(3.14159265358979323846);
-        const Symbol& s = fc.symbols.at(n.name);
-        if (s.kind == SymbolKind::parameter) return s.index;
-        if (s.kind == SymbolKind::state) return np() + s.index;
-        const auto it = def_slot.find(s.index);
-        if (it != def_slot.end()) return it->second;
-        const Definition& d = fc.defs[static_cast<std::size_t>(s.index)];
-        const std::int32_t slot = compile(d.expr, d.expr.root);
-        def_slot.emplace(s.index, slot);
-        return slot;
-      }
     }
-    return 0;
+    return values.back();
   }
   std::int32_t output(std::int32_t s) {
     prog.outputs.push_back(s);
@@ -907,20 +1177,26 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
     }
     if (!std::isfinite(w[i]))
       fail(fc.guess[i]->origin, fmt::format("[model.equilibrium] {} = \"{}\" is {} at the default "
-                                            "parameters", fc.states[i], fc.guess[i]->text, w[i]));
+                                            "parameters", fc.states[i], excerpt(fc.guess[i]->text), w[i]));
   }
-  auto finite_at_guess = [&](const Expression& e, const std::string& what) {
+  {
+    // One program for all of them: a program each would compile again every definition the
+    // expression uses (quadratic in a chain of definitions); the values are the same.
+    std::vector<std::pair<const Expression*, std::string>> checked;
+    for (const auto& d : fc.defs) checked.emplace_back(&d.expr, "definition " + d.name);
+    for (std::size_t i = 0; i < fc.states.size(); ++i)
+      checked.emplace_back(&*fc.equations[i], "the equation of " + fc.states[i]);
+    for (const auto& s : fc.switches) checked.emplace_back(&s.expr, "switching " + s.name);
     Compiler c(fc);
-    c.output(c.compile(e, e.root));
-    const double v = run(c.finish(), p.data(), w.data())[0];
-    if (!std::isfinite(v))
-      fail(e.origin, fmt::format("{} = \"{}\" is {} at the default parameters and the equilibrium "
-                                 "guess (the value must be finite there)", what, e.text, v));
-  };
-  for (const auto& d : fc.defs) finite_at_guess(d.expr, "definition " + d.name);
-  for (std::size_t i = 0; i < fc.states.size(); ++i)
-    finite_at_guess(*fc.equations[i], "the equation of " + fc.states[i]);
-  for (const auto& s : fc.switches) finite_at_guess(s.expr, "switching " + s.name);
+    for (const auto& [e, what] : checked) c.output(c.compile(*e, e->root));
+    const std::vector<double> v = run(c.finish(), p.data(), w.data());
+    for (std::size_t i = 0; i < checked.size(); ++i)
+      if (!std::isfinite(v[i]))
+        fail(checked[i].first->origin,
+             fmt::format("{} = \"{}\" is {} at the default parameters and the equilibrium guess (the "
+                         "value must be finite there)", checked[i].second,
+                         excerpt(checked[i].first->text), v[i]));
+  }
 
   // exact_equilibrium: the guess must be an equilibrium at the defaults, by Newton's acceptance
   // test (model/concept.hpp: max |f_i| / scale_i below 1e-8).
@@ -968,6 +1244,10 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
 
 }  // namespace
 
+// Largest model file read: the shipped ones are a few kilobytes, a generated model with thousands
+// of definitions a few hundred; this bounds what a wrong path can make the loader swallow.
+constexpr std::size_t max_model_file_bytes = 16u << 20;
+
 bool names_model_file(std::string_view name) {
   return name.size() > 5 && name.substr(name.size() - 5) == ".toml";
 }
@@ -978,12 +1258,7 @@ Model model_from_string(std::string_view text, std::string_view origin, FileBack
 }
 
 Model load_model_file(const std::filesystem::path& file, FileBackend backend, CompileReport* report) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw InputError(fmt::format("model file {}: cannot be read (does it exist?)", file.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return build(ss.str(), file.string(), backend, report);
+  return build(read_text_file(file, "model file", max_model_file_bytes), file.string(), backend, report);
 }
 
 }  // namespace stickslip::models
