@@ -1,6 +1,8 @@
 // The compiled module stickslip._core: the exception type and every registered binding
 // (bind_*.cpp). The Python package stickslip (python/stickslip/__init__.py) re-exports it.
 #include <algorithm>
+#include <exception>
+#include <string_view>
 #include <fmt/format.h>
 #include <utility>
 
@@ -98,6 +100,21 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = stickslip::version;
   // Bad input: a ValueError subclass carrying the library's one-line message (the CLI's text).
   pybind11::register_exception<stickslip::InputError>(m, "InputError", PyExc_ValueError);
+  // Tried before that translation (pybind11 tries the last registered first): the message is
+  // decoded with "backslashreplace", so a byte that is not UTF-8 (a path or an origin given as
+  // bytes) shows as \xNN. pybind11's own translation cannot decode it and raises the error with
+  // an empty message.
+  static const auto* input_error = new pybind11::object(m.attr("InputError"));  // leaked on purpose, as in to_python
+  pybind11::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const stickslip::InputError& e) {
+      const std::string_view what = e.what();
+      PyObject* text = PyUnicode_DecodeUTF8(what.data(), static_cast<Py_ssize_t>(what.size()), "backslashreplace");
+      PyErr_SetObject(input_error->ptr(), text);
+      Py_XDECREF(text);
+    }
+  });
 
   // Condition is shared by analyze and hopf results.
   pybind11::class_<stickslip::Condition>(m, "Condition",

@@ -49,3 +49,17 @@ def test_compiled_backend_gives_the_interpreters_hopf_point():
     assert dict(m.options)["backend"] == "compiled"
     with pytest.raises(ss.InputError, match=r"backend = 'jit' \(allowed: interpreter, compiled\)"):
         ss.Model.from_file(PAPER, backend="jit")
+
+
+def test_messages_with_non_ascii_and_invalid_utf8_reach_python_whole():
+    # A character that is not ASCII is quoted whole, with its code point (it was cut to one byte,
+    # and the message, no longer UTF-8, reached Python empty).
+    text = '[model]\nname = "t"\nstates = ["x"]\n[model.equations]\nx = "-x*\u00b5"\n'
+    with pytest.raises(ss.InputError) as e:
+        ss.Model.from_string(text, "mine.toml")
+    assert str(e.value) == "mine.toml:5:9: syntax error in \"-x*\u00b5\": expected operand, found '\u00b5' (U+00B5)"
+    # A message that is not UTF-8 (an origin given as bytes) arrives with the byte escaped.
+    with pytest.raises(ss.InputError) as e:
+        ss.Model.from_string('[model]\nname = "t"\nstates = ["x"]\n[model.equations]\nx = "-kk*x"\n',
+                             b"mine\xff.toml")
+    assert str(e.value) == "mine\\xff.toml:5:7: unknown name 'kk' in the equation of x (names: x, pi)"
