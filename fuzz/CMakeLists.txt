@@ -1,5 +1,6 @@
-# Fuzzing (issue 16): libFuzzer harnesses of the config loader (fuzz_config.cpp) and of the
-# command-line parsing of every command (fuzz_cli.cpp, parse-only mode of apps/stickslip).
+# Fuzzing (issue 16): libFuzzer harnesses of the config loader (fuzz_config.cpp), of the
+# command-line parsing of every command (fuzz_cli.cpp, parse-only mode of apps/stickslip) and of
+# the model-file reader (fuzz_model.cpp).
 #
 # Always built, with any compiler: fuzz_<name>_replay, the harness with regression_driver.cpp,
 # which the test suite runs over fuzz/regressions/<name>/ (every crash input found is kept there)
@@ -8,11 +9,12 @@
 set(STICKSLIP_FUZZ_SEEDS ${PROJECT_BINARY_DIR}/fuzz_seeds)
 
 # Coverage feedback (-fsanitize=fuzzer-no-link) only where parsing happens: the commands, the
-# config loader and the checks they call in the library. Instrumenting the numerics too would
+# config loader, the model-file reader and the checks they call in the library. Instrumenting the numerics too would
 # cost ~15% more compile time of the sanitized build for code the parse-only harness never runs.
 if(STICKSLIP_FUZZ)
   target_compile_options(stickslip_cli_commands PRIVATE -fsanitize=fuzzer-no-link)
   file(GLOB parsing_sources ${PROJECT_SOURCE_DIR}/src/io/*.cpp ${PROJECT_SOURCE_DIR}/src/model/*.cpp
+       ${PROJECT_SOURCE_DIR}/src/core/*.cpp ${PROJECT_SOURCE_DIR}/src/models/model_file.cpp
        ${PROJECT_SOURCE_DIR}/src/integrate/simulate_request.cpp ${PROJECT_SOURCE_DIR}/src/bifurcation/scan.cpp)
   set_source_files_properties(${parsing_sources} DIRECTORY ${PROJECT_SOURCE_DIR}/src
                               PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
@@ -22,7 +24,7 @@ add_test(NAME fuzz_make_seeds
                  ${STICKSLIP_FUZZ_SEEDS})
 set_tests_properties(fuzz_make_seeds PROPERTIES FIXTURES_SETUP fuzz_seeds)
 
-foreach(harness config cli)
+foreach(harness config cli model)
   add_executable(fuzz_${harness}_replay fuzz_${harness}.cpp regression_driver.cpp)
   set(targets fuzz_${harness}_replay)
   if(STICKSLIP_FUZZ)

@@ -66,7 +66,7 @@ stage "sanitized tests"
 
 seconds="${STICKSLIP_FUZZ_SECONDS:-20}"
 /usr/bin/python3 fuzz/make_seeds.py "$here" "$asan/fuzz_seeds" >&2
-for h in config cli; do
+for h in config cli model; do
   corpus="$asan/fuzz_corpus/$h"  # grows across runs; the seeds and regressions are read each time
   mkdir -p "$corpus" "$asan/fuzz_crashes"
   "$asan/fuzz/fuzz_$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
