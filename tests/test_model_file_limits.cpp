@@ -288,6 +288,13 @@ TEST(ModelFileMessages, NonAsciiCharacterIsShownWhole) {
             "m.toml:6:10: syntax error in \"x + 😀\": expected term, found '😀' (U+1F600)");
 }
 
+TEST(ModelFileMessages, WhatIsExpectedIsNamedInWords) {
+  // X3 named an unnamed rule by its mangled C++ type ("expected N5boost6spirit2x34listI...").
+  EXPECT_EQ(error_in(with_dy("sin()")), "m.toml:6:10: syntax error in \"sin()\": expected argument, found ')'");
+  EXPECT_EQ(error_in(with_dy("max(x, )")), "m.toml:6:13: syntax error in \"max(x, )\": expected expression, found ')'");
+  EXPECT_EQ(error_in(with_dy("sin(x")), "m.toml:6:11: syntax error in \"sin(x\": expected ')', found the end of the expression");
+}
+
 TEST(ModelFileMessages, NonFiniteParameterBoundIsRefusedAtItsPosition) {
   const std::string head = "[model]\nname = \"t\"\nstates = [\"x\"]\n[model.parameters]\n";
   const std::string eqs = "[model.equations]\nx = \"-k*x\"\n";

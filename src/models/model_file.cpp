@@ -64,9 +64,9 @@ struct arena_tag;
 // own). Every cycle of the grammar below passes through the rule `unary` (a parenthesis or an
 // argument: expr -> term -> unary; a sign: unary -> unary; an exponent: power -> unary), so the
 // number of `unary` rules active on the parser's stack bounds its recursion; it is counted in
-// ParseState::depth. 256 levels take about 0.5 MB of stack in the Release build and 2.5 MB in the
-// sanitized one (Debug -O1, ASan: larger frames), against 8 MB for a process's main thread; real
-// models nest fewer than 20. Everything after the parser walks the tree with explicit stacks, so
+// ParseState::depth. 256 levels take at most 0.4 MB of stack in the Release build and 1.5 MB in
+// the sanitized one (clang -O1, ASan's larger frames; measured with ulimit -s, function calls the
+// deepest), against 8 MB for a process's main thread; real models nest fewer than 20. Everything after the parser walks the tree with explicit stacks, so
 // long flat sums and products and long chains of definitions have no limit of their own.
 constexpr int max_nesting = 256;
 
@@ -132,6 +132,8 @@ x3::rule<class primary_id, int> const primary = "operand";
 x3::rule<class ident_id, boost::iterator_range<const char*>> const ident = "name";
 x3::rule<class number_id, boost::iterator_range<const char*>> const number = "number";
 x3::rule<class args_id, std::vector<int>> const args = "arguments";
+// Named, so that "sin()" expects an argument (X3 names an unnamed list by its mangled type).
+x3::rule<class arglist_id, std::vector<int>> const arglist = "argument";
 
 // Character classes spelled out: x3::alpha, digit and space follow the C locale of the process
 // (a Python process sets LC_CTYPE from the environment), names and numbers are ASCII.
@@ -191,7 +193,9 @@ const auto make_power = [](auto& ctx) {
   x3::_val(ctx) = state_of(ctx).arena.add(std::move(n));
 };
 
-const auto args_def = '(' > (expr % ',') > ')';
+// After a comma, an argument is expected ("max(x, )" is an error there, not at the comma).
+const auto arglist_def = expr >> *(',' > expr);
+const auto args_def = '(' > arglist > ')';
 const auto primary_def = number[make_number] | (ident >> -args)[make_name] |
                          ('(' > expr > ')')[pass_through];
 // x^y binds tighter than unary minus (-x^2 = -(x^2)) and is right-associative; its exponent may
@@ -201,7 +205,7 @@ const auto unary_def =
     nesting[('-' > unary)[make_neg] | ('+' > unary)[pass_through] | power[pass_through]];
 const auto term_def = unary[pass_through] >> *((x3::char_("*/") > unary)[make_binary]);
 const auto expr_def = term[pass_through] >> *((x3::char_("+-") > term)[make_binary]);
-BOOST_SPIRIT_DEFINE(expr, term, unary, power, primary, ident, number, args)
+BOOST_SPIRIT_DEFINE(expr, term, unary, power, primary, ident, number, arglist, args)
 
 // ---- positions and messages ----------------------------------------------------------------
 
