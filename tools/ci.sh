@@ -69,8 +69,10 @@ seconds="${STICKSLIP_FUZZ_SECONDS:-20}"
 for h in config cli model; do
   corpus="$asan/fuzz_corpus/$h"  # grows across runs; the seeds and regressions are read each time
   mkdir -p "$corpus" "$asan/fuzz_crashes"
+  dict=()  # a harness's dictionary of tokens, where it has one (fuzz/<harness>.dict)
+  [ -f "fuzz/$h.dict" ] && dict=(-dict="fuzz/$h.dict")
   "$asan/fuzz/fuzz_$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
-    -print_final_stats=1 -artifact_prefix="$asan/fuzz_crashes/$h-" \
+    -print_final_stats=1 -artifact_prefix="$asan/fuzz_crashes/$h-" "${dict[@]}" \
     "$corpus" "$asan/fuzz_seeds/$h" "$here/fuzz/regressions/$h" >&2 || {
     echo "ci: fuzz_$h found a crash: see $asan/fuzz_crashes/; keep the input in fuzz/regressions/$h/" >&2
     exit 1
