@@ -323,9 +323,9 @@ std::string printable(std::string_view text) {
   return out + one_line(text.substr(from));
 }
 
-/// An expression's text as a message quotes it: control characters escaped (a multi-line string
-/// keeps the message one line), a long one cut after 60 bytes (at a character boundary) with the
-/// number of bytes left out, so that a message about a megabyte-long sum stays readable.
+/// Text of the file as a message quotes it (an expression, a key, a unit): printable, and a long
+/// one cut after 60 bytes (at a character boundary) with the number of bytes left out, so that a
+/// message about a megabyte-long sum stays readable.
 std::string excerpt(std::string_view text) {
   constexpr std::size_t keep = 60;
   if (text.size() <= keep + 20) return printable(text);
@@ -360,7 +360,7 @@ bool is_name(std::string_view s) {
 void check_name(const Origin& at, const std::string& what, const std::string& name) {
   if (!is_name(name))
     fail(at, fmt::format("{} name '{}' is not a name (allowed: a letter or _, then letters, digits "
-                         "and _)", what, printable(name)));
+                         "and _)", what, excerpt(name)));
 }
 
 /// A unit goes into CSV headers (`x [m/s]`), JSON and plot labels as written: refused if it holds
@@ -374,7 +374,7 @@ void check_unit(const Origin& at, const std::string& what, const std::string& un
     const char32_t cp = u ? u->first : 0;
     if (!u || cp < 0x20 || cp == 0x7F || cp == ',' || cp == '"' || cp == '$' || unprintable(cp))
       fail(at, fmt::format("{} unit \"{}\" holds {} (allowed in a unit: printable characters but , "
-                           "\" and $, e.g. \"N*s/m\")", what, printable(unit), describe_char(p, last)));
+                           "\" and $, e.g. \"N*s/m\")", what, excerpt(unit), describe_char(p, last)));
     p += u->second;
   }
 }
@@ -574,7 +574,7 @@ void per_state(FileContents& fc, const toml::table& model, const char* key,
       const std::string near = nearest(name, fc.states);
       fail(origin_of_key(fc.file, *k),
            fmt::format("[model.{}] has an expression for '{}', which is not a state (states: {}){}",
-                       key, printable(name), join(fc.states), near.empty() ? "" : "; did you mean '" + near + "'?"));
+                       key, excerpt(name), join(fc.states), near.empty() ? "" : "; did you mean '" + near + "'?"));
     }
     out[static_cast<std::size_t>(it->second.index)] =
         string_expression(fc, *n, fmt::format("[model.{}] {}", key, name));
@@ -626,7 +626,7 @@ void read_parameters(FileContents& fc, const toml::table& model) {
         } else {
           fail(origin_of_key(fc.file, *pk),
                fmt::format("{} has no key '{}' (allowed: value, unit, min, max, min_open, "
-                           "max_open, description)", what, printable(key)));
+                           "max_open, description)", what, excerpt(key)));
         }
       }
       if (!has_value) fail(where, what + " has no value (e.g. " + p.name + " = {value = 1.0})");
@@ -665,7 +665,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
   for (const auto& [k, n] : doc)
     if (k.str() != "model")
       fail(origin_of_key(file, k), fmt::format("a model file has one table, [model]; '{}' is not "
-                                               "allowed", printable(k.str())));
+                                               "allowed", excerpt(k.str())));
   const toml::table* model = doc["model"].as_table();
   if (!model) fail({file, 1, 1}, "a model file needs a [model] table (docs/model_files.md)");
   static const std::set<std::string> keys = {"name", "description", "states", "units",
@@ -677,7 +677,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
     if (!keys.count(std::string(k.str()))) {
       std::vector<std::string> valid(keys.begin(), keys.end());
       const std::string near = nearest(k.str(), valid);
-      fail(origin_of_key(file, k), fmt::format("[model] has no key '{}' (allowed: {}){}", printable(k.str()),
+      fail(origin_of_key(file, k), fmt::format("[model] has no key '{}' (allowed: {}){}", excerpt(k.str()),
                                                join(valid), near.empty() ? "" : "; did you mean '" + near + "'?"));
     }
   auto str = [&](const char* key, std::string& out, bool required) {
@@ -768,7 +768,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
           } else {
             fail(origin_of_key(file, *sk), fmt::format("switching {} has no key '{}' (allowed: "
                                                        "expression, scale, unit, kind)", s.name,
-                                                       printable(key)));
+                                                       excerpt(key)));
           }
         }
         if (!has) fail(origin_of_key(file, *k), "switching " + s.name + " has no expression");
