@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -166,15 +167,26 @@ TEST(ModelFileLength, CycleThroughManyDefinitionsIsFoundAndShortened) {
                          "d19996 -> d19995 -> ... (19989 more) ... -> d5 -> d4 -> d3 -> d2 -> d1 -> d0");
 }
 
-TEST(ModelFileLength, ManyDefinitionsLoadWithoutQuadraticCost) {
-  // Each definition compiled once for the check that it is finite at the defaults (a program per
-  // definition compiled the whole chain below it again: 5.2 s for these 5000 in the Release
-  // build). Measured: 0.01 s in the Release build, 0.2 s in the sanitized one.
-  const std::string text = chain_of_definitions(5000);
-  const auto t0 = std::chrono::steady_clock::now();
-  models::model_from_string(text, "m.toml");
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(s, 2.0);
+TEST(ModelFileLength, LoadingTimeGrowsLinearlyWithTheNumberOfDefinitions) {
+  // Each definition is compiled once for the check that it is finite at the defaults (a program
+  // per definition compiled the whole chain below it again: 5.2 s for 5000 in the Release build,
+  // 16 times as long for 4 times as many). Four times as many definitions must take less than
+  // eight times as long (linear: 4; quadratic: 16), each time the fastest of three, so that a
+  // slower build (the sanitized one) or a busy machine changes both alike; both sizes are past
+  // the caches (2000 against 8000 gave up to 9 on a busy machine). Measured in the Release build on a
+  // busy machine: 30-35 ms for 4000, 125-160 ms for 16000.
+  auto seconds = [](int n) {
+    const std::string text = chain_of_definitions(n);
+    double best = 1e300;
+    for (int k = 0; k < 3; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      models::model_from_string(text, "m.toml");
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best;
+  };
+  const double small = seconds(4000), large = seconds(16000);
+  EXPECT_LT(large, 8 * small) << small << " s for 4000 definitions, " << large << " s for 16000";
 }
 
 // ---- the file ----------------------------------------------------------------------------------
