@@ -171,6 +171,9 @@ std::string user_text_in_model() {
   // comment, quotes and backslashes a string literal.
   return "inj\\n#include <cstdlib>\\nstatic int p = std::system(\\\"touch PWNED\\\"); */ \\\\ \\\"q\\\"";
 }
+/// The same for units, which may not hold quotes or control characters (the model file's own
+/// check): what remains can still end a comment (*/) or start a directive.
+std::string user_unit_in_model() { return "inj */ \\\\ #warning std::system(PWNED);"; }
 
 }  // namespace
 
@@ -242,8 +245,9 @@ TEST(ModelCache, TheGeneratedSourceHoldsNoTextOfTheModelFile) {
   const Env env{{"STICKSLIP_CACHE_DIR", t.path().string()}, {"STICKSLIP_CXX", "/bin/false"}};
   const std::string hostile = user_text_in_model();
   const std::string text = "[model]\nname = \"" + hostile + "\"\ndescription = \"" + hostile +
-                           "\"\nstates = [\"x\", \"v\"]\nunits = [\"" + hostile + "\", \"m/s\"]\n\n"
-                           "[model.parameters]\nk = {value = 2.0, unit = \"" + hostile +
+                           "\"\nstates = [\"x\", \"v\"]\nunits = [\"" + user_unit_in_model() +
+                           "\", \"m/s\"]\n\n"
+                           "[model.parameters]\nk = {value = 2.0, unit = \"" + user_unit_in_model() +
                            "\", description = \"" + hostile + "\"}\n\n"
                            "[model.equations]\nx = \"v\"\nv = \"-k*x\"\n";
   const std::string origin = "inj\n#include <cstdlib>\nstatic int p = std::system(\"touch PWNED\");\n"
