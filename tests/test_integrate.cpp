@@ -1,12 +1,17 @@
 // Integrators (integrate/integrator.hpp): observed orders of accuracy on a linear system with a
-// closed-form solution, event times against analytic crossings, stiffness handling, bad input.
+// closed-form solution, event times against analytic crossings, stiffness handling, bad input, a
+// field that is not finite at the start, the starting step where its norms overflow, the bound on
+// rejected steps in a row.
 #include <gtest/gtest.h>
 
+#include "attractor_models.hpp"
 #include "linear_oscillator.hpp"
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
+#include "stickslip/integrate/controllers.hpp"
 #include "stickslip/integrate/integrator.hpp"
 #include "stickslip/linear/analysis.hpp"
 
@@ -187,4 +192,63 @@ TEST(IntegrateOutput, UniformSamplesMatchDenseOutputGrid) {
     // Dense output (order 4) at tolerance 1e-10: within 1e-8 of the exact solution.
     EXPECT_LT(max_error(r.samples.state(i), exact(r.samples.t[i])), 1e-8);
   }
+}
+
+TEST(IntegrateNonFinite, FieldNotFiniteAtTheStartIsReportedAtOnceByEveryMethod) {
+  // sqrt(x + 1) is NaN at x = -3 (tests/attractor_models.hpp): no step can be taken, whatever the
+  // method; the status says so before any step, with the time and the derivative that is NaN.
+  const Parameters p = testing_models::sqrt_spring().defaults();
+  for (Method m : {Method::dopri5, Method::dop853, Method::rodas4, Method::rodas5p, Method::automatic}) {
+    IntegrateOptions o;
+    o.method = m;
+    const auto r = integrate(p, Eigen::Vector2d(-3, 0), 0.0, 10.0, o);
+    EXPECT_EQ(r.status, IntegrationStatus::non_finite) << method_name(m);
+    EXPECT_EQ(r.stats.steps, 0) << method_name(m);
+    EXPECT_EQ(r.stats.rejected, 0) << method_name(m);
+    EXPECT_EQ(r.t, 0.0);
+    EXPECT_NE(r.message.find("d(y)/dt = "), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("at t = 0"), std::string::npos) << r.message;
+  }
+  // The belt from a state so large that its field overflows (k x and sigma0 z beyond 1e308).
+  const Parameters belt;
+  const auto r = integrate(belt, Eigen::Vector3d(1e308, belt["vb"], 1e308), 0.0, 10.0, IntegrateOptions{});
+  EXPECT_EQ(r.status, IntegrationStatus::non_finite);
+  EXPECT_EQ(r.stats.steps, 0);
+  EXPECT_EQ(r.message.find("step size"), std::string::npos) << r.message;
+}
+
+TEST(IntegrateStart, StartingStepIsPositiveAndFiniteWhenTheNormsOverflow) {
+  // |f / atol| ~ 1e308 overflows Hairer's norm d1 (squares beyond DBL_MAX): the estimate
+  // 0.01 d0 / d1 would be 0, a step the driver could only report as an underflow.
+  const integration::ErrorNorm<3> norm(Eigen::Vector3d::Constant(1e-8), 1e-8);
+  const Eigen::Vector3d w0(1, 1, 1), f0(1e300, 1e300, 1e300);
+  const double h = integration::initial_step<3>(norm, w0, f0, 4.0, 10.0,
+                                                [](const Eigen::Vector3d&, Eigen::Vector3d& f) { f.setConstant(1e300); });
+  EXPECT_GT(h, 0.0);
+  EXPECT_TRUE(std::isfinite(h));
+  // A field that is NaN at the Euler trial point w0 + h0 f0: a finite step, not NaN.
+  const double h2 = integration::initial_step<3>(norm, w0, Eigen::Vector3d(1, 1, 1), 4.0, 10.0,
+                                                 [](const Eigen::Vector3d&, Eigen::Vector3d& f) { f.setConstant(NAN); });
+  EXPECT_GT(h2, 0.0);
+  EXPECT_TRUE(std::isfinite(h2));
+}
+
+TEST(IntegrateBounds, RejectedStepsInARowAreBounded) {
+  // A first step of 5 s at rtol 1e-10 on the oscillator (period 3.2 s) is rejected several times
+  // before one is accepted: with max_rejections = 2 the run stops there, with status max_steps.
+  IntegrateOptions o;
+  o.rtol = 1e-10;
+  o.method = Method::dopri5;
+  o.h_initial = 5.0;
+  const auto free = integrate(oscillator(), Eigen::Vector3d(1, 0, 1), 0.0, 10.0, o);
+  ASSERT_EQ(free.status, IntegrationStatus::success);
+  ASSERT_GT(free.stats.rejected, 2);
+  o.max_rejections = 2;
+  const auto r = integrate(oscillator(), Eigen::Vector3d(1, 0, 1), 0.0, 10.0, o);
+  EXPECT_EQ(r.status, IntegrationStatus::max_steps);
+  EXPECT_EQ(r.stats.steps, 0);
+  EXPECT_EQ(r.stats.rejected, 2);
+  EXPECT_NE(r.message.find("2 trial steps rejected in a row"), std::string::npos) << r.message;
+  o.max_rejections = 0;
+  EXPECT_THROW(integrate(oscillator(), Eigen::Vector3d(1, 0, 1), 0.0, 10.0, o), InputError);
 }

@@ -71,6 +71,9 @@ void validate_options(const Eigen::VectorXd& w0, Eigen::Index n, double t0, doub
     throw InputError("fixed_step needs h_initial > 0 (the step size)");
   if (options.max_steps < 1)
     throw InputError(fmt::format("max_steps = {} is out of range (allowed: >= 1)", options.max_steps));
+  if (options.max_rejections < 1)
+    throw InputError(
+        fmt::format("max_rejections = {} is out of range (allowed: >= 1)", options.max_rejections));
   for (std::size_t s = 0; s < options.sections.size(); ++s) {
     const Section& sec = options.sections[s];
     if (sec.component < 0 || sec.component >= n)

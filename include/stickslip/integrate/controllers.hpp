@@ -53,7 +53,10 @@ class ErrorNorm {
 };
 
 /// Hairer's starting step for a method of order q (Solving ODEs I, sec. II.4); rhs(w, f) evaluates
-/// the field once (counted by the caller).
+/// the field once (counted by the caller). f0 must be finite (the driver checks it first). Where
+/// the estimate breaks down it returns a finite step for the driver's rejections to shrink: h0
+/// when the field is not finite at the Euler trial point w0 + h0 f0, Hairer's default 1e-6 when
+/// the norms overflow (never NaN, which would make the driver's bound h >= h_min meaningless).
 template <int Dim, class Rhs>
 double initial_step(const ErrorNorm<Dim>& nrm, const Eigen::Matrix<double, Dim, 1>& w0,
                     const Eigen::Matrix<double, Dim, 1>& f0, double q, double hmax, Rhs&& rhs) {
@@ -78,9 +81,13 @@ double initial_step(const ErrorNorm<Dim>& nrm, const Eigen::Matrix<double, Dim, 
     d2 += ((f1[i] - f0[i]) / sk) * ((f1[i] - f0[i]) / sk);
   }
   d2 = std::sqrt(d2 / static_cast<double>(n)) / h0;
+  const double fallback = std::min(1e-6, hmax);
+  if (!(h0 > 0 && std::isfinite(h0))) return fallback;
+  if (!std::isfinite(d2)) return h0;
   const double dm = std::max(d1, d2);
   const double h1 = dm <= 1e-15 ? std::max(1e-6, h0 * 1e-3) : std::pow(0.01 / dm, 1.0 / (q + 1));
-  return std::min({100 * h0, h1, hmax});
+  const double h = std::min({100 * h0, h1, hmax});
+  return h > 0 && std::isfinite(h) ? h : fallback;
 }
 
 /// x^(1/8) by three square roots: exact to rounding and cheaper than std::pow, which the

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -62,6 +63,7 @@ struct ModelSystem {
     if constexpr (has_stage_form) du_dlate_ = m.du_dlate(p.data());
   }
   Eigen::Index n() const { return model->size(); }
+  const std::string& state_name(Eigen::Index i) const { return model->info().states[std::size_t(i)].name; }
   void rhs(const State& w, State& f) const { model->rhs(p.data(), w.data(), f.data()); }
   Eigen::Matrix<double, dim, dim> jacobian(const State& w) const {
     return state_jacobian(*model, p.data(), w.data());
@@ -103,6 +105,26 @@ bool call_public_observer(const StepObserver& observer, const StepViewT<Dim>& v)
   for (int i = 0; i < 8; ++i) d.r[std::size_t(i)] = v.dense.r[std::size_t(i)];
   const Eigen::VectorXd w0 = v.w0, w1 = v.w1;
   return observer(StepView{d, w0, w1, v.events, v.method});
+}
+
+/// What is not finite, for a status message: "d(y)/dt = nan at t = 0 (x = -3, y = 0)" when the
+/// field f is not finite at w, else "y = inf at t = 1.5" for the state w (a System with
+/// state_name(i) names its states, others number them: w[1]).
+template <class Sys, class State>
+std::string non_finite_report(const Sys& sys, double t, const State& w, const State& f) {
+  auto name = [&](Eigen::Index i) -> std::string {
+    if constexpr (requires { sys.state_name(i); })
+      return sys.state_name(i);
+    else
+      return fmt::format("w[{}]", i);
+  };
+  std::string at;
+  for (Eigen::Index i = 0; i < w.size(); ++i) at += fmt::format("{}{} = {}", i ? ", " : "", name(i), w[i]);
+  for (Eigen::Index i = 0; i < w.size(); ++i)
+    if (!std::isfinite(w[i])) return fmt::format("{} = {} at t = {}", name(i), w[i], t);
+  for (Eigen::Index i = 0; i < f.size(); ++i)
+    if (!std::isfinite(f[i])) return fmt::format("d({})/dt = {} at t = {} ({})", name(i), f[i], t, at);
+  return fmt::format("a trial step is not finite at t = {} ({})", t, at);
 }
 
 /// @throws InputError for options out of range (integrator.hpp, integrate()).
@@ -159,13 +181,23 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
   State w = w0;
   State f(n);
   ev.rhs(w, f);
+  res.status = IntegrationStatus::success;
+  // A field that is not finite at the start cannot be stepped from (every trial would be
+  // rejected and shrunk to h_min): the status at once, for every method.
+  if (!finite<Dim>(f)) {
+    res.status = IntegrationStatus::non_finite;
+    res.message = "the vector field is not finite at the initial state: " + non_finite_report(sys, t, w, f);
+  }
   // f's y component as smooth - late when dop853 computed it in stage form (Dop853Stepper).
   double f_smooth_y = n > 1 ? f[1] : 0.0, f_late = 0.0;
-  double h = options.h_initial > 0
-                 ? options.h_initial
-                 : initial_step<Dim>(norm, w, f, order_of(method), std::min(options.h_max, t_end - t0),
-                                     [&](const State& x, State& fx) { ev.rhs(x, fx); });
-  h = std::min({h, options.h_max, t_end - t0});
+  double h = 0.0;
+  if (res.status == IntegrationStatus::success) {
+    h = options.h_initial > 0
+            ? options.h_initial
+            : initial_step<Dim>(norm, w, f, order_of(method), std::min(options.h_max, t_end - t0),
+                                [&](const State& x, State& fx) { ev.rhs(x, fx); });
+    h = std::min({h, options.h_max, t_end - t0});
+  }
 
   // Event bookkeeping: the last non-zero sign of each event function (0: not yet known, so a
   // function that starts at zero does not fire at t0).
@@ -223,15 +255,28 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     return method == Method::dop853 ? dop853.stiffness() : dopri5.stiffness();
   };
   State state_at(n);
+  std::int64_t rejected_in_a_row = 0;  // rejected trials since the last accepted step
 
-  res.status = IntegrationStatus::success;
-  while (true) {
+  while (res.status == IntegrationStatus::success) {
     const double remaining = t_end - t;
     if (remaining <= 10 * uround * std::max(std::abs(t_end), 1.0)) break;
     if (stats.steps >= options.max_steps) {
       res.status = IntegrationStatus::max_steps;
       res.message = fmt::format("{} steps taken without reaching t_end = {} (reached t = {})",
                                 stats.steps, t_end, t);
+      break;
+    }
+    if (rejected_in_a_row >= options.max_rejections) {
+      res.status = IntegrationStatus::max_steps;
+      res.message = fmt::format("{} trial steps rejected in a row at t = {} (last h = {})",
+                                rejected_in_a_row, t, h);
+      break;
+    }
+    // A step size that is not a number would never fall below h_min (NaN compares false):
+    // stop here rather than loop.
+    if (!std::isfinite(h)) {
+      res.status = IntegrationStatus::non_finite;
+      res.message = fmt::format("the step size is {} at t = {}", h, t);
       break;
     }
     if (h >= remaining * (1 - 1e-12) || t + h >= t_end) h = remaining;
@@ -256,11 +301,13 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     }
     if (!ok) {
       ++stats.rejected;
+      ++rejected_in_a_row;
       h *= 0.25;
       last_rejected = true;
       if (h < h_min) {
         res.status = IntegrationStatus::non_finite;
-        res.message = fmt::format("the state became non-finite at t = {}", t);
+        res.message = fmt::format("the solution is not finite on any step down to h = {}: {}", 4 * h,
+                                  non_finite_report(sys, t, result.w1, f));
         break;
       }
       continue;
@@ -302,6 +349,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     if (result.err > 1.0 && !options.fixed_step) {
       // Rejected: shrink (no growth right after a rejection).
       ++stats.rejected;
+      ++rejected_in_a_row;
       h *= StepSizeControl::rejected(method, result.err);
       last_rejected = true;
       continue;
@@ -309,6 +357,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
 
     // Accepted step [t, t + h].
     ++stats.steps;
+    rejected_in_a_row = 0;
     (is_implicit(method) ? stats.steps_implicit : stats.steps_explicit)++;
     const State& w1 = result.w1;
     step_events.clear();
@@ -459,7 +508,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
       break;
     }
   }
-  if (options.output == OutputMode::every_step && res.samples.t.back() != t &&
+  if (options.output == OutputMode::every_step && !res.samples.empty() && res.samples.t.back() != t &&
       res.samples.size() < options.max_samples)
     res.samples.push(t, w.data());
   res.t = t;

@@ -75,8 +75,13 @@ enum class IntegrationStatus {
   success,              ///< reached t_end
   stopped,              ///< the observer asked to stop (e.g. an attractor converged)
   step_size_underflow,  ///< the step fell below h_min
-  max_steps,            ///< max_steps accepted steps without reaching t_end
-  non_finite,           ///< the state became NaN or infinite and step reduction did not help
+  /// a bound on the work was hit: max_steps accepted steps, or max_rejections rejected trial
+  /// steps in a row, without reaching t_end (the message says which)
+  max_steps,
+  /// the field is not finite at the initial state (at once, before any step), or the state
+  /// became NaN or infinite and step reduction down to h_min did not help; the message names
+  /// the time and the first state or derivative that is not finite
+  non_finite,
 };
 std::string_view status_name(IntegrationStatus s);
 
@@ -125,7 +130,11 @@ struct IntegrateOptions {
   double h_initial = 0.0;  ///< first step [s]; 0: Hairer's starting-step estimate
   bool fixed_step = false;  ///< constant step h_initial, no error control (order studies only)
   double h_max = std::numeric_limits<double>::infinity();  ///< [s]
-  std::int64_t max_steps = 50'000'000;
+  std::int64_t max_steps = 50'000'000;  ///< bound on accepted steps (status max_steps)
+  /// Bound on rejected trial steps in a row (error test or a non-finite trial; status max_steps).
+  /// Every rejection shrinks the step by at least 0.9 (0.25 after a non-finite trial), so a run
+  /// reaches h_min long before this; it bounds the loop whatever the field does.
+  std::int64_t max_rejections = 10'000;
   bool locate_switching = true;   ///< land on switching surfaces and record their events
   bool record_switching = true;   ///< keep switching events in the result (counted anyway)
   /// dop853 on a model with a stage form (the belt with lugre): the fused stage chain (the same
