@@ -49,6 +49,22 @@ struct DenseOutput {
                         th * (r[3][i] +
                               th1 * (r[4][i] + th * (r[5][i] + th1 * (r[6][i] + th * r[7][i]))))));
   }
+  /// d/dtheta of one component at theta (the time derivative is this / h): the nested form
+  /// Q_k = r_k + g_k Q_(k+1), g_k = theta (k even) or 1 - theta (k odd), differentiated from
+  /// the inside out.
+  double component_derivative(double th, Eigen::Index i) const {
+    double q = r[7][i], dq = 0.0;
+    for (int k = 6; k >= 0; --k) {
+      const bool even = k % 2 == 0;
+      const double g = even ? th : 1.0 - th;
+      dq = (even ? q : -q) + g * dq;
+      q = r[std::size_t(k)][i] + g * q;
+    }
+    return dq;
+  }
+  /// component_derivative at theta = 0 and 1 in closed form: r1 + r2 and r1 - r2 - r3.
+  double component_derivative_at_start(Eigen::Index i) const { return r[1][i] + r[2][i]; }
+  double component_derivative_at_end(Eigen::Index i) const { return r[1][i] - r[2][i] - r[3][i]; }
   State operator()(double t) const { return at_theta((t - t0) / h); }
   double t1() const { return t0 + h; }
 };

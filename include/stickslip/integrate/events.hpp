@@ -21,16 +21,12 @@ namespace stickslip::integration {
 
 inline int sign_of(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
-/// theta in [lo, hi] where g(dense(theta)) changes sign (TOMS 748 until the bracket is ~4 ulp of
-/// t), the end on the side the function is heading to: the event has happened at that time. No
-/// bracket (the caller's sign test saw rounding): hi.
-template <int Dim, class G>
-double locate(const DenseOutput<Dim>& dense, const G& g, double lo, double hi) {
-  Eigen::Matrix<double, Dim, 1> w(dense.r[0].size());
-  auto eval = [&](double th) {
-    dense.at_theta(th, w);
-    return g(w);
-  };
+/// theta in [lo, hi] where the function q(theta) of a step changes sign (TOMS 748 until the
+/// bracket is ~4 ulp of t, or theta_tol of the step where that is given), the end on the side the
+/// function is heading to: the event has happened at that time. No bracket (the caller's sign
+/// test saw rounding): hi.
+template <int Dim, class Q>
+double locate_theta(const DenseOutput<Dim>& dense, const Q& eval, double lo, double hi, double theta_tol = 0.0) {
   double glo = eval(lo);
   double ghi = eval(hi);
   if (glo == 0.0) return lo;
@@ -38,12 +34,23 @@ double locate(const DenseOutput<Dim>& dense, const G& g, double lo, double hi) {
   if ((glo < 0) == (ghi < 0)) return hi;
   std::uintmax_t iters = 60;
   const double scale = std::abs(dense.h) / std::max(std::abs(dense.t0) + std::abs(dense.h), 1e-300);
-  auto tol = [scale](double a, double b) {
+  auto tol = [scale, theta_tol](double a, double b) {
     return std::abs(b - a) * scale <= 4.0 * std::numeric_limits<double>::epsilon() ||
-           std::abs(b - a) <= 4.0 * std::numeric_limits<double>::epsilon();
+           std::abs(b - a) <= std::max(4.0 * std::numeric_limits<double>::epsilon(), theta_tol);
   };
   const auto r = boost::math::tools::toms748_solve(eval, lo, hi, glo, ghi, tol, iters);
   return r.second;
+}
+
+/// theta in [lo, hi] where g(dense(theta)) changes sign (locate_theta on the dense output).
+template <int Dim, class G>
+double locate(const DenseOutput<Dim>& dense, const G& g, double lo, double hi) {
+  Eigen::Matrix<double, Dim, 1> w(dense.r[0].size());
+  auto eval = [&](double th) {
+    dense.at_theta(th, w);
+    return g(w);
+  };
+  return locate_theta(dense, eval, lo, hi);
 }
 
 /// The switching functions of a system: values, last known signs.
