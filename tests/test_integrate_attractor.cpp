@@ -1,9 +1,14 @@
 // Attractors by simulation (integrate/attractor.hpp, integrate/sweep.hpp): S1 converges to the
 // analytic equilibrium; S3 reaches a cycle whose period and amplitude agree between methods and
-// tolerances; hysteresis of a sweep through the Hopf point is consistent with linear analysis.
+// tolerances; hysteresis of a sweep through the Hopf point is consistent with linear analysis; a
+// cycle is reported at its period, not a multiple; every state's extremes against a closed form
+// (a circle); an equilibrium other than the model's (Lorenz C+-, closed form) is found and reached.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
+
+#include "attractor_models.hpp"
 
 #include "stickslip/integrate/sweep.hpp"
 #include "stickslip/linear/analysis.hpp"
@@ -226,4 +231,86 @@ TEST(Sweep, HysteresisWindowJustAboveHopfIsConsistent) {
   RecordProperty("disagreements", disagreements);
   // Guard that the checks above were exercised (11 of 16 points disagree at the time of writing).
   EXPECT_GT(disagreements, 0) << "no hysteresis in the window: the disagreement checks did not run";
+}
+
+TEST(Attractor, CycleIsReportedAtItsPeriodNotAMultiple) {
+  // The stick-slip cycle at sigma2 = 86.85 from a start whose section returns alternate at the
+  // integrator's noise floor (4e-9 between successive returns, 7e-13 between every other one):
+  // one return per period, so multiplicity 1 and the period the time between two returns.
+  const Parameters p = Parameters().with("sigma2", 86.85);
+  const Eigen::VectorXd w0 = Eigen::Vector3d(0.011178790559555616, -0.00038505390454143405, 1.1e-5);
+  const SimulationResult r = simulate(p, w0, 0.0, 200.0, IntegrateOptions{}, AttractorOptions{});
+  ASSERT_EQ(r.attractor, AttractorKind::cycle) << r.message;
+  EXPECT_EQ(r.cycle.multiplicity, 1);
+  EXPECT_EQ(r.cycle.switchings, 2);  // one stick phase per period
+  EXPECT_LT(r.cycle.return_gap, AttractorOptions{}.cycle_tol);
+  AttractorOptions keep_going;
+  keep_going.stop_when_converged = false;
+  const SimulationResult full = simulate(p, w0, 0.0, 40.0, IntegrateOptions{}, keep_going);
+  std::vector<double> ret;
+  for (const Event& ev : full.integration.events)
+    if (ev.kind == EventKind::section) ret.push_back(ev.t);
+  ASSERT_GE(ret.size(), 6u);
+  for (std::size_t k = 3; k < ret.size(); ++k)
+    EXPECT_NEAR(ret[k] - ret[k - 1], r.cycle.period, 1e-6 * r.cycle.period) << k;
+  // The same for a transient whose returns approach the forced response along a rotation
+  // (x'' + c x' + x = cos w t at w = 2.5: successive return differences are not geometric, and
+  // the test at lag 1 failed on its drift while lag 2 passed): period 2 pi / w, to the decay
+  // left at the decision.
+  const Parameters fo = testing_models::forced_oscillator().defaults().with("w", 2.5);
+  const SimulationResult rf = simulate(fo, paper_initial_state(fo), 0.0, 400.0, IntegrateOptions{}, AttractorOptions{});
+  ASSERT_EQ(rf.attractor, AttractorKind::cycle) << rf.message;
+  EXPECT_EQ(rf.cycle.multiplicity, 1);
+  EXPECT_NEAR(rf.cycle.period, 2 * std::numbers::pi / 2.5, 1e-5);
+}
+
+TEST(Attractor, ExtremesOfEveryStateAreAtTheZerosOfItsDerivative) {
+  // The forced oscillator's circle state (u, v) = (cos w t, sin w t) has extremes exactly -1 and
+  // +1 (tests/attractor_models.hpp); u and v have no rate state, so their extremes come from the
+  // zeros of the dense output's derivative. At w = 1.1 an extremum of v falls within 1e-2 s of a
+  // step's end. x (rate y) has the forced response's amplitude F / sqrt((1 - w^2)^2 + (c w)^2),
+  // to the transient left when the returns agree to 1e-6.
+  const Parameters p = testing_models::forced_oscillator().defaults();
+  const double w = p["w"], c = p["c"];
+  const double amp = p["F"] / std::sqrt((1 - w * w) * (1 - w * w) + (c * w) * (c * w));
+  for (double rtol : {1e-10, 1e-8}) {
+    IntegrateOptions o;
+    o.rtol = rtol;
+    const SimulationResult r = simulate(p, paper_initial_state(p), 0.0, 400.0, o, AttractorOptions{});
+    ASSERT_EQ(r.attractor, AttractorKind::cycle) << r.message;
+    const double tol = rtol == 1e-10 ? 1e-9 : rtol;  // the integrator's accuracy on the unit circle
+    for (int i : {2, 3}) {
+      EXPECT_NEAR(r.cycle.state_min[i], -1.0, tol) << "state " << i << " rtol " << rtol;
+      EXPECT_NEAR(r.cycle.state_max[i], 1.0, tol) << "state " << i << " rtol " << rtol;
+    }
+    EXPECT_NEAR(r.cycle.x_max(), amp, 1e-5 * amp);
+    EXPECT_NEAR(r.cycle.x_min(), -amp, 1e-5 * amp);
+    EXPECT_NEAR(r.cycle.period, 2 * std::numbers::pi / w, 1e-5);
+  }
+}
+
+TEST(Attractor, SettlesOnAnEquilibriumOtherThanTheModels) {
+  // The Lorenz system at r = 20 (tests/attractor_models.hpp): the file's equilibrium is the
+  // origin, a saddle; from (1, 1, 1) the trajectory settles on C- = (-sqrt(b (r - 1)),
+  // -sqrt(b (r - 1)), r - 1), from (-1, -1, 1) on C+ by the symmetry (x, y, z) -> (-x, -y, z).
+  const Parameters p = testing_models::lorenz().defaults();
+  const double q = std::sqrt(p["b"] * (p["r"] - 1));
+  for (double s : {1.0, -1.0}) {
+    const SimulationResult r =
+        simulate(p, Eigen::Vector3d(s, s, 1), 0.0, 300.0, IntegrateOptions{}, AttractorOptions{});
+    ASSERT_EQ(r.attractor, AttractorKind::equilibrium) << r.message;
+    ASSERT_EQ(r.equilibrium_reached.size(), 3);
+    EXPECT_NEAR(r.equilibrium_reached[0], -s * q, 1e-12 * q);
+    EXPECT_NEAR(r.equilibrium_reached[1], -s * q, 1e-12 * q);
+    EXPECT_NEAR(r.equilibrium_reached[2], p["r"] - 1, 1e-12 * p["r"]);
+    EXPECT_NEAR(r.integration.w[0], -s * q, 1e-5);  // within equilibrium_tol (scales 1)
+    // The model's equilibrium (the origin, unstable) and the one found, stable.
+    ASSERT_EQ(r.equilibria.size(), 2u);
+    EXPECT_TRUE(r.equilibria[0].from_model);
+    EXPECT_FALSE(r.equilibria[0].stable);
+    EXPECT_NEAR(r.equilibria[0].state.norm(), 0.0, 1e-14);
+    EXPECT_FALSE(r.equilibria[1].from_model);
+    EXPECT_TRUE(r.equilibria[1].stable);
+    EXPECT_EQ(r.equilibrium, Eigen::VectorXd(r.equilibria[0].state));  // SimulationResult::equilibrium: the model's
+  }
 }

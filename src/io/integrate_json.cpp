@@ -47,6 +47,7 @@ nlohmann::json simulation_json(const SimulationResult& r, const Eigen::VectorXd&
   s["returns"] = r.returns;
   s["equilibrium"] = state_json(r.equilibrium, model);
   s["equilibrium_distance"] = r.equilibrium_distance;
+  if (r.attractor == AttractorKind::equilibrium) s["equilibrium_reached"] = state_json(r.equilibrium_reached, model);
   if (r.attractor == AttractorKind::cycle) s["cycle"] = cycle_json(r.cycle, model);
   s["stats"] = stats_json(ir.stats);
   s["method"] = std::string(method);

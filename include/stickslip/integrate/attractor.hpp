@@ -1,27 +1,44 @@
-// What a trajectory of a model settles on: its equilibrium (for the belt the sliding equilibrium,
-// docs/model.md Eqs. 4, 5), a periodic orbit (the stick-slip or Hopf cycle), or neither within the
-// time allowed.
+// What a trajectory of a model settles on: an equilibrium (the model's, for the belt the sliding
+// equilibrium, docs/model.md Eqs. 4, 5, or another one found on the way), a periodic orbit (the
+// stick-slip or Hopf cycle), or neither within the time allowed.
 //
 // Method (docs/integration.md): the trajectory is integrated (integrate/integrator.hpp) with the
 // Poincare section x = x_e crossed upward (dx/dt > 0; x is the model's first state, x_1 for a
-// chain). Successive returns w_k are compared in the physical scales s = physical_scales(p):  d_k = max_i |w_k,i - w_(k-m),i| / s_i.  A cycle of
-// multiplicity m (m returns per period, m = 1..max_multiplicity) is converged when d_k and
-// d_(k-1) are below cycle_tol and the extrapolated remaining drift d_k r / (1 - r), r = d_k / d_(k-1),
-// is below cycle_tol too. The equilibrium is reached when max_i |w_i - w_e,i| / s_i < equilibrium_tol,
-// or when, at the last three returns, that distance is below 1e-2 (the linear regime) and shrinks
-// geometrically with a ratio r < 1; only a linearly stable equilibrium (Re lambda < 0 for every
-// eigenvalue of the AD Jacobian at w_e) can be decided.
+// chain; without a model equilibrium x = x(t0)). Successive returns w_k are compared in the
+// physical scales s = physical_scales(p):  d_k = max_i |w_k,i - w_(k-m),i| / s_i.
 //
-// Measures over one converged period (between the returns k-m and k): period T [s], amplitude of x
-// (half peak-to-peak) [m], the extremes of every state (a displacement's at the zeros of its
-// velocity on the dense output, the others by dense-output maximisation), min v_r [m/s] (the
-// smallest relative velocity of any contact, at those extremes), the number of v_r = 0 crossings
-// per period (all contacts), and the fraction of the period during which some contact sticks,
-// |v_r| < stick_threshold (default 1e-2 |v_b|, the model's stick speed).
+// Cycle: of multiplicity m (m returns per period, m = 1..max_multiplicity) when d_k and d_(k-1)
+// are below cycle_tol and the extrapolated remaining drift d_k r / (1 - r), r = d_k / d_(k-1), is
+// below cycle_tol too. A cycle accepted at m is reported at the smallest divisor q of m at which
+// each of the last m returns agrees with the one q before it to cycle_tol: returns at noise level
+// give ratios r near 1 that can fail the drift test at the true multiplicity while passing at a
+// multiple, and a period-1 cycle must not be reported as period 2.
+//
+// Equilibria: the model's (closed form or Newton from its guess), and those found while the
+// trajectory settles: when its speed in the state scales, max_i |w1_i - w0_i| / (s_i h) over an
+// accepted step, has dropped to a tenth of the fastest seen (then by each further factor 10),
+// away from the linear regime (distance 1e-2) of every known equilibrium, one Newton step on the
+// AD Jacobian at the current state predicts the distance to the nearest root; below 1e-2, Newton
+// from there (model/concept.hpp, newton_equilibrium) converges to it, and a root not yet known
+// (distance 1e-6) is added with its stability. The trajectory is classified against all of them:
+// an equilibrium is reached when max_i |w_i - w_e,i| / s_i < equilibrium_tol, or when, at the last
+// four returns, that distance is below 1e-2 (the linear regime) and shrinks geometrically with a
+// consistent ratio r < 1; only a linearly stable equilibrium (Re lambda < 0 for every eigenvalue
+// of the AD Jacobian at w_e) can be reached. SimulationResult::equilibrium_reached says which.
+//
+// Measures over one converged period (between the returns k-q and k): period T [s], amplitude of
+// x (half peak-to-peak) [m], the extremes of every state (at the zeros of its time derivative on
+// the dense output, located in every step from end to end: the derivative is the state's rate
+// state where the model names one (x -> y = dx/dt), else the derivative of the dense output), min
+// v_r [m/s] (the smallest relative velocity of any contact, at the sample points and those
+// extremes), the number of v_r = 0 crossings per period (all contacts), and the fraction of the
+// period during which some contact sticks, |v_r| < stick_threshold (default 1e-2 |v_b|, the
+// model's stick speed).
 #pragma once
 
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "stickslip/integrate/integrator.hpp"
 
@@ -60,12 +77,24 @@ struct CycleMeasures {
   double x_max() const { return state_max.size() ? state_max[0] : 0.0; }
 };
 
+/// An equilibrium a simulation classified against: the model's, or one found by Newton from the
+/// trajectory (file comment).
+struct KnownEquilibrium {
+  Eigen::VectorXd state;
+  bool stable = false;      ///< every eigenvalue of the AD Jacobian has Re lambda < 0
+  bool from_model = false;  ///< the model's equilibrium (SimulationResult::equilibrium)
+};
+
 struct SimulationResult {
   IntegrationResult integration;
   AttractorKind attractor = AttractorKind::undecided;
   CycleMeasures cycle;            ///< valid when attractor == cycle
   Eigen::VectorXd equilibrium;    ///< the model's equilibrium (NaN where it has none)
-  double equilibrium_distance = 0.0;  ///< max_i |w_i - w_e,i| / s_i at the end
+  /// The equilibrium the trajectory reached (attractor == equilibrium; else empty): the model's
+  /// or one found on the way.
+  Eigen::VectorXd equilibrium_reached;
+  std::vector<KnownEquilibrium> equilibria;  ///< the model's first (if it has one), then those found
+  double equilibrium_distance = 0.0;  ///< max_i |w_i - w_e,i| / s_i at the end (the model's w_e)
   double decided_at = 0.0;        ///< [s] time the attractor was decided
   bool decided_by_linear_rate = false;  ///< by AttractorOptions::linear_rate_decides' rule
   int returns = 0;                ///< section returns seen

@@ -2,8 +2,8 @@
 // tracker that watches the integration step by step (an observer of integrate_impl.hpp).
 #pragma once
 
+#include <Eigen/LU>
 #include <algorithm>
-#include <boost/math/tools/minima.hpp>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -22,7 +22,8 @@ double distance(const Vec<Dim>& a, const Vec<Dim>& b, const Vec<Dim>& s) {
   return d;
 }
 
-/// The attractor tracker of one simulation of the System Sys (a ModelSystem).
+/// The attractor tracker of one simulation of the System Sys (a ModelSystem: its model and
+/// parameters give Newton's equilibria).
 template <class Sys>
 class Tracker {
  public:
@@ -30,21 +31,27 @@ class Tracker {
   using State = Vec<dim>;
   static constexpr double inf = std::numeric_limits<double>::infinity();
 
-  /// `rate[i]`: the state that is state i's time derivative, or -1 (ModelInfo::states);
-  /// `contacts`: the number of contacts (switching functions 0 .. contacts-1 are relative
-  /// velocities).
-  Tracker(const Sys& sys, const State& eq, bool eq_stable, const State& scales, std::vector<int> rate,
+  /// An equilibrium the trajectory is classified against: the model's, or one found by Newton
+  /// from where the trajectory settles.
+  struct Equilibrium {
+    State w;
+    bool stable = false;  ///< Re lambda < 0 for every eigenvalue of the AD Jacobian at w
+    double leading_re = std::numeric_limits<double>::quiet_NaN();  ///< max Re lambda (linear rule)
+    bool from_model = false;
+  };
+
+  /// `equilibria`: the model's (if it has one); `rate[i]`: the state that is state i's time
+  /// derivative, or -1 (ModelInfo::states); `contacts`: the number of contacts (switching
+  /// functions 0 .. contacts-1 are relative velocities).
+  Tracker(const Sys& sys, std::vector<Equilibrium> equilibria, const State& scales, std::vector<int> rate,
           int contacts, double stick_threshold, const AttractorOptions& options, double t0,
           int section_index)
       : sys_(sys), options_(options), t_measure_(t0 + options.transient), section_(section_index),
-        scales_(scales),
-        eq_(eq), rate_(std::move(rate)), contacts_(contacts), thr_(stick_threshold),
-        eq_stable_(eq_stable), g_(std::size_t(sys.switching_count())), cur_(Interval(eq.size())) {
+        scales_(scales), inv_scales_(scales.cwiseInverse()), eqs_(std::move(equilibria)),
+        rate_(std::move(rate)), contacts_(contacts), thr_(stick_threshold),
+        g_(std::size_t(sys.switching_count())), cur_(Interval(scales.size())) {
     cur_.t_start = t0;
   }
-
-  /// The largest real part of the equilibrium's eigenvalues (the linear rule's rate).
-  void set_leading_rate(double re) { leading_re_ = re; }
 
   bool on_step(const StepViewT<dim>& v) {
     const DenseOutput<dim>& d = v.dense;
@@ -59,18 +66,21 @@ class Tracker {
       accumulate(d, th_a, th_e);
       cur_.t_end = e.t;
       on_return(e.t, e.w);
-      cur_ = Interval(eq_.size());
+      cur_ = Interval(scales_.size());
       cur_.t_start = e.t;
       th_a = th_e;
       if (decided_) return !options_.stop_when_converged;
     }
     accumulate(d, th_a, 1.0);
     const double t1 = d.t1();
-    last_eq_distance_ = distance<dim>(v.w1, eq_, scales_);
-    if (!decided_ && eq_stable_ && t1 >= t_measure_ && last_eq_distance_ < options_.equilibrium_tol) {
-      decide(AttractorKind::equilibrium, t1,
-             fmt::format("within {} of the equilibrium", options_.equilibrium_tol));
+    if (!decided_ && t1 >= t_measure_) {
+      for (std::size_t e = 0; e < eqs_.size(); ++e)
+        if (eqs_[e].stable && distance<dim>(v.w1, eqs_[e].w, scales_) < options_.equilibrium_tol) {
+          decide_equilibrium(e, t1, fmt::format("within {} of the equilibrium", options_.equilibrium_tol));
+          break;
+        }
     }
+    if (!decided_) look_for_equilibrium(v);
     return !(decided_ && options_.stop_when_converged);
   }
 
@@ -81,6 +91,8 @@ class Tracker {
     r.returns = static_cast<int>(returns_.size());
     r.message = message_;
     if (kind_ == AttractorKind::cycle) r.cycle = cycle_;
+    if (kind_ == AttractorKind::equilibrium) r.equilibrium_reached = eqs_[reached_].w;
+    for (const Equilibrium& e : eqs_) r.equilibria.push_back({e.w, e.stable, e.from_model});
   }
 
  private:
@@ -105,6 +117,55 @@ class Tracker {
     decided_at_ = t;
     message_ = std::move(msg);
   }
+  // The equilibrium e is reached; a found one is named in the message by its state.
+  void decide_equilibrium(std::size_t e, double t, std::string msg) {
+    reached_ = e;
+    if (!eqs_[e].from_model) {
+      std::string at;
+      for (Eigen::Index i = 0; i < eqs_[e].w.size(); ++i) at += fmt::format("{}{:.9g}", i ? ", " : "", eqs_[e].w[i]);
+      msg += fmt::format(" ({}), found by Newton from the trajectory", at);
+    }
+    decide(AttractorKind::equilibrium, t, std::move(msg));
+  }
+
+  // Equilibria other than the model's (file comment): when the trajectory's speed in the state
+  // scales, max_i |w1_i - w0_i| / (s_i h) over the step (the mean field, free), has fallen to a
+  // tenth of the fastest seen and then by each further factor 10, and the trajectory is not in
+  // the linear regime (distance 1e-2) of a known equilibrium, one Newton step on the AD Jacobian
+  // predicts the distance to the nearest root; below 1e-2, Newton from the current state
+  // (newton_equilibrium) finds it, and a root not yet known is added with its stability. The
+  // factor-10 ratchet bounds the Jacobians to a few per decade of speed (at most max_searches).
+  void look_for_equilibrium(const StepViewT<dim>& v) {
+    double speed = 0;
+    for (Eigen::Index i = 0; i < scales_.size(); ++i)
+      speed = std::max(speed, std::abs(v.w1[i] - v.w0[i]) * inv_scales_[i]);
+    speed /= v.dense.h;
+    speed_max_ = std::max(speed_max_, speed);
+    if (!(speed <= 0.1 * std::min(speed_max_, speed_at_search_)) || searches_ >= max_searches) return;
+    for (const Equilibrium& e : eqs_)
+      if (distance<dim>(v.w1, e.w, scales_) < 1e-2) return;
+    ++searches_;
+    speed_at_search_ = speed;
+    const State& w1 = v.w1;
+    State f(w1.size());
+    sys_.rhs(w1, f);
+    const Eigen::Matrix<double, dim, dim> jac = sys_.jacobian(w1);
+    if (!f.allFinite() || !jac.allFinite()) return;
+    const Eigen::FullPivLU<Eigen::Matrix<double, dim, dim>> lu(jac);
+    if (!lu.isInvertible()) return;
+    const State step = lu.solve(f);
+    if (!((step.array() / scales_.array()).abs().maxCoeff() < 1e-2)) return;
+    State w = w1;
+    if (!newton_equilibrium(*sys_.model, sys_.p.data(), w).found) return;
+    for (const Equilibrium& e : eqs_)
+      if (distance<dim>(w, e.w, scales_) < 1e-6) return;
+    Equilibrium e;
+    e.w = w;
+    const EigenDecomposition<dim> ed = eigen_decomposition<dim>(sys_.jacobian(w), false);
+    e.stable = ed.ok && (ed.values.real().array() < 0).all();
+    if (ed.ok) e.leading_re = ed.values.real().maxCoeff();
+    eqs_.push_back(e);
+  }
 
   void update(const State& w) {
     for (Eigen::Index i = 0; i < w.size(); ++i) {
@@ -124,11 +185,21 @@ class Tracker {
     return m - thr_;
   }
 
-  // Extremes and stick time over theta in [a, b] of one step.
+  // Extremes and stick time over theta in [a, b] of one step, on n sub-intervals. Every state's
+  // extremes are at the zeros of its time derivative, located on the dense output from end to
+  // end of the step. Where the model names the state's rate (x -> y = dx/dt: the integrated
+  // velocity, as accurate as the state), at the zeros of that state between samples whose signs
+  // differ. Otherwise at the zeros of the dense output's derivative (one order less accurate,
+  // which moves the value at the extremum only by the square of that error), bracketed by the
+  // samples: around an interior sample that is a strict local extreme of the samples (the
+  // derivative there says on which side), and in the first or last sub-interval where the
+  // derivative at the step's end has the opposite sign of the samples' difference (an extremum
+  // just inside the step, which a test of interior samples alone misses). Two derivative
+  // evaluations per state and step, at its ends in closed form, plus one per extremum.
   void accumulate(const DenseOutput<dim>& d, double a, double b) {
     if (!(b > a)) return;
     constexpr int n = 6;
-    const Eigen::Index nw = eq_.size();
+    const Eigen::Index nw = scales_.size();
     std::array<double, n + 1> th{};
     std::array<State, n + 1> w;
     for (int i = 0; i <= n; ++i) {
@@ -136,18 +207,38 @@ class Tracker {
       w[i] = d.at_theta(th[i]);
       update(w[i]);
     }
-    for (int i = 0; i < n; ++i) {
-      // A displacement's extremes where its velocity changes sign (on the dense output).
-      for (Eigen::Index c = 0; c < nw; ++c) {
-        const int r = rate_[std::size_t(c)];
-        if (r < 0) continue;
-        if ((w[i][r] < 0) != (w[i + 1][r] < 0)) {
-          const double t = locate(d, [r](const State& s) { return s[r]; }, th[i], th[i + 1]);
-          update(d.at_theta(t));
-        }
+    for (Eigen::Index c = 0; c < nw; ++c) {
+      const int r = rate_[std::size_t(c)];
+      if (r >= 0) {
+        for (int i = 0; i < n; ++i)
+          if ((w[i][r] < 0) != (w[i + 1][r] < 0)) {
+            const double t = locate(d, [r](const State& s) { return s[r]; }, th[i], th[i + 1]);
+            update(d.at_theta(t));
+          }
+        continue;
       }
-      // Stick time: |v_r| < threshold, crossings of the threshold located on the dense output.
-      if (contacts_ > 0) {
+      auto slope = [&d, c](double x) { return d.component_derivative(x, c); };
+      auto extremum_in = [&](double lo, double hi) {
+        update(d.at_theta(locate_theta(d, slope, lo, hi, extremum_theta_tol)));
+      };
+      const double d_a = a == 0.0 ? d.component_derivative_at_start(c) : slope(a);
+      const double d_b = b == 1.0 ? d.component_derivative_at_end(c) : slope(b);
+      if (d_a != 0.0 && (d_a < 0) != (w[1][c] < w[0][c])) extremum_in(th[0], th[1]);
+      for (int i = 1; i < n; ++i) {
+        const double v = w[i][c], vl = w[i - 1][c], vr = w[i + 1][c];
+        const bool is_max = v > vl && v > vr, is_min = v < vl && v < vr;
+        if (!is_max && !is_min) continue;
+        const bool rising = slope(th[i]) > 0;
+        if (rising == is_max)
+          extremum_in(th[i], th[i + 1]);
+        else
+          extremum_in(th[i - 1], th[i]);
+      }
+      if (d_b != 0.0 && (d_b < 0) != (w[n][c] < w[n - 1][c])) extremum_in(th[n - 1], th[n]);
+    }
+    // Stick time: |v_r| < threshold, crossings of the threshold located on the dense output.
+    if (contacts_ > 0) {
+      for (int i = 0; i < n; ++i) {
         const double g0 = stick_gap(w[i]), g1 = stick_gap(w[i + 1]);
         const double dt = (th[i + 1] - th[i]) * d.h;
         if (g0 < 0 && g1 < 0) {
@@ -157,20 +248,6 @@ class Tracker {
           cur_.stick_time += (g0 < 0 ? t - th[i] : th[i + 1] - t) * d.h;
         }
       }
-    }
-    // The other states' extremes inside the step: refine interior sample extremes by Brent
-    // minimisation.
-    for (Eigen::Index c = 0; c < nw; ++c) {
-      if (rate_[std::size_t(c)] >= 0) continue;
-      for (int i = 1; i < n; ++i)
-        for (int sgn : {-1, 1}) {
-          const double vi = sgn * w[i][c];
-          if (vi > sgn * w[i - 1][c] && vi > sgn * w[i + 1][c]) {
-            auto f = [&](double t) { return -sgn * d.component(t, c); };
-            const auto m = boost::math::tools::brent_find_minima(f, th[i - 1], th[i + 1], 40);
-            update(d.at_theta(m.first));
-          }
-        }
     }
   }
 
@@ -182,16 +259,17 @@ class Tracker {
     }
     returns_.push_back({t, w, cur_});
     const int k = static_cast<int>(returns_.size()) - 1;
-    // Equilibrium by geometric decay in the linear regime (file comment).
-    if (k >= 3 && eq_stable_) {
+    // Equilibrium by geometric decay in the linear regime (file comment), for each stable one.
+    for (std::size_t e = 0; k >= 3 && e < eqs_.size(); ++e) {
+      if (!eqs_[e].stable) continue;
       double dd[4];
-      for (int j = 0; j < 4; ++j) dd[j] = distance<dim>(returns_[k - j].w, eq_, scales_);
+      for (int j = 0; j < 4; ++j) dd[j] = distance<dim>(returns_[k - j].w, eqs_[e].w, scales_);
       const double r1 = dd[0] / dd[1], r2 = dd[1] / dd[2], r3 = dd[2] / dd[3];
       if (dd[0] < 1e-2 && r1 < 1 && r2 < 1 && r3 < 1 && std::abs(r1 - r2) < 0.02 * (1 - r1) + 1e-3 &&
           std::abs(r2 - r3) < 0.02 * (1 - r1) + 1e-3 &&
           dd[0] * r1 / (1 - r1) < std::max(1e-2, options_.equilibrium_tol)) {
-        decide(AttractorKind::equilibrium, t,
-               fmt::format("returns decay geometrically to the equilibrium (ratio {:.6g} per return)", r1));
+        decide_equilibrium(e, t,
+                           fmt::format("returns decay geometrically to the equilibrium (ratio {:.6g} per return)", r1));
         return;
       }
     }
@@ -201,17 +279,19 @@ class Tracker {
     // decide, however slow the decay (near a Hopf point r -> 1). For a subcritical Hopf point the
     // cubic term slows the decay by the factor 1 - (r / r_u)^2 (r_u the unstable cycle's radius),
     // so agreement within 10 % also places the trajectory at r < 0.32 r_u, well inside the basin.
-    if (options_.linear_rate_decides && k >= 2 && eq_stable_ && leading_re_ < 0) {
+    for (std::size_t e = 0; options_.linear_rate_decides && k >= 2 && e < eqs_.size(); ++e) {
+      const double re = eqs_[e].leading_re;
+      if (!(eqs_[e].stable && re < 0)) continue;
       double dd[3];
-      for (int j = 0; j < 3; ++j) dd[j] = distance<dim>(returns_[k - j].w, eq_, scales_);
-      const double p1 = leading_re_ * (returns_[k].t - returns_[k - 1].t);
-      const double p2 = leading_re_ * (returns_[k - 1].t - returns_[k - 2].t);
+      for (int j = 0; j < 3; ++j) dd[j] = distance<dim>(returns_[k - j].w, eqs_[e].w, scales_);
+      const double p1 = re * (returns_[k].t - returns_[k - 1].t);
+      const double p2 = re * (returns_[k - 1].t - returns_[k - 2].t);
       if (dd[0] < 1e-2 && dd[1] > 0 && dd[2] > 0) {
         const double l1 = std::log(dd[0] / dd[1]), l2 = std::log(dd[1] / dd[2]);
         if (std::abs(l1 - p1) < 0.1 * std::abs(p1) && std::abs(l2 - p2) < 0.1 * std::abs(p2)) {
-          decide(AttractorKind::equilibrium, t,
-                 fmt::format("returns decay at the linear rate to the equilibrium (ratio {:.6g} per "
-                             "return, predicted {:.6g})", std::exp(l1), std::exp(p1)));
+          decide_equilibrium(e, t,
+                             fmt::format("returns decay at the linear rate to the equilibrium (ratio {:.6g} per "
+                                         "return, predicted {:.6g})", std::exp(l1), std::exp(p1)));
           by_linear_rate_ = true;
           return;
         }
@@ -223,27 +303,51 @@ class Tracker {
       const double dk1 = distance<dim>(returns_[k - 1].w, returns_[k - 1 - m].w, scales_);
       if (!(dk < options_.cycle_tol && dk1 < options_.cycle_tol)) continue;
       const double r = dk1 > 0 ? dk / dk1 : 0.0;
-      const bool drift_ok = r < 1 ? dk * r / (1 - r) < options_.cycle_tol : dk < 0.1 * options_.cycle_tol;
+      // The remaining drift of the returns to their limits: extrapolated geometrically for r < 1;
+      // for r >= 1 (returns at the noise floor) the returns must agree ten times closer.
+      const double drift = r < 1 ? dk * r / (1 - r) : dk;
+      const bool drift_ok = r < 1 ? drift < options_.cycle_tol : dk < 0.1 * options_.cycle_tol;
       if (!drift_ok) continue;
-      // A "cycle" that is the equilibrium seen at rounding level is the equilibrium.
-      if (distance<dim>(w, eq_, scales_) < 10 * options_.equilibrium_tol) {
-        if (eq_stable_) decide(AttractorKind::equilibrium, t, "section returns sit on the equilibrium");
-        return;
-      }
-      build_cycle(k, m, dk);
+      // A "cycle" that is an equilibrium seen at rounding level is that equilibrium.
+      for (std::size_t e = 0; e < eqs_.size(); ++e)
+        if (distance<dim>(w, eqs_[e].w, scales_) < 10 * options_.equilibrium_tol) {
+          if (eqs_[e].stable) decide_equilibrium(e, t, "section returns sit on the equilibrium");
+          return;
+        }
+      // The period: the smallest divisor q of m at which the returns agree (see lag_agrees).
+      int q = 1;
+      while (q < m && !(m % q == 0 && lag_agrees(k, m, q, options_.cycle_tol + 2 * drift))) ++q;
+      const double gap = q == m ? dk : distance<dim>(returns_[k].w, returns_[k - q].w, scales_);
+      build_cycle(k, q, gap);
       decide(AttractorKind::cycle, t,
-             fmt::format("period-{} cycle: returns agree to {:.3g} (tolerance {})", m, dk, options_.cycle_tol));
+             fmt::format("period-{} cycle: returns agree to {:.3g} (tolerance {})", q, gap, options_.cycle_tol));
       return;
     }
+  }
+
+  // Whether the cycle accepted at multiplicity m (its returns k-m .. k) repeats after q returns,
+  // q a divisor of m: every one of the last m returns is within `tol` of the one q before it.
+  // The caller's tol is cycle_tol plus twice the drift the test at m left to the returns' limits:
+  // limits that may agree to cycle_tol are one point. Why the test at q can fail where m passes:
+  // returns at the integrator's noise floor (the stick-slip cycle at sigma2 = 86.85 alternates
+  // by 4e-9 between successive returns, 7e-13 between every other one) give a lag-q ratio
+  // r = d_k / d_(k-1) of about 1, whose geometric extrapolation d_k r / (1 - r) is huge just
+  // below 1; a period-1 cycle then passed at m = 2. A true period-m orbit has its m returns per
+  // period apart, by far more than the tolerance.
+  bool lag_agrees(int k, int m, int q, double tol) const {
+    for (int j = k - m + 1; j <= k; ++j)
+      if (!(distance<dim>(returns_[j].w, returns_[j - q].w, scales_) < tol)) return false;
+    return true;
   }
 
   void build_cycle(int k, int m, double gap) {
     CycleMeasures c;
     c.period = returns_[k].t - returns_[k - m].t;
-    Interval all(eq_.size());
+    const Eigen::Index nw = scales_.size();
+    Interval all(nw);
     for (int j = k - m + 1; j <= k; ++j) {
       const Interval& iv = returns_[j].interval;
-      for (Eigen::Index i = 0; i < eq_.size(); ++i) {
+      for (Eigen::Index i = 0; i < nw; ++i) {
         all.min[i] = std::min(all.min[i], iv.min[i]);
         all.max[i] = std::max(all.max[i], iv.max[i]);
       }
@@ -264,17 +368,20 @@ class Tracker {
     cycle_ = c;
   }
 
+  static constexpr int max_searches = 64;  // Newton searches for equilibria per run
+  // Where a derivative's zero is located to in theta: the value there moves by the square of the
+  // error (an extremum), so 1e-9 of a step leaves it exact to rounding.
+  static constexpr double extremum_theta_tol = 1e-9;
+
   const Sys& sys_;
   AttractorOptions options_;
   double t_measure_;
   int section_;
-  State scales_;
-  State eq_;
+  State scales_, inv_scales_;
+  std::vector<Equilibrium> eqs_;  // the model's first (if it has one), then those found
   std::vector<int> rate_;
   int contacts_;
   double thr_;
-  bool eq_stable_;
-  double leading_re_ = std::numeric_limits<double>::quiet_NaN();  ///< max Re lambda at eq
   mutable std::vector<double> g_;
   Interval cur_;
   std::vector<Return> returns_;
@@ -282,9 +389,11 @@ class Tracker {
   AttractorKind kind_ = AttractorKind::undecided;
   double decided_at_ = 0.0;
   bool by_linear_rate_ = false;
+  std::size_t reached_ = 0;  // the equilibrium reached (kind_ == equilibrium)
   std::string message_ = "not decided within the time allowed";
   CycleMeasures cycle_;
-  double last_eq_distance_ = 0.0;
+  double speed_max_ = 0.0, speed_at_search_ = inf;  // look_for_equilibrium's trigger
+  int searches_ = 0;
 };
 
 }  // namespace stickslip::integration
@@ -307,17 +416,19 @@ SimulationResult simulate(const M& model, const double* p, const Eigen::VectorXd
   // Only a linearly stable equilibrium (all Re lambda < 0 of the AD Jacobian) can be the
   // attractor: a start at or near an unstable one must not be reported as converged. Without an
   // isolated equilibrium (the belt at v_b = 0) the section passes through the start instead.
-  bool eq_stable = false;
-  double leading_re = std::numeric_limits<double>::quiet_NaN();
+  using Tr = Tracker<ModelSystem<M>>;
+  std::vector<typename Tr::Equilibrium> equilibria;
   if (has_eq) {
+    typename Tr::Equilibrium e;
+    e.w = eq;
+    e.from_model = true;
     const EigenDecomposition<M::dim> d = eigen_decomposition<M::dim>(state_jacobian(model, p, eq.data()), false);
-    eq_stable = d.ok && (d.values.real().array() < 0).all();
-    if (d.ok) leading_re = d.values.real().maxCoeff();
-  } else {
-    eq = w0;
+    e.stable = d.ok && (d.values.real().array() < 0).all();
+    if (d.ok) e.leading_re = d.values.real().maxCoeff();
+    equilibria.push_back(e);
   }
   IntegrateOptions with_section = options;  // plus the Poincare section x = x_e, upward
-  with_section.sections.push_back({0, eq[0], +1});
+  with_section.sections.push_back({0, has_eq ? eq[0] : w0[0], +1});
   const int section_index = static_cast<int>(with_section.sections.size()) - 1;
   std::vector<int> rate;
   for (const StateInfo& s : model.info().states) rate.push_back(s.rate);
@@ -325,9 +436,7 @@ SimulationResult simulate(const M& model, const double* p, const Eigen::VectorXd
   for (const SwitchingInfo& s : model.info().switching)
     if (s.kind == SwitchingKind::contact) ++contacts;
   const double thr = std::isnan(a.stick_threshold) ? 1e-2 * model.stick_speed(p) : a.stick_threshold;
-  Tracker<ModelSystem<M>> tracker(sys, eq, eq_stable, scales, rate, contacts, thr, a, t0,
-                                  section_index);
-  tracker.set_leading_rate(leading_re);
+  Tr tracker(sys, std::move(equilibria), scales, rate, contacts, thr, a, t0, section_index);
   SimulationResult r;
   const State start = w0;
   auto observe = [&tracker](const StepViewT<M::dim>& v) { return tracker.on_step(v); };

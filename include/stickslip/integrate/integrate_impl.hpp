@@ -266,24 +266,14 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
                                 stats.steps, t_end, t);
       break;
     }
-    if (rejected_in_a_row >= options.max_rejections) {
-      res.status = IntegrationStatus::max_steps;
-      res.message = fmt::format("{} trial steps rejected in a row at t = {} (last h = {})",
-                                rejected_in_a_row, t, h);
-      break;
-    }
-    // A step size that is not a number would never fall below h_min (NaN compares false):
-    // stop here rather than loop.
-    if (!std::isfinite(h)) {
-      res.status = IntegrationStatus::non_finite;
-      res.message = fmt::format("the step size is {} at t = {}", h, t);
-      break;
-    }
     if (h >= remaining * (1 - 1e-12) || t + h >= t_end) h = remaining;
     const double h_min = 16 * uround * std::max(std::abs(t), 1.0);
-    if (h < h_min) {
-      res.status = IntegrationStatus::step_size_underflow;
-      res.message = fmt::format("step size {} fell below {} at t = {}", h, h_min, t);
+    if (!(h >= h_min)) {
+      // A step size that is not a number would never fall below h_min (NaN compares false):
+      // it stops here too rather than loop.
+      res.status = std::isnan(h) ? IntegrationStatus::non_finite : IntegrationStatus::step_size_underflow;
+      res.message = std::isnan(h) ? fmt::format("the step size is {} at t = {}", h, t)
+                                  : fmt::format("step size {} fell below {} at t = {}", h, h_min, t);
       break;
     }
 
@@ -301,7 +291,6 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     }
     if (!ok) {
       ++stats.rejected;
-      ++rejected_in_a_row;
       h *= 0.25;
       last_rejected = true;
       if (h < h_min) {
@@ -310,6 +299,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
                                   non_finite_report(sys, t, result.w1, f));
         break;
       }
+      if (++rejected_in_a_row >= options.max_rejections) break;  // status max_steps below the loop
       continue;
     }
 
@@ -349,9 +339,9 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     if (result.err > 1.0 && !options.fixed_step) {
       // Rejected: shrink (no growth right after a rejection).
       ++stats.rejected;
-      ++rejected_in_a_row;
       h *= StepSizeControl::rejected(method, result.err);
       last_rejected = true;
+      if (++rejected_in_a_row >= options.max_rejections) break;  // status max_steps below the loop
       continue;
     }
 
@@ -507,6 +497,10 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
       res.status = IntegrationStatus::stopped;
       break;
     }
+  }
+  if (rejected_in_a_row >= options.max_rejections) {
+    res.status = IntegrationStatus::max_steps;
+    res.message = fmt::format("{} trial steps rejected in a row at t = {} (last h = {})", rejected_in_a_row, t, h);
   }
   if (options.output == OutputMode::every_step && !res.samples.empty() && res.samples.t.back() != t &&
       res.samples.size() < options.max_samples)

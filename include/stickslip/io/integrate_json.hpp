@@ -20,7 +20,8 @@ nlohmann::json stats_json(const IntegrationStats& s);
 nlohmann::json cycle_json(const CycleMeasures& c, const ModelInfo& model);
 
 /// simulate: initial_state, final_state {t, the states by name}, status, attractor, message, decided_at,
-/// returns, equilibrium, equilibrium_distance, cycle (only for a cycle), stats, method (the text
+/// returns, equilibrium (the model's), equilibrium_distance, equilibrium_reached (only for an
+/// equilibrium: the one reached, the model's or one found), cycle (only for a cycle), stats, method (the text
 /// the caller gave), last_method, rtol, stick_threshold [m/s] (the one used), series_rows (=
 /// samples), series_truncated.
 nlohmann::json simulation_json(const SimulationResult& r, const Eigen::VectorXd& w0,
