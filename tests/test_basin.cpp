@@ -15,7 +15,11 @@
 //   - two coexisting stable cycles (a model file in polar form: r' = r g(r^2), g(s) = -c (s - 1)
 //     (s - 4) (s - 9) / 36, stable cycles r = 1 and r = 3, the unstable one r = 2 between them):
 //     told apart with their amplitudes, the basin boundary at r0 = 2, the labels the same along
-//     a study of c (which changes the rates, not the cycles).
+//     a study of c (which changes the rates, not the cycles);
+//   - two equilibria that are not the model's (Lorenz C+-, closed form) are two attractors with
+//     their states, with fractions 1/2 by the symmetry of the box;
+//   - one stick-slip cycle, however noisy its returns; samples whose field is NaN at the start end
+//     undecided with status non_finite, and the run ends.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,6 +28,7 @@
 #include <mutex>
 #include <string>
 
+#include "attractor_models.hpp"
 #include "input_error.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/integrate/basin.hpp"
@@ -310,10 +315,10 @@ y = "0"
     // Ordered by amplitude: r = 1 is label 1, r = 3 label 2, at both values of c.
     EXPECT_EQ(pt.attractors[0].label, 1);
     EXPECT_EQ(pt.attractors[1].label, 2);
-    // (1e-4: x' is no state here, so simulate finds the extremes of x by Brent maximisation on
-    // the dense output, to about 1e-5, not at the zeros of a velocity state.)
-    EXPECT_NEAR(pt.attractors[0].amplitude, 1.0, 1e-4);
-    EXPECT_NEAR(pt.attractors[1].amplitude, 3.0, 1e-4);
+    // x' is no state here: the extremes of x are at the zeros of the dense output's derivative;
+    // 1e-6: the transient left when the returns agree to cycle_tol = 1e-6.
+    EXPECT_NEAR(pt.attractors[0].amplitude, 1.0, 1e-6);
+    EXPECT_NEAR(pt.attractors[1].amplitude, 3.0, 1e-6);
     EXPECT_NEAR(pt.attractors[0].period, 2 * std::acos(-1.0), 1e-5);
     // The boundary r0 = 2: half of [0.5, 3.5] on each side, within 4 standard errors.
     EXPECT_NEAR(pt.attractors[0].fraction, 0.5, 4 * std::sqrt(0.25 / 60));
@@ -324,4 +329,97 @@ y = "0"
       }
     }
   }
+}
+
+TEST(Basin, EachEquilibriumIsItsOwnAttractorWithItsState) {
+  // The Lorenz system at r = 20 (tests/attractor_models.hpp): samples in x, y in [-10, 10] at
+  // z = 1 settle on C- or C+ (found by Newton from the trajectories; the file's equilibrium, the
+  // origin, is a saddle): two attractors, each with its closed-form state, none undecided. The box
+  // is symmetric under (x, y, z) -> (-x, -y, z), which maps one basin onto the other: each
+  // fraction is 1/2 within 4 binomial standard errors.
+  const Model lorenz = testing_models::lorenz();
+  const Parameters p = lorenz.defaults();
+  const double q = std::sqrt(p["b"] * (p["r"] - 1));
+  BasinOptions o;
+  o.samples = 64;
+  o.seed = 3;
+  o.boxes = {{"x", -10, 10}, {"y", -10, 10}};
+  o.t_end = 500;
+  o.threads = 2;
+  const BasinPlan plan(p, o);
+  const BasinResult r = run(plan);
+  const BasinPoint& pt = r.points[0];
+  EXPECT_EQ(pt.undecided_count, 0u);
+  ASSERT_EQ(pt.attractors.size(), 2u);
+  // Labels 1 and 2 (0 is the model's equilibrium, reached by none), in the order of the states.
+  for (std::size_t a = 0; a < 2; ++a) {
+    const BasinAttractor& at = pt.attractors[a];
+    const double s = a == 0 ? -1.0 : 1.0;
+    EXPECT_EQ(at.kind, AttractorKind::equilibrium);
+    EXPECT_EQ(at.label, int(a) + 1);
+    ASSERT_EQ(at.state.size(), 3);
+    EXPECT_NEAR(at.state[0], s * q, 1e-12 * q);
+    EXPECT_NEAR(at.state[1], s * q, 1e-12 * q);
+    EXPECT_NEAR(at.state[2], p["r"] - 1, 1e-12 * p["r"]);
+    EXPECT_NEAR(at.fraction, 0.5, 4 * std::sqrt(0.25 / 64));
+  }
+  EXPECT_EQ(pt.attractors[0].count + pt.attractors[1].count, 64u);
+  for (const BasinSample& s : pt.results) {
+    ASSERT_EQ(s.kind, AttractorKind::equilibrium);
+    EXPECT_EQ(s.label, s.equilibrium[0] < 0 ? 1 : 2);
+  }
+  // The summary names each equilibrium's state.
+  const nlohmann::json j = basin_json(r, plan);
+  EXPECT_DOUBLE_EQ(j["points"][0]["attractors"][0]["state"]["x"].get<double>(), pt.attractors[0].state[0]);
+  EXPECT_DOUBLE_EQ(j["points"][0]["attractors"][1]["state"]["z"].get<double>(), p["r"] - 1);
+}
+
+TEST(Basin, OneStickSlipCycleWhateverTheNoiseInItsReturns) {
+  // At sigma2 = 86.85 both starts end on the stick-slip cycle; the first one's section returns
+  // alternate at the noise floor (tests/test_integrate_attractor.cpp,
+  // CycleIsReportedAtItsPeriodNotAMultiple). One cycle, label 1, both samples with its period.
+  const Parameters p = Parameters().with("sigma2", 86.85);
+  BasinOptions o;
+  o.initial_states = {Eigen::Vector3d(0.011178790559555616, -0.00038505390454143405, 1.1e-5),
+                      paper_initial_state(p)};
+  o.t_end = 200;
+  o.threads = 1;
+  const BasinResult r = basin_stability(p, o);
+  const BasinPoint& pt = r.points[0];
+  ASSERT_EQ(pt.attractors.size(), 1u);
+  EXPECT_EQ(pt.attractors[0].kind, AttractorKind::cycle);
+  EXPECT_EQ(pt.attractors[0].label, 1);
+  EXPECT_EQ(pt.attractors[0].count, 2u);
+  EXPECT_NEAR(pt.results[0].period, pt.results[1].period, 1e-6 * pt.results[1].period);
+}
+
+TEST(Basin, SamplesWhereTheFieldIsNotFiniteEndAsUndecided) {
+  // sqrt(x + 1) is NaN for x < -1 (tests/attractor_models.hpp): those samples stop at once with
+  // status non_finite; the others reach the equilibrium x = (1 + sqrt 5) / 2, y = 0.
+  const Parameters p = testing_models::sqrt_spring().defaults();
+  BasinOptions o;
+  o.samples = 24;
+  o.boxes = {{"x", -3, 0}};
+  o.t_end = 100;
+  o.threads = 2;
+  const BasinResult r = basin_stability(p, o);
+  const BasinPoint& pt = r.points[0];
+  std::size_t nan_starts = 0;
+  for (std::size_t i = 0; i < pt.results.size(); ++i) {
+    const BasinSample& s = pt.results[i];
+    if (r.initial_states[i][0] < -1) {
+      ++nan_starts;
+      EXPECT_EQ(s.status, IntegrationStatus::non_finite);
+      EXPECT_EQ(s.kind, AttractorKind::undecided);
+      EXPECT_EQ(s.steps, 0.0);
+    } else {
+      EXPECT_EQ(s.kind, AttractorKind::equilibrium) << r.initial_states[i][0];
+      EXPECT_EQ(s.label, 0);
+    }
+  }
+  EXPECT_GT(nan_starts, 0u);
+  EXPECT_EQ(pt.undecided_count, nan_starts);
+  ASSERT_EQ(pt.attractors.size(), 1u);
+  EXPECT_NEAR(pt.attractors[0].state[0], (1 + std::sqrt(5.0)) / 2, 1e-12);
+  EXPECT_NEAR(pt.attractors[0].state[1], 0.0, 1e-12);
 }

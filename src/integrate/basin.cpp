@@ -9,6 +9,7 @@
 #include "stickslip/bifurcation/chart.hpp"
 #include "stickslip/core/error.hpp"
 #include "stickslip/integrate/integrate_impl.hpp"  // validate_options
+#include "stickslip/model/model_concept.hpp"
 #include "stickslip/sweep/chunks.hpp"
 #include "stickslip/version.hpp"
 
@@ -69,6 +70,18 @@ BasinSample get_sample(const std::string& s, std::size_t& at) {
   return r;
 }
 
+// A basin sample's record is its 11 doubles and then the equilibrium it reached, one double per
+// state (NaN unless it reached one): the states tell equilibria apart in assemble().
+constexpr int kRecordVersion = 2;
+void put_state(std::string& s, const Eigen::VectorXd& w, int n) {
+  for (int i = 0; i < n; ++i) put(s, w.size() == n ? w[i] : nan_v);
+}
+Eigen::VectorXd get_state(const std::string& s, std::size_t& at, int n) {
+  Eigen::VectorXd w(n);
+  for (int i = 0; i < n; ++i) w[i] = get(s, at);
+  return w.allFinite() ? w : Eigen::VectorXd();
+}
+
 BasinSample classify(const SimulationResult& s) {
   BasinSample r;
   r.kind = s.attractor;
@@ -77,6 +90,7 @@ BasinSample classify(const SimulationResult& s) {
   r.steps = double(s.integration.stats.steps);
   r.decided_at = s.attractor == AttractorKind::undecided ? 0.0 : s.decided_at;
   r.linear = s.decided_by_linear_rate;
+  if (s.attractor == AttractorKind::equilibrium) r.equilibrium = s.equilibrium_reached;
   if (s.attractor == AttractorKind::cycle) {
     r.period = s.cycle.period;
     r.amplitude = s.cycle.amplitude;
@@ -195,17 +209,21 @@ std::string BasinPlan::compute_chunk(std::size_t chunk) const {
   const std::size_t point = chunk / chunks_per_point_, part = chunk % chunks_per_point_;
   const std::size_t i0 = part * o_.chunk, i1 = std::min(n_samples_, i0 + o_.chunk);
   const Parameters p = parameters(point);
+  const int n = base_.model().dim();
   std::string bytes;
-  bytes.reserve((i1 - i0) * kFields * sizeof(double));
+  bytes.reserve((i1 - i0) * (kFields + std::size_t(n)) * sizeof(double));
   for (std::size_t i = i0; i < i1; ++i) {
     const SimulationResult s = simulate(p, initial_state(i), 0.0, o_.t_end, o_.integrate, o_.attractor);
-    put_sample(bytes, classify(s));
+    const BasinSample b = classify(s);
+    put_sample(bytes, b);
+    put_state(bytes, b.equilibrium, n);
   }
   return bytes;
 }
 
 std::string BasinPlan::key() const {
-  std::string k = fmt::format("basin stickslip {}\n{}\n{}\nseed={} samples={} chunk={} match={}\n", version,
+  std::string k = fmt::format("basin stickslip {} record {}\n{}\n{}\nseed={} samples={} chunk={} match={}\n", version,
+                              kRecordVersion,
                               parameters_key(base_), options_key(o_.integrate, o_.attractor, o_.t_end), o_.seed,
                               n_samples_, o_.chunk, key_number(o_.match_tol));
   for (const auto& b : o_.boxes) k += fmt::format("box {} {} {}\n", b.state, key_number(b.lo), key_number(b.hi));
@@ -229,7 +247,14 @@ BasinResult BasinPlan::assemble(const std::vector<std::string>& chunks) const {
     double period, amplitude;
   };
   std::vector<Known> known;
+  // The equilibria other than the model's seen so far, one state per label.
+  struct KnownEq {
+    int label;
+    Eigen::VectorXd state;
+  };
+  std::vector<KnownEq> known_eq;
   int next_label = 1;
+  const int n = base_.model().dim();
   for (std::size_t pt = 0; pt < values_.size(); ++pt) {
     BasinPoint bp;
     bp.param_value = values_[pt];
@@ -237,7 +262,10 @@ BasinResult BasinPlan::assemble(const std::vector<std::string>& chunks) const {
     for (std::size_t c = 0; c < chunks_per_point_; ++c) {
       const std::string& s = chunks[pt * chunks_per_point_ + c];
       std::size_t at = 0;
-      while (at < s.size()) bp.results.push_back(get_sample(s, at));
+      while (at < s.size()) {
+        bp.results.push_back(get_sample(s, at));
+        bp.results.back().equilibrium = get_state(s, at, n);
+      }
     }
     if (bp.results.size() != n_samples_) throw InputError("basin: a chunk holds the wrong number of samples");
     // Clusters of cycles at this value (representative: the first member, in sample order).
@@ -246,11 +274,28 @@ BasinResult BasinPlan::assemble(const std::vector<std::string>& chunks) const {
       std::vector<std::size_t> members;
     };
     std::vector<Cluster> cl;
-    std::vector<std::size_t> eq;
+    // Clusters of equilibria by state (representative: the first member, in sample order).
+    struct EqCluster {
+      Eigen::VectorXd state;
+      std::vector<std::size_t> members;
+    };
+    std::vector<EqCluster> ecl;
+    const Parameters pp = parameters(pt);
+    const Eigen::VectorXd sc = physical_scales(pp);
+    auto eq_distance = [&sc](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+      return a.size() == b.size() ? ((a - b).array() / sc.array()).abs().maxCoeff() : nan_v;
+    };
     for (std::size_t i = 0; i < bp.results.size(); ++i) {
       const BasinSample& s = bp.results[i];
       if (s.kind == AttractorKind::equilibrium) {
-        eq.push_back(i);
+        bool found = false;
+        for (EqCluster& c : ecl)
+          if (eq_distance(s.equilibrium, c.state) < o_.match_tol) {
+            c.members.push_back(i);
+            found = true;
+            break;
+          }
+        if (!found) ecl.push_back({s.equilibrium, {i}});
       } else if (s.kind == AttractorKind::cycle) {
         bool found = false;
         for (Cluster& c : cl)
@@ -272,12 +317,45 @@ BasinResult BasinPlan::assemble(const std::vector<std::string>& chunks) const {
       a.fraction = double(count) / N;
       a.standard_error = std::sqrt(a.fraction * (1 - a.fraction) / N);
     };
-    if (!eq.empty()) {
+    // The model's equilibrium is label 0; the others in the order of their states, each with the
+    // label of the nearest one at the previous values within 0.1 (scaled), else a new one.
+    Eigen::VectorXd model_eq;
+    std::string why;
+    if (!pp.model().impl().equilibrium(pp, model_eq, why)) model_eq.resize(0);
+    std::sort(ecl.begin(), ecl.end(), [](const EqCluster& a, const EqCluster& b) {
+      return std::lexicographical_compare(a.state.begin(), a.state.end(), b.state.begin(), b.state.end());
+    });
+    std::stable_partition(ecl.begin(), ecl.end(),
+                          [&](const EqCluster& c) { return eq_distance(c.state, model_eq) < o_.match_tol; });
+    std::vector<bool> taken_eq(known_eq.size(), false);
+    for (const EqCluster& c : ecl) {
       BasinAttractor a;
-      a.label = 0;
       a.kind = AttractorKind::equilibrium;
-      finish(a, eq.size());
-      for (std::size_t i : eq) bp.results[i].label = 0;
+      a.state = c.state;
+      finish(a, c.members.size());
+      if (eq_distance(c.state, model_eq) < o_.match_tol) {
+        a.label = 0;
+      } else {
+        int best = -1;
+        double best_d = 0.1;
+        for (std::size_t k = 0; k < known_eq.size(); ++k) {
+          const double d = eq_distance(c.state, known_eq[k].state);
+          if (!taken_eq[k] && d < best_d) {
+            best_d = d;
+            best = int(k);
+          }
+        }
+        if (best >= 0) {
+          taken_eq[std::size_t(best)] = true;
+          a.label = known_eq[std::size_t(best)].label;
+          known_eq[std::size_t(best)].state = c.state;
+        } else {
+          a.label = next_label++;
+          known_eq.push_back({a.label, c.state});
+          taken_eq.push_back(true);
+        }
+      }
+      for (std::size_t i : c.members) bp.results[i].label = a.label;
       bp.attractors.push_back(a);
     }
     std::vector<bool> taken(known.size(), false);
@@ -347,17 +425,26 @@ BasinResult basin_stability(const Parameters& base, const BasinOptions& options,
 nlohmann::json basin_json(const BasinResult& r, const BasinPlan& plan) {
   nlohmann::json pts = nlohmann::json::array();
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const Parameters base = plan.parameters(0);
+  const ModelInfo& info = base.model().info();
   for (const BasinPoint& p : r.points) {
     nlohmann::json as = nlohmann::json::array();
-    for (const BasinAttractor& a : p.attractors)
-      as.push_back({{"label", a.label},
-                    {"kind", std::string(attractor_name(a.kind))},
-                    {"fraction", a.fraction},
-                    {"standard_error", a.standard_error},
-                    {"count", a.count},
-                    {"period", num(a.period)},
-                    {"amplitude", num(a.amplitude)},
-                    {"stick_fraction", num(a.stick_fraction)}});
+    for (const BasinAttractor& a : p.attractors) {
+      nlohmann::json j = {{"label", a.label},
+                          {"kind", std::string(attractor_name(a.kind))},
+                          {"fraction", a.fraction},
+                          {"standard_error", a.standard_error},
+                          {"count", a.count},
+                          {"period", num(a.period)},
+                          {"amplitude", num(a.amplitude)},
+                          {"stick_fraction", num(a.stick_fraction)}};
+      if (a.kind == AttractorKind::equilibrium && a.state.size() == info.dim()) {
+        nlohmann::json st = nlohmann::json::object();
+        for (int i = 0; i < info.dim(); ++i) st[info.states[std::size_t(i)].name] = a.state[i];
+        j["state"] = st;
+      }
+      as.push_back(std::move(j));
+    }
     std::size_t linear = 0;
     for (const BasinSample& s : p.results) linear += s.linear ? 1 : 0;
     pts.push_back({{"param_value", num(p.param_value)},

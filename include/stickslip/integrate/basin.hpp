@@ -16,9 +16,13 @@
 // are told apart by period and amplitude: two cycles are the same attractor when both differ by
 // less than match_tol relatively (default 1e-3: a thousand times simulate's agreement of returns,
 // 1e-6, and far below the differences of coexisting cycles, O(1) for the stick-slip cycle and a
-// Hopf cycle). Labels follow the attractors along a parameter study: a cycle at value k gets the
-// label of the nearest cycle at value k - 1 within 10 % in period and amplitude (the cycles of one
-// branch move continuously), else a new one; the equilibrium is label 0.
+// Hopf cycle). Distinct equilibria (simulate finds the others than the model's by Newton from
+// where trajectories settle) are told apart by their states: the same attractor when
+// max_i |w_i - w'_i| / s_i < match_tol (the physical scales). Labels follow the attractors along a
+// parameter study: a cycle at value k gets the label of the nearest cycle at value k - 1 within
+// 10 % in period and amplitude (the cycles of one branch move continuously), else a new one; the
+// model's equilibrium is label 0, another equilibrium gets the label of the nearest one at value
+// k - 1 within 0.1 in the scaled distance, else a new one (the same counter as the cycles').
 //
 // Attractor map: the attractor at each cell of a grid of two parameters, from a fixed initial
 // state or (continue_from_neighbour) from the attractor of the previous cell of its row, so that
@@ -72,6 +76,7 @@ struct BasinSample {
   double steps = 0;
   IntegrationStatus status = IntegrationStatus::success;
   bool linear = false;             ///< decided by the linear rule
+  Eigen::VectorXd equilibrium;     ///< the equilibrium reached (kind == equilibrium), else empty
 };
 
 struct BasinAttractor {
@@ -82,6 +87,7 @@ struct BasinAttractor {
   double period = std::numeric_limits<double>::quiet_NaN();     ///< mean over its samples
   double amplitude = std::numeric_limits<double>::quiet_NaN();
   double stick_fraction = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd state;           ///< an equilibrium's state (its first sample's), else empty
 };
 
 struct BasinPoint {
@@ -135,7 +141,8 @@ BasinResult basin_stability(const Parameters& base, const BasinOptions& options,
                             const std::function<void(double)>& progress = {});
 
 /// {"points": [{"param_value", "samples", "undecided", "attractors": [{"label", "kind",
-/// "fraction", "standard_error", "count", "period", "amplitude", "stick_fraction"}]}]}.
+/// "fraction", "standard_error", "count", "period", "amplitude", "stick_fraction", and for an
+/// equilibrium "state": {state name: value}}]}]}.
 nlohmann::json basin_json(const BasinResult& r, const BasinPlan& plan);
 
 // ---- attractor maps ------------------------------------------------------------------------
