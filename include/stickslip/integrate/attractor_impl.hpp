@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <boost/math/tools/minima.hpp>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -195,7 +196,7 @@ class Tracker {
   // derivative there says on which side), and in the first or last sub-interval where the
   // derivative at the step's end has the opposite sign of the samples' difference (an extremum
   // just inside the step, which a test of interior samples alone misses). Two derivative
-  // evaluations per state and step, at its ends in closed form, plus one per extremum.
+  // evaluations per state and step, at its ends in closed form, plus three per extremum.
   void accumulate(const DenseOutput<dim>& d, double a, double b) {
     if (!(b > a)) return;
     constexpr int n = 6;
@@ -218,23 +219,35 @@ class Tracker {
         continue;
       }
       auto slope = [&d, c](double x) { return d.component_derivative(x, c); };
-      auto extremum_in = [&](double lo, double hi) {
-        update(d.at_theta(locate_theta(d, slope, lo, hi, extremum_theta_tol)));
+      // The extremum (a maximum if is_max) in [lo, hi] at the derivative's zero; where the
+      // derivative does not change sign there (two extrema between samples: the interpolant's
+      // wiggles at the noise level of a nearly constant state), the extreme value on
+      // [wide_lo, wide_hi] by Brent's minimisation instead.
+      auto extremum_in = [&](double lo, double hi, bool is_max, double wide_lo, double wide_hi) {
+        if ((slope(lo) < 0) != (slope(hi) < 0)) {
+          d.at_theta(locate_theta(d, slope, lo, hi, extremum_theta_tol), at_);
+        } else {
+          const double sgn = is_max ? -1.0 : 1.0;
+          auto f = [&d, c, sgn](double x) { return sgn * d.component(x, c); };
+          d.at_theta(boost::math::tools::brent_find_minima(f, wide_lo, wide_hi, 40).first, at_);
+        }
+        update(at_);
       };
       const double d_a = a == 0.0 ? d.component_derivative_at_start(c) : slope(a);
       const double d_b = b == 1.0 ? d.component_derivative_at_end(c) : slope(b);
-      if (d_a != 0.0 && (d_a < 0) != (w[1][c] < w[0][c])) extremum_in(th[0], th[1]);
+      if (d_a != 0.0 && (d_a < 0) != (w[1][c] < w[0][c])) extremum_in(th[0], th[1], d_a > 0, th[0], th[1]);
       for (int i = 1; i < n; ++i) {
         const double v = w[i][c], vl = w[i - 1][c], vr = w[i + 1][c];
         const bool is_max = v > vl && v > vr, is_min = v < vl && v < vr;
         if (!is_max && !is_min) continue;
         const bool rising = slope(th[i]) > 0;
         if (rising == is_max)
-          extremum_in(th[i], th[i + 1]);
+          extremum_in(th[i], th[i + 1], is_max, th[i - 1], th[i + 1]);
         else
-          extremum_in(th[i - 1], th[i]);
+          extremum_in(th[i - 1], th[i], is_max, th[i - 1], th[i + 1]);
       }
-      if (d_b != 0.0 && (d_b < 0) != (w[n][c] < w[n - 1][c])) extremum_in(th[n - 1], th[n]);
+      if (d_b != 0.0 && (d_b < 0) != (w[n][c] < w[n - 1][c]))
+        extremum_in(th[n - 1], th[n], d_b < 0, th[n - 1], th[n]);
     }
     // Stick time: |v_r| < threshold, crossings of the threshold located on the dense output.
     if (contacts_ > 0) {
@@ -378,6 +391,7 @@ class Tracker {
   double t_measure_;
   int section_;
   State scales_, inv_scales_;
+  State at_;  // accumulate's state at a located extremum
   std::vector<Equilibrium> eqs_;  // the model's first (if it has one), then those found
   std::vector<int> rate_;
   int contacts_;
