@@ -222,13 +222,13 @@ TEST(IntegrateStart, StartingStepIsPositiveAndFiniteWhenTheNormsOverflow) {
   // 0.01 d0 / d1 would be 0, a step the driver could only report as an underflow.
   const integration::ErrorNorm<3> norm(Eigen::Vector3d::Constant(1e-8), 1e-8);
   const Eigen::Vector3d w0(1, 1, 1), f0(1e300, 1e300, 1e300);
-  const double h = integration::initial_step<3>(norm, w0, f0, 4.0, 10.0,
-                                                [](const Eigen::Vector3d&, Eigen::Vector3d& f) { f.setConstant(1e300); });
+  auto huge = [](const Eigen::Vector3d&, Eigen::Vector3d& f) { f.setConstant(1e300); };
+  const double h = integration::initial_step<3>(norm, w0, f0, 4.0, 10.0, huge);
   EXPECT_GT(h, 0.0);
   EXPECT_TRUE(std::isfinite(h));
   // A field that is NaN at the Euler trial point w0 + h0 f0: a finite step, not NaN.
-  const double h2 = integration::initial_step<3>(norm, w0, Eigen::Vector3d(1, 1, 1), 4.0, 10.0,
-                                                 [](const Eigen::Vector3d&, Eigen::Vector3d& f) { f.setConstant(NAN); });
+  auto nan_field = [](const Eigen::Vector3d&, Eigen::Vector3d& f) { f.setConstant(NAN); };
+  const double h2 = integration::initial_step<3>(norm, w0, Eigen::Vector3d(1, 1, 1), 4.0, 10.0, nan_field);
   EXPECT_GT(h2, 0.0);
   EXPECT_TRUE(std::isfinite(h2));
 }
