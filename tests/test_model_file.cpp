@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fmt/format.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -298,4 +299,20 @@ TEST(ModelFile, PaperModelMatchesTheBuiltInFoldOfCycles) {
   EXPECT_EQ(ef.param, 86.5);
   EXPECT_LT(std::abs(ef.period - eb.period), eb.period_error + ef.period_error);
   EXPECT_LT(rel(ef.period, eb.period), 1e-7);
+}
+
+TEST(ModelFile, TheTextHashIsFnv1a64) {
+  // The published FNV-1a 64-bit test vectors (Fowler, Noll, Vo; draft-eastlake-fnv, Appendix C).
+  EXPECT_EQ(models::fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(models::fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(models::fnv1a64("foobar"), 0x85944171f73967e8ull);
+  // In pieces: the value so far continues the hash.
+  EXPECT_EQ(models::fnv1a64("bar", models::fnv1a64("foo")), models::fnv1a64("foobar"));
+  // A model's metadata carries its text's hash.
+  const std::string text = "[model]\nname = \"h\"\nstates = [\"x\"]\n[model.equations]\nx = \"-x\"\n";
+  const Model m = models::model_from_string(text, "h.toml");
+  std::string recorded;
+  for (const auto& [k, v] : m.info().options)
+    if (k == "text_fnv1a64") recorded = v;
+  EXPECT_EQ(recorded, fmt::format("{:016x}", models::fnv1a64(text)));
 }

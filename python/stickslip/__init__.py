@@ -27,6 +27,7 @@ from ._core import (  # noqa: F401  (the public API)
     HopfCurve,
     HopfPoint,
     HopfScan,
+    NeutralInterval,
     InputError,
     Model,
     Parameters,
@@ -50,7 +51,8 @@ from ._core import (  # noqa: F401  (the public API)
 
 __all__ = [
     "Analysis", "Boundary", "Chart", "Condition", "CycleBranch", "CycleMeasures", "EigenTrack",
-    "HopfCurve", "HopfPoint", "HopfScan", "NeutralInterval", "InputError", "Model", "Parameters", "Simulation", "Sweep",
+    "HopfCurve", "HopfPoint", "HopfScan", "InputError", "Model", "NeutralInterval", "Parameters",
+    "Simulation", "Sweep",
     "analyze", "basin", "chart", "cycles", "eigenvalues", "hopf_curve", "hopf_points", "label_name",
     "map", "models", "parameter_table", "region_map", "simulate", "sweep",
 ]

@@ -384,7 +384,7 @@ Opened open_entry(const fs::path& p) {
 /// mode); a fifth of the time of Boost's SHA-1 (2.4 against 12.6 ms for a 420 KB object on this
 /// machine under load).
 std::string checksum_of(int fd, std::uint64_t& bytes) {
-  std::uint64_t h = 14695981039346656037ull;
+  std::uint64_t h = fnv1a64({});
   std::vector<char> buf(1 << 16);
   bytes = 0;
   for (off_t at = 0;;) {

@@ -71,8 +71,10 @@ struct FilePrograms {
   bool exact_equilibrium = false;
 };
 
-/// FNV-1a, 64 bits: an identity of a text (the file's, a generated source's), not a signature.
-inline std::uint64_t fnv1a64(std::string_view text, std::uint64_t h = 1469598103934665603ull) {
+/// FNV-1a, 64 bits (Fowler, Noll, Vo: offset basis 14695981039346656037, prime 1099511628211):
+/// an identity of a text (the file's, a generated source's), not a signature. `h`: the value so
+/// far, to hash a text in pieces.
+inline std::uint64_t fnv1a64(std::string_view text, std::uint64_t h = 14695981039346656037ull) {
   for (const char ch : text) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
   return h;
 }
