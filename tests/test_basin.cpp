@@ -426,7 +426,9 @@ TEST(Basin, ChunkDecodingRefusesEveryBadEnumAndCount) {
       {chunks[1].substr(0, 112), "112 bytes (allowed: 224, 2 samples of 112 bytes)"},
       {chunks[1] + chunks[1], "448 bytes (allowed: 224, 2 samples of 112 bytes)"},
   };
-  for (const auto& [bytes, message] : bad) {
+  for (const auto& entry : bad) {
+    const std::string& bytes = entry.first;  // (clang 14 does not capture structured bindings)
+    const std::string& message = entry.second;
     EXPECT_EQ(error_of([&] { plan.check_chunk(1, bytes); }), message);
     // assemble() decodes the same way: a damaged value is an error, never counted.
     EXPECT_EQ(error_of([&] { (void)plan.assemble({chunks[0], bytes}); }), "basin: chunk 1: " + message);

@@ -33,7 +33,8 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
                  "model file FILE.toml (docs/model_files.md)");
   sub.add_option("--model-option", o.model_options,
                  "Model option KEY=VALUE, e.g. friction=lugre_vd or blocks=5 (repeatable); for a model "
-                 "file, backend=compiled compiles it to C++ once (cached) for built-in speed")
+                 "file of 2 to 24 states, backend=compiled compiles it to C++ once (cached) for built-in "
+                 "speed (other sizes run in the interpreter, with a notice)")
       ->take_all();
   sub.add_option_function<std::string>(
          "--config",
