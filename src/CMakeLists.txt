@@ -25,6 +25,7 @@ set(STICKSLIP_SOURCES
   integrate/attractor.cpp
   integrate/basin.cpp
   integrate/integrator.cpp
+  integrate/lcp.cpp
   integrate/simulate_request.cpp
   integrate/sweep.cpp
   io/chart_tables.cpp
@@ -40,10 +41,12 @@ set(STICKSLIP_SOURCES
   linear/spectrum_dyn.cpp
   model/parameters.cpp
   model/registry.cpp
+  models/belt_coulomb.cpp
   models/belt_dahl.cpp
   models/belt_elastoplastic.cpp
   models/belt_lugre.cpp
   models/belt_lugre_vd.cpp
+  models/chain_coulomb.cpp
   models/chain_dahl.cpp
   models/chain_elastoplastic.cpp
   models/chain_lugre.cpp
@@ -72,6 +75,11 @@ target_include_directories(stickslip PUBLIC
 target_link_libraries(stickslip
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json Threads::Threads fmt::fmt
   PRIVATE tomlplusplus::tomlplusplus)
+# Siconos numerics (Debian's libsiconos-numerics-dev): the LCP solvers (lexicographic Lemke) that
+# decide the modes of several set-valued contacts at one instant (integrate/lcp.hpp). PRIVATE:
+# only src/integrate/lcp.cpp includes its headers; the static library's users link it through
+# the exported LINK_ONLY entry (stickslipConfig.cmake finds it again).
+target_link_libraries(stickslip PRIVATE Siconos::numerics)
 target_compile_options(stickslip PRIVATE ${STICKSLIP_WARNINGS})
 set_target_properties(stickslip PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The compiled backend of model files (src/models/compiled_model.cpp) compiles generated C++ at

@@ -16,6 +16,8 @@ packages=(
   libfmt-dev             # formatting
   libgtest-dev libgmock-dev libbenchmark-dev  # tests, benchmarks
   libsundials-dev        # CVODE, the reference implicit integrator
+  libsiconos-numerics-dev  # LCP solvers (Lemke) of the contact modes: coulomb friction that sticks
+  python3-siconos        # Siconos' simulation of a two-block chain: the reference of tests/test_coulomb_siconos
   python3 python3-numpy python3-matplotlib python3-pytest pybind11-dev python3-pybind11
   python3-scipy          # the independent oracle of the user-model example (examples/cpp/user_model)
   python3-dev            # Python.h for the compiled module stickslip._core (pybind11-dev does not pull it in)

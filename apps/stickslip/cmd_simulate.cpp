@@ -1,6 +1,7 @@
 // stickslip simulate: one trajectory from an initial state, with the attractor it settles on.
 // Writes timeseries.csv (t, the model's states, each contact's v_r and friction force, the stick
-// flag), events.csv (v_r = 0 crossings, other kinks and Poincare section returns) and
+// flag), events.csv (v_r = 0 crossings, other kinks and Poincare section returns), for models with
+// set-valued contacts (friction=coulomb) transitions.csv (every change of a contact's mode), and
 // summary.json (docs/integration.md).
 #include <cmath>
 #include <cstdlib>
@@ -82,15 +83,18 @@ void setup(CLI::App& app) {
       std::vector<std::vector<double>> vr(static_cast<std::size_t>(contacts), std::vector<double>(rows));
       std::vector<std::vector<double>> force(static_cast<std::size_t>(contacts), std::vector<double>(rows));
       std::vector<Eigen::VectorXd> states(rows);
-      Eigen::VectorXd c_vr, c_force;
+      Eigen::MatrixXd c_vr, c_force;
+      p.model().impl().sample_contacts(p, ir.samples, c_vr, c_force);
       for (std::size_t k = 0; k < rows; ++k) {
         states[k] = ir.samples.state(k);
-        p.model().impl().contacts(p, states[k], c_vr, c_force);
+        // Set-valued contacts: stuck is the mode; otherwise |v_r| below the stick threshold.
+        const ContactMode* modes = ir.samples.modes_at(k);
         bool sticking = false;
         for (int c = 0; c < contacts; ++c) {
-          vr[std::size_t(c)][k] = c_vr[c];
-          force[std::size_t(c)][k] = c_force[c];
-          sticking = sticking || std::abs(c_vr[c]) < thr;
+          const Eigen::Index kk = Eigen::Index(k);
+          vr[std::size_t(c)][k] = c_vr(kk, c);
+          force[std::size_t(c)][k] = c_force(kk, c);
+          sticking = sticking || (modes ? modes[c] == ContactMode::stick : std::abs(c_vr(kk, c)) < thr);
         }
         stick[k] = sticking ? 1.0 : 0.0;
       }
@@ -124,6 +128,24 @@ void setup(CLI::App& app) {
       add_state_columns(events, model, states);
     }
 
+    // Set-valued contacts: every change of a contact's mode (contact 1-based, modes -1 slip-, 0
+    // stick, +1 slip+).
+    CsvTable transitions;
+    const bool modal = ir.samples.contacts > 0 || !ir.final_modes.empty();
+    if (modal) {
+      std::vector<double> t, contact, from, to;
+      for (const ModeTransition& m : ir.transitions) {
+        t.push_back(m.t);
+        contact.push_back(m.contact + 1);
+        from.push_back(static_cast<int>(m.from));
+        to.push_back(static_cast<int>(m.to));
+      }
+      transitions.add_column("t", "s", t);
+      transitions.add_column("contact", "", contact);
+      transitions.add_column("from", "", from);
+      transitions.add_column("to", "", to);
+    }
+
     nlohmann::json summary = simulation_json(r, w0, a->method, a->rtol, thr, model);
     summary["model"] = model_json(p.model().info());
     summary["parameters"] = parameters_json(p);
@@ -132,6 +154,7 @@ void setup(CLI::App& app) {
     Outputs out;
     out.add_csv("timeseries.csv", series);
     out.add_csv("events.csv", events);
+    if (modal) out.add_csv("transitions.csv", transitions);
     std::string text = fmt::format("status: {} at t = {} s\nattractor: {} ({})\n", status_name(ir.status),
                                    ir.t, attractor_name(r.attractor), r.message);
     if (r.attractor == AttractorKind::cycle)

@@ -38,6 +38,17 @@ std::string_view status_name(IntegrationStatus s) {
     case IntegrationStatus::step_size_underflow: return "step_size_underflow";
     case IntegrationStatus::max_steps: return "max_steps";
     case IntegrationStatus::non_finite: return "non_finite";
+    case IntegrationStatus::zeno: return "zeno";
+    case IntegrationStatus::mode_conflict: return "mode_conflict";
+  }
+  return "?";
+}
+
+std::string_view mode_name(ContactMode m) {
+  switch (m) {
+    case ContactMode::slip_negative: return "slip-";
+    case ContactMode::stick: return "stick";
+    case ContactMode::slip_positive: return "slip+";
   }
   return "?";
 }
@@ -74,6 +85,11 @@ void validate_options(const Eigen::VectorXd& w0, Eigen::Index n, double t0, doub
   if (options.max_rejections < 1)
     throw InputError(
         fmt::format("max_rejections = {} is out of range (allowed: >= 1)", options.max_rejections));
+  if (options.zeno_events < 2)
+    throw InputError(fmt::format("zeno_events = {} is out of range (allowed: >= 2)", options.zeno_events));
+  if (!(options.zeno_window >= 0) || !std::isfinite(options.zeno_window))
+    throw InputError(fmt::format("zeno_window = {} is out of range (allowed: finite, >= 0, 0 = "
+                                 "1e-9 (t_end - t0))", options.zeno_window));
   for (std::size_t s = 0; s < options.sections.size(); ++s) {
     const Section& sec = options.sections[s];
     if (sec.component < 0 || sec.component >= n)

@@ -17,7 +17,8 @@ nlohmann::json stats_json(const IntegrationStats& s) {
           {"events", s.events},
           {"method_switches", s.method_switches},
           {"steps_explicit", s.steps_explicit},
-          {"steps_implicit", s.steps_implicit}};
+          {"steps_implicit", s.steps_implicit},
+          {"transitions", s.transitions}};
 }
 
 nlohmann::json cycle_json(const CycleMeasures& c, const ModelInfo& model) {
@@ -56,6 +57,13 @@ nlohmann::json simulation_json(const SimulationResult& r, const Eigen::VectorXd&
   s["stick_threshold"] = stick_threshold;
   s["series_rows"] = ir.samples.size();
   s["series_truncated"] = ir.samples_truncated;
+  if (!ir.final_modes.empty()) {
+    // Set-valued contacts: the modes at the end and the number of mode changes.
+    nlohmann::json modes = nlohmann::json::array();
+    for (ContactMode m : ir.final_modes) modes.push_back(std::string(mode_name(m)));
+    s["final_modes"] = modes;
+    s["transitions"] = ir.stats.transitions;
+  }
   return s;
 }
 

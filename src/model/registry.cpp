@@ -7,6 +7,7 @@
 
 #include "../models/factories.hpp"
 #include "stickslip/models/belt_chain.hpp"
+#include "stickslip/models/coulomb.hpp"
 #include "stickslip/models/dahl.hpp"
 #include "stickslip/models/elastoplastic.hpp"
 #include "stickslip/models/file_model.hpp"
@@ -47,6 +48,7 @@ Model belt_of(const std::string& friction) {
   if (friction == "lugre_vd") return models::make_belt_lugre_vd();
   if (friction == "dahl") return models::make_belt_dahl();
   if (friction == "elastoplastic") return models::make_belt_elastoplastic();
+  if (friction == "coulomb") return models::make_belt_coulomb();
   throw InputError(fmt::format("model option friction = '{}' is unknown (allowed: {})", friction,
                                law_names()));
 }
@@ -63,6 +65,7 @@ Model chain_of(const std::string& friction, const std::string& blocks_text) {
   if (friction == "lugre_vd") return models::make_chain_lugre_vd(blocks);
   if (friction == "dahl") return models::make_chain_dahl(blocks);
   if (friction == "elastoplastic") return models::make_chain_elastoplastic(blocks);
+  if (friction == "coulomb") return models::make_chain_coulomb(blocks);
   throw InputError(fmt::format("model option friction = '{}' is unknown (allowed: {})", friction,
                                law_names()));
 }
@@ -102,7 +105,7 @@ std::vector<ModelOption> belt_chain_options() {
 const std::vector<FrictionLawInfo>& friction_laws() {
   static const std::vector<FrictionLawInfo> laws = {
       law_info<models::LuGre>(), law_info<models::LuGreVd>(), law_info<models::Dahl>(),
-      law_info<models::ElastoPlastic>()};
+      law_info<models::ElastoPlastic>(), law_info<models::Coulomb>()};
   return laws;
 }
 

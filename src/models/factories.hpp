@@ -9,8 +9,10 @@ Model make_belt_lugre();
 Model make_belt_lugre_vd();
 Model make_belt_dahl();
 Model make_belt_elastoplastic();
+Model make_belt_coulomb();
 Model make_chain_lugre(int blocks);
 Model make_chain_lugre_vd(int blocks);
 Model make_chain_dahl(int blocks);
 Model make_chain_elastoplastic(int blocks);
+Model make_chain_coulomb(int blocks);
 }  // namespace stickslip::models

@@ -4,6 +4,7 @@
 
 #include "stickslip/models/belt.hpp"
 #include "stickslip/models/belt_chain.hpp"
+#include "stickslip/models/coulomb.hpp"
 #include "stickslip/models/dahl.hpp"
 #include "stickslip/models/elastoplastic.hpp"
 #include "stickslip/models/friction_law.hpp"
@@ -83,6 +84,25 @@ std::vector<ParameterInfo> Dahl::main_parameters() {
 
 std::vector<ParameterInfo> Dahl::shape_parameters() {
   return {positive("alpha", "1", "Dahl exponent (1: the classical model)", 1.0, {"dahl_exponent"})};
+}
+
+// The kinetic curve and the static level of the LuGre defaults (the paper's Table 1), so that
+// friction=coulomb is the set-valued limit of the default lugre model (sigma0 -> inf).
+std::vector<ParameterInfo> Coulomb::main_parameters() {
+  return {nonnegative("sigma2", "N*s/m", "viscous damping", 0.4),
+          positive("Fc", "N", "Coulomb (kinetic) friction force", 1.0, {"f_coulomb", "F_C"}),
+          positive("Fs", "N", "static friction force (the bound of a stuck contact)", 1.5,
+                   {"f_static", "F_S"}),
+          nonnegative("vs", "m/s", "Stribeck velocity (0: constant kinetic level Fc)", 1e-3,
+                      {"v_stribeck", "v_s"})};
+}
+
+std::vector<ParameterConstraint> Coulomb::constraints(std::size_t main, std::size_t) {
+  const std::size_t fc = main + 1, fs = main + 2;
+  return {{fs, [fc, fs](std::span<const double> v) { return v[fs] >= v[fc]; },
+           [fc](std::span<const double> v) {
+             return fmt::format("Fs >= Fc = {} N", format_double(v[fc]));
+           }}};
 }
 
 std::vector<ParameterInfo> ElastoPlastic::shape_parameters() {

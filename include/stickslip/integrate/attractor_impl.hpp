@@ -57,6 +57,8 @@ class Tracker {
   bool on_step(const StepViewT<dim>& v) {
     const DenseOutput<dim>& d = v.dense;
     double th_a = 0.0;
+    modes_ = v.modes;
+    cur_.switchings += v.mode_changes;  // contact mode changes (set-valued contacts)
     for (const Event& e : v.events) {
       if (e.kind == EventKind::switching) {
         if (e.index < contacts_) ++cur_.switchings;
@@ -174,13 +176,13 @@ class Tracker {
       cur_.max[i] = std::max(cur_.max[i], w[i]);
     }
     if (contacts_ > 0) {
-      sys_.switching(w, g_.data());
+      sys_.relative_velocities(w, g_.data());
       for (int c = 0; c < contacts_; ++c) cur_.min_vr = std::min(cur_.min_vr, g_[std::size_t(c)]);
     }
   }
   // |v_r| - threshold of the contact nearest to sticking (< 0: some contact sticks).
   double stick_gap(const State& s) const {
-    sys_.switching(s, g_.data());
+    sys_.relative_velocities(s, g_.data());
     double m = inf;
     for (int c = 0; c < contacts_; ++c) m = std::min(m, std::abs(g_[std::size_t(c)]));
     return m - thr_;
@@ -199,6 +201,12 @@ class Tracker {
   // evaluations per state and step, at its ends in closed form, plus three per extremum.
   void accumulate(const DenseOutput<dim>& d, double a, double b) {
     if (!(b > a)) return;
+    // Set-valued contacts: the step's modes say exactly whether some contact sticks.
+    if (modes_) {
+      bool stuck = false;
+      for (int c = 0; c < contacts_; ++c) stuck = stuck || modes_[c] == ContactMode::stick;
+      if (stuck) cur_.stick_time += (b - a) * d.h;
+    }
     constexpr int n = 6;
     const Eigen::Index nw = scales_.size();
     std::array<double, n + 1> th{};
@@ -250,7 +258,7 @@ class Tracker {
         extremum_in(th[n - 1], th[n], d_b < 0, th[n - 1], th[n]);
     }
     // Stick time: |v_r| < threshold, crossings of the threshold located on the dense output.
-    if (contacts_ > 0) {
+    if (contacts_ > 0 && !modes_) {
       for (int i = 0; i < n; ++i) {
         const double g0 = stick_gap(w[i]), g1 = stick_gap(w[i + 1]);
         const double dt = (th[i + 1] - th[i]) * d.h;
@@ -398,6 +406,7 @@ class Tracker {
   double thr_;
   mutable std::vector<double> g_;
   Interval cur_;
+  const ContactMode* modes_ = nullptr;  ///< the current step's contact modes (set-valued contacts)
   std::vector<Return> returns_;
   bool decided_ = false;
   AttractorKind kind_ = AttractorKind::undecided;

@@ -69,6 +69,55 @@ struct DenseOutput {
   double t1() const { return t0 + h; }
 };
 
+/// The dense output of [t0, t0 + th_end h] (0 < th_end <= 1) in the same form: the polynomial
+/// P(theta) = sum_k r_k phi_k(theta) in Hairer's basis phi_0 = 1, phi_1 = theta, phi_2 = theta (1
+/// - theta), ..., phi_7 = theta^4 (1 - theta)^3 goes to monomials (phi_k has the terms theta^ceil(k/2)
+/// .. theta^k, so the change of basis is triangular), theta = th_end phi scales the monomial
+/// coefficient of theta^j by th_end^j, and back substitution returns to Hairer's basis. r_0 (the
+/// state at t0) is kept as it is. A step that ends early on a contact's mode event (integrate/
+/// contact_modes.hpp) hands this to every consumer of the step's dense output.
+template <int Dim>
+void restrict_dense(const DenseOutput<Dim>& in, double th_end, DenseOutput<Dim>& out) {
+  // c[j][k]: the coefficient of theta^j in phi_k.
+  static const std::array<std::array<double, 8>, 8> c = [] {
+    std::array<std::array<double, 8>, 8> m{};
+    for (int k = 0; k < 8; ++k) {
+      std::array<double, 9> poly{};
+      poly[0] = 1.0;
+      const int ups = (k + 1) / 2, downs = k / 2;  // theta^ceil(k/2) (1 - theta)^floor(k/2)
+      for (int u = 0; u < ups; ++u) {
+        for (std::size_t j = 8; j >= 1; --j) poly[j] = poly[j - 1];
+        poly[0] = 0.0;
+      }
+      for (int d = 0; d < downs; ++d)
+        for (std::size_t j = 8; j >= 1; --j) poly[j] -= poly[j - 1];
+      for (int j = 0; j < 8; ++j) m[std::size_t(j)][std::size_t(k)] = poly[std::size_t(j)];
+    }
+    return m;
+  }();
+  const Eigen::Index n = in.r[0].size();
+  out.t0 = in.t0;
+  out.h = th_end * in.h;
+  for (auto& r : out.r) r.resize(n);
+  std::array<double, 8> scale{};
+  scale[0] = 1.0;
+  for (int j = 1; j < 8; ++j) scale[std::size_t(j)] = scale[std::size_t(j - 1)] * th_end;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    std::array<double, 8> mono{};
+    for (int j = 0; j < 8; ++j) {
+      double acc = 0.0;
+      for (int k = j; k < 8; ++k) acc += c[std::size_t(j)][std::size_t(k)] * in.r[std::size_t(k)][i];
+      mono[std::size_t(j)] = acc * scale[std::size_t(j)];
+    }
+    out.r[0][i] = in.r[0][i];
+    for (int k = 7; k >= 1; --k) {
+      double acc = mono[std::size_t(k)];
+      for (int q = k + 1; q < 8; ++q) acc -= c[std::size_t(k)][std::size_t(q)] * out.r[std::size_t(q)][i];
+      out.r[std::size_t(k)][i] = acc / c[std::size_t(k)][std::size_t(k)];
+    }
+  }
+}
+
 /// The public dense output (run-time dimension).
 using DenseStep = DenseOutput<Eigen::Dynamic>;
 

@@ -9,11 +9,13 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "stickslip/integrate/contact_modes.hpp"
 #include "stickslip/integrate/controllers.hpp"
 #include "stickslip/integrate/events.hpp"
 #include "stickslip/integrate/integrator.hpp"
@@ -32,6 +34,10 @@ struct StepViewT {
   const Vec<Dim>& w1;
   const std::vector<Event>& events;
   Method method;
+  /// Set-valued contacts: their modes during the step (constant over it) and the number of mode
+  /// changes at its start; nullptr and 0 for other models.
+  const ContactMode* modes = nullptr;
+  int mode_changes = 0;
 };
 
 /// An observer of the driver: a function and its context (no allocation, one indirect call per
@@ -49,28 +55,56 @@ struct ObserverRef {
   }
 };
 
-/// A model bound to its parameters: the System of the steppers.
+/// A model bound to its parameters: the System of the steppers. A model with set-valued
+/// contacts (model/contacts.hpp) runs in contact modes (contact_modes.hpp): its field is the
+/// current modes' field, its first switching functions are the modes' event functions.
 template <class M>
 struct ModelSystem {
   static constexpr int dim = M::dim;
   static constexpr bool has_stage_form = stickslip::detail::HasStageForm<M>;
+  static constexpr bool has_modes = stickslip::detail::HasSetValuedContacts<M>;
+  using Model = M;
   using State = Vec<dim>;
   const M* model;
   ParamStore<double, M::num_params> p;
   double du_dlate_ = 0.0;
+  /// The modes (shared by the copies the steppers hold); has_modes only.
+  std::shared_ptr<ContactModes<M>> modes_;
 
   ModelSystem(const M& m, const double* values) : model(&m), p(promote<double>(m, values)) {
     if constexpr (has_stage_form) du_dlate_ = m.du_dlate(p.data());
+    if constexpr (has_modes)
+      modes_ = std::make_shared<ContactModes<M>>(m, p.data(), state_scales(m, p.data()));
   }
   Eigen::Index n() const { return model->size(); }
   const std::string& state_name(Eigen::Index i) const { return model->info().states[std::size_t(i)].name; }
-  void rhs(const State& w, State& f) const { model->rhs(p.data(), w.data(), f.data()); }
+  void rhs(const State& w, State& f) const {
+    if constexpr (has_modes)
+      modes_->field(w, f);
+    else
+      model->rhs(p.data(), w.data(), f.data());
+  }
   Eigen::Matrix<double, dim, dim> jacobian(const State& w) const {
-    return state_jacobian(*model, p.data(), w.data());
+    if constexpr (has_modes)
+      return forward_jacobian<dim>([&](const auto* wd, auto* fd) { modes_->field_t(wd, fd); },
+                                   w.data(), model->size());
+    else
+      return state_jacobian(*model, p.data(), w.data());
   }
   int switching_count() const { return model->switching_count(); }
-  void switching(const State& w, double* g) const { model->switching(p.data(), w.data(), g); }
+  void switching(const State& w, double* g) const {
+    model->switching(p.data(), w.data(), g);
+    if constexpr (has_modes) modes_->event_values(w, g);
+  }
   void switching_scales(double* s) const { model->switching_scales(p.data(), s); }
+  /// The contacts' relative velocities first (the model's own switching functions).
+  void relative_velocities(const State& w, double* g) const { model->switching(p.data(), w.data(), g); }
+  ContactModes<M>& contact_modes() const
+    requires(has_modes)
+  {
+    return *modes_;
+  }
+  const std::string& contact_name(int c) const { return model->info().switching[std::size_t(c)].name; }
   // The fused stage form of dop853 (Dop853Stepper): f = smooth - late e_y.
   void stage_form(const State& w, double u, State& f, double& smooth_y, double& late) const
     requires(has_stage_form)
@@ -95,6 +129,18 @@ struct ModelSystem {
 };
 
 inline bool is_implicit(Method m) { return m == Method::rodas4 || m == Method::rodas5p; }
+
+/// True for a System in contact modes (ModelSystem of a model with set-valued contacts).
+template <class Sys>
+inline constexpr bool has_modes_v = requires { requires Sys::has_modes; };
+
+/// The mode bookkeeping of a System without contact modes: nothing (compiled away).
+struct NoModeEvents {
+  template <class Sys>
+  NoModeEvents(const Sys&, const IntegrateOptions&, double, double) {}
+  const ContactMode* modes() const { return nullptr; }
+  int count() const { return 0; }
+};
 
 /// The public (run-time-sized) view of an internal step, passed to a StepObserver.
 template <int Dim>
@@ -139,12 +185,18 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
                                    const Vec<Sys::dim>& w0, double t0, double t_end,
                                    const IntegrateOptions& options, ObserverRef<Sys::dim> observer) {
   constexpr int Dim = Sys::dim;
+  constexpr bool modal = has_modes_v<Sys>;
   using State = Vec<Dim>;
   const Eigen::Index n = sys.n();
   validate_options(w0, n, t0, t_end, options);
   IntegrationResult res;
   IntegrationStats& stats = res.stats;
   res.samples.dim = static_cast<int>(n);
+  // Set-valued contacts: the modes, their events and transitions (contact_modes.hpp).
+  std::conditional_t<modal, ModeEvents<Sys>, NoModeEvents> mode_events(sys, options, t0, t_end);
+  const std::size_t nmode = static_cast<std::size_t>(mode_events.count());
+  res.samples.contacts = mode_events.count();
+  int mode_changes = 0;  // changes at the start of the next step (for the observer)
   State atol(n);
   for (Eigen::Index i = 0; i < n; ++i)
     atol[i] = (options.atol.empty() || options.atol[std::size_t(i)] < 0) ? options.rtol * scales[i]
@@ -169,7 +221,12 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
   auto order_of = [](Method m) {
     return m == Method::dop853 ? 7.0 : (m == Method::dopri5 || m == Method::rodas5p ? 4.0 : 3.0);
   };
+  // A step cut short at a mode event hands the dense output of its accepted part to every
+  // consumer (restrict_dense).
+  DenseOutput<Dim> cut_storage;
+  const DenseOutput<Dim>* cut_dense = nullptr;
   auto dense_of = [&](Method m) -> const DenseOutput<Dim>& {
+    if (cut_dense) return *cut_dense;
     switch (m) {
       case Method::dop853: return dop853.dense(ev);
       case Method::rodas4: return rodas4.dense(ev);
@@ -179,12 +236,14 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
   };
   double t = t0;
   State w = w0;
+  res.status = IntegrationStatus::success;
+  // Set-valued contacts: the modes at the start (a conflict there is the run's status).
+  if constexpr (modal) mode_events.start(t0, w, res);
   State f(n);
   ev.rhs(w, f);
-  res.status = IntegrationStatus::success;
   // A field that is not finite at the start cannot be stepped from (every trial would be
   // rejected and shrunk to h_min): the status at once, for every method.
-  if (!finite<Dim>(f)) {
+  if (res.status == IntegrationStatus::success && !finite<Dim>(f)) {
     res.status = IntegrationStatus::non_finite;
     res.message = "the vector field is not finite at the initial state: " + non_finite_report(sys, t, w, f);
   }
@@ -202,7 +261,10 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
   // Event bookkeeping: the last non-zero sign of each event function (0: not yet known, so a
   // function that starts at zero does not fire at t0).
   SwitchingSurfaces<Sys> surfaces(sys, w);
-  const std::size_t nsw = options.locate_switching ? surfaces.size() : 0;
+  if constexpr (modal) mode_events.set_signs(surfaces);
+  // The first nmode switching functions are the contacts' mode events (always located; a step
+  // ends on them); the rest are kinks, landed on as below.
+  const std::size_t nsw = options.locate_switching ? surfaces.size() : nmode;
   std::vector<double> sw_tol(surfaces.size()), g1(surfaces.size()), g0(surfaces.size());
   {
     std::vector<double> s(surfaces.size());
@@ -226,11 +288,11 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
         d->at_theta((ts - d->t0) / d->h, sample);
       else
         sample = w;
-      res.samples.push(ts, sample.data());
+      res.samples.push(ts, sample.data(), mode_events.modes());
       ++next_sample;
     }
   };
-  if (options.output == OutputMode::every_step) res.samples.push(t, w.data());
+  if (options.output == OutputMode::every_step) res.samples.push(t, w.data(), mode_events.modes());
   if (options.output == OutputMode::uniform) emit_uniform(nullptr, t0, true);
 
   StepSizeControl control;
@@ -258,6 +320,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
   std::int64_t rejected_in_a_row = 0;  // rejected trials since the last accepted step
 
   while (res.status == IntegrationStatus::success) {
+    cut_dense = nullptr;
     const double remaining = t_end - t;
     if (remaining <= 10 * uround * std::max(std::abs(t_end), 1.0)) break;
     if (stats.steps >= options.max_steps) {
@@ -308,7 +371,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     if (nsw > 0) surfaces.values(result.w1, g1);
     {
       bool any = false;
-      for (std::size_t k = 0; k < nsw; ++k)
+      for (std::size_t k = nmode; k < nsw; ++k)
         if (surfaces.sign(k) != 0 && sign_of(g1[k]) != surfaces.sign(k)) any = true;
       if (any) {
         const DenseOutput<Dim>& dense = dense_of(method);
@@ -320,7 +383,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
         // nothing measurable there, and this rules out Zeno-like chains of ever shorter steps.
         const double h_ref = landing_chain > 0 ? h_before_landing : h;
         double th_land = 2.0;
-        for (std::size_t k = 0; k < nsw; ++k) {
+        for (std::size_t k = nmode; k < nsw; ++k) {
           if (surfaces.sign(k) == 0 || sign_of(g1[k]) == surfaces.sign(k)) continue;
           const double th = locate(dense, [&](const State& x) { return surfaces.value(x, k); }, 0.0, 1.0);
           const bool near = std::abs(g0[k]) <= sw_tol[k];
@@ -345,13 +408,31 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
       continue;
     }
 
+    // A mode event inside the accepted step: the step ends there, on the dense output of its
+    // part before the event (the mode's field is smooth across the event, so the step and its
+    // error estimate hold up to it).
+    bool mode_event = false;
+    if constexpr (modal) {
+      const double th_e = mode_events.earliest(dense_of(method), g1, surfaces);
+      if (th_e <= 1.0) {
+        mode_event = true;
+        if (th_e < 1.0) {
+          restrict_dense(dense_of(method), th_e, cut_storage);
+          cut_dense = &cut_storage;
+          h = th_e * h;
+          cut_storage.at_theta(1.0, result.w1);
+          surfaces.values(result.w1, g1);
+        }
+      }
+    }
+
     // Accepted step [t, t + h].
     ++stats.steps;
     rejected_in_a_row = 0;
     (is_implicit(method) ? stats.steps_implicit : stats.steps_explicit)++;
     const State& w1 = result.w1;
     step_events.clear();
-    for (std::size_t k = 0; k < nsw; ++k) {
+    for (std::size_t k = nmode; k < nsw; ++k) {
       const int s1 = sign_of(g1[k]);
       if (s1 != 0 && surfaces.sign(k) != 0 && s1 != surfaces.sign(k)) {
         const DenseOutput<Dim>& dense = dense_of(method);
@@ -388,12 +469,15 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     const double t_new = (h == remaining) ? t_end : t + h;
     if (options.output == OutputMode::every_step) {
       if (res.samples.size() < options.max_samples)
-        res.samples.push(t_new, w1.data());
+        res.samples.push(t_new, w1.data(), mode_events.modes());
       else
         res.samples_truncated = true;
     }
     bool keep_going = true;
-    if (observer) keep_going = observer(StepViewT<Dim>{dense_of(method), w, w1, step_events, method});
+    if (observer)
+      keep_going = observer(StepViewT<Dim>{dense_of(method), w, w1, step_events, method,
+                                           mode_events.modes(), mode_changes});
+    mode_changes = 0;
 
     const double h_taken = h;
     t = t_new;
@@ -493,6 +577,28 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
         }
       }
     }
+    // After a mode event: the modes are chosen at the step's end and the stepper restarts on
+    // the new mode's field (its first stage, the implicit methods' Jacobian, the controller's
+    // history and the step, Hairer's starting step).
+    if constexpr (modal) {
+      if (mode_event) {
+        if (!mode_events.transition(t, w, surfaces, g1, res)) break;
+        mode_changes = mode_events.changes();
+        ev.rhs(w, f);
+        ev.invalidate_jacobian();
+        control = StepSizeControl{};
+        last_rejected = false;
+        landing_tries = 0;
+        landing_chain = 0;
+        if (options.fixed_step) {
+          h = options.h_initial;
+        } else if (t_end - t > 0) {
+          h = initial_step<Dim>(norm, w, f, order_of(method), std::min(options.h_max, t_end - t),
+                                [&](const State& x, State& fx) { ev.rhs(x, fx); });
+          h = std::min(h, options.h_max);
+        }
+      }
+    }
     if (!keep_going) {
       res.status = IntegrationStatus::stopped;
       break;
@@ -504,7 +610,8 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
   }
   if (options.output == OutputMode::every_step && !res.samples.empty() && res.samples.t.back() != t &&
       res.samples.size() < options.max_samples)
-    res.samples.push(t, w.data());
+    res.samples.push(t, w.data(), mode_events.modes());
+  if constexpr (modal) res.final_modes = mode_events.modes_vector();
   res.t = t;
   res.w = w;
   res.last_method = method;

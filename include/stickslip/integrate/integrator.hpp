@@ -46,6 +46,13 @@
 // accepted step lies on one side of every kink. A crossing is an event; an event function that is
 // zero at the start (the paper's initial condition has v_r = 0) does not fire there.
 //
+// Set-valued contacts (coulomb friction, model/contacts.hpp): each contact is in a mode, slipping
+// in either direction or stuck, with the mode's smooth field (integrate/contact_modes.hpp). A
+// mode's events (v_r = 0 while slipping, |required force| = F_S while stuck) end a step on the
+// located crossing; the new modes are decided there (a linear complementarity problem when
+// several contacts are at rest), every change is logged, the stepper restarts. Accumulating
+// events are status zeno, an instant without consistent modes status mode_conflict.
+//
 // User events: Poincare sections w[component] = value with a direction.
 #pragma once
 
@@ -58,6 +65,7 @@
 #include <string_view>
 #include <vector>
 
+#include "stickslip/integrate/contact_mode.hpp"
 #include "stickslip/integrate/dense_output.hpp"
 #include "stickslip/model/parameters.hpp"
 
@@ -82,6 +90,8 @@ enum class IntegrationStatus {
   /// became NaN or infinite and step reduction down to h_min did not help; the message names
   /// the time and the first state or derivative that is not finite
   non_finite,
+  zeno,                 ///< a contact's mode events accumulate (IntegrateOptions::zeno_events)
+  mode_conflict,        ///< no consistent mode set of the contacts at an instant
 };
 std::string_view status_name(IntegrationStatus s);
 
@@ -117,6 +127,7 @@ struct IntegrationStats {
   std::int64_t method_switches = 0;  ///< automatic explicit <-> implicit switches
   std::int64_t steps_explicit = 0;
   std::int64_t steps_implicit = 0;
+  std::int64_t transitions = 0;      ///< changes of a contact's mode (set-valued contacts)
 };
 
 enum class OutputMode { none, every_step, uniform };
@@ -145,6 +156,10 @@ struct IntegrateOptions {
   OutputMode output = OutputMode::none;
   double output_step = 0.0;  ///< [s], for OutputMode::uniform
   std::size_t max_samples = 1'000'000;  ///< bound on stored samples (uniform: checked up front)
+  /// Zeno-like chatter of set-valued contacts: `zeno_events` mode events of one contact within
+  /// `zeno_window` seconds end the run with status zeno (0: 1e-9 (t_end - t0)).
+  int zeno_events = 20;
+  double zeno_window = 0.0;
 };
 
 /// What an observer sees after each accepted step: the step's dense output, its end points and the
@@ -164,11 +179,22 @@ struct SampleTable {
   int dim = 0;
   std::vector<double> t;
   std::vector<double> w;
+  /// Models with set-valued contacts: the contacts' modes at each sample (row-major, `contacts`
+  /// per row; the mode of the step the sample lies in), else empty.
+  int contacts = 0;
+  std::vector<ContactMode> modes;
   std::size_t size() const { return t.size(); }
   bool empty() const { return t.empty(); }
   void push(double time, const double* state) {
     t.push_back(time);
     w.insert(w.end(), state, state + dim);
+  }
+  void push(double time, const double* state, const ContactMode* m) {
+    push(time, state);
+    if (m) modes.insert(modes.end(), m, m + contacts);
+  }
+  const ContactMode* modes_at(std::size_t k) const {
+    return modes.empty() ? nullptr : modes.data() + k * static_cast<std::size_t>(contacts);
   }
   Eigen::Map<const Eigen::VectorXd> state(std::size_t k) const {
     return Eigen::Map<const Eigen::VectorXd>(w.data() + k * static_cast<std::size_t>(dim), dim);
@@ -187,6 +213,11 @@ struct IntegrationResult {
   bool samples_truncated = false;  ///< every_step output hit max_samples
   Method last_method = Method::dopri5;
   double last_step = 0.0;  ///< last accepted step [s]
+  /// Set-valued contacts (docs/integration.md, "Contact modes"): every change of a contact's
+  /// mode, in time order (kept when IntegrateOptions::record_switching, counted always), and the
+  /// modes at the end.
+  std::vector<ModeTransition> transitions;
+  std::vector<ContactMode> final_modes;
   bool ok() const {
     return status == IntegrationStatus::success || status == IntegrationStatus::stopped;
   }

@@ -68,6 +68,8 @@ class Evaluator {
     return jac_;
   }
   const J& last_jacobian() const { return jac_; }
+  /// The field changed (a contact's mode): the kept Jacobian no longer belongs to it.
+  void invalidate_jacobian() { jac_valid_ = false; }
   const Sys& system() const { return sys_; }
   IntegrationStats& stats() { return stats_; }
 

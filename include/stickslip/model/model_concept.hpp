@@ -36,6 +36,7 @@ struct ChartOptions;
 struct EigenTrack;
 struct IntegrateOptions;
 struct IntegrationResult;
+struct SampleTable;
 struct StepView;
 struct AttractorOptions;
 struct SimulationResult;
@@ -54,6 +55,10 @@ class ModelConcept {
   /// Relative velocity and friction force of each contact at w.
   virtual void contacts(const Parameters& p, const Eigen::VectorXd& w, Eigen::VectorXd& vr,
                         Eigen::VectorXd& force) const = 0;
+  /// The same for every sample of a run (rows: samples, columns: contacts). Where the samples
+  /// carry contact modes (set-valued contacts), a stuck contact's force is its required force.
+  virtual void sample_contacts(const Parameters& p, const SampleTable& samples, Eigen::MatrixXd& vr,
+                               Eigen::MatrixXd& force) const = 0;
   virtual Eigen::VectorXd scales(const Parameters& p) const = 0;
   virtual Eigen::VectorXd continuation_scales(const Parameters& p) const = 0;
   virtual Eigen::VectorXd initial_state(const Parameters& p) const = 0;

@@ -68,6 +68,42 @@ class ModelImpl final : public ModelConcept {
       }
     }
   }
+  void sample_contacts(const Parameters& p, const SampleTable& s, Eigen::MatrixXd& vr,
+                       Eigen::MatrixXd& force) const override {
+    if (p.size() != model_.info().parameters->size()) check(p, Eigen::VectorXd(model_.size()));
+    int nc = 0;
+    for (const SwitchingInfo& sw : model_.info().switching)
+      if (sw.kind == SwitchingKind::contact) ++nc;
+    const Eigen::Index rows = Eigen::Index(s.size());
+    vr.resize(rows, nc);
+    force.resize(rows, nc);
+    if constexpr (detail::HasSetValuedContacts<M>) {
+      if (!s.modes.empty()) {
+        integration::ContactModes<M> cm(model_, p.data(), state_scales(model_, p.data()));
+        std::vector<ContactMode> m(static_cast<std::size_t>(nc)), last;
+        std::vector<double> f(static_cast<std::size_t>(nc));
+        for (Eigen::Index k = 0; k < rows; ++k) {
+          const ContactMode* mk = s.modes_at(std::size_t(k));
+          m.assign(mk, mk + nc);
+          if (m != last) cm.set_modes(m);
+          last = m;
+          const StateVec<double, M::dim> w = s.state(std::size_t(k));
+          cm.forces(w, f.data());
+          for (int c = 0; c < nc; ++c) {
+            vr(k, c) = cm.relative_velocity(w, c);
+            force(k, c) = f[std::size_t(c)];
+          }
+        }
+        return;
+      }
+    }
+    Eigen::VectorXd v, fc;
+    for (Eigen::Index k = 0; k < rows; ++k) {
+      contacts(p, s.state(std::size_t(k)), v, fc);
+      vr.row(k) = v.transpose();
+      force.row(k) = fc.transpose();
+    }
+  }
   Eigen::VectorXd scales(const Parameters& p) const override {
     return state_scales(model_, p.data());
   }

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -62,12 +63,12 @@ class Belt {
       f[2] = s.smooth[2];
     } else {
       const T vr = relative_velocity(p, w);
-      T dz[L::states];
+      std::array<T, L::states> dz;
       T force;
-      Law::rates(p, vr, w + 2, dz, force);
+      Law::rates(p, vr, w + 2, dz.data(), force);
       f[0] = w[1];
       f[1] = (force - p[i_k] * w[0]) / p[i_m];
-      for (int i = 0; i < L::states; ++i) f[2 + i] = dz[i];
+      for (int i = 0; i < L::states; ++i) f[2 + i] = dz[std::size_t(i)];
     }
   }
 
@@ -81,8 +82,37 @@ class Belt {
   template <class S, class T>
   void contact(const S* p, const T* w, int /*contact*/, T& vr, T& force) const {
     vr = relative_velocity(p, w);
-    T dz[L::states];
-    Law::rates(p, vr, w + 2, dz, force);
+    std::array<T, L::states> dz;
+    Law::rates(p, vr, w + 2, dz.data(), force);
+  }
+
+  // ---- a set-valued contact (L::set_valued: coulomb; model/contacts.hpp) -------------------
+  static constexpr bool contact_directions_constant = true;  // b = e_y / m
+  template <class S, class T>
+  static T relative_velocity(const S* p, const T* w, int /*contact*/)
+    requires(set_valued_law<L>)
+  {
+    return relative_velocity(p, w);
+  }
+  template <class S>
+  static S static_bound(const S* p, int /*contact*/)
+    requires(set_valued_law<L>)
+  {
+    return Law::static_bound(p);
+  }
+  template <class S, class T>
+  static T kinetic_force(const S* p, const T* w, int /*contact*/, int s)
+    requires(set_valued_law<L>)
+  {
+    return Law::kinetic(p, relative_velocity(p, w), s);
+  }
+  /// dx/dt = y, dy/dt = (F - k x) / m with the friction force F given.
+  template <class S, class T>
+  static void rhs_forces(const S* p, const T* w, const T* force, T* f)
+    requires(set_valued_law<L>)
+  {
+    f[0] = w[1];
+    f[1] = (force[0] - p[i_k] * w[0]) / p[i_m];
   }
 
   int switching_count() const { return switching_total; }
@@ -103,11 +133,11 @@ class Belt {
   template <class S>
   bool equilibrium(const S* p, S* w) const {
     if (p[i_vb] == 0.0) return false;
-    S z[L::states];
+    std::array<S, L::states> z;
     S force;
-    Law::steady(p, p[i_vb], z, force);
+    Law::steady(p, p[i_vb], z.data(), force);
     w[1] = S(0.0);
-    for (int i = 0; i < L::states; ++i) w[2 + i] = z[i];
+    for (int i = 0; i < L::states; ++i) w[2 + i] = z[std::size_t(i)];
     w[0] = force / p[i_k];
     return true;
   }

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -63,15 +64,13 @@ class BeltChain {
       const T* wb = w + b * block_dim;
       T* fb = f + b * block_dim;
       const T vr = p[i_vb] - wb[1];
-      T dz[L::states];
+      std::array<T, L::states> dz;
       T force;
-      Law::rates(p, vr, wb + 2, dz, force);
-      T spring = p[i_k] * wb[0];
-      if (b > 0) spring = spring + p[i_kc] * (wb[0] - w[(b - 1) * block_dim]);
-      if (b + 1 < blocks_) spring = spring + p[i_kc] * (wb[0] - w[(b + 1) * block_dim]);
+      Law::rates(p, vr, wb + 2, dz.data(), force);
+      const T spring = spring_force(p, w, b);
       fb[0] = wb[1];
       fb[1] = (force - spring) / p[i_m];
-      for (int i = 0; i < L::states; ++i) fb[2 + i] = dz[i];
+      for (int i = 0; i < L::states; ++i) fb[2 + i] = dz[std::size_t(i)];
     }
   }
 
@@ -79,8 +78,41 @@ class BeltChain {
   void contact(const S* p, const T* w, int c, T& vr, T& force) const {
     const T* wb = w + c * block_dim;
     vr = p[i_vb] - wb[1];
-    T dz[L::states];
-    Law::rates(p, vr, wb + 2, dz, force);
+    std::array<T, L::states> dz;
+    Law::rates(p, vr, wb + 2, dz.data(), force);
+  }
+
+  // ---- set-valued contacts (L::set_valued: coulomb; model/contacts.hpp) --------------------
+  static constexpr bool contact_directions_constant = true;  // b_j = e_(y_j) / m
+  template <class S, class T>
+  T relative_velocity(const S* p, const T* w, int c) const
+    requires(set_valued_law<L>)
+  {
+    return p[i_vb] - w[c * block_dim + 1];
+  }
+  template <class S>
+  S static_bound(const S* p, int /*contact*/) const
+    requires(set_valued_law<L>)
+  {
+    return Law::static_bound(p);
+  }
+  template <class S, class T>
+  T kinetic_force(const S* p, const T* w, int c, int s) const
+    requires(set_valued_law<L>)
+  {
+    return Law::kinetic(p, relative_velocity(p, w, c), s);
+  }
+  /// The field with the friction forces F_b given (file comment, F_b in place of F(v_r,b, z_b)).
+  template <class S, class T>
+  void rhs_forces(const S* p, const T* w, const T* force, T* f) const
+    requires(set_valued_law<L>)
+  {
+    for (int b = 0; b < blocks_; ++b) {
+      const T* wb = w + b * block_dim;
+      T* fb = f + b * block_dim;
+      fb[0] = wb[1];
+      fb[1] = (force[b] - spring_force(p, w, b)) / p[i_m];
+    }
   }
 
   int switching_count() const { return blocks_ * per_block_switching; }
@@ -104,15 +136,15 @@ class BeltChain {
   template <class S>
   bool equilibrium(const S* p, S* w) const {
     if (p[i_vb] == 0.0) return false;
-    S z[L::states];
+    std::array<S, L::states> z;
     S force;
-    Law::steady(p, p[i_vb], z, force);
+    Law::steady(p, p[i_vb], z.data(), force);
     const S x = force / p[i_k];
     for (int b = 0; b < blocks_; ++b) {
       S* wb = w + b * block_dim;
       wb[0] = x;
       wb[1] = S(0.0);
-      for (int i = 0; i < L::states; ++i) wb[2 + i] = z[i];
+      for (int i = 0; i < L::states; ++i) wb[2 + i] = z[std::size_t(i)];
     }
     return true;
   }
@@ -142,6 +174,15 @@ class BeltChain {
   double stick_speed(const double* p) const { return std::abs(p[i_vb]); }
 
  private:
+  /// k x_b + kc [(x_b - x_(b-1)) + (x_b - x_(b+1))], without the terms of a missing neighbour.
+  template <class S, class T>
+  T spring_force(const S* p, const T* w, int b) const {
+    const T* wb = w + b * block_dim;
+    T spring = p[i_k] * wb[0];
+    if (b > 0) spring = spring + p[i_kc] * (wb[0] - w[(b - 1) * block_dim]);
+    if (b + 1 < blocks_) spring = spring + p[i_kc] * (wb[0] - w[(b + 1) * block_dim]);
+    return spring;
+  }
   void block_scales(const double* p, double* s) const {
     s[0] = Law::force_scale(p) / p[i_k];
     s[1] = std::max(std::abs(p[i_vb]), Law::speed_scale(p));

@@ -18,6 +18,10 @@
 //     template <class S, class T> static void kink_values(const S* p, const T& vr, const T* z, T* g);
 //     template <class S> static void steady(const S* p, const S& v, S* z, S& F);  (v != 0)
 //     static void internal_scales(const double* p, double* s);   (typical size of each z)
+//   A set-valued law (coulomb.hpp: a contact that sticks) has no internal state and sets
+//   `static constexpr bool set_valued = true`; its At gives kinetic(p, v_r, s), the force of slip
+//   direction s, and static_bound(p), and its structure describes the contact to the integrator
+//   (model/contacts.hpp).
 //
 // A structure lays out its parameter array as [its own] + main + [its drive, e.g. v_b] + shape,
 // so that the paper's model keeps the order of its Table 1 (m, k, sigma0, sigma1, sigma2, F_C,
@@ -33,6 +37,11 @@
 #include "stickslip/model/parameters.hpp"
 
 namespace stickslip::models {
+
+/// A law whose contact is set-valued (it sticks: coulomb.hpp): the structure then describes the
+/// contact to the integrator's modes (model/contacts.hpp) instead of a force from internal states.
+template <class L>
+concept set_valued_law = requires { requires L::set_valued; };
 
 /// The parameters every LuGre-type law of the library shares, in the order of the paper's
 /// Table 1 (docs/model.md): sigma0, sigma1, sigma2, Fc, Fs, vs.
