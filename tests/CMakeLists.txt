@@ -14,6 +14,7 @@ set(STICKSLIP_TEST_SOURCES
   test_config.cpp
   test_config_tables.cpp
   test_continuation.cpp
+  test_coulomb.cpp
   test_cycle_accuracy.cpp
   test_cycle_convergence.cpp
   test_cycle_segments.cpp

@@ -75,8 +75,9 @@ TEST(Registry, ModelsOptionsAndErrors) {
   EXPECT_NE(m.find("unknown model 'blok' (valid models: belt, belt_chain"), std::string::npos) << m;
   const std::string o = error_of([] { make_model("belt", {{"blocks", "2"}}); });
   EXPECT_NE(o.find("model belt has no option 'blocks' (its options: friction)"), std::string::npos) << o;
-  const std::string f = error_of([] { make_model("belt", {{"friction", "coulomb"}}); });
-  EXPECT_NE(f.find("friction = 'coulomb' is unknown (allowed: lugre, lugre_vd, dahl, elastoplastic)"),
+  const std::string f = error_of([] { make_model("belt", {{"friction", "stribeck"}}); });
+  EXPECT_NE(f.find("friction = 'stribeck' is unknown (allowed: lugre, lugre_vd, dahl, elastoplastic, "
+                   "coulomb)"),
             std::string::npos) << f;
   for (const char* bad : {"0", "-1", "1001", "2.5", "x", "99999999999999999999"}) {
     const std::string b = error_of([&] { chain(1).same_as(make_model("belt_chain", {{"blocks", bad}})); });

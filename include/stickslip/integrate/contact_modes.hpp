@@ -20,8 +20,9 @@
 //                 the kinetic force at rest is below the static bound (v_s = 0: F_C < F_S), the
 //                 slipping contacts' forces drop to it and the rest is solved again, until no
 //                 contact starts to slip (static friction holds wherever it can).
-// A stuck contact whose required force reached its bound counts as beyond it (ties break towards
-// slip, so that an event cannot repeat at the same instant). A slipping contact's acceleration
+// A stuck contact whose required force reached its bound counts as beyond it (its bound is taken
+// 1e-8 smaller at that instant: ties break towards slip, so that an event cannot repeat at the
+// same instant). A slipping contact's acceleration
 // that does not agree with its direction, or an LCP without solution, is a mode conflict.
 #pragma once
 
@@ -159,7 +160,7 @@ class ContactModes {
       free_accelerations(w, undecided, q, wm);
       for (Eigen::Index i = 0; i < nu; ++i) {
         const int c = undecided[std::size_t(i)];
-        b[i] = bound_[std::size_t(c)] * (breaking[std::size_t(c)] ? 1.0 - 16 * eps : 1.0);
+        b[i] = bound_[std::size_t(c)] * (breaking[std::size_t(c)] ? 1.0 - breaking_margin : 1.0);
       }
       std::vector<int> started;
       if (nu == 1) {
@@ -257,6 +258,10 @@ class ContactModes {
 
  private:
   static constexpr double eps = std::numeric_limits<double>::epsilon();
+  /// A breaking contact's bound is taken this much smaller (relative) at its event: above the
+  /// resolution 1e-10 of the LCP's accelerations, so that the tie |F_req| = F_S at the located
+  /// event (the far side of the crossing by a few ulp) is decided as slip.
+  static constexpr double breaking_margin = 1e-8;
   using Sparse = std::vector<std::pair<int, double>>;
 
   static int event_sign_of(ContactMode m) { return m == ContactMode::stick ? 1 : static_cast<int>(m); }
