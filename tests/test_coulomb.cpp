@@ -227,9 +227,12 @@ TEST(ContactModes, StuckForceIsTheRequiredOne) {
     const double x1 = r.samples.component(s, 0), x2 = r.samples.component(s, 2);
     const double spring[2] = {k * x1 + kc * (x1 - x2), k * x2 + kc * (x2 - x1)};
     for (int c = 0; c < 2; ++c) {
-      if (r.samples.modes_at(s)[c] != ContactMode::stick) {
+      const ContactMode mode = r.samples.modes_at(s)[c];
+      if (mode != ContactMode::stick) {
+        // Slipping: the kinetic force of the mode's direction (a sample that ends a slip step
+        // on its event has v_r = 0 to rounding).
         const double v = vr(Eigen::Index(s), c);
-        EXPECT_NEAR(force(Eigen::Index(s), c), (v > 0 ? 1 : -1) * p["Fc"] + p["sigma2"] * v, 1e-14);
+        EXPECT_NEAR(force(Eigen::Index(s), c), static_cast<int>(mode) * p["Fc"] + p["sigma2"] * v, 1e-14);
         continue;
       }
       EXPECT_NEAR(force(Eigen::Index(s), c), spring[c], 1e-13);
