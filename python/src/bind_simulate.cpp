@@ -77,7 +77,7 @@ py::array column_view(py::object self, int i) {
 
 
 /// v_r (which = 0) or the friction force (1) of every contact at every sample, (N, contacts),
-/// as the CLI's timeseries.csv columns.
+/// as the CLI's timeseries.csv columns (a stuck set-valued contact's force: its required force).
 py::array contact_series(const Simulation& s, int which) {
   const auto& st = samples(s);
   const Model& model = s.params.model();
@@ -85,12 +85,11 @@ py::array contact_series(const Simulation& s, int which) {
   std::vector<double> out(st.size() * static_cast<std::size_t>(nc));
   {
     py::gil_scoped_release nogil;
-    Eigen::VectorXd vr, force;
-    for (std::size_t k = 0; k < st.size(); ++k) {
-      model.impl().contacts(s.params, st.state(k), vr, force);
-      const Eigen::VectorXd& v = which == 0 ? vr : force;
-      for (int c = 0; c < nc; ++c) out[k * std::size_t(nc) + std::size_t(c)] = v[c];
-    }
+    Eigen::MatrixXd vr, force;
+    model.impl().sample_contacts(s.params, st, vr, force);
+    const Eigen::MatrixXd& v = which == 0 ? vr : force;
+    for (std::size_t k = 0; k < st.size(); ++k)
+      for (int c = 0; c < nc; ++c) out[k * std::size_t(nc) + std::size_t(c)] = v(Eigen::Index(k), c);
   }
   return owning_array(std::move(out), {static_cast<py::ssize_t>(st.size()), nc});
 }
@@ -171,14 +170,47 @@ void setup(py::module_& m) {
       .def_property_readonly("stick", [](const Simulation& s) {
         const py::array_t<double> vr = contact_series(s, 0);
         const auto v = vr.unchecked<2>();
+        const SampleTable& st = samples(s);
         std::vector<std::uint8_t> out(static_cast<std::size_t>(v.shape(0)));
-        for (py::ssize_t k = 0; k < v.shape(0); ++k)
+        for (py::ssize_t k = 0; k < v.shape(0); ++k) {
+          const ContactMode* modes = st.modes_at(std::size_t(k));
           for (py::ssize_t c = 0; c < v.shape(1); ++c)
-            if (std::abs(v(k, c)) < s.stick_threshold) out[std::size_t(k)] = 1;
+            if (modes ? modes[c] == ContactMode::stick : std::abs(v(k, c)) < s.stick_threshold)
+              out[std::size_t(k)] = 1;
+        }
         const auto n = static_cast<py::ssize_t>(out.size());
         return owning_array(std::move(out), {n}).attr("view")("bool");
-      }, "bool, shape (N,): some contact sticks, |v_r| < stick_threshold (the CLI's stick "
-         "column)")
+      }, "bool, shape (N,): some contact sticks: its mode (set-valued contacts, friction=coulomb), "
+         "else |v_r| < stick_threshold (the CLI's stick column)")
+      .def_property_readonly("modes", [](const Simulation& s) -> py::object {
+        const SampleTable& st = samples(s);
+        if (st.modes.empty()) return py::none();
+        std::vector<std::int8_t> out(st.modes.size());
+        for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<std::int8_t>(st.modes[i]);
+        return owning_array(std::move(out), {static_cast<py::ssize_t>(st.size()), st.contacts});
+      }, "set-valued contacts (friction=coulomb): each contact's mode at each sample, int8 shape "
+         "(N, contacts), -1 slip-, 0 stick, +1 slip+; None for other models")
+      .def_property_readonly("transitions", [](const Simulation& s) {
+        // transitions.csv as arrays.
+        const auto& tr = s.result.integration.transitions;
+        std::vector<double> t;
+        std::vector<std::int32_t> contact;
+        std::vector<std::int8_t> from, to;
+        for (const ModeTransition& m : tr) {
+          t.push_back(m.t);
+          contact.push_back(m.contact + 1);
+          from.push_back(static_cast<std::int8_t>(m.from));
+          to.push_back(static_cast<std::int8_t>(m.to));
+        }
+        const auto n = static_cast<py::ssize_t>(tr.size());
+        py::dict d;
+        d["t"] = owning_array(std::move(t), {n});
+        d["contact"] = owning_array(std::move(contact), {n});
+        d["from"] = owning_array(std::move(from), {n});
+        d["to"] = owning_array(std::move(to), {n});
+        return d;
+      }, "set-valued contacts: every change of a contact's mode (the CLI's transitions.csv): t "
+         "[s], contact (1-based), from, to (-1 slip-, 0 stick, +1 slip+); empty for other models")
       .def_property_readonly("initial_state", [](py::object self) {
         return vec_view(self, self.cast<const Simulation&>().w0);
       })

@@ -27,7 +27,8 @@ def model_cli(model):
 def test_models_lists_every_model_and_friction_law():
     m = ss.models()
     assert [x["name"] for x in m["models"]][:2] == ["belt", "belt_chain"]
-    assert [f["name"] for f in m["friction_laws"]] == ["lugre", "lugre_vd", "dahl", "elastoplastic"]
+    assert [f["name"] for f in m["friction_laws"]] == ["lugre", "lugre_vd", "dahl", "elastoplastic",
+                                                      "coulomb"]
     belt = m["models"][0]
     assert [s["name"] for s in belt["states"]] == ["x", "y", "z"]
     assert [p["name"] for p in belt["parameters"]] == list(ss.Parameters.names)
@@ -280,7 +281,7 @@ def test_rebinding_errors_are_input_errors():
     ("belt_chain", {"blocks": 0}, ["--model", "belt_chain", "--model-option", "blocks=0"]),
     ("belt_chain", {"blocks": "x"}, ["--model", "belt_chain", "--model-option", "blocks=x"]),
     ("belt", {"blocks": 2}, ["--model", "belt", "--model-option", "blocks=2"]),
-    ("belt", {"friction": "coulomb"}, ["--model", "belt", "--model-option", "friction=coulomb"]),
+    ("belt", {"friction": "stribeck"}, ["--model", "belt", "--model-option", "friction=stribeck"]),
 ])
 def test_bad_models_raise_the_cli_message(name, options, cli):
     with pytest.raises(ss.InputError) as e:
