@@ -15,6 +15,7 @@ set(STICKSLIP_TEST_SOURCES
   test_config_tables.cpp
   test_continuation.cpp
   test_coulomb.cpp
+  test_coulomb_cli.cpp
   test_coulomb_limits.cpp
   test_coulomb_siconos.cpp
   test_cycle_accuracy.cpp

@@ -21,7 +21,8 @@ namespace {
 void setup(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "simulate",
-      "Integrate one trajectory (adaptive dop853 / dopri5 / rodas4 / rodas5p, landing on v_r = 0) and classify "
+      "Integrate one trajectory (adaptive dop853 / dopri5 / rodas4 / rodas5p, landing on v_r = 0; with "
+      "friction=coulomb each contact in stick or slip modes, transitions in transitions.csv) and classify "
       "its attractor (equilibrium, cycle, undecided) by the return map on x = x_e");
   auto opt = std::make_shared<CommonOptions>();
   // The options fill a SimulateRequest, checked by the library (integrate/simulate_request.hpp)
@@ -50,7 +51,8 @@ void setup(CLI::App& app) {
   add_number_option(*sub, "--cycle-tol", a->cycle_tol,
                     "Returns agree to this (relative to physical scales) for a converged cycle");
   add_number_option(*sub, "--stick-threshold", a->stick_threshold,
-                    "|v_r| below this is sticking [m/s] (default 1e-2 v_b)");
+                    "|v_r| below this is sticking [m/s] (default 1e-2 v_b; friction=coulomb: the "
+                    "contact's mode instead)");
   add_number_option(*sub, "--transient", a->transient, "Returns before this time are not used [s]");
   sub->add_flag("--stop-when-converged", a->stop_when_converged,
                 "Stop as soon as the attractor is decided (default: run to --t-end)");

@@ -479,7 +479,9 @@ class ModeEvents {
     for (int c = 0; c < n_; ++c) {
       const int s = surfaces.sign(std::size_t(c));
       if (s == 0 || sign_of(g1[std::size_t(c)]) == s) continue;
-      th = std::min(th, locate(dense, [&](const State& x) { return surfaces.value(x, std::size_t(c)); }, 0.0, 1.0));
+      auto g = [&](const State& x) { return surfaces.value(x, std::size_t(c)); };
+      const auto [lo, hi] = bracket(dense, g, s);
+      th = std::min(th, lo == hi ? lo : locate(dense, g, lo, hi));
     }
     return th;
   }
@@ -535,6 +537,35 @@ class ModeEvents {
 
  private:
   static constexpr double eps = std::numeric_limits<double>::epsilon();
+
+  /// The bracket of the crossing of a mode function g (sign s while the mode lasts, the opposite
+  /// at the step's end). A function that starts the step at exactly 0 (a new mode: v_r projected
+  /// to 0, leaving it in the direction s) has its crossing where it comes back, not at theta = 0:
+  /// the step's samples theta = 1/8 .. 1 give the first one with the opposite sign, halving
+  /// towards 0 finds a point with sign s before it. None (the function leaves 0 on the wrong
+  /// side): the event is at the start, (0, 0).
+  template <class G>
+  std::pair<double, double> bracket(const DenseOutput<dim>& dense, const G& g, int s) const {
+    if (g(dense.r[0]) != 0.0) return {0.0, 1.0};
+    State x(dense.r[0].size());
+    double lo = 0.0;
+    for (int j = 1; j <= 8; ++j) {
+      const double th = j / 8.0;
+      dense.at_theta(th, x);
+      const int sj = sign_of(g(x));
+      if (sj == s) {
+        lo = th;
+        continue;
+      }
+      if (lo > 0.0) return {lo, th};
+      for (double t = th / 2; t > 1e-12 * th; t /= 2) {
+        dense.at_theta(t, x);
+        if (sign_of(g(x)) == s) return {t, th};
+      }
+      return {0.0, 0.0};
+    }
+    return {0.0, 1.0};
+  }
 
   bool fail_conflict(double t, const typename ContactModes<typename Sys::Model>::Choice& choice,
                      IntegrationResult& res) const {
