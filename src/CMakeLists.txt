@@ -52,6 +52,7 @@ set(STICKSLIP_SOURCES
   models/chain_lugre.cpp
   models/chain_lugre_vd.cpp
   models/compiled_model.cpp
+  models/file_contact_model.cpp
   models/file_model.cpp
   models/friction_laws.cpp
   models/model_file.cpp
@@ -62,7 +63,7 @@ set(STICKSLIP_SOURCES
 add_library(stickslip ${STICKSLIP_SOURCES})
 if(STICKSLIP_QUICK_MODEL_TUS)
   set(STICKSLIP_DYNAMIC_MODEL_SOURCES ${STICKSLIP_SOURCES})
-  list(FILTER STICKSLIP_DYNAMIC_MODEL_SOURCES INCLUDE REGEX "^models/(chain_.*|file_model)\\.cpp$")
+  list(FILTER STICKSLIP_DYNAMIC_MODEL_SOURCES INCLUDE REGEX "^models/(chain_.*|file_model|file_contact_model)\\.cpp$")
   set_source_files_properties(${STICKSLIP_DYNAMIC_MODEL_SOURCES} PROPERTIES COMPILE_OPTIONS -O0)
 endif()
 add_library(stickslip::stickslip ALIAS stickslip)

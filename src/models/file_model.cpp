@@ -87,6 +87,7 @@ double FileModel::stick_speed(const double* p) const {
 }
 
 Model make_file_model(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs) {
+  if (programs->set_valued) return make_file_contact_model(std::move(info), std::move(programs));
   return make_model<FileModel>(std::move(info), std::move(programs));
 }
 

@@ -26,6 +26,7 @@
 #include <toml++/toml.h>
 #include <unordered_map>
 
+#include "stickslip/core/autodiff.hpp"
 #include "stickslip/core/error.hpp"
 #include "stickslip/core/input_text.hpp"
 #include "stickslip/models/compiled_model.hpp"
@@ -470,7 +471,7 @@ void parse_expression(Expression& e, Arena& arena) {
 
 // ---- the model file as read ------------------------------------------------------------------
 
-enum class SymbolKind { parameter, state, definition, constant };
+enum class SymbolKind { parameter, state, definition, constant, force, slip };
 struct Symbol {
   SymbolKind kind;
   int index = 0;
@@ -482,6 +483,7 @@ struct Definition {
   Expression expr;
   Origin key;
   bool uses_state = false;  ///< set by the check
+  bool uses_force = false;  ///< depends on a contact's friction force (set by the check)
 };
 
 const std::map<std::string, int>& functions() {
@@ -499,6 +501,19 @@ struct Switch {
   std::string unit;
 };
 
+/// A set-valued contact, [model.contacts.NAME] (model/contacts.hpp): its relative velocity
+/// (affine in the state), its static bound (parameters only), its kinetic force for the slip
+/// direction s = +-1, and the name its friction force has in the equations.
+struct Contact {
+  std::string name;
+  Origin key;
+  Expression relative_velocity, static_bound, kinetic_force;
+  std::string force;
+  Origin force_at;
+  std::optional<Expression> scale;
+  std::string unit;
+};
+
 struct FileContents {
   std::string file;
   std::string name, description;
@@ -508,6 +523,8 @@ struct FileContents {
   std::vector<Definition> defs;
   std::vector<std::optional<Expression>> equations, guess, initial, scales, continuation_scales;
   std::vector<Switch> switches;
+  std::vector<Contact> contacts;
+  std::optional<Origin> contacts_at;  ///< where [model.contacts] is written
   std::optional<Expression> stick_speed;
   std::optional<Origin> exact_equilibrium;  ///< where `exact_equilibrium = true` is written
   std::map<std::string, Symbol> symbols;
@@ -651,6 +668,73 @@ void read_parameters(FileContents& fc, const toml::table& model) {
   }
 }
 
+/// [model.contacts]: one table per set-valued contact. Its relative velocity becomes a switching
+/// function of kind contact (before those of [model.switching], which may then hold kinks only),
+/// its force name a symbol of the equations and definitions, and `s` the slip direction of the
+/// kinetic forces.
+void read_contacts(FileContents& fc, const toml::node& node) {
+  const toml::table* t = node.as_table();
+  const Origin at = origin_of(fc.file, node);
+  if (!t) fail(at, "[model] contacts must be a table of contacts ([model.contacts.NAME])");
+  fc.contacts_at = at;
+  for (const auto& [k, v] : in_file_order(*t)) {
+    Contact c;
+    c.name = std::string(k->str());
+    c.key = origin_of_key(fc.file, *k);
+    check_name(c.key, "contact", c.name);
+    const toml::table* ct = v->as_table();
+    if (!ct)
+      fail(c.key, fmt::format("contact {} must be a table ([model.contacts.{}] with relative_velocity, "
+                              "static_bound, kinetic_force, force)", c.name, c.name));
+    bool has_vr = false, has_bound = false, has_kinetic = false;
+    for (const auto& [ck, cn] : in_file_order(*ct)) {
+      const std::string key(ck->str());
+      const std::string what = "contact " + c.name + " " + key;
+      if (key == "relative_velocity") {
+        c.relative_velocity = string_expression(fc, *cn, what);
+        has_vr = true;
+      } else if (key == "static_bound") {
+        c.static_bound = string_expression(fc, *cn, what);
+        has_bound = true;
+      } else if (key == "kinetic_force") {
+        c.kinetic_force = string_expression(fc, *cn, what);
+        has_kinetic = true;
+      } else if (key == "force") {
+        const auto* f = cn->as_string();
+        if (!f) fail(origin_of(fc.file, *cn), what + " must be a string: the name of the contact's "
+                                                     "friction force in the equations");
+        c.force = f->get();
+        c.force_at = origin_of(fc.file, *cn);
+        check_name(c.force_at, "friction force", c.force);
+      } else if (key == "scale") {
+        c.scale = string_expression(fc, *cn, what);
+      } else if (key == "unit") {
+        const auto* u = cn->as_string();
+        if (!u) fail(origin_of(fc.file, *cn), what + " must be a string");
+        c.unit = u->get();
+        check_unit(origin_of(fc.file, *cn), "contact " + c.name, c.unit);
+      } else {
+        fail(origin_of_key(fc.file, *ck),
+             fmt::format("contact {} has no key '{}' (allowed: relative_velocity, static_bound, "
+                         "kinetic_force, force, scale, unit)", c.name, excerpt(key)));
+      }
+    }
+    const char* missing = !has_vr ? "relative_velocity" : !has_bound ? "static_bound"
+                        : !has_kinetic ? "kinetic_force" : c.force.empty() ? "force" : nullptr;
+    if (missing)
+      fail(c.key, fmt::format("contact {} has no {} (a contact needs relative_velocity, "
+                              "static_bound, kinetic_force and force)", c.name, missing));
+    fc.contacts.push_back(std::move(c));
+  }
+  if (fc.contacts.empty()) fail(at, "[model.contacts] holds no contact (one table [model.contacts.NAME] each)");
+  if (fc.symbols.count("s"))
+    fail(fc.symbols.at("s").where, "'s' is the slip direction of the kinetic forces in a file with "
+                                   "[model.contacts]; choose another name");
+  declare(fc, "s", {SymbolKind::slip, 0, at});
+  for (std::size_t i = 0; i < fc.contacts.size(); ++i)
+    declare(fc, fc.contacts[i].force, {SymbolKind::force, static_cast<int>(i), fc.contacts[i].force_at});
+}
+
 FileContents read_file(std::string_view text, const std::string& file) {
   FileContents fc;
   fc.file = file;
@@ -672,7 +756,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
                                              "parameters", "definitions", "equations", "switching",
                                              "equilibrium", "initial", "scales",
                                              "continuation_scales", "stick_speed",
-                                             "exact_equilibrium"};
+                                             "exact_equilibrium", "contacts"};
   for (const auto& [k, n] : *model)
     if (!keys.count(std::string(k.str()))) {
       std::vector<std::string> valid(keys.begin(), keys.end());
@@ -778,6 +862,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
       fc.switches.push_back(std::move(s));
     }
   }
+  if (const toml::node* n = model->get("contacts")) read_contacts(fc, *n);
   if (const toml::node* n = model->get("stick_speed")) fc.stick_speed = string_expression(fc, *n, "[model] stick_speed");
   if (const toml::node* n = model->get("exact_equilibrium")) {
     const auto* b = n->as_boolean();
@@ -798,6 +883,10 @@ FileContents read_file(std::string_view text, const std::string& file) {
 
 struct Checker {
   FileContents& fc;
+  /// The expression being checked may use the contacts' friction forces (the equations and the
+  /// definitions) / the slip direction s (a kinetic force); saw_force: it did use a force.
+  bool allow_force = false, allow_slip = false;
+  mutable bool saw_force = false;
   std::vector<std::string> valid_names() const {
     std::vector<std::string> v;
     for (const auto& [n, s] : fc.symbols) v.push_back(n);
@@ -854,8 +943,26 @@ struct Checker {
                                                 where, n.name));
       return true;
     }
+    if (sym.kind == SymbolKind::force) {
+      if (!allow_force)
+        fail(e.at_offset(n.offset),
+             fmt::format("{} may not use the friction force '{}' (only [model.equations] and "
+                         "[model.definitions] may: the force is the contact's mode's)", where, n.name));
+      saw_force = true;
+      return true;
+    }
+    if (sym.kind == SymbolKind::slip) {
+      if (!allow_slip)
+        fail(e.at_offset(n.offset), fmt::format("{} may not use 's', the slip direction (only a "
+                                                "contact's kinetic_force may)", where));
+      return false;
+    }
     if (sym.kind != SymbolKind::definition) return false;  // a parameter
     const Definition& d = fc.defs[static_cast<std::size_t>(sym.index)];
+    if (d.uses_force && !allow_force)
+      fail(e.at_offset(n.offset), fmt::format("{} may not use '{}', which depends on a friction "
+                                              "force", where, n.name));
+    if (d.uses_force) saw_force = true;
     if (def >= 0 && sym.index == def)
       fail(e.at_offset(n.offset), fmt::format("definition '{}' uses itself", n.name));
     if (def >= 0 && sym.index > def) {
@@ -933,6 +1040,14 @@ struct Compiler {
   std::vector<bool> temp_depends;  // per temporary: depends on the state
   /// Kinks met while compiling (argument expressions as (expression, node) pairs).
   std::vector<std::pair<const Expression*, int>>* kinks = nullptr;
+  /// The contacts' friction forces: inputs (the slots after the states: field_forces), or
+  /// pointwise, each the contact's kinetic force at s = sgn(v_r), compiled where first used (the
+  /// field and everything checked with it). The slip direction's slot while a kinetic force is
+  /// compiled.
+  enum class Forces { none, inputs, pointwise };
+  Forces forces = Forces::pointwise;
+  std::map<int, std::int32_t> force_slot;
+  std::int32_t slip_slot = std::numeric_limits<std::int32_t>::min();
   std::vector<std::pair<const Expression*, std::pair<int, int>>>* kink_pairs = nullptr;
 
   // Slots are numbered later (constants before temporaries): here constants are -(k+1) - 1e6
@@ -1036,6 +1151,11 @@ struct Compiler {
             values.push_back(s.index);
           } else if (s.kind == SymbolKind::state) {
             values.push_back(np() + s.index);
+          } else if (s.kind == SymbolKind::force) {
+            values.push_back(force(s.index));
+          } else if (s.kind == SymbolKind::slip) {
+            if (slip_slot == none) throw std::logic_error("the slip direction outside a kinetic force");
+            values.push_back(slip_slot);
           } else if (const auto it = def_slot.find(s.index); it != def_slot.end()) {
             values.push_back(it->second);
           } else {
@@ -1052,6 +1172,27 @@ struct Compiler {
   std::int32_t output(std::int32_t s) {
     prog.outputs.push_back(s);
     return s;
+  }
+  /// Contact c's friction force (see `forces`).
+  std::int32_t force(int c) {
+    if (forces == Forces::inputs) return inputs() - static_cast<int>(fc.contacts.size()) + c;
+    if (forces == Forces::none) throw std::logic_error("a friction force in a program without forces");
+    const auto it = force_slot.find(c);
+    if (it != force_slot.end()) return it->second;
+    const Contact& k = fc.contacts[static_cast<std::size_t>(c)];
+    // The kinks of a kinetic force are not switching functions: a mode uses it at fixed s, smooth
+    // (its kink at v_r = 0 is the contact's own event).
+    auto* saved = kinks;
+    auto* saved_pairs = kink_pairs;
+    kinks = nullptr;
+    kink_pairs = nullptr;
+    slip_slot = emit(FileOp::sign, compile(k.relative_velocity, k.relative_velocity.root));
+    const std::int32_t slot = compile(k.kinetic_force, k.kinetic_force.root);
+    slip_slot = none;
+    kinks = saved;
+    kink_pairs = saved_pairs;
+    force_slot.emplace(c, slot);
+    return slot;
   }
   /// Renumber: constants after the inputs, temporaries after the constants.
   FileProgram finish() {
@@ -1073,11 +1214,107 @@ std::vector<double> run(const FileProgram& prog, const double* p, const double* 
   return eval_file_program_at(prog, p, w);  // a copy: the checks hold two results at once
 }
 
+/// The contacts at the default parameters and the equilibrium guess w: a positive finite static
+/// bound, finite kinetic forces in both directions, equations affine in each friction force and a
+/// relative velocity affine in the state (the modes form W_SS and grad v_r from them:
+/// model/contacts.hpp), each blamed at its own key.
+void check_contacts(const FileContents& fc, const FilePrograms& progs, const std::vector<double>& p,
+                    const std::vector<double>& w) {
+  const std::size_t n = w.size(), nc = fc.contacts.size();
+  const std::vector<double> bounds = run(progs.static_bounds, p.data(), nullptr);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const Contact& k = fc.contacts[c];
+    if (!(std::isfinite(bounds[c]) && bounds[c] > 0))
+      fail(k.static_bound.origin, fmt::format("the static_bound of contact {} = \"{}\" is {} at the "
+                                              "default parameters (allowed: a finite number > 0)",
+                                              k.name, excerpt(k.static_bound.text), bounds[c]));
+    for (double sgn : {1.0, -1.0}) {
+      std::vector<double> in(w);
+      in.push_back(sgn);
+      const double f = run(progs.kinetic, p.data(), in.data())[c];
+      if (!std::isfinite(f))
+        fail(k.kinetic_force.origin, fmt::format("the kinetic_force of contact {} is {} at the default "
+                                                 "parameters and the equilibrium guess for s = {} (the "
+                                                 "value must be finite there)", k.name, f, sgn));
+    }
+  }
+  using D = Dual<double, 1>;
+  std::vector<D> slots, out(n);
+  // d f / d F_c at F = 0 and at F = the bounds: equal for a field affine in the forces.
+  for (std::size_t c = 0; c < nc; ++c) {
+    std::vector<double> der[2];
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<D> in(n + nc);
+      for (std::size_t i = 0; i < n; ++i) in[i] = D(w[i]);
+      for (std::size_t j = 0; j < nc; ++j) in[n + j] = D(pass == 0 ? 0.0 : 1.3 * bounds[j]);
+      in[n + c].der[0] = 1.0;
+      eval_file_program(progs.field_forces, p.data(), in.data(), out.data(), slots);
+      for (const D& o : out) der[pass].push_back(o.der[0]);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(std::abs(der[0][i] - der[1][i]) <= 1e-12 * (std::abs(der[0][i]) + std::abs(der[1][i])) + 1e-300) &&
+          !(der[0][i] == der[1][i]))
+        fail(fc.contacts[c].force_at,
+             fmt::format("the equation of {} is not affine in the friction force '{}' of contact {} "
+                         "(its derivative by {} is {} at {} = 0 and {} at {} = {}; allowed: f = f0 + b "
+                         "{}, b independent of {})", fc.states[i], fc.contacts[c].force, fc.contacts[c].name,
+                         fc.contacts[c].force, der[0][i], fc.contacts[c].force, der[1][i],
+                         fc.contacts[c].force, 1.3 * bounds[c], fc.contacts[c].force, fc.contacts[c].force));
+  }
+  // grad v_r at the guess and at a point away from it: equal for a relative velocity affine in
+  // the state.
+  const std::vector<double> sc = run(progs.scales, p.data(), nullptr);
+  std::vector<D> sw(static_cast<std::size_t>(progs.switching.outputs.size()));
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<double> der[2];
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<D> in(n);
+      for (std::size_t j = 0; j < n; ++j) {
+        const double step = std::isfinite(sc[j]) && sc[j] != 0 ? sc[j] : std::max(std::abs(w[j]), 1.0);
+        in[j] = D(w[j] + (pass == 0 ? 0.0 : 0.37 * step));
+      }
+      in[i].der[0] = 1.0;
+      eval_file_program(progs.switching, p.data(), in.data(), sw.data(), slots);
+      for (std::size_t c = 0; c < nc; ++c) der[pass].push_back(sw[c].der[0]);
+    }
+    for (std::size_t c = 0; c < nc; ++c)
+      if (!(std::abs(der[0][c] - der[1][c]) <= 1e-12 * (std::abs(der[0][c]) + std::abs(der[1][c])) + 1e-300) &&
+          !(der[0][c] == der[1][c]))
+        fail(fc.contacts[c].relative_velocity.origin,
+             fmt::format("the relative_velocity of contact {} is not affine in the state (its "
+                         "derivative by {} changes from {} to {}; allowed: a + sum_i b_i {}_i with "
+                         "constant a, b)", fc.contacts[c].name, fc.states[i], der[0][c], der[1][c],
+                         "state"));
+  }
+}
+
 Model build(std::string_view text, const std::string& file, FileBackend backend,
             CompileReport* report) {
   FileContents fc = read_file(text, file);
+  // Set-valued contacts: their relative velocities are the first switching functions (the
+  // contacts); [model.switching] then holds kinks only.
+  if (!fc.contacts.empty()) {
+    for (const Switch& sw : fc.switches)
+      if (sw.kind == SwitchingKind::contact)
+        fail(sw.expr.origin, fmt::format("switching {} is a contact, but this file declares its "
+                                         "contacts in [model.contacts] (a switching function "
+                                         "here needs kind = \"kink\")", sw.name));
+    std::vector<Switch> with_contacts;
+    for (const Contact& c : fc.contacts)
+      with_contacts.push_back({c.name, c.relative_velocity, c.scale, SwitchingKind::contact, c.unit});
+    with_contacts.insert(with_contacts.end(), fc.switches.begin(), fc.switches.end());
+    fc.switches = std::move(with_contacts);
+    if (backend == FileBackend::compiled)
+      fail(*fc.contacts_at, "[model.contacts] runs on the interpreter backend only (allowed: "
+                            "backend = \"interpreter\"; the compiled backend has no contact modes)");
+  }
   // Parse every expression (syntax errors first, in file order).
   auto parse = [&](Expression& e) { parse_expression(e, fc.arena); };
+  for (auto& c : fc.contacts) {
+    parse(c.relative_velocity);
+    parse(c.static_bound);
+    parse(c.kinetic_force);
+  }
   for (auto& d : fc.defs) parse(d.expr);
   for (auto& e : fc.equations) parse(*e);
   for (auto& s : fc.switches) {
@@ -1090,11 +1327,23 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
   if (fc.stick_speed) parse(*fc.stick_speed);
   // Names, definitions, what depends on the state.
   Checker ck{fc};
-  for (std::size_t i = 0; i < fc.defs.size(); ++i)
+  // The friction forces may enter the definitions and the equations only; s, the kinetic forces.
+  ck.allow_force = true;
+  for (std::size_t i = 0; i < fc.defs.size(); ++i) {
+    ck.saw_force = false;
     fc.defs[i].uses_state = ck.check(fc.defs[i].expr, fc.defs[i].expr.root, static_cast<int>(i), false,
                                      "definition " + fc.defs[i].name);
+    fc.defs[i].uses_force = ck.saw_force;
+  }
   for (std::size_t i = 0; i < fc.states.size(); ++i)
     ck.check(*fc.equations[i], fc.equations[i]->root, -1, false, "the equation of " + fc.states[i]);
+  ck.allow_force = false;
+  for (const Contact& c : fc.contacts) {
+    ck.check(c.static_bound, c.static_bound.root, -1, true, "the static_bound of contact " + c.name);
+    ck.allow_slip = true;
+    ck.check(c.kinetic_force, c.kinetic_force.root, -1, false, "the kinetic_force of contact " + c.name);
+    ck.allow_slip = false;
+  }
   for (const auto& s : fc.switches) {
     ck.check(s.expr, s.expr.root, -1, false, "switching " + s.name);
     if (s.scale) ck.check(*s.scale, s.scale->root, -1, true, "the scale of switching " + s.name);
@@ -1168,6 +1417,32 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
     progs->stick_speed = c.finish();
     progs->has_stick_speed = true;
   }
+  // Set-valued contacts: the field with the friction forces as inputs, the kinetic forces with s
+  // as input, the static bounds.
+  const int nc = static_cast<int>(fc.contacts.size());
+  if (nc > 0) {
+    progs->set_valued = true;
+    {
+      Compiler c(fc);
+      c.prog.num_states = static_cast<int>(fc.states.size()) + nc;
+      c.forces = Compiler::Forces::inputs;
+      for (auto& e : fc.equations) c.output(c.compile(*e, e->root));
+      progs->field_forces = c.finish();
+    }
+    {
+      Compiler c(fc);
+      c.prog.num_states = static_cast<int>(fc.states.size()) + 1;
+      c.forces = Compiler::Forces::none;
+      c.slip_slot = c.inputs() - 1;
+      for (const Contact& k : fc.contacts) c.output(c.compile(k.kinetic_force, k.kinetic_force.root));
+      progs->kinetic = c.finish();
+    }
+    {
+      Compiler c(fc);
+      for (const Contact& k : fc.contacts) c.output(c.compile(k.static_bound, k.static_bound.root));
+      progs->static_bounds = c.finish();
+    }
+  }
 
   // Finite at the defaults and the equilibrium guess: every definition, equation, switching
   // function, each blamed at its own expression.
@@ -1201,6 +1476,8 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
                          "value must be finite there)", checked[i].second,
                          excerpt(checked[i].first->text), v[i]));
   }
+
+  if (nc > 0) check_contacts(fc, *progs, p, w);
 
   // exact_equilibrium: the guess must be an equilibrium at the defaults, by Newton's acceptance
   // test (model/concept.hpp: max |f_i| / scale_i below 1e-8).

@@ -8,6 +8,9 @@
 //   [model.definitions] name = "expression"      in order; states, parameters, earlier definitions
 //   [model.equations]  state = "expression"      d(state)/dt, one per state
 //   [model.switching]  name = "expression"       contacts: the integrator lands on their zeros
+//   [model.contacts.NAME] relative_velocity, static_bound, kinetic_force, force
+//                                                set-valued contacts that stick (integrated in
+//                                                contact modes, integrate/contact_modes.hpp)
 //   [model.equilibrium] state = "expression"     Newton's starting guess (parameters only)
 //   [model.initial]    state = "expression"      the default initial state (parameters only)
 //   [model.scales]     state = "expression"      physical scale of each state (tolerances)
@@ -69,6 +72,13 @@ struct FilePrograms {
   int contacts = 0;
   /// [model] exact_equilibrium = true: `guess` is the equilibrium in closed form (checked at load).
   bool exact_equilibrium = false;
+  /// [model.contacts]: the set-valued contacts (model/contacts.hpp), the first `contacts`
+  /// switching functions. field_forces: the equations with the friction forces as inputs after
+  /// the states; kinetic: each contact's kinetic force with the slip direction s as the input
+  /// after the states; static_bounds: each contact's F_S (parameters only). `field` is the
+  /// pointwise field, each force its kinetic one at s = sgn(v_r).
+  bool set_valued = false;
+  FileProgram field_forces, kinetic, static_bounds;
 };
 
 /// FNV-1a, 64 bits (Fowler, Noll, Vo: offset basis 14695981039346656037, prime 1099511628211):
@@ -226,6 +236,47 @@ class FileModel {
   std::shared_ptr<const FilePrograms> prog_;
 };
 
+/// A model file with [model.contacts]: the file model and the description of its set-valued
+/// contacts (model/contacts.hpp), so that the integrator runs it in contact modes.
+class FileContactModel : public FileModel {
+ public:
+  using FileModel::FileModel;
+  template <class S, class T>
+  T relative_velocity(const S* p, const T* w, int c) const {
+    thread_local std::vector<T> slots, g;
+    g.resize(static_cast<std::size_t>(switching_count()));
+    eval_file_program(programs().switching, p, w, g.data(), slots);
+    return g[static_cast<std::size_t>(c)];
+  }
+  template <class S>
+  S static_bound(const S* p, int c) const {
+    thread_local std::vector<S> slots, out;
+    out.resize(programs().static_bounds.outputs.size());
+    eval_file_program(programs().static_bounds, p, static_cast<const S*>(nullptr), out.data(), slots);
+    return out[static_cast<std::size_t>(c)];
+  }
+  /// The kinetic force of contact c for slip direction s: the program's input after the states.
+  template <class S, class T>
+  T kinetic_force(const S* p, const T* w, int c, int s) const {
+    thread_local std::vector<T> slots, in, out;
+    const std::size_t n = static_cast<std::size_t>(size());
+    in.assign(w, w + n);
+    in.push_back(T(double(s)));
+    out.resize(programs().kinetic.outputs.size());
+    eval_file_program(programs().kinetic, p, in.data(), out.data(), slots);
+    return out[static_cast<std::size_t>(c)];
+  }
+  /// The equations with the friction forces given (the inputs after the states).
+  template <class S, class T>
+  void rhs_forces(const S* p, const T* w, const T* force, T* f) const {
+    thread_local std::vector<T> slots, in;
+    const std::size_t n = static_cast<std::size_t>(size());
+    in.assign(w, w + n);
+    in.insert(in.end(), force, force + contact_count());
+    eval_file_program(programs().field_forces, p, in.data(), f, slots);
+  }
+};
+
 struct CompileReport;  // models/compiled_model.hpp
 
 /// How a model file is evaluated (models/compiled_model.hpp): the interpreter, or generated C++
@@ -244,8 +295,11 @@ Model load_model_file(const std::filesystem::path& file, FileBackend backend = F
 Model model_from_string(std::string_view text, std::string_view origin = "<string>",
                         FileBackend backend = FileBackend::interpreter,
                         CompileReport* report = nullptr);
-/// The Model of compiled programs (src/models/file_model.cpp instantiates every algorithm).
+/// The Model of compiled programs (src/models/file_model.cpp instantiates every algorithm; a file
+/// with [model.contacts], src/models/file_contact_model.cpp).
 Model make_file_model(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs);
+Model make_file_contact_model(std::shared_ptr<const ModelInfo> info,
+                              std::shared_ptr<const FilePrograms> programs);
 /// True when a --model argument names a file rather than a registered model (ends in .toml).
 bool names_model_file(std::string_view name);
 
