@@ -115,7 +115,7 @@ TEST(ModelFileContacts, MistakesAreOneLineWithTheirPosition) {
     std::string text, message;
   };
   const Case cases[] = {
-      {replaced(kBlock, "static_bound = \"Fs\"\n", ""), "<string>:14:2: contact v_r has no static_bound"},
+      {replaced(kBlock, "static_bound = \"Fs\"\n", ""), "<string>:13:17: contact v_r has no static_bound"},
       {replaced(kBlock, "static_bound = \"Fs\"", "static_bound = \"Fs + x\""),
        "the static_bound of contact v_r may use parameters only, not the state 'x'"},
       {replaced(kBlock, "static_bound = \"Fs\"", "static_bound = \"-Fs\""),
@@ -151,7 +151,7 @@ TEST(ModelFileContacts, CliRefusesAContactWithoutAStaticBoundWritingNothing) {
   const testing_cli::CliRun r =
       testing_cli::run({"simulate", "--model", file.string(), "--quiet", "--out", out.string()});
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("block.toml:14:2: contact v_r has no static_bound"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("block.toml:13:17: contact v_r has no static_bound"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
   std::filesystem::remove_all(dir);

@@ -62,7 +62,7 @@ class ContactModes {
       : model_(&model), p_(p, p + model.info().parameters->size()), n_(model.size()),
         nc_(model.contact_count()), scale2_(scales.array().square()),
         modes_(std::size_t(nc_), ContactMode::slip_positive), force_(static_cast<std::size_t>(nc_)),
-        f_(n_), q_(nc_) {
+        f_(n_) {
     // grad v_r,c: v_r is affine in the state, so one AD pass (chunks of seeds) at the origin gives
     // it everywhere.
     grad_.resize(static_cast<std::size_t>(nc_));
@@ -203,17 +203,19 @@ class ContactModes {
       if (!drops) break;
     }
     set_modes(next);
-    // Every contact at rest that slips must accelerate in its direction with the final forces.
+    // Every contact at rest that slips must accelerate in its direction with the final forces, to
+    // within 1e-7 of the acceleration its static bound alone gives (|W_cc| F_S; above the
+    // breaking margin: a breakaway at the bound starts with a = 0 to rounding).
     State f(n_);
     field_impl(w.data(), f.data(), force_.data());
+    const std::vector<Sparse> dirs = constant_directions ? dir_ : force_directions(w.data());
     std::vector<int> bad;
     for (int c : at_rest) {
       const ContactMode m = modes_[std::size_t(c)];
       if (m == ContactMode::stick) continue;
       const double a = dot_grad(c, f.data());
-      double size = 0.0;
-      for (const auto& [k, g] : grad_[std::size_t(c)]) size += std::abs(g * f[k]);
-      if (static_cast<int>(m) * a < -1e-9 * (size + 1e-300)) bad.push_back(c);
+      const double size = std::abs(sparse_dot(grad_[std::size_t(c)], dirs[std::size_t(c)])) * bound_[std::size_t(c)];
+      if (static_cast<int>(m) * a < -1e-7 * (size + 1e-300)) bad.push_back(c);
     }
     if (!bad.empty()) out = conflict(bad, "no slip direction agrees with the contact's acceleration");
     return out;
@@ -424,7 +426,6 @@ class ContactModes {
   bool diagonal_ = true;
   mutable std::vector<double> force_;
   mutable State f_;
-  mutable Eigen::VectorXd q_;
 };
 
 }  // namespace stickslip::integration
@@ -472,13 +473,16 @@ class ModeEvents {
   }
   /// theta in [0, 1] of the earliest mode event of a step (located on its dense output as every
   /// event: the end on the far side of the crossing), or 2 if none; g1: the switching functions
-  /// at the step's end.
-  double earliest(const DenseOutput<dim>& dense, const std::vector<double>& g1,
+  /// at the step's end; dense_of(): the step's dense output, asked for only when a function
+  /// changed sign (dop853 computes it on demand).
+  template <class DenseOf>
+  double earliest(const DenseOf& dense_of, const std::vector<double>& g1,
                   const SwitchingSurfaces<Sys>& surfaces) const {
     double th = 2.0;
     for (int c = 0; c < n_; ++c) {
       const int s = surfaces.sign(std::size_t(c));
       if (s == 0 || sign_of(g1[std::size_t(c)]) == s) continue;
+      const DenseOutput<dim>& dense = dense_of();
       auto g = [&](const State& x) { return surfaces.value(x, std::size_t(c)); };
       const auto [lo, hi] = bracket(dense, g, s);
       th = std::min(th, lo == hi ? lo : locate(dense, g, lo, hi));

@@ -413,7 +413,8 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     // error estimate hold up to it).
     bool mode_event = false;
     if constexpr (modal) {
-      const double th_e = mode_events.earliest(dense_of(method), g1, surfaces);
+      const double th_e = mode_events.earliest(
+          [&]() -> const DenseOutput<Dim>& { return dense_of(method); }, g1, surfaces);
       if (th_e <= 1.0) {
         mode_event = true;
         if (th_e < 1.0) {
