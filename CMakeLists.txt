@@ -59,8 +59,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # toml++: config files with file/line diagnostics. PRIVATE to the library.
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
-# Siconos numerics: the LCP solvers of the contact modes (PRIVATE to the library, see
-# src/CMakeLists.txt). Its package file sets CMAKE_CXX_STANDARD to 11 in the caller's scope; the
+# Siconos numerics: the LCP solvers of the contact modes (its headers at build time; the library
+# is loaded at run time, see src/CMakeLists.txt). Its package file sets CMAKE_CXX_STANDARD to 11 in the caller's scope; the
 # function keeps that out of ours (the imported target Siconos::numerics is visible all the same).
 include(cmake/siconos.cmake)
 stickslip_find_siconos()
@@ -111,7 +111,6 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/stickslipConfigVersion.cm
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/stickslipConfig.cmake
               ${PROJECT_BINARY_DIR}/stickslipConfigVersion.cmake
-              ${PROJECT_SOURCE_DIR}/cmake/siconos.cmake
         DESTINATION ${STICKSLIP_CMAKE_INSTALL_DIR})
 if(TARGET stickslip_cli)
   install(TARGETS stickslip_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

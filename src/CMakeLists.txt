@@ -77,10 +77,21 @@ target_link_libraries(stickslip
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json Threads::Threads fmt::fmt
   PRIVATE tomlplusplus::tomlplusplus)
 # Siconos numerics (Debian's libsiconos-numerics-dev): the LCP solvers (lexicographic Lemke) that
-# decide the modes of several set-valued contacts at one instant (integrate/lcp.hpp). PRIVATE:
-# only src/integrate/lcp.cpp includes its headers; the static library's users link it through
-# the exported LINK_ONLY entry (stickslipConfig.cmake finds it again).
-target_link_libraries(stickslip PRIVATE Siconos::numerics)
+# decide the modes of several set-valued contacts at one instant (integrate/lcp.hpp). Its headers
+# for src/integrate/lcp.cpp only; the library itself is loaded there at the first LCP by its
+# soname (dlopen, CMAKE_DL_LIBS below), not linked: linked, its BLAS starts threads before main
+# that leave SIGTERM unblocked (src/integrate/lcp.cpp, docs/decisions.md).
+get_target_property(_siconos_inc Siconos::numerics INTERFACE_INCLUDE_DIRECTORIES)
+get_target_property(_siconos_soname Siconos::numerics IMPORTED_SONAME_NONE)
+if(NOT _siconos_soname)
+  get_target_property(_siconos_soname Siconos::numerics IMPORTED_SONAME)
+endif()
+if(NOT _siconos_soname)
+  set(_siconos_soname "libsiconos_numerics.so")
+endif()
+set_source_files_properties(integrate/lcp.cpp PROPERTIES
+  INCLUDE_DIRECTORIES "${_siconos_inc}"
+  COMPILE_DEFINITIONS "STICKSLIP_SICONOS_NUMERICS_SONAME=\"${_siconos_soname}\"")
 target_compile_options(stickslip PRIVATE ${STICKSLIP_WARNINGS})
 set_target_properties(stickslip PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The compiled backend of model files (src/models/compiled_model.cpp) compiles generated C++ at

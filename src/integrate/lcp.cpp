@@ -1,7 +1,17 @@
+// Siconos numerics is loaded when the first LCP is solved (dlopen by its soname), not linked:
+// linked, its BLAS (OpenBLAS) starts a thread pool before main, with the termination signals
+// unblocked, and a SIGTERM to the CLI could then land on one of those threads and end the process
+// without removing its staging folder (apps/stickslip/staging.cpp blocks the signals in every
+// thread it creates; tests/kill_test.py caught it). Loaded here, from a thread that has them
+// blocked, the pool inherits that mask. docs/decisions.md.
 #include "stickslip/integrate/lcp.hpp"
+
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include <siconos/numerics/LCP_Solvers.h>
@@ -12,6 +22,46 @@
 
 namespace stickslip {
 
+namespace {
+
+/// The functions of Siconos numerics this file calls, resolved once.
+struct Siconos {
+  decltype(&::NM_create) nm_create = nullptr;
+  decltype(&::NM_free) nm_free = nullptr;
+  decltype(&::solver_options_create) options_create = nullptr;
+  decltype(&::solver_options_delete) options_delete = nullptr;
+  decltype(&::lcp_driver_DenseMatrix) lcp_dense = nullptr;
+  std::string error;  ///< why it could not be loaded ("" when loaded)
+};
+
+const Siconos& siconos() {
+  static const Siconos api = [] {
+    Siconos a;
+    void* h = ::dlopen(STICKSLIP_SICONOS_NUMERICS_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+      const char* e = ::dlerror();
+      a.error = std::string("Siconos numerics (" STICKSLIP_SICONOS_NUMERICS_SONAME ") could not be loaded: ") +
+                (e ? e : "unknown error");
+      return a;
+    }
+    auto get = [&](auto& fn, const char* name) {
+      fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(::dlsym(h, name));
+      if (!fn && a.error.empty()) a.error = std::string("Siconos numerics has no ") + name;
+    };
+    get(a.nm_create, "NM_create");
+    get(a.nm_free, "NM_free");
+    get(a.options_create, "solver_options_create");
+    get(a.options_delete, "solver_options_delete");
+    get(a.lcp_dense, "lcp_driver_DenseMatrix");
+    return a;
+  }();
+  return api;
+}
+
+}  // namespace
+
+std::string lcp_solver_error() { return siconos().error; }
+
 LcpSolution solve_lcp(const Eigen::MatrixXd& m, const Eigen::VectorXd& q) {
   const int n = static_cast<int>(q.size());
   LcpSolution out;
@@ -21,15 +71,20 @@ LcpSolution solve_lcp(const Eigen::MatrixXd& m, const Eigen::VectorXd& q) {
     out.solved = true;
     return out;
   }
+  const Siconos& api = siconos();
+  if (!api.error.empty()) {
+    out.info = -1;
+    return out;
+  }
   // Siconos keeps a dense matrix column-major in matrix0, as Eigen does.
-  NumericsMatrix* nm = NM_create(NM_DENSE, n, n);
+  NumericsMatrix* nm = api.nm_create(NM_DENSE, n, n);
   std::copy(m.data(), m.data() + std::size_t(n) * std::size_t(n), nm->matrix0);
   std::vector<double> qv(q.data(), q.data() + n);
   LinearComplementarityProblem problem{n, nm, qv.data()};
-  SolverOptions* options = solver_options_create(SICONOS_LCP_LEMKE);
-  out.info = lcp_driver_DenseMatrix(&problem, out.z.data(), out.w.data(), options);
-  solver_options_delete(options);
-  NM_free(nm);
+  SolverOptions* options = api.options_create(SICONOS_LCP_LEMKE);
+  out.info = api.lcp_dense(&problem, out.z.data(), out.w.data(), options);
+  api.options_delete(options);
+  api.nm_free(nm);
   if (out.info != 0) return out;
   // The answer is checked here, not trusted: w = M z + q, z >= 0, w >= 0, z_i w_i = 0, to 1e-10
   // of the size of the data.

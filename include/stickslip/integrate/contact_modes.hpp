@@ -178,8 +178,10 @@ class ContactModes {
       } else {
         const BoxFriction r = solve_box_friction(-wm, q, b);
         if (!r.solved) {
-          out = conflict(undecided, "friction at rest has no solution (the LCP of the contacts "
-                                    "at rest is not solvable)");
+          const std::string missing = lcp_solver_error();
+          out = conflict(undecided, missing.empty() ? "friction at rest has no solution (the LCP of "
+                                                      "the contacts at rest is not solvable)"
+                                                    : missing);
           return out;
         }
         for (Eigen::Index i = 0; i < nu; ++i) {

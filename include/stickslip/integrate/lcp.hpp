@@ -30,8 +30,11 @@ struct LcpSolution {
 };
 
 /// LCP(M, q) by Siconos' lexicographic Lemke (SICONOS_LCP_LEMKE); solved only when Siconos
-/// reports success and the complementarity holds to 1e-10 of the data's size.
+/// reports success and the complementarity holds to 1e-10 of the data's size. Siconos numerics is
+/// loaded at the first call (src/integrate/lcp.cpp says why); info -1: it could not be.
 LcpSolution solve_lcp(const Eigen::MatrixXd& m, const Eigen::VectorXd& q);
+/// Why Siconos numerics could not be loaded; "" once it is (or before it was needed).
+std::string lcp_solver_error();
 
 struct BoxFriction {
   bool solved = false;
