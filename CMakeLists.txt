@@ -59,6 +59,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # toml++: config files with file/line diagnostics. PRIVATE to the library.
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
+# Siconos numerics: the LCP solvers of the contact modes (its headers at build time; the library
+# is loaded at run time, see src/CMakeLists.txt). Its package file sets CMAKE_CXX_STANDARD to 11 in the caller's scope; the
+# function keeps that out of ours (the imported target Siconos::numerics is visible all the same).
+include(cmake/siconos.cmake)
+stickslip_find_siconos()
 
 set(STICKSLIP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # libFuzzer needs clang; the sanitizers come with CMAKE_CXX_FLAGS (tools/ci.sh), the coverage

@@ -25,6 +25,7 @@ set(STICKSLIP_SOURCES
   integrate/attractor.cpp
   integrate/basin.cpp
   integrate/integrator.cpp
+  integrate/lcp.cpp
   integrate/simulate_request.cpp
   integrate/sweep.cpp
   io/chart_tables.cpp
@@ -40,15 +41,18 @@ set(STICKSLIP_SOURCES
   linear/spectrum_dyn.cpp
   model/parameters.cpp
   model/registry.cpp
+  models/belt_coulomb.cpp
   models/belt_dahl.cpp
   models/belt_elastoplastic.cpp
   models/belt_lugre.cpp
   models/belt_lugre_vd.cpp
+  models/chain_coulomb.cpp
   models/chain_dahl.cpp
   models/chain_elastoplastic.cpp
   models/chain_lugre.cpp
   models/chain_lugre_vd.cpp
   models/compiled_model.cpp
+  models/file_contact_model.cpp
   models/file_model.cpp
   models/friction_laws.cpp
   models/model_file.cpp
@@ -59,7 +63,7 @@ set(STICKSLIP_SOURCES
 add_library(stickslip ${STICKSLIP_SOURCES})
 if(STICKSLIP_QUICK_MODEL_TUS)
   set(STICKSLIP_DYNAMIC_MODEL_SOURCES ${STICKSLIP_SOURCES})
-  list(FILTER STICKSLIP_DYNAMIC_MODEL_SOURCES INCLUDE REGEX "^models/(chain_.*|file_model)\\.cpp$")
+  list(FILTER STICKSLIP_DYNAMIC_MODEL_SOURCES INCLUDE REGEX "^models/(chain_.*|file_model|file_contact_model)\\.cpp$")
   set_source_files_properties(${STICKSLIP_DYNAMIC_MODEL_SOURCES} PROPERTIES COMPILE_OPTIONS -O0)
 endif()
 add_library(stickslip::stickslip ALIAS stickslip)
@@ -72,6 +76,22 @@ target_include_directories(stickslip PUBLIC
 target_link_libraries(stickslip
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json Threads::Threads fmt::fmt
   PRIVATE tomlplusplus::tomlplusplus)
+# Siconos numerics (Debian's libsiconos-numerics-dev): the LCP solvers (lexicographic Lemke) that
+# decide the modes of several set-valued contacts at one instant (integrate/lcp.hpp). Its headers
+# for src/integrate/lcp.cpp only; the library itself is loaded there at the first LCP by its
+# soname (dlopen, CMAKE_DL_LIBS below), not linked: linked, its BLAS starts threads before main
+# that leave SIGTERM unblocked (src/integrate/lcp.cpp, docs/decisions.md).
+get_target_property(_siconos_inc Siconos::numerics INTERFACE_INCLUDE_DIRECTORIES)
+get_target_property(_siconos_soname Siconos::numerics IMPORTED_SONAME_NONE)
+if(NOT _siconos_soname)
+  get_target_property(_siconos_soname Siconos::numerics IMPORTED_SONAME)
+endif()
+if(NOT _siconos_soname)
+  set(_siconos_soname "libsiconos_numerics.so")
+endif()
+set_source_files_properties(integrate/lcp.cpp PROPERTIES
+  INCLUDE_DIRECTORIES "${_siconos_inc}"
+  COMPILE_DEFINITIONS "STICKSLIP_SICONOS_NUMERICS_SONAME=\"${_siconos_soname}\"")
 target_compile_options(stickslip PRIVATE ${STICKSLIP_WARNINGS})
 set_target_properties(stickslip PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The compiled backend of model files (src/models/compiled_model.cpp) compiles generated C++ at

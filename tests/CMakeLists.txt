@@ -14,6 +14,10 @@ set(STICKSLIP_TEST_SOURCES
   test_config.cpp
   test_config_tables.cpp
   test_continuation.cpp
+  test_coulomb.cpp
+  test_coulomb_cli.cpp
+  test_coulomb_limits.cpp
+  test_coulomb_siconos.cpp
   test_cycle_accuracy.cpp
   test_cycle_convergence.cpp
   test_cycle_segments.cpp
@@ -32,6 +36,7 @@ set(STICKSLIP_TEST_SOURCES
   test_model_cache.cpp
   test_model_compiled.cpp
   test_model_file.cpp
+  test_model_file_contacts.cpp
   test_model_file_limits.cpp
   test_models.cpp
   test_periodic.cpp
