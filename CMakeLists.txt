@@ -90,6 +90,16 @@ if(STICKSLIP_BUILD_PYTHON)
   add_subdirectory(python)  # after apps and tests: its pytest tests run the CLI
 endif()
 
+# What a user runs: the library, the CLI and the Python package. tools/setup.sh (the README's first
+# command) builds this target only, so a new user waits for no test, benchmark or fuzzer (a third
+# of the whole build); tools/ci.sh builds everything after it.
+add_custom_target(stickslip_user)
+foreach(_user_target stickslip stickslip_cli stickslip_python stickslip_python_files)
+  if(TARGET ${_user_target})
+    add_dependencies(stickslip_user ${_user_target})
+  endif()
+endforeach()
+
 # --- the installed CMake package (docs/cpp_package.md) -------------------------------------
 # cmake --install installs the headers (with the generated version.hpp), the library with the
 # exported target stickslip::stickslip, stickslipConfig.cmake and stickslipConfigVersion.cmake,

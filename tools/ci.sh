@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # CI, the README's test command (and .ci/run): on a fresh Debian 12 machine, as root or with sudo.
-#   1. tools/setup.sh: install what is missing, configure and build build/ (GCC, Release);
-#      every test (ctest).
+#   1. tools/setup.sh: install what is missing, configure and build build/ (GCC, Release) for the
+#      user; then the rest of build/ (tests, benchmarks); every test (ctest).
 #   2. The sanitized build build-asan/ (clang, -fsanitize=address,undefined, -O1, assertions on;
 #      no benchmarks, no Python module): the whole C++ test suite again, with the CLI runs the
 #      tests make (CLI tests, configs x commands, the kill test, the consumer project built with the
@@ -23,7 +23,9 @@ stage() {
 }
 
 bash tools/setup.sh
-stage "normal build"
+stage "normal build: what a user runs"
+cmake --build build -j "$(nproc)" >&2  # the tests, benchmarks and fuzz regression drivers
+stage "normal build: the rest"
 ctest --test-dir build --output-on-failure -j2
 stage "normal tests"
 

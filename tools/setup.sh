@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Install what is missing (Debian packages only), then configure and build stickslip.
+# Install what is missing (Debian packages only), then configure and build what a user runs:
+# the library, the CLI and the Python package (tools/ci.sh builds the rest).
 # Idempotent: packages already present are not touched; `apt-get update` runs at most once.
 # Usage: tools/setup.sh [BUILD_DIR]      (default: build)
 set -euo pipefail
@@ -39,4 +40,6 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTICKSLIP_PYTHON=/usr/bin/python3 >&2
-cmake --build "$build" -j "$(nproc)" >&2
+# What the main job needs (library, CLI, Python package) and nothing else: the tests, benchmarks
+# and fuzzers are built by tools/ci.sh (CMakeLists.txt, target stickslip_user).
+cmake --build "$build" -j "$(nproc)" --target stickslip_user >&2
