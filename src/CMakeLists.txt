@@ -52,10 +52,16 @@ set(STICKSLIP_SOURCES
   models/chain_lugre.cpp
   models/chain_lugre_vd.cpp
   models/compiled_model.cpp
+  models/compiled/cache.cpp
+  models/compiled/compiler_run.cpp
+  models/compiled/generator.cpp
   models/file_contact_model.cpp
   models/file_model.cpp
   models/friction_laws.cpp
   models/model_file.cpp
+  models/model_file/grammar.cpp
+  models/model_file/read.cpp
+  models/model_file/text.cpp
   study/reproduce.cpp
   sweep/chunks.cpp
   sweep/staged.cpp
