@@ -23,7 +23,9 @@ set(STICKSLIP_SOURCES
   bifurcation/scan.cpp
   core/input_text.cpp
   integrate/attractor.cpp
+  integrate/attractor_map.cpp
   integrate/basin.cpp
+  integrate/basin_records.cpp
   integrate/integrator.cpp
   integrate/lcp.cpp
   integrate/simulate_request.cpp

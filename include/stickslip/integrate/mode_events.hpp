@@ -1,0 +1,184 @@
+// The driver's side of the set-valued contacts' modes (contact_modes.hpp has the mode logic and
+// the equations): the modes at the start, the earliest mode event inside a step, the choice at its
+// end, the log of transitions and the test for Zeno-like accumulations (docs/integration.md,
+// "Contact modes").
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "stickslip/integrate/contact_modes.hpp"
+#include "stickslip/integrate/dense_output.hpp"
+#include "stickslip/integrate/events.hpp"
+#include "stickslip/integrate/integrator.hpp"
+
+namespace stickslip::integration {
+
+/// The driver's side of the contact modes (integrate_impl.hpp): the modes at the start, the
+/// earliest mode event inside a step (the step is cut there), the choice at its end, the log of
+/// transitions and the test for Zeno-like accumulations. The mode event functions are the first
+/// count() switching functions of the System.
+template <class Sys>
+class ModeEvents {
+ public:
+  static constexpr int dim = Sys::dim;
+  using State = Eigen::Matrix<double, dim, 1>;
+
+  ModeEvents(const Sys& sys, const IntegrateOptions& options, double t0, double t_end)
+      : sys_(sys), modes_(sys.contact_modes()), n_(modes_.count()),
+        zeno_events_(options.zeno_events),
+        zeno_window_(options.zeno_window > 0 ? options.zeno_window : 1e-9 * (t_end - t0)),
+        record_(options.record_switching), history_(static_cast<std::size_t>(n_)) {
+    std::vector<double> s(std::size_t(sys.switching_count()));
+    if (!s.empty()) sys.switching_scales(s.data());
+    zero_tol_.resize(static_cast<std::size_t>(n_));
+    // At rest to rounding: |v_r| within 1000 ulp of its scale, or within 1e-3 of the tolerance.
+    for (int c = 0; c < n_; ++c)
+      zero_tol_[std::size_t(c)] = std::max(1e3 * eps, 1e-3 * options.rtol) * s[std::size_t(c)];
+  }
+
+  int count() const { return n_; }
+  const ContactMode* modes() const { return modes_.mode_data(); }
+  const std::vector<ContactMode>& modes_vector() const { return modes_.modes(); }
+  int changes() const { return changes_; }
+
+  /// The modes at the start (w may be projected onto v_r = 0). false: a conflict (res says so).
+  bool start(double t, State& w, IntegrationResult& res) {
+    const auto choice = modes_.start(w, zero_tol_);
+    if (!choice.ok) return fail_conflict(t, choice, res);
+    return true;
+  }
+  /// Each mode function's sign while its mode lasts (a new slip starts at v_r = 0 with the
+  /// direction it will take; a stuck contact's F_S - |F_req| is inside its bound).
+  void set_signs(SwitchingSurfaces<Sys>& surfaces) const {
+    for (int c = 0; c < n_; ++c) surfaces.set_sign(std::size_t(c), modes_.event_sign(c));
+  }
+  /// theta in [0, 1] of the earliest mode event of a step (located on its dense output as every
+  /// event: the end on the far side of the crossing), or 2 if none; g1: the switching functions
+  /// at the step's end; dense_of(): the step's dense output, asked for only when a function
+  /// changed sign (dop853 computes it on demand).
+  template <class DenseOf>
+  double earliest(const DenseOf& dense_of, const std::vector<double>& g1,
+                  const SwitchingSurfaces<Sys>& surfaces) const {
+    double th = 2.0;
+    for (int c = 0; c < n_; ++c) {
+      const int s = surfaces.sign(std::size_t(c));
+      if (s == 0 || sign_of(g1[std::size_t(c)]) == s) continue;
+      const DenseOutput<dim>& dense = dense_of();
+      auto g = [&](const State& x) { return surfaces.value(x, std::size_t(c)); };
+      const auto [lo, hi] = bracket(dense, g, s);
+      th = std::min(th, lo == hi ? lo : locate(dense, g, lo, hi));
+    }
+    return th;
+  }
+  /// At (t, w), the end of a step that ended on a mode event (g: the switching functions at w):
+  /// the contacts whose function crossed, the stuck ones and any other at rest choose their
+  /// modes; every change is logged. false: stop (a conflict or an accumulation; res says which).
+  bool transition(double t, State& w, SwitchingSurfaces<Sys>& surfaces, const std::vector<double>& g,
+                  IntegrationResult& res) {
+    std::vector<int> at_rest, fired;
+    std::vector<char> breaking(std::size_t(n_), 0);
+    for (int c = 0; c < n_; ++c) {
+      const int s = surfaces.sign(std::size_t(c));
+      const bool crossed = s != 0 && sign_of(g[std::size_t(c)]) != s;
+      if (crossed) fired.push_back(c);
+      const ContactMode m = modes_.mode(c);
+      if (m == ContactMode::stick) {
+        at_rest.push_back(c);
+        breaking[std::size_t(c)] = crossed ? 1 : 0;
+      } else if (crossed || std::abs(modes_.relative_velocity(w, c)) <= zero_tol_[std::size_t(c)]) {
+        at_rest.push_back(c);
+      }
+    }
+    const std::vector<ContactMode> before = modes_.modes();
+    const auto choice = modes_.choose(w, at_rest, breaking);
+    if (!choice.ok) return fail_conflict(t, choice, res);
+    changes_ = 0;
+    for (int c = 0; c < n_; ++c) {
+      const ContactMode from = before[std::size_t(c)], to = modes_.mode(c);
+      const bool changed = from != to;
+      if (changed) {
+        ++changes_;
+        ++res.stats.transitions;
+        if (record_) res.transitions.push_back({c, t, from, to});
+      }
+      if (changed || std::find(fired.begin(), fired.end(), c) != fired.end()) {
+        // Zeno-like accumulation: zeno_events events of this contact within zeno_window.
+        auto& h = history_[std::size_t(c)];
+        h.push_back(t);
+        if (int(h.size()) > zeno_events_) h.erase(h.begin());
+        if (int(h.size()) == zeno_events_ && t - h.front() <= zeno_window_) {
+          res.status = IntegrationStatus::zeno;
+          res.message = fmt::format(
+              "contact {} ({}) had {} mode events within {} s up to t = {} (a Zeno-like "
+              "accumulation of transitions; the run stops there)",
+              c + 1, sys_.contact_name(c), zeno_events_, t - h.front(), t);
+          return false;
+        }
+      }
+    }
+    set_signs(surfaces);
+    return true;
+  }
+
+ private:
+  static constexpr double eps = std::numeric_limits<double>::epsilon();
+
+  /// The bracket of the crossing of a mode function g (sign s while the mode lasts, the opposite
+  /// at the step's end). A function that starts the step at exactly 0 (a new mode: v_r projected
+  /// to 0, leaving it in the direction s) has its crossing where it comes back, not at theta = 0:
+  /// the step's samples theta = 1/8 .. 1 give the first one with the opposite sign, halving
+  /// towards 0 finds a point with sign s before it. None (the function leaves 0 on the wrong
+  /// side): the event is at the start, (0, 0).
+  template <class G>
+  std::pair<double, double> bracket(const DenseOutput<dim>& dense, const G& g, int s) const {
+    if (g(dense.r[0]) != 0.0) return {0.0, 1.0};
+    State x(dense.r[0].size());
+    double lo = 0.0;
+    for (int j = 1; j <= 8; ++j) {
+      const double th = j / 8.0;
+      dense.at_theta(th, x);
+      const int sj = sign_of(g(x));
+      if (sj == s) {
+        lo = th;
+        continue;
+      }
+      if (lo > 0.0) return {lo, th};
+      for (double t = th / 2; t > 1e-12 * th; t /= 2) {
+        dense.at_theta(t, x);
+        if (sign_of(g(x)) == s) return {t, th};
+      }
+      return {0.0, 0.0};
+    }
+    return {0.0, 1.0};
+  }
+
+  bool fail_conflict(double t, const typename ContactModes<typename Sys::Model>::Choice& choice,
+                     IntegrationResult& res) const {
+    std::string names;
+    for (int c : choice.conflict)
+      names += (names.empty() ? "" : ", ") + fmt::format("{} ({})", c + 1, sys_.contact_name(c));
+    res.status = IntegrationStatus::mode_conflict;
+    res.message = fmt::format("no consistent contact modes at t = {}: contact{} {}: {}", t,
+                              choice.conflict.size() == 1 ? "" : "s", names, choice.why);
+    return false;
+  }
+
+  const Sys& sys_;
+  ContactModes<typename Sys::Model>& modes_;
+  int n_;
+  int zeno_events_;
+  double zeno_window_;
+  bool record_;
+  std::vector<double> zero_tol_;
+  std::vector<std::vector<double>> history_;
+  int changes_ = 0;
+};
+
+}  // namespace stickslip::integration
