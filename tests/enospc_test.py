@@ -1,9 +1,9 @@
 #!/usr/bin/python3
-"""A full disk leaves the previous output intact (issue 16, item 5): on a small tmpfs of its own
-(a private mount namespace: `unshare -m`, or `unshare -rm` without root), write one output, fill
-the file system, run again into the same --out: the run fails with exit 1 naming ENOSPC, the old
-folder is byte for byte what it was, and no staging folder is left. Exits 77 (skipped) where no
-mount namespace can be made.
+"""A full disk leaves the previous output intact (docs/cli.md, "The output folder is one
+transaction"): on a small tmpfs of its own (a private mount namespace: `unshare -m`, or
+`unshare -rm` without root), write one output, fill the file system, run again into the same
+--out: the run fails with exit 1 naming ENOSPC, the old folder is byte for byte what it was, and
+no staging folder is left. Exits 77 (skipped) where no mount namespace can be made.
 
 Usage: enospc_test.py STICKSLIP
 """

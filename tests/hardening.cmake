@@ -1,4 +1,4 @@
-# Issue 16 (hardening), tests driven by Python: the kill tests of the output transaction
+# Hardening tests driven by Python: the kill tests of the output transaction
 # (tests/kill_test.py: SIGKILL and SIGTERM at random moments, seeded, the seed printed) and a full
 # disk on a tmpfs of its own (tests/enospc_test.py; skipped, exit 77, without a mount namespace).
 if(TARGET stickslip_cli)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Kill tests of the output transaction (issue 16, item 5; docs/cli.md "The output folder is one
+"""Kill tests of the output transaction (docs/cli.md "The output folder is one
 transaction"): run a command with --out again and again, kill it at random moments with SIGKILL or
 SIGTERM, and check after every kill that the folder holds the previous complete output or the new
 complete one, never a mix.

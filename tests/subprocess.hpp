@@ -1,5 +1,5 @@
-// Running a program from a test or a benchmark without a shell (issue 16: no shell anywhere in the
-// tree): posix_spawn with an argument vector, stdout and stderr captured. Header-only; used by
+// Running a program from a test or a benchmark without a shell (no user text reaches a shell, not
+// even in tests): posix_spawn with an argument vector, stdout and stderr captured. Header-only; used by
 // tests/cli_run.hpp, tests/test_cli.cpp and bench/.
 #pragma once
 

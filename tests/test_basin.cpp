@@ -91,7 +91,7 @@ TEST(Basin, StickSlipCycleAloneAtS3) {
   EXPECT_EQ(pt.attractors[0].kind, AttractorKind::cycle);
   EXPECT_EQ(pt.attractors[0].label, 1);
   EXPECT_EQ(pt.attractors[0].fraction, 1.0);
-  // simulate's S3 period (docs/periodic.md: 2.754838088669713 s against a float128 reference).
+  // simulate's S3 period (docs/periodic.md: 2.754838088669713 s, event-located, rtol 1e-12).
   EXPECT_NEAR(pt.attractors[0].period, 2.754838, 1e-4);
   for (const auto& s : pt.results) EXPECT_EQ(s.label, 1);
 }

@@ -1,5 +1,5 @@
 // The stickslip command-line tool (built binary STICKSLIP_CLI): JSON contracts of analyze, hopf
-// and chart (issue 2, docs/) compared with the library and with stored answers
+// and chart (docs/json.md) compared with the library and with stored answers
 // (tests/data/hopf_answers.json, from the closed forms in 50-digit arithmetic by
 // tests/data/make_hopf_answers.py), and every bad input: exit status 2, one line on stderr naming
 // the parameter or key and its value, no file written in --out.
@@ -144,7 +144,7 @@ TEST_F(Cli, HopfJsonMatchesStoredAnswers) {
       const json& want = a["points"][i];
       for (const char* key : {"param", "value", "omega", "transversality", "eigenvalues"})
         EXPECT_TRUE(got.contains(key)) << key;
-      // Refined to ~1e-12 relative (issue 2); omega from the eigenvalues (~1e-9: the critical
+      // Refined to ~1e-12 relative (the default --rel-tol, docs/numerics.md); omega from the eigenvalues (~1e-9: the critical
       // pair's imaginary part is well conditioned); transversality by AD vs mpmath's derivative.
       expect_rel(got["value"].get<double>(), want["value"].get<double>(), 1e-11, args + " value");
       expect_rel(got["omega"].get<double>(), want["omega"].get<double>(), 1e-8, args + " omega");
@@ -194,7 +194,7 @@ TEST_F(Cli, ChartJsonHasBoundaries) {
 }
 
 TEST_F(Cli, BadInputExitsWith2OneLineNoFiles) {
-  // Parameters (issue 2, "Bad input")
+  // Parameters out of their ranges (parameters.hpp)
   expect_bad("analyze --set m=0", {"m", "0"});
   expect_bad("analyze --set Fs=0.5", {"Fs", "0.5"});
   expect_bad("analyze --set vs=0", {"vs", "0"});
@@ -202,9 +202,9 @@ TEST_F(Cli, BadInputExitsWith2OneLineNoFiles) {
   expect_bad("analyze --set k=-5", {"k", "-5"});
   expect_bad("analyze --set sigma1=-1", {"sigma1", "-1"});
   expect_bad("analyze --set sigma2=nan", {"sigma2", "nan"});
-  // vb = 0: no isolated sliding equilibrium (the message says why). Behaviour changed by design
-  // (model layer): vb < 0 is no longer bad input, it has the mirror image of the sliding
-  // equilibrium (z_e = -g(|vb|)/sigma0), checked below against the library.
+  // vb = 0: no isolated sliding equilibrium (the message says why). vb < 0 is not bad input: it
+  // has the mirror image of the sliding equilibrium (z_e = -g(|vb|)/sigma0), checked below
+  // against the library.
   expect_bad("analyze --set vb=0", {"vb", "0", "no isolated sliding equilibrium"});
   {
     const CliRun mirror = exec("analyze --set vb=-0.001 --json");
@@ -228,8 +228,7 @@ TEST_F(Cli, BadInputExitsWith2OneLineNoFiles) {
   expect_bad("analyze --config '" + badval.string() + "'", {badval.string() + ":2", "m = 0"});
   expect_bad("analyze --config '" + (dir / "missing.toml").string() + "'", {"missing.toml"});
   // Ranges: empty, inverted, log with A <= 0, vb = 0 at an end (no isolated equilibrium; vb < 0
-  // has the mirror one since the model layer, so the old range -1e-3:1e-3 is no longer rejected),
-  // malformed
+  // has the mirror one, so a range -1e-3:1e-3 across 0 is not rejected), malformed
   expect_bad("hopf --param sigma2 --from 5 --to 5", {"sigma2", "5"});
   expect_bad("hopf --param sigma2 --from 10 --to 5", {"sigma2", "10", "5"});
   expect_bad("hopf --param sigma2 --from 0 --to 5 --log", {"sigma2", "0"});

@@ -1,7 +1,6 @@
-// Regressions of issue 16 ("Hardening"), CLI side, run through the built binary (STICKSLIP_CLI)
-// as a user runs it, with the exact messages the issue asks for: the output folder as one
-// transaction (item 5), counts and numbers on the command line and in config tables (items 2, 6,
-// 8, 11), conflicting keys (item 7). The tests that run reproduce (items 1 and 10) are in
+// Hardening of the CLI, run through the built binary (STICKSLIP_CLI) as a user runs it, with the
+// exact messages (docs/cli.md): the output folder as one transaction, counts and numbers on the
+// command line and in config tables, conflicting keys. The tests that run reproduce are in
 // test_cli_reproduce.cpp; the kill tests are tests/kill_test.py.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -26,7 +25,7 @@ using stickslip::testing_cli::run;
 using stickslip::testing_cli::slurp;
 
 
-// --- item 5: the output folder as one transaction -----------------------------------------------
+// --- the output folder as one transaction -------------------------------------------------------
 
 TEST_F(Hardening, OutReplacesTheWholeFolderAndLeavesNothingElse) {
   const fs::path out = dir / "a";
@@ -85,7 +84,7 @@ TEST_F(Hardening, NonUtf8ArgumentsAreRefusedUpFront) {
   EXPECT_EQ(json::parse(slurp(greek / "summary.json"))["metadata"]["argv"][4], greek.string());
 }
 
-// --- items 2, 6, 8, 11: counts, numbers, config paths -------------------------------------------
+// --- counts, numbers, config paths --------------------------------------------------------------
 
 TEST_F(Hardening, CountOptionsRejectNegativeOverflowingAndOversizedInput) {
   const std::map<std::vector<std::string>, std::string> cases = {

@@ -1,4 +1,4 @@
-// Issue 16 regressions that run `stickslip reproduce` (items 1 and 10): plot.py spawned without a
+// Hardening tests that run `stickslip reproduce`: plot.py spawned without a
 // shell, plotting failures as failures of the run, and the report stating the parameters it used.
 // A separate executable because each reproduce costs seconds (a minute under the sanitizers):
 // tools/ci.sh skips the label "reproduce" in the sanitized build (tests/CMakeLists.txt).
@@ -26,10 +26,10 @@ namespace {
 class Reproduce : public Hardening {};
 }  // namespace
 
-// --- item 1: no shell -------------------------------------------------------------------------
+// --- no shell ---------------------------------------------------------------------------------
 
 TEST_F(Reproduce, OutWithQuotesRunsNoShell) {
-  // The issue's command: with a shell, `touch INJECTED` ran in the working folder.
+  // With a shell, `touch INJECTED` would run in the working folder.
   const std::string odd = "out'; touch INJECTED; echo '";
   const CliRun r = run({"reproduce", "--quiet", "--out", odd}, {"MPLBACKEND=Agg"}, dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
@@ -81,10 +81,10 @@ TEST_F(Reproduce, PlottingFailureIsAFailureAndWritesNothing) {
   }
 }
 
-// --- item 10: reproduce --set ------------------------------------------------------------------
+// --- reproduce --set ---------------------------------------------------------------------------
 
 TEST_F(Reproduce, ReportStatesTheParametersItUsed) {
-  // The issue's command, with vb = 0: that must not be blamed on --x-range (vb is not used).
+  // With vb = 0, which must not be blamed on --x-range (vb is not used).
   const fs::path out = dir / "r";
   const CliRun r = run({"reproduce", "--no-figures", "--set", "sigma1=100", "--set", "vb=0",
                         "--out", out.string()});

@@ -1,5 +1,5 @@
 // Config loading and --set parsing (io/config.hpp): each error names the file and line (or the
-// text) and the offending key/value (issue 2, "Bad input").
+// text) and the offending key/value (docs/cli.md).
 #include <gtest/gtest.h>
 
 #include "input_error.hpp"
@@ -156,7 +156,7 @@ TEST_F(Config, SetParsingErrors) {
   EXPECT_NE(nan.find("sigma2"), std::string::npos) << nan;
 }
 
-// Issue 16, items 7 and 11: the text overload (what the fuzz harness parses), two spellings of one
+// The text overload (what the fuzz harness parses), two spellings of one
 // key, underflow, numbers as users write them, and paths that are not files.
 TEST_F(Config, TextOverloadNamesTheGivenFile) {
   const ConfigValues c = load_config("[parameters]\nsigma2 = 50\n[hopf]\nn = 11\n", "inline.toml");

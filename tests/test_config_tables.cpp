@@ -74,8 +74,8 @@ TEST(ConfigTables, SweepAndCyclesTables) {
 }
 
 // Flags in a table mean what they mean on the command line: `no_error_estimate = true` acts as
-// --no-error-estimate, `no_segments = true` as --no-segments (both used to store true, the
-// opposite), and the positive spelling takes its value as it is.
+// --no-error-estimate, `no_segments = true` as --no-segments (not the opposite, as storing the
+// value as it is would), and the positive spelling takes its value as it is.
 TEST(ConfigTables, NegatingFlagsKeepTheirMeaning) {
   struct Case {
     const char* line;

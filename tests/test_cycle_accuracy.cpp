@@ -1,4 +1,4 @@
-// The accuracy of the cycle branches past grazing (issue 16, item 12): mesh points on the crossings
+// The accuracy of the cycle branches past grazing (docs/periodic.md): mesh points on the crossings
 // of v_r = 0 (collocation.hpp), and per-point error estimates that bound the true error.
 //
 // Oracles: closed forms for the mesh tools (crossings of sin(2 pi t) = 1/2, a piecewise-linear mesh

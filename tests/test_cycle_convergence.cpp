@@ -1,4 +1,4 @@
-// Cycle branches past grazing against the event-located simulation (issue 16, item 12): the
+// Cycle branches past grazing against the event-located simulation (docs/periodic.md): the
 // period at sigma2 = 50 to 1e-10 at the default mesh, and error estimates that bound the true error
 // and shrink with the mesh. The simulation lands on every crossing of v_r = 0, so its period does
 // not lose order there; at rtol = 1e-12 it agrees with rtol = 1e-13 to 2e-14 in T.
@@ -45,13 +45,15 @@ CyclePoint branch_end(int ntst, double newton_tol = CycleOptions{}.newton_tol) {
 
 TEST(CycleAccuracy, PeriodAtS3AgreesWithTheEventLocatedSimulation) {
   const Reference sim = simulated_s3();
-  // 2.754838088669713: issue 17's float128-checked value of the event-located period.
+  // 2.754838088669713: the period of the event-located simulation at rtol 1e-12 (docs/periodic.md,
+  // "Grazing and the non-smooth field").
   EXPECT_NEAR(sim.period, 2.754838088669713, 1e-12);
   const CyclePoint p = branch_end(200);  // the CLI's default mesh
   EXPECT_EQ(p.param, 50.0);
   EXPECT_EQ(p.crossings, 2);  // v_r < 0 on one short stretch of the cycle
   EXPECT_LE(p.kink_offset, CycleOptions{}.kink_tol);
-  // Was 1.3e-7 relative before the mesh followed the crossings (issue 16, item 12).
+  // 1e-10 because the crossings are mesh points: a polynomial across a crossing loses the order
+  // 2m; AUTO's adaptation alone (follow_kinks = false) is 1.3e-7 off here (bench/README.md).
   EXPECT_NEAR(p.period / sim.period, 1.0, 1e-10);
   EXPECT_NEAR(cycle_amplitude(p) / sim.amplitude, 1.0, 1e-10);
   // min v_r is an extremum inside the short stretch with v_r < 0 (8 intervals at N = 200), between

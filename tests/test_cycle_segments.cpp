@@ -37,8 +37,9 @@ namespace {
 using BeltLuGre = models::Belt<models::LuGre>;         // the default model's type
 using ChainLuGre = models::BeltChain<models::LuGre>;  // belt_chain(friction=lugre)
 
-// 2.754838088669713 s: issue 17's float128-checked period of the event-located simulation of S3
-// (sigma2 = 50, Table 1 otherwise; also tests/test_cycle_convergence.cpp).
+// 2.754838088669713 s: the period of the event-located simulation of S3 (sigma2 = 50, Table 1
+// otherwise; dop853 at rtol 1e-12, docs/periodic.md "Grazing and the non-smooth field"; also
+// tests/test_cycle_convergence.cpp).
 constexpr double s3_period = 2.754838088669713;
 
 // The branch from the Hopf point at S2 (sigma2 = 86.7572) down to sigma2 = 50, per mesh size,
@@ -285,7 +286,7 @@ TEST(SegmentedCycle, MultipliersMatchTheSimulationsMonodromy) {
   ASSERT_EQ(sim.attractor, AttractorKind::cycle);
   const Eigen::VectorXd w = sim.cycle.section_state;
   const double period = sim.cycle.period;
-  EXPECT_NEAR(period, s3_period, 1e-12);  // issue 17's float128-checked period
+  EXPECT_NEAR(period, s3_period, 1e-12);  // the event-located period above
   // The start is on the cycle: one period returns to it (scaled by the physical scales).
   {
     IntegrateOptions io;

@@ -74,11 +74,10 @@ TEST(Golden, FoldOfCyclesAndGrazing) {
   opt.param_end = 50;
   const CycleRun r = cycles(Parameters(), "sigma2", 86.76, opt);
   EXPECT_EQ(r.branch.status, CycleStatus::reached_end);
-  // 152 before the mesh followed the crossings of v_r = 0 (issue 16, item 12): the steps past
-  // grazing differ since each point is re-solved on its aligned mesh; 151 with the mesh points
-  // moved onto the crossings by re-solving, 138 with the crossings as segment ends (issue 17,
-  // the default: fewer Newton iterations per point, longer steps). Fold and grazing below did
-  // not move (both lie before the first crossing).
+  // 138 with the crossings of v_r = 0 as segment ends (the default: fewer Newton iterations per
+  // point, longer steps); 151 with the mesh points moved onto the crossings by re-solving
+  // (--no-segments), 152 with AUTO's adaptation alone (follow_kinks = false). Fold and grazing
+  // below are the same in all three (both lie before the first crossing).
   EXPECT_EQ(r.branch.points.size(), 138u);
   bool fold = false, grazing = false;
   for (const CycleSpecialPoint& sp : r.branch.special) {

@@ -127,9 +127,9 @@ TEST(Hopf, BadRangesThrowInputError) {
   EXPECT_NE(msg(range("sigma2", 0, 5, 11, Spacing::logarithmic)).find("logarithmic"),
             std::string::npos);
   EXPECT_FALSE(msg(range("vb", -1e-3, 1e-3, 11, Spacing::logarithmic)).empty());
-  // vb = 0 at an end of the range: no isolated sliding equilibrium. (Behaviour changed by design:
-  // vb < 0 now has the mirror equilibrium, so the old range [-1e-3, 1e-3], whose ends both have
-  // one, is no longer rejected; the message names vb = 0 instead of v_r.)
+  // vb = 0 at an end of the range: no isolated sliding equilibrium, and the message names vb = 0.
+  // (vb < 0 has the mirror equilibrium, so a range [-1e-3, 1e-3], whose ends both have one, is
+  // not rejected.)
   EXPECT_NE(msg(range("vb", -1e-3, 0)).find("vb = 0 has no isolated"), std::string::npos);
   EXPECT_FALSE(msg(range("vb", 0, 1e-3)).empty());
   // a range that makes a parameter invalid (sigma2 < 0), NaN, too few points

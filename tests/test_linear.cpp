@@ -188,7 +188,8 @@ TEST(Characteristic, CoefficientsMatchEq12ClosedFormsOnRandomSamples) {
     EXPECT_LT(std::abs(c(1) - cf.l2) / scale2, 1e-12) << "sample " << s;
     EXPECT_LT(std::abs(c(2) - cf.l1) / scale1, 1e-12) << "sample " << s;
     EXPECT_LT(rel_err(c(3), cf.l0, 0), 1e-12) << "sample " << s;
-    // Plain relative error where no cancellation happens (~1e-10 requested by issue 2).
+    // Plain relative error where no cancellation happens: 1e-10, the bound of the Jacobian's
+    // entries (Jacobian.MatchesEq9Entries).
     if (std::abs(cf.l2) > 1e-3 * scale2 && std::abs(cf.l1) > 1e-3 * scale1) {
       EXPECT_LT(rel_err(c(1), cf.l2, 0), 1e-10) << "sample " << s;
       EXPECT_LT(rel_err(c(2), cf.l1, 0), 1e-10) << "sample " << s;

@@ -50,8 +50,8 @@ TEST(Parameters, DefaultsAreTable1) {
 }
 
 TEST(Parameters, EachBadValueThrowsNamingParameterValueAndRange) {
-  // Allowed ranges: parameters.hpp file comment (issue 2: m <= 0, Fs < Fc, vs <= 0, negative
-  // stiffness or damping, NaN are bad input).
+  // Allowed ranges: parameters.hpp file comment (m <= 0, Fs < Fc, vs <= 0, negative stiffness or
+  // damping, NaN are bad input).
   expect_rejected("m", 0.0, "m = 0", "m > 0");
   expect_rejected("m", -2.0, "m = -2", "m > 0");
   expect_rejected("k", 0.0, "k = 0", "k > 0");

@@ -335,7 +335,7 @@ TEST(ModelFileMessages, NumberOutOfTheRangeOfADoubleIsRefusedAtItsPosition) {
 }
 
 TEST(ModelFileMessages, NumbersAreReadCorrectlyRounded) {
-  // sqrt(1e5) as the configs write it: the nearest double (Spirit's own reader was 14 ulp off),
+  // sqrt(1e5) as the configs write it: the nearest double (Spirit's own reader is 14 ulp off),
   // and digits beyond a double's precision rounded once.
   EXPECT_EQ(dy_at(with_dy("316.22776601683796*x"), 1.0, 0.0), 316.22776601683796);
   EXPECT_EQ(dy_at(with_dy("123456789012345678901234567890*x"), 1.0, 0.0), 123456789012345678901234567890.0);

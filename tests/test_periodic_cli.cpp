@@ -40,7 +40,7 @@ TEST(CliCycles, BadInputExitsTwoAndWritesNothing) {
 
 TEST(CliCycles, EndCloseToTheHopfPointIsNotOvershot) {
   // With ds = 1e-2 the first cycle lies at sigma2 = 86.808, already past an end of 86.8: the branch
-  // must still stop exactly there (it used to run on to the canard explosion, step_too_small).
+  // must still stop exactly there (not run on to the canard explosion and end in step_too_small).
   const fs::path d = fresh_dir("near_end");
   const CliRun r = run("cycles --from-hopf 86.76 --to 86.8 --ntst 20 --json --quiet --out " + d.string());
   ASSERT_EQ(r.status, 0) << r.out;

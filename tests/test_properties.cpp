@@ -1,13 +1,13 @@
-// Property tests over the valid parameter space (issue 16, "the machinery that keeps it so"):
+// Property tests over the valid parameter space:
 // seeded random parameter sets of several models through analyze, hopf, simulate and cycles,
 // asserting what must hold for every valid input:
 //   - analyze: a status; when ok everything finite and `stable` agrees with the eigenvalues
 //     (max Re < 0), except on the borderline |max Re| <= 1e-9 max(1, |lambda|);
 //   - hopf: at each reported Hopf point a complex pair has |Re| <= 1e-6 (|omega| + 1);
 //   - simulate: a status; finite state unless the status says it is not; within max_steps; the
-//     automatic method takes at most 10x the steps of rodas5p (+ 2000) on the same problem (item 3:
-//     stiffness detection that never saw the stiff mode); an equilibrium attractor is a stable
-//     equilibrium (off the borderline);
+//     automatic method takes at most 10x the steps of rodas5p (+ 2000) on the same problem (the
+//     stiffness detection must see a stiff mode the solution does not excite); an equilibrium
+//     attractor is a stable equilibrium (off the borderline);
 //   - cycles (short runs from the Hopf points found): finite points, or a non-success status.
 // Draws: each parameter = default x 10^U(-1.5, 1.5) (defaults of 0 stay 0), the belt speed's sign
 // flipped in one draw of five, models belt with the four friction laws and belt_chain(blocks=2);
@@ -196,7 +196,8 @@ TEST(Properties, SimulationsEndWithAStatusWithinTheirBudget) {
       const double end_r = s.integration.t, end_a = ir.t;
       // Both to the same end (auto may stop at another time when the attractor converges).
       // An explicit step costs a fraction of a Rosenbrock step with its factorisation, so up to
-      // 10x the steps is fair; item 3 was 50 million steps against a few hundred.
+      // 10x the steps is fair; a missed stiff mode costs 50 million steps against a few hundred
+      // (Robustness.AutoFindsStiffnessTheSolutionDoesNotExcite).
       if (std::abs(end_r - end_a) <= 1e-9 * std::max(1.0, end_r)) {
         EXPECT_LE(ir.stats.steps, 10 * s.integration.stats.steps + 2000)
             << "draw " << d.index << ": auto " << ir.stats.steps << " steps, rodas5p "

@@ -1,5 +1,5 @@
-// Numerical robustness (issue 16, items 2, 3, 4, 6, 8, 9): every case that failed in the hardening
-// trial, with the behaviour it must have now.
+// Numerical robustness: extreme but valid inputs and bad sizes, each with the behaviour it must
+// have (a status, a true answer or an input error, never a crawl, garbage or a false verdict).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,10 +18,10 @@ using namespace stickslip;
 using testing_input::error_of;
 
 TEST(Robustness, AutoFindsStiffnessTheSolutionDoesNotExcite) {
-  // Issue 16, item 3: z starts exactly at its quasi-steady value, so the stiff bristle mode
-  // (eigenvalue -3.3e8) is never excited and Hairer's stage test never fires; dop853 crawled at
-  // h ~ 2e-8 to max_steps (195 s, t = 0.97) while rodas5p finishes in 0.03 s. The values are the
-  // issue's.
+  // z starts exactly at its quasi-steady value, so the stiff bristle mode (eigenvalue -3.3e8) is
+  // never excited and Hairer's stage test never fires: without the spectral-radius check
+  // (integrate_impl.hpp) dop853 crawls at h ~ 2e-8 to max_steps (195 s, t = 0.97) while rodas5p
+  // finishes in 0.03 s. The values are one such case, to every digit.
   const Parameters p = Parameters()
                            .with("m", 197.4155309203709)
                            .with("k", 1.2126278151760528)
@@ -48,7 +48,7 @@ TEST(Robustness, AutoFindsStiffnessTheSolutionDoesNotExcite) {
 }
 
 TEST(Robustness, NegativeBeltSpeedHasTheMirrorEquilibrium) {
-  // Issue 16, item 9: for vb < 0 the sliding equilibrium is the mirror image of the vb > 0 one,
+  // For vb < 0 the sliding equilibrium is the mirror image of the vb > 0 one,
   // x_e(-vb) = -x_e(vb), z_e(-vb) = -z_e(vb) (docs/model.md), and a simulation that converges to
   // it reports the equilibrium.
   const Parameters pos = Parameters().with("sigma2", 100.0);
@@ -74,8 +74,8 @@ TEST(Robustness, NegativeBeltSpeedHasTheMirrorEquilibrium) {
 }
 
 TEST(Robustness, EigenvaluesOfBadMatricesAreNaNNeverGarbage) {
-  // Issue 16, item 4: EigenSolver's info() was not checked; a failed or non-finite
-  // decomposition now gives NaN eigenvalues that eigenvalues_ok reports.
+  // A failed or non-finite decomposition (EigenSolver's info() not Success) gives NaN
+  // eigenvalues, which eigenvalues_ok reports, never uninitialised values.
   Eigen::MatrixXd a = Eigen::MatrixXd::Identity(3, 3);
   a(0, 1) = std::numeric_limits<double>::infinity();
   const auto ev = eigenvalues(a);
@@ -86,7 +86,7 @@ TEST(Robustness, EigenvaluesOfBadMatricesAreNaNNeverGarbage) {
 }
 
 TEST(Robustness, OverflowGivesAStatusNotAVerdict) {
-  // Issue 16, item 8: analyze --set vb=1e308 printed x = -inf, NaN coefficients and a verdict.
+  // analyze --set vb=1e308: x = -inf and NaN coefficients must give a status, not a verdict.
   const LinearAnalysis a = analyze(Parameters().with("vb", 1e308));
   EXPECT_EQ(a.status, AnalysisStatus::not_finite);
   EXPECT_EQ(a.verdict, "none");
@@ -96,10 +96,10 @@ TEST(Robustness, OverflowGivesAStatusNotAVerdict) {
 }
 
 TEST(Robustness, HopfScanOverExtremeMassFindsNoFalseZeros) {
-  // Issue 16, item 8: hopf --param m --from 1e-300 --to 1e300 --log reported 1,999 rejected
-  // zeros at m = inf: the coefficients ~ 1/m made every product in Delta_2 underflow to 0
-  // exactly, and (to / from) overflowed so the samples were m = inf. Now a run of exact zeros is
-  // unresolved (failed samples), and each zero reported is a true zero of Delta_2: for a cubic
+  // hopf --param m --from 1e-300 --to 1e300 --log: the coefficients ~ 1/m make every product in
+  // Delta_2 underflow to 0 exactly, and (to / from) overflows, which would make every sample
+  // m = inf and report 1,999 rejected zeros there. A run of exact zeros is unresolved (failed
+  // samples), and each zero reported is a true zero of Delta_2: for a cubic
   // Delta_2 = -(l1 + l2)(l1 + l3)(l2 + l3) (Vieta), so two eigenvalues sum to 0 there (a
   // crossing, or a neutral saddle rejected with Liu's reason).
   const HopfScan s = hopf_points(
@@ -151,7 +151,7 @@ TEST(Robustness, BalancedHurwitzDeterminantKeepsTheSignAndTheZeros) {
 }
 
 TEST(Robustness, SizesAndEndsOutsideTheirBoundsAreInputErrors) {
-  // Issue 16, items 2, 6 and 8 on the library's side (the CLI refuses them earlier, with the
+  // Counts, sizes and ends on the library's side (the CLI refuses them earlier, with the
   // option's name): every entry point checks its own bounds.
   const Parameters p;
   EXPECT_NE(error_of([&] {

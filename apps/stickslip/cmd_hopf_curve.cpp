@@ -1,4 +1,4 @@
-// stickslip hopf-curve: continue a Hopf point in a second parameter (issue 4): the Hopf curve in
+// stickslip hopf-curve: continue a Hopf point in a second parameter: the Hopf curve in
 // a plane of two parameters with omega and the first Lyapunov coefficient at every point, and the
 // generalized Hopf (Bautin) points where l1 changes sign (bifurcation/hopf_curve.hpp).
 #include <fmt/format.h>

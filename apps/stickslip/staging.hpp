@@ -1,5 +1,5 @@
-// A run's output folder as one transaction, and the child processes of a run (issue 16, items 1
-// and 5).
+// A run's output folder as one transaction, and the child processes of a run (spawned without a
+// shell).
 //
 // --out DIR is written whole into a hidden staging folder beside it (same parent, so the same file
 // system: ".DIR.staging-PID"), every file and the folder fsync'd, then swapped into place in one

@@ -52,8 +52,8 @@ def test_compiled_backend_gives_the_interpreters_hopf_point():
 
 
 def test_messages_with_non_ascii_and_invalid_utf8_reach_python_whole():
-    # A character that is not ASCII is quoted whole, with its code point (it was cut to one byte,
-    # and the message, no longer UTF-8, reached Python empty).
+    # A character that is not ASCII is quoted whole, with its code point (cut to one byte, the
+    # message would not be UTF-8 and would reach Python empty).
     text = '[model]\nname = "t"\nstates = ["x"]\n[model.equations]\nx = "-x*\u00b5"\n'
     with pytest.raises(ss.InputError) as e:
         ss.Model.from_string(text, "mine.toml")

@@ -29,7 +29,7 @@ ParamRange hopf_search_range(const Parameters& base, std::size_t which, double n
 
 CycleRun cycles(const Parameters& base, const std::string& param, double near, CycleOptions opt) {
   // The branch stops at param_end: a value outside the parameter's valid set (sigma2 = -5) would
-  // continue into parameters the model refuses everywhere else (issue 16, item 8).
+  // continue into parameters the model refuses everywhere else.
   if (!std::isnan(opt.param_end)) {
     std::vector<double> values = base.values();
     values[base.index(param)] = opt.param_end;

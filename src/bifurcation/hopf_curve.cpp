@@ -106,7 +106,7 @@ std::array<std::size_t, 2> validate_plane(const Parameters& base, const ParamRan
   if (ix == iy)
     throw InputError(fmt::format("{} axes {}are both {} (allowed: two different parameters)",
                                  what, chart ? "--x and --y " : "", base.name(ix)));
-  // nx * ny without wrapping (4294967296^2 wrapped to 0 and passed; issue 16, item 6).
+  // nx * ny without wrapping (4294967296^2 would wrap to 0 and pass the check).
   if (x.n > max_plane_cells / y.n)
     throw InputError(fmt::format("{} grid {} x {} has too many cells (allowed: nx * ny <= {})",
                                  what, x.n, y.n, max_plane_cells));

@@ -37,8 +37,8 @@ void require(bool ok, const std::string& name, double value, const std::string& 
 }  // namespace
 
 void validate(const CycleOptions& o, int dim) {
-  // Every step size and tolerance finite: ds = ds_max = inf made the step halving loop endless
-  // (issue 16, item 2).
+  // Every step size and tolerance finite: ds = ds_max = inf would make the step halving loop
+  // endless.
   for (const auto& [name, v] : {std::pair<const char*, double>{"ds", o.ds}, {"ds_min", o.ds_min},
                                 {"ds_max", o.ds_max}, {"grow", o.grow}, {"newton_tol", o.newton_tol},
                                 {"refine_tol", o.refine_tol}, {"trivial_tol", o.trivial_tol},

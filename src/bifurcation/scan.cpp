@@ -11,7 +11,7 @@ double ParamRange::at(std::size_t i) const {
   if (i + 1 >= n) return to;  // the end exactly, not from + (n-1) h with rounding
   const double t = static_cast<double>(i) / static_cast<double>(n - 1);
   if (spacing == Spacing::logarithmic) {
-    // to / from overflows for 1e-300 .. 1e300 (every sample was inf; issue 16, item 8).
+    // to / from overflows for 1e-300 .. 1e300 (every sample would be inf): logarithms then.
     const double ratio = to / from;
     if (std::isfinite(ratio)) return from * std::pow(ratio, t);
     return std::exp(std::log(from) + (std::log(to) - std::log(from)) * t);

@@ -44,7 +44,7 @@ std::vector<std::complex<double>> eigenvalues(const Eigen::MatrixXd& a) {
   std::vector<std::complex<double>> out(static_cast<std::size_t>(a.rows()), {nan, nan});
   if (!a.allFinite()) return out;
   const EigenDecomposition<Eigen::Dynamic> d = eigen_decomposition<Eigen::Dynamic>(a, false);
-  // Without this check a failed decomposition leaves uninitialised values (issue 16, item 4).
+  // Without this check a failed decomposition leaves uninitialised values.
   if (!d.ok) return out;
   const Eigen::VectorXcd& ev = d.values;
   out.assign(ev.data(), ev.data() + ev.size());

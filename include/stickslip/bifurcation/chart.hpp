@@ -17,7 +17,7 @@
 // grid; each branch is traced both ways from its seed until it leaves the window (the end point is
 // placed on the window edge) or closes on itself. Gradients come from automatic differentiation.
 //
-// Criticality (issue 4): at every point of a Hopf branch the first Lyapunov coefficient l1
+// Criticality: at every point of a Hopf branch the first Lyapunov coefficient l1
 // (lyapunov.hpp) is computed, so the branch can be drawn sub- (l1 > 0) and supercritical (l1 < 0)
 // differently; where l1 changes sign between two points the generalized Hopf (Bautin) point is
 // refined (hopf_curve.hpp) and listed in special_points.

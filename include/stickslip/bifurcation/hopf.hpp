@@ -147,7 +147,7 @@ namespace generic {
 
 /// Delta_(n-1) of a monic polynomial (highest power first). Coefficients of magnitude within
 /// [1e-100, 1e100] are used as they are. Outside, the products in Delta under- or overflow (m =
-/// 1e300 gave Delta = 0 exactly at every sample, 1,999 false zeros; issue 16, item 8), so Delta
+/// 1e300 would give Delta = 0 exactly at every sample, 1,999 false zeros), so Delta
 /// is taken of the balanced polynomial q(mu) = p(s mu) / s^n, coefficients c_k s^-k with s =
 /// max_k |c_k|^(1/k) (a bound of the roots' size): Delta_j(q) = s^-(j(j+1)/2) Delta_j(p), the
 /// same sign and the same zeros. NaN for a non-finite coefficient (a failed sample).
@@ -206,7 +206,7 @@ HopfPoint evaluate_hopf_candidate(const M& model, const double* base, std::size_
       for (Eigen::Index j = 0; j < jd.cols(); ++j) dj(i, j) = jd(i, j).der[0];
     h.eigen_transversality = eigenvalue_derivative(Eigen::MatrixXd(jac), dj, {0.0, h.omega}).real();
   }
-  // Criticality (issue 4): l1 by Kuznetsov's formula from the AD derivatives at the equilibrium.
+  // Criticality: l1 by Kuznetsov's formula from the AD derivatives at the equilibrium.
   const auto l = generic::first_lyapunov(model, p.data(), we);
   h.lyapunov_status = l.status;
   if (l.status == LyapunovStatus::ok) {
@@ -583,7 +583,7 @@ HopfScan hopf_points(const M& model, const Parameters& base, const ParamRange& r
   if (!out.liu_scan) return scan_eigenvalues_only(model, p, which, range, bits, out);
   // An exact zero of Delta is a root when it is isolated; a run of exact zeros is Delta below the
   // smallest double (the pair's damping squared, ~1e-600 at m = 1e300), not resolved: failed
-  // samples (issue 16, item 8).
+  // samples.
   double x0 = range.at(0), f0 = f(x0);
   std::size_t zero_run = f0 == 0 ? 1 : 0;
   bool delta_vanishes = false;  // a run of exact zeros: the eigenvalue scan decides (file comment)

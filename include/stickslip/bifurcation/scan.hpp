@@ -27,7 +27,7 @@ struct ParamRange {
 };
 
 /// The most samples of one range (a scan of 1e7 values of Delta takes minutes; more is a typo or
-/// a wrapped negative count: issue 16, item 2).
+/// a wrapped negative count).
 inline constexpr std::size_t max_range_samples = 10'000'000;
 
 /// Checks that the parameter exists in base's model, that the range is finite, non-empty and

@@ -511,7 +511,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     if (automatic && !options.fixed_step) {
       // Hidden stiffness: Hairer's test estimates h |lambda| from the last two stages, i.e. in
       // the direction the solution moves; a stiff mode that the solution does not excite (a
-      // bristle state started exactly at its quasi-steady value, issue 16) still bounds the
+      // bristle state started exactly at its quasi-steady value) still bounds the
       // explicit step by stability, but never shows in that estimate, and the run crawls at h ~
       // 6 / |lambda| to max_steps. When the steps left at this size exceed 1e6 (a run that
       // crawls; S3 and the sweeps never get there), every 100 such steps in a row the spectral radius of
