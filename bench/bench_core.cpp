@@ -1,4 +1,4 @@
-// Speed of the core (issue 2): one analyze point, one hopf scan of 10^4 points with refinement,
+// Speed of the core: one analyze point, one hopf scan of 10^4 points with refinement,
 // the 1000 x 1000 region map of the paper's Fig. 4 window on 1 and 2 threads, and, in the same
 // run, the same map in vectorised numpy from the closed forms (bench/numpy_region_map.py, run by
 // STICKSLIP_PYTHON; its best-of-N time is fed back as manual time so both appear side by side).

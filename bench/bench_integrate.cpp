@@ -1,4 +1,4 @@
-// Work-precision of the integrators (issue 3) against SUNDIALS CVODE (BDF, AD Jacobian, dense
+// Work-precision of the integrators against SUNDIALS CVODE (BDF, AD Jacobian, dense
 // linear solver) and Boost.Odeint's controlled runge_kutta_dopri5, in one binary, and the timing of
 // the brute-force sweep against plain loops.
 //
@@ -86,9 +86,9 @@ W run_ours(const Problem& pr, Method m, double rtol, IntegrationStats* stats = n
   return to_w(r.w);
 }
 
-// The parameters in a fixed-size array, as before the model layer: odeint copies the system
-// object as it goes, and a std::vector member made each copy an allocation (the reference ran 1.7x
-// slower with one; docs/decisions.md).
+// The parameters in a fixed-size array: odeint copies the system object as it goes, and a
+// std::vector member would make each copy an allocation (the reference runs 1.7x slower with one;
+// docs/decisions.md).
 using BeltParams = std::array<double, models::Belt<models::LuGre>::num_params>;
 BeltParams fixed_params(const Parameters& p) {
   BeltParams a;
@@ -262,7 +262,8 @@ void BM_OdeintDopri5(benchmark::State& st) {
   bench_odeint(st, static_cast<int>(st.range(0)), rtol_of(st.range(1)));
 }
 
-// The S3 speed target of issue 3 on a dense tolerance grid, rtol = 10^(-range(0)/10). Why a grid:
+// The S3 speed target (err_x <= 2e-8 in at most half of odeint dopri5's time, bench/README.md)
+// on a dense tolerance grid, rtol = 10^(-range(0)/10). Why a grid:
 // the error in x(100) is not monotone in rtol, for odeint's dopri5 as for ours (each tolerance
 // gives another step sequence, and the phase errors of the 36 cycles add with their signs), so a
 // single tolerance can hit a lucky or an unlucky error. The target is read off the grid as the
@@ -358,7 +359,7 @@ void BM_S3PairedRatio(benchmark::State& st) {
 }
 // (64, 78): each code's first grid point from which the largest error of the 8 runs stays <= 2e-8
 // (BM_S3Spread); (64, 76): odeint one grid point looser (RMS 2.1e-8, largest 2.5e-8); (64, 80):
-// odeint at rtol 1e-8, the point the issue quotes; (64, 78, 0): the first with the generic chain.
+// odeint at rtol 1e-8, the CLI's default tolerance; (64, 78, 0): the first with the generic chain.
 BENCHMARK(BM_S3PairedRatio)
     ->Args({64, 78, 1})
     ->Args({64, 76, 1})
@@ -421,7 +422,7 @@ BENCHMARK(BM_Ours<Method::dopri5>)->Apply(work_precision_args);
 BENCHMARK(BM_Ours<Method::rodas4>)->Apply(work_precision_args);
 BENCHMARK(BM_Ours<Method::dop853>)->Apply(work_precision_args);
 BENCHMARK(BM_Ours<Method::rodas5p>)->Apply(work_precision_args);
-// S3 at the odd tolerances too, to bracket the error 2e-8 of the speed target (issue 3).
+// S3 at the odd tolerances too, to bracket the error 2e-8 of the speed target.
 BENCHMARK(BM_Ours<Method::dop853>)->Args({0, 7})->Args({0, 9})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ours<Method::automatic>)->Args({0, 7})->Args({0, 9})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OdeintDopri5)->Args({0, 7})->Args({0, 9})->Unit(benchmark::kMillisecond);
@@ -436,7 +437,7 @@ BENCHMARK(BM_S3GridOursGeneric)->DenseRange(50, 80, 2)->Unit(benchmark::kMillise
 
 // Latency of f: a chain of dependent evaluations, each state an Euler step (h = 1e-9 s) from the
 // last, as the stages of a Runge-Kutta step depend on each other. /0: belt_rhs; /1: dy/dt as
-// (F - k x)/m from contact_terms, the form belt_rhs had before it was reassociated for latency.
+// (F - k x)/m from contact_terms, the same sum without belt_rhs's reassociation for latency.
 // flatten: f inlined, as in the integrator's stages (a call would add its own latency).
 [[gnu::flatten]] void BM_RhsLatency(benchmark::State& st) {
   const Problem pr = problem(0);

@@ -3,10 +3,10 @@
 // steps, Newton iterations, and the convergence of the period at sigma2 = 50 (relative change
 // when the final orbit is re-solved on a mesh twice as fine), its error estimate and its distance
 // from the event-located simulation. Arguments: ntst, error estimates on (1) or off (0), mesh
-// following the crossings of v_r = 0 (1) or AUTO's adaptation only (0: the algorithm before
-// issue 16, item 12, to compare the model layer's cost with the old main), and the crossings as
-// segment ends with event conditions (1, CycleOptions::segments, the default since issue 17) or
-// mesh points moved onto them by re-solving (0, the fixed-point alignment of issue 16).
+// following the crossings of v_r = 0 (1) or AUTO's adaptation only (0: CycleOptions::follow_kinks
+// = false, the plain collocation's cost and error for comparison), and the crossings as segment
+// ends with event conditions (1, CycleOptions::segments, the default) or mesh points moved onto
+// them by re-solving (0, --no-segments: a fixed-point alignment of the mesh).
 // Results: bench/README.md.
 #include <benchmark/benchmark.h>
 

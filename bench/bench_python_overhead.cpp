@@ -1,4 +1,4 @@
-// What a Python call costs on top of the C++ work it runs (issue 5, "Speed").
+// What a Python call costs on top of the C++ work it runs.
 //
 // The same two tasks, from C++ (Google Benchmark) and from Python (timeit in a child
 // /usr/bin/python3 started as a process (no shell): CPU time (time.process_time) per call, best of 5 repeats

@@ -1,4 +1,4 @@
-# Fuzzing (issue 16): libFuzzer harnesses of the config loader (fuzz_config.cpp), of the
+# Fuzzing: libFuzzer harnesses of the config loader (fuzz_config.cpp), of the
 # command-line parsing of every command (fuzz_cli.cpp, parse-only mode of apps/stickslip) and of
 # the model-file reader (fuzz_model.cpp).
 #

@@ -1,4 +1,4 @@
-// libFuzzer harness of the command-line parsing of every command (issue 16, "Fuzzing"). The input
+// libFuzzer harness of the command-line parsing of every command. The input
 // is a command line, one argument per line ("hopf\n--n\n-1"), optionally followed by a line "%%"
 // and the text of a config file, written to fuzz.toml beside it (so "--config\nfuzz.toml" reads
 // fuzzed command tables too). The command line runs through the tool's own

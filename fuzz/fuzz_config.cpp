@@ -1,4 +1,4 @@
-// libFuzzer harness of the config loader (issue 16, "Fuzzing"): any text, parsed as a config file
+// libFuzzer harness of the config loader: any text, parsed as a config file
 // named fuzz.toml (load_config's text overload, io/config.hpp; no files). What must hold: the
 // loader returns or throws InputError, whose message is one line starting with
 // "config file fuzz.toml"; anything else (another exception, a crash, a sanitizer report) is a

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Seed corpora of the fuzz harnesses, from what the project already holds (issue 16, "Fuzzing"):
+"""Seed corpora of the fuzz harnesses, from what the project already holds:
 config/  every configs/*.toml and every ```toml block of docs/*.md and README.md;
 cli/     every command line in docs/*.md and README.md (`stickslip <command> ...`), every line of
          tests/configs.cmake's command list with --config table1.toml, and with configs/table1.toml

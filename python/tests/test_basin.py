@@ -1,6 +1,6 @@
-"""stickslip.basin and stickslip.map (issue 14): the same results as the CLI's `stickslip basin`
-and `stickslip map` (the same plan and chunks), for any thread count, and the fractions with
-their binomial standard errors."""
+"""stickslip.basin and stickslip.map (docs/basin.md): the same results as the CLI's
+`stickslip basin` and `stickslip map` (the same plan and chunks), for any thread count, and the
+fractions with their binomial standard errors."""
 import csv
 import math
 import os

@@ -1,6 +1,6 @@
-"""stickslip.Model.from_file and Model.from_string (issue 13): the paper's model as a file gives
-the built-in model's Hopf point, a string round trip gives the file's, and a mistake raises
-InputError with FILE:LINE:COLUMN."""
+"""stickslip.Model.from_file and Model.from_string (docs/model_files.md): the paper's model as a
+file gives the built-in model's Hopf point, a string round trip gives the file's, and a mistake
+raises InputError with FILE:LINE:COLUMN."""
 import os
 
 import pytest

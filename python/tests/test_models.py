@@ -1,4 +1,4 @@
-"""stickslip.models(), stickslip.Model and the model= argument of every function (issue 12):
+"""stickslip.models(), stickslip.Model and the model= argument of every function (docs/models.md):
 the registry as the CLI lists it, belt_chain with one block equal to the paper's model, a chain's
 states by name, re-binding parameters to another model, errors with the CLI's messages, and
 parity with the CLI's --model/--model-option on a chain for every command."""
