@@ -133,7 +133,7 @@ TEST_F(Config, BadValueNamesTheLineOfThatKey) {
 
 TEST_F(Config, SetParsingErrors) {
   EXPECT_EQ(parse_assignment("sigma2=86.76"), (std::pair<std::string, double>{"sigma2", 86.76}));
-  // The name as written; the model resolves the alias (parse_assignment no longer knows the model).
+  // The name as written; the model resolves the alias (parse_assignment does not know the model).
   EXPECT_EQ(parse_assignment("v_belt=1e-3").first, "v_belt");
   EXPECT_EQ(Parameters().index(parse_assignment("v_belt=1e-3").first), Parameters().index("vb"));
   EXPECT_EQ(resolve_parameters({}, {"v_belt=1e-3"})["vb"], 1e-3);

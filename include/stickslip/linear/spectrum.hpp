@@ -1,8 +1,8 @@
 // Eigen-decompositions of small real matrices of a fixed (or run-time) size, compiled once per
 // size in the library (src/linear/spectrum.cpp, for n = 2, 3 and run-time sizes; other fixed
 // sizes go through the run-time one) rather than in every model's code: Eigen's EigenSolver is
-// among the most expensive templates to instantiate. The fixed-size solver is kept for n = 3
-// (the same arithmetic as before the model layer).
+// among the most expensive templates to instantiate. The fixed-size solver is kept for n = 3:
+// its arithmetic gives the paper's model's golden values bit for bit (tests/test_golden.cpp).
 #pragma once
 
 #include <Eigen/Core>
