@@ -91,7 +91,7 @@ TEST(IntegrateHighOrder, SwitchingEventsAgreeWithDopri5) {
 
 TEST(IntegrateHighOrder, AutomaticStartsWithDop853AtEveryTolerance) {
   // The automatic choice starts explicit with DOP853 at loose and tight tolerances alike (it may
-  // switch to rodas4 later while sticking); bench/README.md, "DOP853 error estimate".
+  // switch to rodas4 later while sticking); docs/decisions.md, "Auto: DOP853 at every tolerance".
   const Parameters p = Parameters().with("sigma2", 50.0);
   const Eigen::VectorXd w0 = paper_initial_state(p);
   for (double rtol : {1e-8, 1e-5, 1e-3}) {
@@ -112,10 +112,10 @@ TEST(IntegrateHighOrder, AutomaticStartsWithDop853AtEveryTolerance) {
 
 TEST(IntegrateHighOrder, Dop853ErrorOnTheStickSlipCycleFollowsTheTolerance) {
   // S3 (sigma2 = 50, 36 stick-slip cycles in 100 s) from the paper's state. With Hairer's blended
-  // error estimate err5^2 / sqrt(err5^2 + 0.01 err3^2) the error in x(100) stalled at ~2e-9 for
-  // rtol <= 1e-9 (bench/README.md, "DOP853 error estimate"); with the 5th-order estimate it keeps
-  // falling. Oracle: dopri5 at rtol 1e-13 (another method; the benchmark's reference, which agrees
-  // with rodas4 at 1e-12 to 1e-13).
+  // error estimate err5^2 / sqrt(err5^2 + 0.01 err3^2) the error in x(100) stalls at ~2e-9 for
+  // rtol <= 1e-9 (docs/decisions.md, "DOP853's error estimate"); with the 5th-order estimate it
+  // keeps falling. Oracle: dopri5 at rtol 1e-13 (another method; the benchmark's reference, which
+  // agrees with rodas4 at 1e-12 to 1e-13).
   const Parameters p = Parameters().with("sigma2", 50.0);
   const Eigen::VectorXd w0 = paper_initial_state(p);
   IntegrateOptions o;
