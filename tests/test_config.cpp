@@ -1,5 +1,5 @@
 // Config loading and --set parsing (io/config.hpp): each error names the file and line (or the
-// text) and the offending key/value (issue 2, "Bad input").
+// text) and the offending key/value (docs/cli.md).
 #include <gtest/gtest.h>
 
 #include "input_error.hpp"
@@ -133,7 +133,7 @@ TEST_F(Config, BadValueNamesTheLineOfThatKey) {
 
 TEST_F(Config, SetParsingErrors) {
   EXPECT_EQ(parse_assignment("sigma2=86.76"), (std::pair<std::string, double>{"sigma2", 86.76}));
-  // The name as written; the model resolves the alias (parse_assignment no longer knows the model).
+  // The name as written; the model resolves the alias (parse_assignment does not know the model).
   EXPECT_EQ(parse_assignment("v_belt=1e-3").first, "v_belt");
   EXPECT_EQ(Parameters().index(parse_assignment("v_belt=1e-3").first), Parameters().index("vb"));
   EXPECT_EQ(resolve_parameters({}, {"v_belt=1e-3"})["vb"], 1e-3);
@@ -156,7 +156,7 @@ TEST_F(Config, SetParsingErrors) {
   EXPECT_NE(nan.find("sigma2"), std::string::npos) << nan;
 }
 
-// Issue 16, items 7 and 11: the text overload (what the fuzz harness parses), two spellings of one
+// The text overload (what the fuzz harness parses), two spellings of one
 // key, underflow, numbers as users write them, and paths that are not files.
 TEST_F(Config, TextOverloadNamesTheGivenFile) {
   const ConfigValues c = load_config("[parameters]\nsigma2 = 50\n[hopf]\nn = 11\n", "inline.toml");
