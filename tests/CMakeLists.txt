@@ -48,6 +48,10 @@ set(STICKSLIP_TEST_SOURCES
   test_simulate_request.cpp
   test_staged.cpp
 )
+# Files that join another test's executable (one executable per area; a file stays under 500
+# lines): test_X_*.cpp named here link into test_X.
+set(STICKSLIP_TEST_PARTS_test_basin test_basin_records.cpp)
+set(STICKSLIP_TEST_PARTS_test_cycle_segments test_cycle_segments_branches.cpp)
 foreach(src ${STICKSLIP_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   if(NOT STICKSLIP_HEAVY_TESTS AND (name STREQUAL "test_cycle_convergence" OR
@@ -60,7 +64,7 @@ foreach(src ${STICKSLIP_TEST_SOURCES})
   if(NOT STICKSLIP_ANSWER_TESTS AND name STREQUAL "test_answers")
     continue()
   endif()
-  add_executable(${name} ${src})
+  add_executable(${name} ${src} ${STICKSLIP_TEST_PARTS_${name}})
   target_link_libraries(${name} PRIVATE stickslip::stickslip GTest::gtest_main fmt::fmt)
   target_compile_options(${name} PRIVATE ${STICKSLIP_WARNINGS})
   if(STICKSLIP_QUICK_CALLERS)
