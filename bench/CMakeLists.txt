@@ -2,7 +2,7 @@
 # are recorded in bench/README.md. Benchmarks never assert timings.
 find_package(benchmark REQUIRED)
 # SUNDIALS CVODE and Boost.Odeint are the reference integrators the simulation benchmarks compare
-# against in the same binary (issue: work-precision); they are used by benchmarks only.
+# against in the same binary (work-precision diagrams); they are used by benchmarks only.
 find_package(SUNDIALS QUIET)
 set(STICKSLIP_BENCH_SOURCES
   bench_basin.cpp
