@@ -14,7 +14,7 @@
 #include <cmath>
 
 #include "stickslip/integrate/basin.hpp"
-#include "stickslip/integrate/simulate_request.hpp"
+#include "stickslip/requests/simulate.hpp"
 #include "stickslip/linear/analysis.hpp"
 #include "stickslip/model/registry.hpp"
 #include "stickslip/sweep/chunks.hpp"
@@ -66,7 +66,7 @@ void BM_SimulateLoop(benchmark::State& st) {
   SimulateRequest req;  // stickslip.simulate's defaults (python/src/bind_simulate.cpp)
   req.t_end = kTEnd;
   req.stop_when_converged = st.range(1) == 1;
-  const SimulateSetup setup = prepare_simulation(p, req);
+  const SimulateSetup setup = req.validate(p);
   std::size_t cycles = 0;
   for (auto _ : st) {
     cycles = 0;

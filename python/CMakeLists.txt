@@ -29,6 +29,7 @@ set(STICKSLIP_PY_SOURCES
   src/bind_simulate.cpp
   src/bind_sweep.cpp
   src/module.cpp
+  src/request_binding.cpp
 )
 # NO_EXTRAS: no link-time optimisation (it triples the link time on CI); the module is a thin
 # layer and the work runs in libstickslip, compiled with the project's flags.

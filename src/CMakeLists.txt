@@ -26,7 +26,6 @@ set(STICKSLIP_SOURCES
   integrate/basin.cpp
   integrate/integrator.cpp
   integrate/lcp.cpp
-  integrate/simulate_request.cpp
   integrate/sweep.cpp
   io/chart_tables.cpp
   io/config.cpp
@@ -56,6 +55,9 @@ set(STICKSLIP_SOURCES
   models/file_model.cpp
   models/friction_laws.cpp
   models/model_file.cpp
+  requests/field.cpp
+  requests/simulate.cpp
+  requests/sweep.cpp
   study/reproduce.cpp
   sweep/chunks.cpp
   sweep/staged.cpp

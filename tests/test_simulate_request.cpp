@@ -1,4 +1,4 @@
-// The checked requests of simulate and sweep (integrate/simulate_request.hpp), shared by the CLI
+// The checked requests of simulate and sweep (requests/simulate.hpp, requests/sweep.hpp), shared by the CLI
 // and Python: defaults, section texts, and the messages of bad input (option, value, range).
 #include <gtest/gtest.h>
 
@@ -6,7 +6,8 @@
 
 #include <cmath>
 
-#include "stickslip/integrate/simulate_request.hpp"
+#include "stickslip/requests/simulate.hpp"
+#include "stickslip/requests/sweep.hpp"
 
 namespace stickslip {
 namespace {
@@ -15,7 +16,7 @@ using testing_input::error_of;
 
 TEST(SimulateRequest, DefaultsAreThePapersInitialStateAndTheCliDefaults) {
   const Parameters p;  // Table 1, vb = 1.75e-3
-  const SimulateSetup s = prepare_simulation(p, SimulateRequest{});
+  const SimulateSetup s = SimulateRequest{}.validate(p);
   // docs/model.md: x0 = 0.01 m, y0 = v_b, z0 = 1.1e-5 m.
   EXPECT_EQ(s.w0[0], 0.01);
   EXPECT_EQ(s.w0[1], 1.75e-3);
@@ -45,7 +46,7 @@ TEST(SimulateRequest, SectionsAreParsedOrRejectedWithTheirText) {
         << bad;
   SimulateRequest r;
   r.sections = {"x:0.012:+1", "y:0:-1"};
-  EXPECT_EQ(prepare_simulation(Parameters(), r).user_sections, 2);
+  EXPECT_EQ(r.validate(Parameters()).user_sections, 2);
 }
 
 TEST(SimulateRequest, BadValuesNameTheOptionValueAndRange) {
@@ -53,7 +54,7 @@ TEST(SimulateRequest, BadValuesNameTheOptionValueAndRange) {
   auto sim = [&](auto change) {
     SimulateRequest r;
     change(r);
-    return error_of([&] { prepare_simulation(p, r); });
+    return error_of([&] { r.validate(p); });
   };
   EXPECT_EQ(sim([](SimulateRequest& r) { r.rtol = 1; }),
             "--rtol 1 is out of range (allowed: 1e-14 <= rtol <= 1e-2)");
@@ -65,13 +66,13 @@ TEST(SimulateRequest, BadValuesNameTheOptionValueAndRange) {
   auto swp = [&](auto change) {
     SweepRequest r;
     change(r);
-    return error_of([&] { prepare_sweep(p, r); });
+    return error_of([&] { r.validate(p); });
   };
   EXPECT_EQ(swp([](SweepRequest& r) { r.n = 1; }), "--n 1 is out of range (allowed: >= 2)");
   EXPECT_EQ(swp([](SweepRequest& r) { r.threads = 3; }), "--threads 3 is out of range (allowed: 1, 2)");
   EXPECT_EQ(swp([](SweepRequest& r) { r.to = 40; }), "--from 40 --to 40: need finite values with from != to");
   EXPECT_NE(swp([](SweepRequest& r) { r.param = "sigma3"; }).find("sigma3"), std::string::npos);
-  const SweepOptions so = prepare_sweep(p, SweepRequest{});
+  const SweepOptions so = SweepRequest{}.validate(p);
   EXPECT_EQ(so.param, "sigma2");
   EXPECT_EQ(so.n, 200u);
   EXPECT_TRUE(so.attractor.stop_when_converged);

@@ -8,11 +8,12 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "request_options.hpp"
 #include "stickslip/integrate/attractor.hpp"
-#include "stickslip/integrate/simulate_request.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/model/model_concept.hpp"
+#include "stickslip/requests/simulate.hpp"
 
 namespace stickslip::cli {
 
@@ -25,52 +26,18 @@ void setup(CLI::App& app) {
       "friction=coulomb each contact in stick or slip modes, transitions in transitions.csv) and classify "
       "its attractor (equilibrium, cycle, undecided) by the return map on x = x_e");
   auto opt = std::make_shared<CommonOptions>();
-  // The options fill a SimulateRequest, checked by the library (integrate/simulate_request.hpp)
-  // exactly as for Python's stickslip.simulate.
+  // The options are the fields of a SimulateRequest (requests/simulate.hpp), checked by the
+  // library exactly as for Python's stickslip.simulate.
   auto a = std::make_shared<SimulateRequest>();
-  add_number_option(*sub, "--x0", a->x0, "Initial displacement [m] (default 0.01, the paper's)");
-  add_number_option(*sub, "--y0", a->y0, "Initial velocity [m/s] (default v_b, the paper's)");
-  add_number_option(*sub, "--z0", a->z0, "Initial bristle deflection [m] (default 1.1e-5, the paper's)");
-  sub->add_option("--initial", a->initial,
-                  "Initial value of one state by name, NAME=VALUE, e.g. x_2=0.02 (repeatable; "
-                  "states not given start at the model's initial state)")
-      ->take_all();
-  add_number_option(*sub, "--t-end", a->t_end, "End time [s] (> 0; the run starts at t = 0)");
-  add_number_option(*sub, "--rtol", a->rtol, "Relative tolerance (1e-14 .. 1e-2); absolute tolerances are "
-                                             "rtol times the model's state scales (the belt: F_S/k, "
-                                             "max(v_b, v_s), F_S/sigma0)");
-  sub->add_option("--method", a->method,
-                  "auto (explicit dop853, switching to implicit rodas4, or rodas5p when rtol <= 1e-8, "
-                  "when stiff and it pays), explicit (= dopri5), dop853, implicit (= rodas4), rodas5p")
-      ->capture_default_str();
-  add_number_option(*sub, "--output-step", a->output_step,
-                    "Time-series step [s] (dense output); 0 = every accepted step");
-  add_count_option(*sub, "--max-rows", a->max_rows,
-                   "Limit of time-series rows (an --output-step that gives more is an error; raise "
-                   "this to allow it)", 1, 10'000'000);
-  add_number_option(*sub, "--cycle-tol", a->cycle_tol,
-                    "Returns agree to this (relative to physical scales) for a converged cycle");
-  add_number_option(*sub, "--stick-threshold", a->stick_threshold,
-                    "|v_r| below this is sticking [m/s] (default 1e-2 v_b; friction=coulomb: the "
-                    "contact's mode instead)");
-  add_number_option(*sub, "--transient", a->transient, "Returns before this time are not used [s]");
-  sub->add_flag("--stop-when-converged", a->stop_when_converged,
-                "Stop as soon as the attractor is decided (default: run to --t-end)");
-  sub->add_option("--section", a->sections,
-                  "User Poincare section STATE:VALUE:DIRECTION, e.g. x:0.012:+1 (a state of the "
-                  "model; direction +1 up, -1 down, 0 both); repeatable; events.csv kind 2")
-      ->take_all();
-  add_count_option(*sub, "--max-steps", a->max_steps,
-                   "Accepted steps allowed per run (more: status max_steps, a failed point in a sweep)",
-                   1, 1'000'000'000);
+  add_request_options(*sub, a);
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
     const Parameters p = resolve(*opt);
-    const SimulateSetup setup = prepare_simulation(p, *a);
+    const SimulateSetup setup = a->validate(p);
     start_computation();
     const Eigen::VectorXd& w0 = setup.w0;
     const int user_sections = setup.user_sections;
-    const SimulationResult r = simulate(p, w0, 0.0, setup.t_end, setup.integrate, setup.attractor);
+    const SimulationResult r = a->run(p, setup);
     const IntegrationResult& ir = r.integration;
     const double thr = setup.stick_threshold;
     const ModelInfo& model = p.model().info();

@@ -4,10 +4,10 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "stickslip/integrate/simulate_request.hpp"
-#include "stickslip/integrate/sweep.hpp"
+#include "request_options.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/requests/sweep.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -17,40 +17,17 @@ void setup(CLI::App& app) {
       "sweep", "Brute-force bifurcation diagram: the attractor at each value of one parameter, each "
                "point starting from the previous attractor (up, down or both; hysteresis)");
   auto opt = std::make_shared<CommonOptions>();
-  // The options fill a SweepRequest, checked by the library (integrate/simulate_request.hpp)
+  // The options are the fields of a SweepRequest (requests/sweep.hpp), checked by the library
   // exactly as for Python's stickslip.sweep.
   auto a = std::make_shared<SweepRequest>();
-  sub->add_option("--param", a->param, "Swept parameter (any parameter of the model)")->capture_default_str();
-  add_number_option(*sub, "--from", a->from, "First value");
-  add_number_option(*sub, "--to", a->to, "Last value");
-  add_count_option(*sub, "--n", a->n, "Number of values", 2, 100'000);
-  sub->add_option("--direction", a->direction, "up, down or both (both: two independent runs)")
-      ->capture_default_str();
-  add_number_option(*sub, "--t-end", a->t_end, "Simulated time allowed per point [s]; a point stops early "
-                                               "once its attractor has converged");
-  add_number_option(*sub, "--rtol", a->rtol, "Relative tolerance (1e-14 .. 1e-2)");
-  sub->add_option("--method", a->method, "auto, explicit (= dopri5), dop853, implicit (= rodas4) or rodas5p")
-      ->capture_default_str();
-  add_number_option(*sub, "--cycle-tol", a->cycle_tol, "Agreement of section returns for a converged cycle");
-  add_number_option(*sub, "--stick-threshold", a->stick_threshold, "|v_r| below this is sticking [m/s] (default 1e-2 v_b)");
-  add_number_option(*sub, "--transient", a->transient, "Returns before this time are not used [s]");
-  add_count_option(*sub, "--threads", a->threads, "1 or 2: run up and down on separate threads", 1, 2);
-  add_number_option(*sub, "--x0", a->x0, "Initial displacement of the first point [m] (default 0.01)");
-  add_number_option(*sub, "--y0", a->y0, "Initial velocity of the first point [m/s] (default v_b)");
-  add_number_option(*sub, "--z0", a->z0, "Initial bristle deflection of the first point [m] (default 1.1e-5)");
-  sub->add_option("--initial", a->initial,
-                  "Initial value of one state of the first point, NAME=VALUE (repeatable)")
-      ->take_all();
-  add_count_option(*sub, "--max-steps", a->max_steps,
-                   "Accepted steps allowed per run (more: status max_steps, a failed point in a sweep)",
-                   1, 1'000'000'000);
+  add_request_options(*sub, a);
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
     const Parameters p = resolve(*opt);
-    const SweepOptions so = prepare_sweep(p, *a);
+    const SweepOptions so = a->validate(p);
     start_computation();
     Progress progress("sweep", opt->quiet);
-    const SweepResult res = sweep(p, so, [&progress](double f) { progress.update(f); });
+    const SweepResult res = a->run(p, so, [&progress](double f) { progress.update(f); });
     progress.done();
 
     const ParameterInfo& pinfo = p.set().info(p.index(so.param));

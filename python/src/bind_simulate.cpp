@@ -7,12 +7,13 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "request_binding.hpp"
 #include "stickslip/integrate/attractor.hpp"
-#include "stickslip/integrate/simulate_request.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/model/model_concept.hpp"
+#include "stickslip/requests/simulate.hpp"
 
 namespace stickslip::python {
 
@@ -293,54 +294,27 @@ void setup(py::module_& m) {
         return t + ">";
       });
 
-  m.def("simulate",
-        [](const std::optional<Parameters>& params, std::optional<double> x0,
-           std::optional<double> y0, std::optional<double> z0, double t_end, double rtol,
-           const std::string& method, double output_step, std::size_t max_rows, double cycle_tol,
-           std::optional<double> stick_threshold, double transient, bool stop_when_converged,
-           long long max_steps, std::vector<std::string> sections, const py::object& initial,
-           const py::object& model) {
-          const Parameters p = resolve_params(params, model);
-          // The CLI's request and checks (integrate/simulate_request.hpp), same messages.
-          SimulateRequest r;
-          r.x0 = x0;
-          r.y0 = y0;
-          r.z0 = z0;
-          r.initial = initial_texts(initial, p.model().info());
-          r.t_end = t_end;
-          r.rtol = rtol;
-          r.method = method;
-          r.output_step = output_step;
-          r.max_rows = max_rows;
-          r.cycle_tol = cycle_tol;
-          r.stick_threshold = stick_threshold.value_or(std::nan(""));
-          r.transient = transient;
-          r.stop_when_converged = stop_when_converged;
-          r.max_steps = max_steps;
-          r.sections = std::move(sections);
-          const SimulateSetup setup = prepare_simulation(p, r);
-          Simulation s{p, setup.w0, method, rtol, setup.stick_threshold, setup.user_sections, {}};
-          {
-            py::gil_scoped_release nogil;
-            s.result = simulate(p, setup.w0, 0.0, setup.t_end, setup.integrate, setup.attractor);
-          }
-          return s;
-        },
-        py::arg("params") = py::none(), py::arg("x0") = py::none(), py::arg("y0") = py::none(),
-        py::arg("z0") = py::none(), py::arg("t_end") = 100.0, py::arg("rtol") = 1e-8,
-        py::arg("method") = "auto", py::arg("output_step") = 0.0,
-        py::arg("max_rows") = std::size_t{1'000'000}, py::arg("cycle_tol") = 1e-6,
-        py::arg("stick_threshold") = py::none(), py::arg("transient") = 0.0,
-        py::arg("stop_when_converged") = false, py::arg("max_steps") = 50'000'000LL,
-        py::arg("sections") = std::vector<std::string>{}, py::kw_only(),
-        py::arg("initial") = py::none(), py::arg("model") = py::none(),
-        "One trajectory from the model's initial state (the belt's: the paper's) to t_end and its "
-        "attractor (the CLI's `simulate`, same defaults). x0, y0, z0 set the states named x, y, z; "
-        "initial (the CLI's --initial) sets states by name: a dict {'x_2': 0.02}, a list of "
-        "'NAME=VALUE' texts, or a full state (a sequence of dim numbers). sections: user Poincare "
-        "sections as the CLI's --section texts, e.g. ['x:0.012:+1']; their crossings are in "
-        "`events`. params None: the model's defaults; model: a Model or name to re-bind params "
-        "to. Raises InputError (ValueError) for bad input.");
+  def_request<SimulateRequest>(
+      m, "simulate", "simulate",
+      "One trajectory from the model's initial state (the belt's: the paper's) to t_end and its "
+      "attractor (the CLI's `simulate`, same defaults). x0, y0, z0 set the states named x, y, z; "
+      "initial (the CLI's --initial) sets states by name: a dict {'x_2': 0.02}, a list of "
+      "'NAME=VALUE' texts, or a full state (a sequence of dim numbers). sections: user Poincare "
+      "sections as the CLI's --section texts, e.g. ['x:0.012:+1']; their crossings are in "
+      "`events`. params None: the model's defaults; model: a Model or name to re-bind params "
+      "to. Raises InputError (ValueError) for bad input, naming the argument.",
+      [](const Parameters& p, const SimulateRequest& r) {
+        const SimulateSetup setup = r.validate(p);
+        Simulation s{p, setup.w0, r.method, r.rtol, setup.stick_threshold, setup.user_sections, {}};
+        {
+          py::gil_scoped_release nogil;
+          s.result = r.run(p, setup);
+        }
+        return s;
+      },
+      {{"initial", [](SimulateRequest& r, py::handle v, const Parameters& p) {
+          r.initial = initial_texts(py::reinterpret_borrow<py::object>(v), p.model().info());
+        }}});
 }
 
 STICKSLIP_PY_BINDING(50, setup);

@@ -7,11 +7,11 @@
 #include <optional>
 
 #include "bindings.hpp"
-#include "stickslip/integrate/simulate_request.hpp"
-#include "stickslip/integrate/sweep.hpp"
+#include "request_binding.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/requests/sweep.hpp"
 
 namespace stickslip::python {
 
@@ -85,68 +85,38 @@ void setup(py::module_& m) {
       });
 
   static_assert(sizeof(bool) == sizeof(std::uint8_t));
-  m.def("sweep",
-        [](const std::optional<Parameters>& params, const std::string& param, double start,
-           double stop, std::size_t n, const std::string& direction, double t_end, double rtol,
-           const std::string& method, double cycle_tol, std::optional<double> stick_threshold,
-           double transient, int threads, std::optional<double> x0, std::optional<double> y0,
-           std::optional<double> z0, long long max_steps, const py::object& initial,
-           const py::object& model) {
-          const Parameters p = resolve_params(params, model);
-          // The CLI's request and checks (integrate/simulate_request.hpp), same messages.
-          SweepRequest r;
-          r.param = param;
-          r.from = start;
-          r.to = stop;
-          r.n = n;
-          r.direction = direction;
-          r.t_end = t_end;
-          r.rtol = rtol;
-          r.method = method;
-          r.cycle_tol = cycle_tol;
-          r.stick_threshold = stick_threshold.value_or(std::nan(""));
-          r.transient = transient;
-          r.threads = threads;
-          r.max_steps = max_steps;
-          r.x0 = x0;
-          r.y0 = y0;
-          r.z0 = z0;
-          r.initial = initial_texts(initial, p.model().info());
-          Sweep s;
-          s.params = p;
-          s.direction = direction;
-          s.method = method;
-          s.options = prepare_sweep(p, r);
-          const SweepOptions& so = s.options;
-          {
-            py::gil_scoped_release nogil;
-            s.result = sweep(p, so);
+  def_request<SweepRequest>(
+      m, "sweep", "sweep",
+      "The attractor at n values of `param` on [start, stop], each point starting from the "
+      "previous attractor (the CLI's `sweep`, same defaults). x0, y0, z0 and initial (as for "
+      "simulate) set the start of the first point. params None: the model's defaults; model: a "
+      "Model or name to re-bind params to. Raises InputError (ValueError), naming the argument.",
+      [](const Parameters& p, const SweepRequest& r) {
+        Sweep s;
+        s.params = p;
+        s.direction = r.direction;
+        s.method = r.method;
+        s.options = r.validate(p);
+        {
+          py::gil_scoped_release nogil;
+          s.result = r.run(p, s.options);
+        }
+        for (const auto* list : {&s.result.up, &s.result.down})
+          for (const SweepPoint& pt : *list) {
+            const bool cyc = pt.attractor == AttractorKind::cycle;
+            s.value.push_back(pt.value);
+            s.dir.push_back(pt.up ? 1 : -1);
+            s.attractor.push_back(pt.attractor == AttractorKind::equilibrium ? 0 : (cyc ? 1 : 2));
+            s.failed.push_back(pt.failed ? 1 : 0);
+            s.amplitude.push_back(cyc ? pt.cycle.amplitude : 0.0);
+            s.period.push_back(cyc ? pt.cycle.period : std::nan(""));
+            s.min_vr.push_back(cyc ? pt.cycle.min_vr : std::nan(""));
           }
-          for (const auto* list : {&s.result.up, &s.result.down})
-            for (const SweepPoint& pt : *list) {
-              const bool cyc = pt.attractor == AttractorKind::cycle;
-              s.value.push_back(pt.value);
-              s.dir.push_back(pt.up ? 1 : -1);
-              s.attractor.push_back(pt.attractor == AttractorKind::equilibrium ? 0 : (cyc ? 1 : 2));
-              s.failed.push_back(pt.failed ? 1 : 0);
-              s.amplitude.push_back(cyc ? pt.cycle.amplitude : 0.0);
-              s.period.push_back(cyc ? pt.cycle.period : std::nan(""));
-              s.min_vr.push_back(cyc ? pt.cycle.min_vr : std::nan(""));
-            }
-          return s;
-        },
-        py::arg("params") = py::none(), py::arg("param") = "sigma2", py::arg("start") = 40.0,
-        py::arg("stop") = 120.0, py::arg("n") = 200, py::arg("direction") = "up",
-        py::arg("t_end") = 200.0, py::arg("rtol") = 1e-8, py::arg("method") = "auto",
-        py::arg("cycle_tol") = 1e-6, py::arg("stick_threshold") = py::none(),
-        py::arg("transient") = 0.0, py::arg("threads") = 2, py::arg("x0") = py::none(),
-        py::arg("y0") = py::none(), py::arg("z0") = py::none(),
-        py::arg("max_steps") = 50'000'000LL, py::kw_only(), py::arg("initial") = py::none(),
-        py::arg("model") = py::none(),
-        "The attractor at n values of `param` on [start, stop], each point starting from the "
-        "previous attractor (the CLI's `sweep`, same defaults). x0, y0, z0 and initial (as for "
-        "simulate) set the start of the first point. params None: the model's defaults; model: a "
-        "Model or name to re-bind params to. Raises InputError (ValueError).");
+        return s;
+      },
+      {{"initial", [](SweepRequest& r, py::handle v, const Parameters& p) {
+          r.initial = initial_texts(py::reinterpret_borrow<py::object>(v), p.model().info());
+        }}});
 }
 
 STICKSLIP_PY_BINDING(60, setup);

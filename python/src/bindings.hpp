@@ -15,7 +15,9 @@
 //  - to_json() returns the CLI's --json summary (the same stickslip::to_json functions), parsed
 //    into Python objects by json.loads;
 //  - stickslip::InputError becomes stickslip.InputError, a subclass of ValueError, with the
-//    C++ message unchanged (the CLI prints the same text after "stickslip: error: ").
+//    C++ message unchanged (the CLI prints the same text after "stickslip: error: "), except
+//    that a function made from a request (request_binding.hpp) spells the request's fields as
+//    its arguments ("rtol=1 ..." where the CLI says "--rtol 1 ...").
 #pragma once
 
 #include <pybind11/complex.h>

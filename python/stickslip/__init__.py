@@ -12,7 +12,8 @@ objects whose arrays are read-only numpy views into the C++ results. See docs/py
     >>> chain = ss.Model("belt_chain", blocks=3)        # ss.models() lists every model
     >>> ss.hopf_points(p, model=chain).values           # the same values on three blocks
 
-Bad input raises stickslip.InputError, a ValueError, with the command line's message.
+Bad input raises stickslip.InputError, a ValueError, with the command line's message, naming
+this function's arguments where the CLI names its options (rtol=1 for --rtol 1).
 """
 
 from ._core import (  # noqa: F401  (the public API)
@@ -45,6 +46,7 @@ from ._core import (  # noqa: F401  (the public API)
     models,
     parameter_table,
     region_map,
+    request_fields,
     simulate,
     sweep,
 )
@@ -54,7 +56,7 @@ __all__ = [
     "HopfCurve", "HopfPoint", "HopfScan", "InputError", "Model", "NeutralInterval", "Parameters",
     "Simulation", "Sweep",
     "analyze", "basin", "chart", "cycles", "eigenvalues", "hopf_curve", "hopf_points", "label_name",
-    "map", "models", "parameter_table", "region_map", "simulate", "sweep",
+    "map", "models", "parameter_table", "region_map", "request_fields", "simulate", "sweep",
 ]
 
 # Tracebacks and reprs say stickslip.InputError, not stickslip._core.InputError.

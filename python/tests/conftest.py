@@ -44,3 +44,13 @@ def without_run_metadata(summary):
     s["metadata"].pop("created_utc")
     s["metadata"].pop("argv")
     return s
+
+
+def respelled(cli_message, spellings):
+    """The CLI's message with its options spelled as Python's arguments: each (cli, python) pair of
+    `spellings` replaced, e.g. ("--rtol 1", "rtol=1"). Python names its own arguments; the rest of
+    the message is the CLI's (both come from one check of the library's request)."""
+    for cli, py in spellings:
+        assert cli in cli_message, (cli, cli_message)
+        cli_message = cli_message.replace(cli, py)
+    return cli_message

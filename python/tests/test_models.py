@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
-from conftest import cli_error, cli_json, run_cli, without_run_metadata
+from conftest import cli_error, cli_json, respelled, run_cli, without_run_metadata
 
 CHAIN2 = ss.Model("belt_chain", blocks=2)
 
@@ -203,15 +203,16 @@ def test_initial_state_forms():
         ss.simulate(initial="x=1")
 
 
-@pytest.mark.parametrize("args,cli", [
-    (dict(initial={"q": 1}), ["--initial", "q=1"]),
-    (dict(initial=["x_2"]), ["--initial", "x_2"]),
-    (dict(x0=0.1), ["--x0", "0.1"]),
+@pytest.mark.parametrize("args,cli,spellings", [
+    (dict(initial={"q": 1}), ["--initial", "q=1"], [("--initial:", "initial:")]),
+    (dict(initial=["x_2"]), ["--initial", "x_2"],
+     [("--initial 'x_2'", "initial='x_2'"), ("e.g. --initial", "e.g. initial")]),
+    (dict(x0=0.1), ["--x0", "0.1"], [("--x0:", "x0:")]),
 ])
-def test_chain_initial_errors_are_the_cli_messages(args, cli):
+def test_chain_initial_errors_are_the_cli_messages_naming_the_argument(args, cli, spellings):
     with pytest.raises(ss.InputError) as e:
         ss.simulate(model=CHAIN2, **args)
-    assert str(e.value) == cli_error("simulate", *model_cli(CHAIN2), *cli)
+    assert str(e.value) == respelled(cli_error("simulate", *model_cli(CHAIN2), *cli), spellings)
 
 
 # model= re-binding -----------------------------------------------------------------------------

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
-from conftest import cli_error, cli_json, run_cli, without_run_metadata
+from conftest import cli_error, cli_json, respelled, run_cli, without_run_metadata
 
 S1 = ss.Parameters(sigma2=100)  # paper Sec. 4.2: right of S2 = 86.76, the equilibrium is stable
 S3 = ss.Parameters(sigma2=50)   # left of S2: unstable equilibrium, stick-slip cycle (paper Fig. 7)
@@ -76,18 +76,19 @@ def test_parity_with_cli_options():
     assert py["series_rows"] == 17
 
 
-@pytest.mark.parametrize("args,cli", [
-    (dict(t_end=-1), ["--t-end=-1"]),
-    (dict(rtol=1.0), ["--rtol", "1"]),
-    (dict(method="rk4"), ["--method", "rk4"]),
-    (dict(output_step=1e-6), ["--output-step", "1e-6"]),
-    (dict(max_steps=0), ["--max-steps", "0"]),
-    (dict(sections=["q:0:+1"]), ["--section", "q:0:+1"]),
+@pytest.mark.parametrize("args,cli,spellings", [
+    (dict(t_end=-1), ["--t-end=-1"], [("--t-end -1", "t_end=-1")]),
+    (dict(rtol=1.0), ["--rtol", "1"], [("--rtol 1", "rtol=1")]),
+    (dict(method="rk4"), ["--method", "rk4"], []),
+    (dict(output_step=1e-6), ["--output-step", "1e-6"],
+     [("--output-step 1e-06", "output_step=1e-06"), ("--max-rows", "max_rows")]),
+    (dict(max_steps=0), ["--max-steps", "0"], [("--max-steps 0", "max_steps=0")]),
+    (dict(sections=["q:0:+1"]), ["--section", "q:0:+1"], [("--section 'q:0:+1'", "sections='q:0:+1'")]),
 ])
-def test_bad_input_raises_the_cli_message(args, cli):
+def test_bad_input_raises_the_cli_message_naming_the_argument(args, cli, spellings):
     with pytest.raises(ValueError) as e:
         ss.simulate(ss.Parameters(), **args)
-    assert str(e.value) == cli_error("simulate", *cli)
+    assert str(e.value) == respelled(cli_error("simulate", *cli), spellings)
 
 
 def test_threaded_calls_match_sequential():

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
-from conftest import cli_error, cli_json, without_run_metadata
+from conftest import cli_error, cli_json, respelled, without_run_metadata
 
 
 def test_sweep_across_s2():
@@ -26,14 +26,16 @@ def test_parity_with_cli():
     assert len(py["points"]) == 6
 
 
-@pytest.mark.parametrize("args,cli", [
-    (dict(n=1), ["--n", "1"]),
-    (dict(start=50, stop=50), ["--from", "50", "--to", "50"]),
-    (dict(direction="sideways"), ["--direction", "sideways"]),
-    (dict(threads=0), ["--threads", "0"]),  # 3 the CLI refuses itself (its bound, docs/cli.md)
-    (dict(param="nope"), ["--param", "nope"]),
+@pytest.mark.parametrize("args,cli,spellings", [
+    (dict(n=1), ["--n", "1"], [("--n 1", "n=1")]),
+    (dict(start=50, stop=50), ["--from", "50", "--to", "50"],
+     [("--from 50 --to 50", "start=50, stop=50"), ("from != to", "start != stop")]),
+    (dict(direction="sideways"), ["--direction", "sideways"], []),
+    # 3 the CLI refuses itself (its bound, docs/cli.md)
+    (dict(threads=0), ["--threads", "0"], [("--threads 0", "threads=0")]),
+    (dict(param="nope"), ["--param", "nope"], []),
 ])
-def test_bad_input_raises_the_cli_message(args, cli):
+def test_bad_input_raises_the_cli_message_naming_the_argument(args, cli, spellings):
     with pytest.raises(ValueError) as e:
         ss.sweep(ss.Parameters(), **args)
-    assert str(e.value) == cli_error("sweep", *cli)
+    assert str(e.value) == respelled(cli_error("sweep", *cli), spellings)

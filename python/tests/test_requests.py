@@ -1,0 +1,62 @@
+"""The functions bound from the library's requests: their keyword arguments are the request's
+fields (stickslip.request_fields(), the table the module exports), their --help options are
+the same fields, and bad calls name the argument."""
+import inspect
+import re
+
+import pytest
+
+import stickslip as ss
+from conftest import run_cli
+
+TABLES = {t["command"]: t for t in ss.request_fields()}
+
+
+def python_names(table):
+    fields = [f for f in table["fields"] if f["keyword"] is not None]
+    return (["params"] + [f["keyword"] for f in fields if not f["keyword_only"]]
+            + [f["keyword"] for f in fields if f["keyword_only"]] + ["model"])
+
+
+def test_the_commands_on_requests():
+    assert {"simulate", "sweep"} <= set(TABLES)
+
+
+@pytest.mark.parametrize("command", sorted(TABLES))
+def test_keyword_arguments_are_the_requests_fields(command):
+    table = TABLES[command]
+    sig = inspect.signature(getattr(ss, table["function"]))
+    assert list(sig.parameters) == python_names(table)
+    keyword_only = {f["keyword"] for f in table["fields"] if f["keyword_only"]} | {"model"}
+    for name, p in sig.parameters.items():
+        assert (p.kind == p.KEYWORD_ONLY) == (name in keyword_only), name
+    required = {f["keyword"] for f in table["fields"] if f["required"]}
+    assert {n for n, p in sig.parameters.items() if p.default is p.empty} == required
+    # The docstring has a line per argument with its meaning.
+    doc = getattr(ss, table["function"]).__doc__
+    for f in table["fields"]:
+        if f["keyword"] is not None:
+            assert f"  {f['keyword']}: {f['meaning']}" in doc
+
+
+@pytest.mark.parametrize("command", sorted(TABLES))
+def test_cli_options_are_the_requests_fields(command):
+    code, out, err = run_cli(command, "--help")
+    assert code == 0, err
+    common = {"--help", "--model", "--model-option", "--config", "--set", "--out", "--json", "--quiet"}
+    options = set(re.findall(r"^\s+(?:-\w, )?(--[a-z0-9-]+)", out, re.M)) - common
+    flags = set()
+    for f in TABLES[command]["fields"]:
+        flags |= {f["flag"], f["flag_second"]} - {None}
+    assert options == flags
+
+
+def test_a_bad_call_names_the_argument():
+    with pytest.raises(TypeError, match=r"simulate\(\) got an unexpected keyword argument 'rtoll'"):
+        ss.simulate(rtoll=1e-6)
+    with pytest.raises(TypeError, match=r"simulate\(\): rtol must be a number, not str"):
+        ss.simulate(rtol="tight")
+    with pytest.raises(TypeError, match=r"sweep\(\) got multiple values for argument 'param'"):
+        ss.sweep(None, "vb", param="vb")
+    with pytest.raises(ss.InputError, match=r"^rtol=1 is out of range \(allowed: 1e-14 <= rtol <= 1e-2\)$"):
+        ss.simulate(rtol=1)

@@ -1,0 +1,108 @@
+// The requests of the commands (include/stickslip/requests/): their field tables against the
+// CLI's options (the subcommands as main() builds them, walked option by option), and the
+// spelling of their errors for each front end.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "commands.hpp"
+#include "input_error.hpp"
+#include "stickslip/requests/simulate.hpp"
+#include "stickslip/requests/sweep.hpp"
+
+namespace stickslip {
+namespace {
+
+using testing_input::error_of;
+
+// The commands whose options come from a request, with its fields.
+const std::map<std::string, std::vector<FieldInfo>>& request_tables() {
+  static const std::map<std::string, std::vector<FieldInfo>> t = {
+      {"simulate", field_infos<SimulateRequest>()},
+      {"sweep", field_infos<SweepRequest>()},
+  };
+  return t;
+}
+
+// Options of every subcommand that are not settings of a computation (add_common_options).
+const std::set<std::string> common_options = {"--help", "--model", "--model-option", "--config",
+                                              "--set", "--out", "--json", "--quiet"};
+
+// Commands whose options are not yet a request's fields.
+const std::set<std::string> not_on_requests = {"analyze", "hopf", "hopf-curve", "chart", "eigen",
+                                               "cycles", "basin", "map", "models", "reproduce"};
+
+std::set<std::string> cli_options(const CLI::App& sub) {
+  std::set<std::string> out;
+  for (const CLI::Option* o : sub.get_options())
+    if (!common_options.count(o->get_name())) out.insert(o->get_name());
+  return out;
+}
+
+TEST(Requests, EveryCommandsCliOptionsAreItsRequestsFields) {
+  CLI::App app;
+  for (auto setup : cli::registered_commands()) setup(app);
+  std::set<std::string> seen;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    const std::string name = sub->get_name();
+    seen.insert(name);
+    const auto table = request_tables().find(name);
+    if (table == request_tables().end()) {
+      EXPECT_TRUE(not_on_requests.count(name)) << name << " has no request";
+      continue;
+    }
+    std::set<std::string> fields;
+    for (const FieldInfo& f : table->second) {
+      if (!f.on_cli()) continue;
+      EXPECT_TRUE(fields.insert(f.flag()).second) << name << ": " << f.flag() << " twice";
+      if (!f.cli_second.empty()) fields.insert(f.cli_second);
+    }
+    EXPECT_EQ(cli_options(*sub), fields) << name;
+  }
+  for (const auto& [name, fields] : request_tables()) EXPECT_TRUE(seen.count(name)) << name;
+}
+
+TEST(Requests, FieldNamesAreUniqueSnakeCaseWithAMeaning) {
+  for (const auto& [command, fields] : request_tables()) {
+    std::set<std::string> names, keywords;
+    for (const FieldInfo& f : fields) {
+      EXPECT_TRUE(names.insert(f.name).second) << command << ": " << f.name;
+      if (f.on_python()) EXPECT_TRUE(keywords.insert(f.keyword()).second) << command << ": " << f.keyword();
+      EXPECT_FALSE(f.meaning.empty()) << command << ": " << f.name;
+      EXPECT_EQ(f.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_"), std::string::npos)
+          << command << ": " << f.name;
+    }
+  }
+}
+
+TEST(Requests, AnErrorIsSpelledWithEachFrontEndsNames) {
+  const Parameters p;
+  try {
+    SimulateRequest r;
+    r.output_step = 1e-6;
+    r.validate(p);
+    FAIL() << "no error";
+  } catch (const RequestError& e) {
+    const std::string cli = "--output-step 1e-06 would write 100000001 rows, more than --max-rows 1000000 "
+                            "(raise --max-rows to allow it)";
+    EXPECT_EQ(e.what(), cli);
+    EXPECT_EQ(e.spelled(Spelling::cli), cli);
+    EXPECT_EQ(e.spelled(Spelling::python),
+              "output_step=1e-06 would write 100000001 rows, more than max_rows 1000000 (raise max_rows "
+              "to allow it)");
+  }
+  try {
+    SweepRequest r;
+    r.to = r.from;
+    r.validate(p);
+    FAIL() << "no error";
+  } catch (const RequestError& e) {
+    // Python cannot take `from`: its arguments are start and stop.
+    EXPECT_EQ(e.spelled(Spelling::cli), "--from 40 --to 40: need finite values with from != to");
+    EXPECT_EQ(e.spelled(Spelling::python), "start=40, stop=40: need finite values with start != stop");
+  }
+}
+
+}  // namespace
+}  // namespace stickslip
