@@ -55,7 +55,12 @@ set(STICKSLIP_SOURCES
   models/file_model.cpp
   models/friction_laws.cpp
   models/model_file.cpp
+  requests/analyze.cpp
+  requests/chart.cpp
+  requests/eigen.cpp
   requests/field.cpp
+  requests/hopf.cpp
+  requests/hopf_curve.cpp
   requests/simulate.cpp
   requests/sweep.cpp
   study/reproduce.cpp

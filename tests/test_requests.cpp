@@ -8,6 +8,11 @@
 
 #include "commands.hpp"
 #include "input_error.hpp"
+#include "stickslip/requests/analyze.hpp"
+#include "stickslip/requests/chart.hpp"
+#include "stickslip/requests/eigen.hpp"
+#include "stickslip/requests/hopf.hpp"
+#include "stickslip/requests/hopf_curve.hpp"
 #include "stickslip/requests/simulate.hpp"
 #include "stickslip/requests/sweep.hpp"
 
@@ -19,7 +24,9 @@ using testing_input::error_of;
 // The commands whose options come from a request, with its fields.
 const std::map<std::string, std::vector<FieldInfo>>& request_tables() {
   static const std::map<std::string, std::vector<FieldInfo>> t = {
-      {"simulate", field_infos<SimulateRequest>()},
+      {"analyze", field_infos<AnalyzeRequest>()},   {"hopf", field_infos<HopfRequest>()},
+      {"hopf-curve", field_infos<HopfCurveRequest>()}, {"chart", field_infos<ChartRequest>()},
+      {"eigen", field_infos<EigenRequest>()},       {"simulate", field_infos<SimulateRequest>()},
       {"sweep", field_infos<SweepRequest>()},
   };
   return t;
@@ -30,8 +37,7 @@ const std::set<std::string> common_options = {"--help", "--model", "--model-opti
                                               "--set", "--out", "--json", "--quiet"};
 
 // Commands whose options are not yet a request's fields.
-const std::set<std::string> not_on_requests = {"analyze", "hopf", "hopf-curve", "chart", "eigen",
-                                               "cycles", "basin", "map", "models", "reproduce"};
+const std::set<std::string> not_on_requests = {"cycles", "basin", "map", "models", "reproduce"};
 
 std::set<std::string> cli_options(const CLI::App& sub) {
   std::set<std::string> out;
@@ -101,6 +107,29 @@ TEST(Requests, AnErrorIsSpelledWithEachFrontEndsNames) {
     // Python cannot take `from`: its arguments are start and stop.
     EXPECT_EQ(e.spelled(Spelling::cli), "--from 40 --to 40: need finite values with from != to");
     EXPECT_EQ(e.spelled(Spelling::python), "start=40, stop=40: need finite values with start != stop");
+  }
+  // A pair given as two options on the command line, one argument in Python.
+  HopfCurveRequest curve;
+  curve.seed = {300, 1.75e-3};
+  try {
+    curve.validate();
+    FAIL() << "no error";
+  } catch (const RequestError& e) {
+    EXPECT_EQ(e.spelled(Spelling::cli),
+              "--seed-x 300 --seed-y 0.00175: the seed must lie in the window [0, 200] x [0.001, 0.003]");
+    EXPECT_EQ(e.spelled(Spelling::python),
+              "seed=(300, 0.00175): the seed must lie in the window [0, 200] x [0.001, 0.003]");
+  }
+  // A check of the library that names the option (a range of the chart) is about that field.
+  ChartRequest chart;
+  chart.nx = chart.ny = 3;
+  chart.x_range = {10, 5};
+  try {
+    chart.run(p);
+    FAIL() << "no error";
+  } catch (const RequestError& e) {
+    EXPECT_EQ(e.spelled(Spelling::cli), "--x-range for sigma2: 10:5 is empty or inverted (allowed: A < B)");
+    EXPECT_EQ(e.spelled(Spelling::python), "x_range for sigma2: 10:5 is empty or inverted (allowed: A < B)");
   }
 }
 

@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "request_options.hpp"
+#include "stickslip/requests/analyze.hpp"
 #include "stickslip/io/results_json.hpp"
 
 namespace stickslip::cli {
@@ -12,11 +14,14 @@ void setup(CLI::App& app) {
       "analyze", "Equilibrium, Jacobian, characteristic polynomial, Hurwitz determinants, "
                  "Routh-Hurwitz verdict and eigenvalues at one parameter point");
   auto opt = std::make_shared<CommonOptions>();
+  // An AnalyzeRequest (requests/analyze.hpp) has no fields: the parameters are all it takes.
+  auto request = std::make_shared<AnalyzeRequest>();
+  add_request_options(*sub, request);
   add_common_options(*sub, *opt);
-  sub->callback([opt] {
+  sub->callback([opt, request] {
     const Parameters p = resolve(*opt);
     start_computation();
-    const LinearAnalysis a = analyze(p);
+    const LinearAnalysis a = request->run(p);
     const ModelInfo& model = p.model().info();
     nlohmann::json summary = to_json(a, model);
     summary["model"] = model_json(model);

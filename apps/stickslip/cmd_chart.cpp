@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "request_options.hpp"
+#include "stickslip/requests/chart.hpp"
 #include "stickslip/io/chart_tables.hpp"
 #include "stickslip/io/results_json.hpp"
 
@@ -13,41 +15,17 @@ void setup(CLI::App& app) {
       "chart", "Stability chart in a plane of two parameters: region map (stable, or which "
                "Routh-Hurwitz condition fails) and every boundary branch, traced by continuation");
   auto opt = std::make_shared<CommonOptions>();
-  struct Args {
-    std::string x = "sigma2", y = "vb", x_range = "0:200", y_range = "0.001:0.003";
-    std::size_t nx = 201, ny = 201, threads = 0;
-    bool log_x = false, log_y = false, no_boundaries = false;
-  };
-  auto a = std::make_shared<Args>();
-  sub->add_option("--x", a->x, "Parameter on the x axis")->capture_default_str();
-  sub->add_option("--x-range", a->x_range, "x range A:B")->capture_default_str();
-  sub->add_option("--y", a->y, "Parameter on the y axis")->capture_default_str();
-  sub->add_option("--y-range", a->y_range, "y range A:B")->capture_default_str();
-  add_count_option(*sub, "--nx", a->nx, "Grid points in x (nx * ny <= 100000000)", 2, 100'000);
-  add_count_option(*sub, "--ny", a->ny, "Grid points in y (nx * ny <= 100000000)", 2, 100'000);
-  sub->add_flag("--log-x", a->log_x, "Logarithmic x axis");
-  sub->add_flag("--log-y", a->log_y, "Logarithmic y axis");
-  add_count_option(*sub, "--threads", a->threads, "Threads for the region map (0: all cores)", 0, 256);
-  sub->add_flag("--no-boundaries", a->no_boundaries, "Region map only");
+  // The options are the fields of a ChartRequest (requests/chart.hpp), as Python's arguments.
+  auto a = std::make_shared<ChartRequest>();
+  const auto bound = add_request_options(*sub, a);
   add_common_options(*sub, *opt);
-  sub->callback([opt, a] {
+  sub->callback([opt, a, bound] {
     const Parameters p = resolve(*opt);
-    const auto [x0, x1] = parse_range(a->x_range, "--x-range");
-    const auto [y0, y1] = parse_range(a->y_range, "--y-range");
-    constexpr std::size_t max_cells = 100'000'000;
-    if (a->nx < 2 || a->ny < 2 || a->nx * a->ny > max_cells)
-      throw InputError(fmt::format("--nx {} --ny {}: grid out of range (allowed: nx, ny >= 2 and "
-                                   "nx * ny <= {})", a->nx, a->ny, max_cells));
-    const ParamRange xr{a->x, x0, x1, a->nx,
-                        a->log_x ? Spacing::logarithmic : Spacing::linear};
-    const ParamRange yr{a->y, y0, y1, a->ny,
-                        a->log_y ? Spacing::logarithmic : Spacing::linear};
-    ChartOptions co;
-    co.threads = a->threads;
-    co.trace_boundaries = !a->no_boundaries;
+    bound->finish();
+    a->validate();
     start_computation();
     Progress progress("chart", opt->quiet);
-    const StabilityChart chart = stability_chart(p, xr, yr, co);
+    const StabilityChart chart = a->run(p);
     progress.done();
     nlohmann::json summary = to_json(chart, p.set());
     summary["model"] = model_json(p.model().info());

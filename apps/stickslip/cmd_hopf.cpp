@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "request_options.hpp"
+#include "stickslip/requests/hopf.hpp"
 #include "stickslip/io/results_json.hpp"
 
 namespace stickslip::cli {
@@ -12,31 +14,16 @@ void setup(CLI::App& app) {
       "hopf", "Every Hopf point of one parameter on [FROM, TO]: scan of Delta_(n-1), refinement "
               "to ~1e-12, Liu's conditions, omega, transversality, eigenvalues");
   auto opt = std::make_shared<CommonOptions>();
-  struct Args {
-    std::string param = "sigma2";
-    double from = 0, to = 200;
-    std::size_t n = 2001;
-    bool log = false;
-    double rel_tol = 1e-12;
-  };
-  auto a = std::make_shared<Args>();
-  sub->add_option("--param", a->param, "Bifurcation parameter (any parameter of the model)")
-      ->capture_default_str();
-  add_number_option(*sub, "--from", a->from, "Start of the interval");
-  add_number_option(*sub, "--to", a->to, "End of the interval");
-  add_count_option(*sub, "--n", a->n, "Number of scan points", 2, 10'000'000);
-  sub->add_flag("--log", a->log, "Logarithmic spacing (needs 0 < FROM)");
-  add_number_option(*sub, "--rel-tol", a->rel_tol, "Relative tolerance of the refined value");
+  // The options are the fields of a HopfRequest (requests/hopf.hpp), as Python's arguments.
+  auto a = std::make_shared<HopfRequest>();
+  add_request_options(*sub, a);
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
     const Parameters p = resolve(*opt);
-    const ParamRange range{a->param, a->from, a->to, a->n,
-                           a->log ? Spacing::logarithmic : Spacing::linear};
-    if (!(a->rel_tol > 0 && a->rel_tol < 1e-2))
-      throw InputError(fmt::format("--rel-tol {} is out of range (allowed: 0 < rel-tol < 1e-2)",
-                                   a->rel_tol));
+    const ParamRange range = a->range();
+    a->validate();
     start_computation();
-    const HopfScan scan = hopf_points(p, range, HopfOptions{a->rel_tol});
+    const HopfScan scan = a->run(p);
     nlohmann::json summary = to_json(scan);
     summary["model"] = model_json(p.model().info());
     summary["param"] = a->param;

@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "commands.hpp"
+#include "request_options.hpp"
+#include "stickslip/requests/hopf_curve.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/bifurcation/hopf_curve.hpp"
 
@@ -18,42 +20,17 @@ void setup(CLI::App& app) {
                     "continuation, with omega and the first Lyapunov coefficient along it and the "
                     "Bautin points (sign changes of l1) refined");
   auto opt = std::make_shared<CommonOptions>();
-  struct Args {
-    std::string x = "sigma2", y = "vb", x_range = "0:200", y_range = "0.001:0.003";
-    double seed_x = 86.7572258123068, seed_y = 1.75e-3;
-    bool log_x = false, log_y = false;
-    double max_step = 0.01;
-  };
-  auto a = std::make_shared<Args>();
-  sub->add_option("--x", a->x, "Parameter on the x axis")->capture_default_str();
-  sub->add_option("--x-range", a->x_range, "x window A:B")->capture_default_str();
-  sub->add_option("--y", a->y, "Parameter on the y axis")->capture_default_str();
-  sub->add_option("--y-range", a->y_range, "y window A:B")->capture_default_str();
-  add_number_option(*sub, "--seed-x", a->seed_x, "x of a point on or near the curve (e.g. a Hopf point)");
-  add_number_option(*sub, "--seed-y", a->seed_y, "y of that point");
-  sub->add_flag("--log-x", a->log_x, "Logarithmic x axis");
-  sub->add_flag("--log-y", a->log_y, "Logarithmic y axis");
-  add_number_option(*sub, "--max-step", a->max_step, "Largest continuation step in window units");
+  // The options are the fields of a HopfCurveRequest (requests/hopf_curve.hpp), as Python's
+  // arguments (its seed is --seed-x and --seed-y here).
+  auto a = std::make_shared<HopfCurveRequest>();
+  const auto bound = add_request_options(*sub, a);
   add_common_options(*sub, *opt);
-  sub->callback([opt, a] {
+  sub->callback([opt, a, bound] {
     const Parameters p = resolve(*opt);
-    const auto [x0, x1] = parse_range(a->x_range, "--x-range");
-    const auto [y0, y1] = parse_range(a->y_range, "--y-range");
-    const ParamRange xr{a->x, x0, x1, 2,
-                        a->log_x ? Spacing::logarithmic : Spacing::linear};
-    const ParamRange yr{a->y, y0, y1, 2,
-                        a->log_y ? Spacing::logarithmic : Spacing::linear};
-    if (!(a->max_step > 0 && a->max_step <= 0.1))
-      throw InputError(fmt::format("--max-step {} is out of range (allowed: 0 < max-step <= 0.1)",
-                                   a->max_step));
-    auto inside = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
-    if (!inside(a->seed_x, x0, x1) || !inside(a->seed_y, y0, y1))
-      throw InputError(fmt::format("--seed-x {} --seed-y {}: the seed must lie in the window "
-                                   "[{}, {}] x [{}, {}]", a->seed_x, a->seed_y, x0, x1, y0, y1));
-    HopfCurveOptions co;
-    co.max_step = a->max_step;
+    bound->finish();
+    a->validate();
     start_computation();
-    const HopfCurve c = hopf_curve(p, xr, yr, {a->seed_x, a->seed_y}, co);
+    const HopfCurve c = a->run(p);
 
     nlohmann::json summary = to_json(c, a->x, a->y);
     summary["model"] = model_json(p.model().info());
@@ -72,8 +49,8 @@ void setup(CLI::App& app) {
                      : c.criticality[k] == Criticality::supercritical ? -1.0
                      : c.criticality[k] == Criticality::subcritical ? 1.0 : 0.0);
     }
-    t.add_column(a->x, p.set().info(p.index(xr.param)).unit, xs);
-    t.add_column(a->y, p.set().info(p.index(yr.param)).unit, ys);
+    t.add_column(a->x, p.set().info(p.index(a->x)).unit, xs);
+    t.add_column(a->y, p.set().info(p.index(a->y)).unit, ys);
     t.add_column("omega", "rad/s", om);
     t.add_column("first_lyapunov", "", l1);
     t.add_column("criticality", "", crit);

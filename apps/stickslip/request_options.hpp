@@ -14,14 +14,15 @@
 
 namespace stickslip::cli {
 
-/// The texts of the range fields ("A:B"), parsed by finish() once the command line and the
-/// config table are applied (parse_range's message names the option).
+/// What is read into the request once the command line and the config table are applied: the
+/// texts of the range fields ("A:B", parse_range's message names the option) and the flags that
+/// turn a field off.
 class BoundRequest {
  public:
   void finish() const {
-    for (const auto& range : ranges_) range.second();
+    for (const auto& f : finishers_) f.second();
   }
-  std::vector<std::pair<std::string, std::function<void()>>> ranges_;
+  std::vector<std::pair<std::string, std::function<void()>>> finishers_;
 };
 
 namespace detail {
@@ -43,7 +44,16 @@ inline void add_field(CLI::App& sub, const FieldInfo& f, std::string& v, BoundRe
 inline void add_field(CLI::App& sub, const FieldInfo& f, std::optional<std::string>& v, BoundRequest&) {
   sub.add_option_function<std::string>(f.flag(), [&v](const std::string& s) { v = s; }, f.meaning);
 }
-inline void add_field(CLI::App& sub, const FieldInfo& f, bool& v, BoundRequest&) {
+inline void add_field(CLI::App& sub, const FieldInfo& f, bool& v, BoundRequest& b) {
+  // A field that is on by default and a flag that turns it off (boundaries, --no-boundaries).
+  if (f.cli.rfind("--no-", 0) == 0 && f.name.rfind("no_", 0) != 0 && f.cli.find_first_of("{,") == std::string::npos) {
+    auto off = std::make_shared<bool>(false);
+    sub.add_flag(f.cli, *off, f.meaning);
+    b.finishers_.emplace_back(f.name, [off, &v] {
+      if (*off) v = false;
+    });
+    return;
+  }
   sub.add_flag(f.cli.empty() ? f.flag() : f.cli, v, f.meaning);
 }
 inline void add_field(CLI::App& sub, const FieldInfo& f, std::vector<std::string>& v, BoundRequest&) {
@@ -52,12 +62,12 @@ inline void add_field(CLI::App& sub, const FieldInfo& f, std::vector<std::string
 inline void add_field(CLI::App& sub, const FieldInfo& f, std::pair<double, double>& v, BoundRequest& b) {
   if (!f.cli_second.empty()) {  // two options, e.g. --seed-x and --seed-y
     add_number_option(sub, f.flag(), v.first, f.meaning);
-    add_number_option(sub, f.cli_second, v.second, f.meaning);
+    add_number_option(sub, f.cli_second, v.second, f.meaning_second);
     return;
   }
   auto text = std::make_shared<std::string>(format_double(v.first) + ":" + format_double(v.second));
   sub.add_option(f.flag(), *text, f.meaning)->capture_default_str();
-  b.ranges_.emplace_back(f.name, [text, &v, flag = f.flag()] { v = parse_range(*text, flag); });
+  b.finishers_.emplace_back(f.name, [text, &v, flag = f.flag()] { v = parse_range(*text, flag); });
 }
 inline void add_field(CLI::App&, const FieldInfo& f, std::vector<Eigen::VectorXd>&, BoundRequest&) {
   throw std::logic_error("field " + f.name + ": an array is not a command line option");

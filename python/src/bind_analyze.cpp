@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include "bindings.hpp"
+#include "request_binding.hpp"
+#include "stickslip/requests/analyze.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/linear/analysis.hpp"
@@ -116,18 +118,19 @@ void setup(py::module_& m) {
       }, "The CLI's `analyze --json` summary as a dict.")
       .def("__repr__", &repr);
 
-  m.def("analyze", [](const std::optional<Parameters>& params, const py::object& model) {
-          Analysis a{resolve_params(params, model), {}};
-          {
-            py::gil_scoped_release nogil;
-            a.result = analyze(a.params);
-          }
-          return a;
-        },
-        py::arg("params") = py::none(), py::kw_only(), py::arg("model") = py::none(),
-        "Everything about the equilibrium at `params` (the CLI's `analyze`). params None: the "
-        "model's defaults; model: a Model or name to re-bind params to (docs/python.md). Raises "
-        "InputError (ValueError) where the model has no isolated equilibrium (e.g. vb = 0).");
+  def_request<AnalyzeRequest>(
+      m, "analyze", "analyze",
+      "Everything about the equilibrium at `params` (the CLI's `analyze`). params None: the "
+      "model's defaults; model: a Model or name to re-bind params to (docs/python.md). Raises "
+      "InputError (ValueError) where the model has no isolated equilibrium (e.g. vb = 0).",
+      [](const Parameters& p, const AnalyzeRequest& r) {
+        Analysis a{p, {}};
+        {
+          py::gil_scoped_release nogil;
+          a.result = r.run(p);
+        }
+        return a;
+      });
 }
 
 STICKSLIP_PY_BINDING(20, setup);

@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "bindings.hpp"
+#include "request_binding.hpp"
+#include "stickslip/requests/chart.hpp"
 #include "stickslip/bifurcation/chart.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
@@ -25,21 +27,6 @@ struct Boundary {
   std::size_t index = 0;
   const BoundaryBranch& branch() const { return owner->chart.boundaries[index]; }
 };
-
-// The CLI's checks of the grid (apps/stickslip/cmd_chart.cpp), same message; the ranges are
-// checked by the library.
-std::pair<ParamRange, ParamRange> plane(const std::string& x, std::pair<double, double> x_range,
-                                        const std::string& y, std::pair<double, double> y_range,
-                                        std::size_t nx, std::size_t ny, bool log_x, bool log_y) {
-  constexpr std::size_t max_cells = 100'000'000;
-  if (nx < 2 || ny < 2 || nx * ny > max_cells)
-    throw InputError(fmt::format("--nx {} --ny {}: grid out of range (allowed: nx, ny >= 2 and "
-                                 "nx * ny <= {})", nx, ny, max_cells));
-  return {ParamRange{x, x_range.first, x_range.second, nx,
-                     log_x ? Spacing::logarithmic : Spacing::linear},
-          ParamRange{y, y_range.first, y_range.second, ny,
-                     log_y ? Spacing::logarithmic : Spacing::linear}};
-}
 
 void setup(py::module_& m) {
   py::class_<Boundary>(m, "Boundary", "One traced boundary branch of a stability chart.")
@@ -139,42 +126,34 @@ void setup(py::module_& m) {
         return t + ">";
       });
 
-  m.def("chart",
-        [](const std::optional<Parameters>& params, const std::string& x, std::pair<double, double> x_range,
-           const std::string& y, std::pair<double, double> y_range, std::size_t nx,
-           std::size_t ny, bool log_x, bool log_y, std::size_t threads, bool boundaries,
-           const py::object& model) {
-          const Parameters p = resolve_params(params, model);
-          const auto [xr, yr] = plane(x, x_range, y, y_range, nx, ny, log_x, log_y);
-          auto c = std::make_shared<Chart>(Chart{p, {}, xr.samples(), yr.samples()});
-          ChartOptions co;
-          co.threads = threads;
-          co.trace_boundaries = boundaries;
-          {
-            py::gil_scoped_release nogil;
-            c->chart = stability_chart(p, xr, yr, co);
-          }
-          return c;
-        },
-        py::arg("params") = py::none(), py::arg("x") = "sigma2",
-        py::arg("x_range") = std::make_pair(0.0, 200.0), py::arg("y") = "vb",
-        py::arg("y_range") = std::make_pair(1e-3, 3e-3), py::arg("nx") = 201, py::arg("ny") = 201,
-        py::arg("log_x") = false, py::arg("log_y") = false, py::arg("threads") = 0,
-        py::arg("boundaries") = true, py::kw_only(), py::arg("model") = py::none(),
-        "Stability chart in the (x, y) plane (the CLI's `chart`, same defaults). threads = 0: all "
-        "cores. boundaries = False: region map only (--no-boundaries). params None: the model's "
-        "defaults; model: a Model or name to re-bind params to.");
+  def_request<ChartRequest>(
+      m, "chart", "chart",
+      "Stability chart in the (x, y) plane (the CLI's `chart`, same defaults). threads = 0: all "
+      "cores. boundaries = False: region map only (--no-boundaries). params None: the model's "
+      "defaults; model: a Model or name to re-bind params to.",
+      [](const Parameters& p, const ChartRequest& r) {
+        const auto [xr, yr] = r.validate();
+        auto c = std::make_shared<Chart>(Chart{p, {}, xr.samples(), yr.samples()});
+        {
+          py::gil_scoped_release nogil;
+          c->chart = r.run(p);
+        }
+        return c;
+      });
 
+  // The chart's request without `boundaries`: its checks and messages (Python's spelling).
   m.def("region_map",
         [](const std::optional<Parameters>& params, const std::string& x, std::pair<double, double> x_range,
            const std::string& y, std::pair<double, double> y_range, std::size_t nx,
            std::size_t ny, bool log_x, bool log_y, std::size_t threads, const py::object& model) {
           const Parameters p = resolve_params(params, model);
-          const auto [xr, yr] = plane(x, x_range, y, y_range, nx, ny, log_x, log_y);
+          const ChartRequest r{x, y, x_range, y_range, nx, ny, log_x, log_y, threads, false};
           std::vector<std::int8_t> labels;
-          {
+          try {
             py::gil_scoped_release nogil;
-            labels = region_map(p, xr, yr, threads);
+            labels = r.run_region_map(p);
+          } catch (const RequestError& e) {
+            throw InputError(e.spelled(Spelling::python));
           }
           return owning_array(std::move(labels), {static_cast<py::ssize_t>(ny),
                                                   static_cast<py::ssize_t>(nx)});

@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include "bindings.hpp"
+#include "request_binding.hpp"
+#include "stickslip/requests/eigen.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/linear/eigen_track.hpp"
@@ -59,28 +61,22 @@ void setup(py::module_& m) {
         return s + ">";
       });
 
-  m.def("eigenvalues",
-        [](const std::optional<Parameters>& params, const std::string& param, double start,
-           double stop, std::size_t n, bool log, const py::object& model) {
-          const Parameters p = resolve_params(params, model);
-          Track t{p, param, {}, {}, 0};
-          const ParamRange range{param, start, stop, n,
-                                 log ? Spacing::logarithmic : Spacing::linear};
-          {
-            py::gil_scoped_release nogil;
-            t.track = track_eigenvalues(p, range);
-            t.branches = t.track.roots.front().size();
-            t.roots.reserve(t.track.roots.size() * t.branches);
-            for (const auto& r : t.track.roots) t.roots.insert(t.roots.end(), r.begin(), r.end());
-          }
-          return t;
-        },
-        py::arg("params") = py::none(), py::arg("param") = "sigma2", py::arg("start") = 0.0,
-        py::arg("stop") = 200.0, py::arg("n") = 401, py::arg("log") = false, py::kw_only(),
-        py::arg("model") = py::none(),
-        "Eigenvalues at the equilibrium against `param` on [start, stop] (the CLI's `eigen`, "
-        "same defaults). params None: the model's defaults; model: a Model or name to re-bind "
-        "params to. Raises InputError (ValueError) for a bad range.");
+  def_request<EigenRequest>(
+      m, "eigen", "eigenvalues",
+      "Eigenvalues at the equilibrium against `param` on [start, stop] (the CLI's `eigen`, "
+      "same defaults). params None: the model's defaults; model: a Model or name to re-bind "
+      "params to. Raises InputError (ValueError) for a bad range.",
+      [](const Parameters& p, const EigenRequest& r) {
+        Track t{p, r.param, {}, {}, 0};
+        {
+          py::gil_scoped_release nogil;
+          t.track = r.run(p);
+          t.branches = t.track.roots.front().size();
+          t.roots.reserve(t.track.roots.size() * t.branches);
+          for (const auto& roots : t.track.roots) t.roots.insert(t.roots.end(), roots.begin(), roots.end());
+        }
+        return t;
+      });
 }
 
 STICKSLIP_PY_BINDING(50, setup);

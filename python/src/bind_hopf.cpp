@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include "bindings.hpp"
+#include "request_binding.hpp"
+#include "stickslip/requests/hopf.hpp"
 #include "stickslip/bifurcation/hopf.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
@@ -169,33 +171,25 @@ void setup(py::module_& m) {
         return t + ">";
       });
 
-  m.def("hopf_points",
-        [](const std::optional<Parameters>& params, const std::string& param, double start,
-           double stop, std::size_t n, bool log, double rel_tol, const py::object& model) {
-          const Parameters p = resolve_params(params, model);
-          // The CLI's own check of --rel-tol (apps/stickslip/cmd_hopf.cpp), same message, after
-          // the range is built (as there).
-          Scan s{p, param, {param, start, stop, n, log ? Spacing::logarithmic : Spacing::linear}, {}, {}, {}, {}};
-          if (!(rel_tol > 0 && rel_tol < 1e-2))
-            throw InputError(fmt::format(
-                "--rel-tol {} is out of range (allowed: 0 < rel-tol < 1e-2)", rel_tol));
-          {
-            py::gil_scoped_release nogil;
-            s.scan = hopf_points(p, s.range, HopfOptions{rel_tol});
-          }
-          for (const auto& h : s.scan.points) {
-            s.values.push_back(h.value);
-            s.omega.push_back(h.omega);
-            s.transversality.push_back(h.transversality);
-          }
-          return s;
-        },
-        py::arg("params") = py::none(), py::arg("param") = "sigma2", py::arg("start") = 0.0,
-        py::arg("stop") = 200.0, py::arg("n") = 2001, py::arg("log") = false,
-        py::arg("rel_tol") = 1e-12, py::kw_only(), py::arg("model") = py::none(),
-        "Every Hopf point of `param` on [start, stop] sampled at n points (the CLI's `hopf`, with "
-        "the same defaults). params None: the model's defaults; model: a Model or name to re-bind "
-        "params to. Raises InputError (ValueError) for a bad range.");
+  def_request<HopfRequest>(
+      m, "hopf", "hopf_points",
+      "Every Hopf point of `param` on [start, stop] sampled at n points (the CLI's `hopf`, with "
+      "the same defaults). params None: the model's defaults; model: a Model or name to re-bind "
+      "params to. Raises InputError (ValueError) for a bad range.",
+      [](const Parameters& p, const HopfRequest& r) {
+        Scan s{p, r.param, r.range(), {}, {}, {}, {}};
+        r.validate();
+        {
+          py::gil_scoped_release nogil;
+          s.scan = r.run(p);
+        }
+        for (const auto& h : s.scan.points) {
+          s.values.push_back(h.value);
+          s.omega.push_back(h.omega);
+          s.transversality.push_back(h.transversality);
+        }
+        return s;
+      });
 }
 
 STICKSLIP_PY_BINDING(30, setup);

@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include "bindings.hpp"
+#include "request_binding.hpp"
+#include "stickslip/requests/hopf_curve.hpp"
 #include "stickslip/bifurcation/hopf_curve.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
@@ -78,46 +80,24 @@ void setup(py::module_& m) {
         return t + ">";
       });
 
-  m.def("hopf_curve",
-        [](const std::optional<Parameters>& params, const std::string& x,
-           std::pair<double, double> x_range, const std::string& y,
-           std::pair<double, double> y_range, std::pair<double, double> seed, bool log_x,
-           bool log_y, double max_step, const py::object& model) {
-          Curve c;
-          c.params = resolve_params(params, model);
-          c.x = x;
-          c.y = y;
-          c.xr = {x, x_range.first, x_range.second, 2, log_x ? Spacing::logarithmic : Spacing::linear};
-          c.yr = {y, y_range.first, y_range.second, 2, log_y ? Spacing::logarithmic : Spacing::linear};
-          // The CLI's checks (apps/stickslip/cmd_hopf_curve.cpp), same messages.
-          if (!(max_step > 0 && max_step <= 0.1))
-            throw InputError(fmt::format("--max-step {} is out of range (allowed: 0 < max-step <= 0.1)",
-                                         max_step));
-          auto inside = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
-          if (!inside(seed.first, x_range.first, x_range.second) ||
-              !inside(seed.second, y_range.first, y_range.second))
-            throw InputError(fmt::format("--seed-x {} --seed-y {}: the seed must lie in the window "
-                                         "[{}, {}] x [{}, {}]", seed.first, seed.second,
-                                         x_range.first, x_range.second, y_range.first,
-                                         y_range.second));
-          HopfCurveOptions co;
-          co.max_step = max_step;
-          {
-            py::gil_scoped_release nogil;
-            c.curve = hopf_curve(c.params, c.xr, c.yr, {seed.first, seed.second}, co);
-          }
-          return c;
-        },
-        py::arg("params") = py::none(), py::arg("x") = "sigma2",
-        py::arg("x_range") = std::make_pair(0.0, 200.0), py::arg("y") = "vb",
-        py::arg("y_range") = std::make_pair(1e-3, 3e-3),
-        py::arg("seed") = std::make_pair(86.7572258123068, 1.75e-3), py::arg("log_x") = false,
-        py::arg("log_y") = false, py::arg("max_step") = 0.01, py::kw_only(),
-        py::arg("model") = py::none(),
-        "The Hopf curve through `seed` = (x, y) (a point on or near it, e.g. a Hopf point) in the "
-        "window x_range x y_range (the CLI's `hopf-curve`, same defaults: the paper's S2). "
-        "params None: the model's defaults; model: a Model or name to re-bind params to. Raises "
-        "InputError (ValueError) for bad input.");
+  def_request<HopfCurveRequest>(
+      m, "hopf-curve", "hopf_curve",
+      "The Hopf curve through `seed` = (x, y) (a point on or near it, e.g. a Hopf point) in the "
+      "window x_range x y_range (the CLI's `hopf-curve`, same defaults: the paper's S2). "
+      "params None: the model's defaults; model: a Model or name to re-bind params to. Raises "
+      "InputError (ValueError) for bad input.",
+      [](const Parameters& p, const HopfCurveRequest& r) {
+        Curve c;
+        c.params = p;
+        c.x = r.x;
+        c.y = r.y;
+        r.validate();
+        {
+          py::gil_scoped_release nogil;
+          c.curve = r.run(p);
+        }
+        return c;
+      });
 }
 
 STICKSLIP_PY_BINDING(35, setup);

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
-from conftest import cli_error, cli_json, without_run_metadata
+from conftest import cli_error, cli_json, respelled, without_run_metadata
 
 SMALL = dict(x="sigma2", x_range=(0.0, 200.0), y="vb", y_range=(1e-3, 3e-3), nx=21, ny=11)
 
@@ -63,13 +63,14 @@ def test_parity_with_cli(extra, cli):
     assert without_run_metadata(py) == without_run_metadata(ref)
 
 
-@pytest.mark.parametrize("args,cli", [
-    (dict(nx=1), ["--nx", "1"]),
-    (dict(y="sigma2"), ["--y", "sigma2"]),
-    (dict(x_range=(10.0, 5.0)), ["--x-range", "10:5"]),
-    (dict(y_range=(0.0, 1e-3)), ["--y-range=0:1e-3"]),  # no equilibrium at vb = 0
+@pytest.mark.parametrize("args,cli,spellings", [
+    (dict(nx=1), ["--nx", "1"], [("--nx 1 --ny 201", "nx=1, ny=201")]),
+    (dict(y="sigma2"), ["--y", "sigma2"], []),
+    (dict(x_range=(10.0, 5.0)), ["--x-range", "10:5"], [("--x-range", "x_range")]),
+    # no equilibrium at vb = 0
+    (dict(y_range=(0.0, 1e-3)), ["--y-range=0:1e-3"], [("--y-range", "y_range")]),
 ])
-def test_bad_input_raises_the_cli_message(args, cli):
+def test_bad_input_raises_the_cli_message_naming_the_argument(args, cli, spellings):
     with pytest.raises(ValueError) as e:
         ss.chart(ss.Parameters(), **args)
-    assert str(e.value) == cli_error("chart", *cli)
+    assert str(e.value) == respelled(cli_error("chart", *cli), spellings)

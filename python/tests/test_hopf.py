@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
-from conftest import cli_error, cli_json, without_run_metadata
+from conftest import cli_error, cli_json, respelled, without_run_metadata
 
 
 def test_paper_hopf_point():
@@ -49,17 +49,17 @@ def test_parity_with_cli(args, cli):
     assert without_run_metadata(py) == without_run_metadata(cli_json("hopf", *cli))
 
 
-@pytest.mark.parametrize("args,cli", [
-    (dict(start=10, stop=5), ["--from", "10", "--to", "5"]),
-    (dict(n=1), ["--n", "1"]),
-    (dict(start=-1), ["--from", "-1"]),
+@pytest.mark.parametrize("args,cli,spellings", [
+    (dict(start=10, stop=5), ["--from", "10", "--to", "5"], []),
+    (dict(n=1), ["--n", "1"], []),
+    (dict(start=-1), ["--from", "-1"], []),
     # vb = 0: no isolated equilibrium (a continuum at rest)
-    (dict(param="vb", start=0, stop=1e-3), ["--param", "vb", "--from", "0", "--to", "1e-3"]),
-    (dict(start=0, log=True), ["--from", "0", "--log"]),
-    (dict(param="nope"), ["--param", "nope"]),
-    (dict(rel_tol=0.5), ["--rel-tol", "0.5"]),
+    (dict(param="vb", start=0, stop=1e-3), ["--param", "vb", "--from", "0", "--to", "1e-3"], []),
+    (dict(start=0, log=True), ["--from", "0", "--log"], []),
+    (dict(param="nope"), ["--param", "nope"], []),
+    (dict(rel_tol=0.5), ["--rel-tol", "0.5"], [("--rel-tol 0.5", "rel_tol=0.5"), ("rel-tol <", "rel_tol <")]),
 ])
-def test_bad_input_raises_the_cli_message(args, cli):
+def test_bad_input_raises_the_cli_message_naming_the_argument(args, cli, spellings):
     with pytest.raises(ValueError) as e:
         ss.hopf_points(ss.Parameters(), **args)
-    assert str(e.value) == cli_error("hopf", *cli)
+    assert str(e.value) == respelled(cli_error("hopf", *cli), spellings)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
-from conftest import cli_error, cli_json, without_run_metadata
+from conftest import cli_error, cli_json, respelled, without_run_metadata
 
 
 def test_curve_through_s2_and_its_bautin_point():
@@ -45,13 +45,15 @@ def test_parity_with_cli_on_a_chain():
     assert py["model"]["name"] == "belt_chain"
 
 
-@pytest.mark.parametrize("kwargs,cli", [
-    (dict(max_step=0.5), ["--max-step", "0.5"]),
-    (dict(seed=(300, 1.75e-3)), ["--seed-x", "300"]),
-    (dict(x="nope"), ["--x", "nope"]),
-    (dict(x_range=(10.0, 5.0)), ["--x-range", "10:5"]),
+@pytest.mark.parametrize("kwargs,cli,spellings", [
+    (dict(max_step=0.5), ["--max-step", "0.5"],
+     [("--max-step 0.5", "max_step=0.5"), ("max-step <=", "max_step <=")]),
+    (dict(seed=(300, 1.75e-3)), ["--seed-x", "300"], [("--seed-x 300 --seed-y 0.00175", "seed=(300, 0.00175)")]),
+    (dict(x="nope"), ["--x", "nope"], []),
+    (dict(x_range=(10.0, 5.0)), ["--x-range", "10:5"],
+     [("--seed-x 86.7572258123068 --seed-y 0.00175", "seed=(86.7572258123068, 0.00175)")]),
 ])
-def test_bad_input_raises_the_cli_message(kwargs, cli):
+def test_bad_input_raises_the_cli_message_naming_the_argument(kwargs, cli, spellings):
     with pytest.raises(ss.InputError) as e:
         ss.hopf_curve(**kwargs)
-    assert str(e.value) == cli_error("hopf-curve", *cli)
+    assert str(e.value) == respelled(cli_error("hopf-curve", *cli), spellings)

@@ -19,7 +19,7 @@ def python_names(table):
 
 
 def test_the_commands_on_requests():
-    assert {"simulate", "sweep"} <= set(TABLES)
+    assert {"analyze", "hopf", "hopf-curve", "chart", "eigen", "simulate", "sweep"} <= set(TABLES)
 
 
 @pytest.mark.parametrize("command", sorted(TABLES))

@@ -37,6 +37,7 @@ struct FieldInfo {
   long long min = 0, max = 0;  ///< counts: the integers allowed on the command line
   std::string cli{};        ///< CLI11 name; "" = "--" + name with '-' for '_'
   std::string cli_second{}; ///< a pair of numbers given as two options: the second's name
+  std::string meaning_second{};  ///< ... and its --help text
   std::string python{};     ///< Python keyword; "" = name
   FrontEnds fronts = FrontEnds::both;
   bool keyword_only = false;  ///< Python: after `*`
@@ -106,10 +107,10 @@ template <class R>
   throw RequestError(field_infos<R>(), std::move(subjects), std::move(detail));
 }
 
-/// f(), with an InputError whose message starts with `field`'s CLI flag ("--x-range for sigma2:
+/// f(), with an InputError whose message starts with a field's CLI flag ("--x-range for sigma2:
 /// ...", from a check of the library that names the option) made a RequestError about that field.
 template <class R, class F>
-decltype(auto) as_field(const std::string& field, F&& f) {
+decltype(auto) as_fields(F&& f) {
   try {
     return f();
   } catch (const RequestError&) {
@@ -118,10 +119,10 @@ decltype(auto) as_field(const std::string& field, F&& f) {
     const std::string text = e.what();
     for (const FieldInfo& info : field_infos<R>()) {
       const std::string flag = info.flag();
-      if (info.name != field || text.rfind(flag, 0) != 0 || text.size() == flag.size()) continue;
+      if (!info.on_cli() || text.rfind(flag, 0) != 0 || text.size() == flag.size()) continue;
       const char next = text[flag.size()];
       if (next != ' ' && next != ':') continue;
-      fail<R>({{field, ""}}, text.substr(next == ' ' ? flag.size() + 1 : flag.size()));
+      fail<R>({{info.name, ""}}, text.substr(next == ' ' ? flag.size() + 1 : flag.size()));
     }
     throw;
   }

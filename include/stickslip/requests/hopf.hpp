@@ -1,0 +1,27 @@
+// A scan for Hopf points of one parameter, as `stickslip hopf` and Python's
+// stickslip.hopf_points take it (bifurcation/hopf.hpp), with its field table (requests/field.hpp).
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "stickslip/bifurcation/hopf.hpp"
+#include "stickslip/requests/field.hpp"
+
+namespace stickslip {
+
+struct HopfRequest {
+  std::string param = "sigma2";
+  double from = 0, to = 200;
+  std::size_t n = 2001;   ///< scan points
+  bool log = false;       ///< logarithmic spacing (needs 0 < from)
+  double rel_tol = 1e-12; ///< of the refined value, 0 < rel_tol < 1e-2
+
+  static const FieldTable<HopfRequest>& fields();
+  ParamRange range() const;
+  /// @throws RequestError naming the field (the range is checked by hopf_points).
+  void validate() const;
+  HopfScan run(const Parameters& p) const;
+};
+
+}  // namespace stickslip
