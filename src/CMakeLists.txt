@@ -28,7 +28,6 @@ set(STICKSLIP_SOURCES
   integrate/basin_records.cpp
   integrate/integrator.cpp
   integrate/lcp.cpp
-  integrate/simulate_request.cpp
   integrate/sweep.cpp
   io/chart_tables.cpp
   io/config.cpp
@@ -64,6 +63,14 @@ set(STICKSLIP_SOURCES
   models/model_file/grammar.cpp
   models/model_file/read.cpp
   models/model_file/text.cpp
+  requests/analyze.cpp
+  requests/chart.cpp
+  requests/eigen.cpp
+  requests/field.cpp
+  requests/hopf.cpp
+  requests/hopf_curve.cpp
+  requests/simulate.cpp
+  requests/sweep.cpp
   study/reproduce.cpp
   sweep/chunks.cpp
   sweep/staged.cpp
