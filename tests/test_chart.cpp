@@ -261,4 +261,4 @@ INSTANTIATE_TEST_SUITE_P(
                        {{"vs", 5e-4}, {"delta", 1}},
                        {"sigma2", 10, 150, 41, Spacing::linear},
                        {"vb", 5e-4, 1.2e-3, 31, Spacing::linear}}),
-    [](const ::testing::TestParamInfo<BoundaryWindow>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<BoundaryWindow>& window) { return std::string(window.param.name); });

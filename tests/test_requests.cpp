@@ -74,7 +74,9 @@ TEST(Requests, FieldNamesAreUniqueSnakeCaseWithAMeaning) {
     std::set<std::string> names, keywords;
     for (const FieldInfo& f : fields) {
       EXPECT_TRUE(names.insert(f.name).second) << command << ": " << f.name;
-      if (f.on_python()) EXPECT_TRUE(keywords.insert(f.keyword()).second) << command << ": " << f.keyword();
+      if (f.on_python()) {
+        EXPECT_TRUE(keywords.insert(f.keyword()).second) << command << ": " << f.keyword();
+      }
       EXPECT_FALSE(f.meaning.empty()) << command << ": " << f.name;
       EXPECT_EQ(f.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_"), std::string::npos)
           << command << ": " << f.name;

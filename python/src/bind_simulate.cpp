@@ -197,11 +197,11 @@ void setup(py::module_& m) {
         std::vector<double> t;
         std::vector<std::int32_t> contact;
         std::vector<std::int8_t> from, to;
-        for (const ModeTransition& m : tr) {
-          t.push_back(m.t);
-          contact.push_back(m.contact + 1);
-          from.push_back(static_cast<std::int8_t>(m.from));
-          to.push_back(static_cast<std::int8_t>(m.to));
+        for (const ModeTransition& mt : tr) {
+          t.push_back(mt.t);
+          contact.push_back(mt.contact + 1);
+          from.push_back(static_cast<std::int8_t>(mt.from));
+          to.push_back(static_cast<std::int8_t>(mt.to));
         }
         const auto n = static_cast<py::ssize_t>(tr.size());
         py::dict d;

@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -91,10 +92,13 @@ void def_request(py::module_& m, const std::string& command, const std::string& 
     if (!f.info.on_python()) continue;
     infos.push_back(f.info);
     // A field read by a converter (e.g. `initial`: a dict, texts or a state) defaults to None.
-    defaults.push_back(converters.count(f.info.name)
-                           ? std::string("None")
-                           : std::visit([&](auto member) { return detail::default_text(initial.*member); },
-                                        f.member));
+    // (A request without members, analyze's, has no field: the visit is not compiled for it,
+    // where GCC would warn of a member read outside the empty object.)
+    if constexpr (!std::is_empty_v<R>)
+      defaults.push_back(converters.count(f.info.name)
+                             ? std::string("None")
+                             : std::visit([&](auto member) { return detail::default_text(initial.*member); },
+                                          f.member));
   }
   bound_requests().push_back({command, function, field_infos<R>()});
   // Positional order: params, then the fields that are not keyword-only, in table order.
