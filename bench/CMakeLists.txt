@@ -16,7 +16,12 @@ set(STICKSLIP_BENCH_SOURCES
 )
 foreach(src ${STICKSLIP_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+  # The sweep benchmarks are part of bench_integrate (one program; each file under 500 lines).
+  if(name STREQUAL "bench_integrate")
+    add_executable(${name} ${src} bench_integrate_sweep.cpp)
+  else()
+    add_executable(${name} ${src})
+  endif()
   target_link_libraries(${name} PRIVATE stickslip::stickslip benchmark::benchmark fmt::fmt)
   # tests/subprocess.hpp: running the Python references without a shell.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
