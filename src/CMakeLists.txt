@@ -64,11 +64,14 @@ set(STICKSLIP_SOURCES
   models/model_file/read.cpp
   models/model_file/text.cpp
   requests/analyze.cpp
+  requests/basin.cpp
   requests/chart.cpp
+  requests/cycles.cpp
   requests/eigen.cpp
   requests/field.cpp
   requests/hopf.cpp
   requests/hopf_curve.cpp
+  requests/map.cpp
   requests/simulate.cpp
   requests/sweep.cpp
   study/reproduce.cpp

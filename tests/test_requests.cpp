@@ -9,7 +9,9 @@
 #include "commands.hpp"
 #include "input_error.hpp"
 #include "stickslip/requests/analyze.hpp"
+#include "stickslip/requests/basin.hpp"
 #include "stickslip/requests/chart.hpp"
+#include "stickslip/requests/cycles.hpp"
 #include "stickslip/requests/eigen.hpp"
 #include "stickslip/requests/hopf.hpp"
 #include "stickslip/requests/hopf_curve.hpp"
@@ -27,7 +29,8 @@ const std::map<std::string, std::vector<FieldInfo>>& request_tables() {
       {"analyze", field_infos<AnalyzeRequest>()},   {"hopf", field_infos<HopfRequest>()},
       {"hopf-curve", field_infos<HopfCurveRequest>()}, {"chart", field_infos<ChartRequest>()},
       {"eigen", field_infos<EigenRequest>()},       {"simulate", field_infos<SimulateRequest>()},
-      {"sweep", field_infos<SweepRequest>()},
+      {"sweep", field_infos<SweepRequest>()},       {"cycles", field_infos<CyclesRequest>()},
+      {"basin", field_infos<BasinRequest>()},       {"map", field_infos<MapRequest>()},
   };
   return t;
 }
@@ -36,8 +39,20 @@ const std::map<std::string, std::vector<FieldInfo>>& request_tables() {
 const std::set<std::string> common_options = {"--help", "--model", "--model-option", "--config",
                                               "--set", "--out", "--json", "--quiet"};
 
-// Commands whose options are not yet a request's fields.
-const std::set<std::string> not_on_requests = {"cycles", "basin", "map", "models", "reproduce"};
+// Commands without settings of a computation of their own: models lists, reproduce runs the
+// paper's figures from their fixed settings.
+const std::set<std::string> not_on_requests = {"models", "reproduce"};
+
+// The fields that only one front end takes (FrontEnds::cli, FrontEnds::python), and why: a
+// checkpoint folder to resume from, an MPI job and the figures are the CLI's (Python runs a plan
+// on threads in one call and draws nothing), basin's plane picks the states of its figure, and
+// basin's initial states are a CSV file on the command line and an array in Python. Every other
+// field is an option and a keyword argument both.
+const std::map<std::string, std::set<std::string>> cli_only = {
+    {"basin", {"initial_states_file", "checkpoint", "resume", "plane", "no_figures"}},
+    {"map", {"checkpoint", "resume", "no_figures"}},
+};
+const std::map<std::string, std::set<std::string>> python_only = {{"basin", {"initial_states"}}};
 
 std::set<std::string> cli_options(const CLI::App& sub) {
   std::set<std::string> out;
@@ -67,6 +82,20 @@ TEST(Requests, EveryCommandsCliOptionsAreItsRequestsFields) {
     EXPECT_EQ(cli_options(*sub), fields) << name;
   }
   for (const auto& [name, fields] : request_tables()) EXPECT_TRUE(seen.count(name)) << name;
+}
+
+TEST(Requests, OnlyTheListedFieldsBelongToOneFrontEnd) {
+  for (const auto& [command, fields] : request_tables()) {
+    std::set<std::string> cli, python;
+    for (const FieldInfo& f : fields) {
+      if (!f.on_python()) cli.insert(f.name);
+      if (!f.on_cli()) python.insert(f.name);
+    }
+    const auto c = cli_only.find(command);
+    const auto p = python_only.find(command);
+    EXPECT_EQ(cli, c == cli_only.end() ? std::set<std::string>{} : c->second) << command;
+    EXPECT_EQ(python, p == python_only.end() ? std::set<std::string>{} : p->second) << command;
+  }
 }
 
 TEST(Requests, FieldNamesAreUniqueSnakeCaseWithAMeaning) {

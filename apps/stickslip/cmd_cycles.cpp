@@ -5,7 +5,8 @@
 #include <cmath>
 
 #include "commands.hpp"
-#include "stickslip/bifurcation/cycles.hpp"
+#include "request_options.hpp"
+#include "stickslip/requests/cycles.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/results_json.hpp"
 
@@ -18,44 +19,17 @@ void setup(CLI::App& app) {
                 "orthogonal collocation with mesh adaptation; period, amplitude, min v_r, Floquet "
                 "multipliers, stability; folds, period doublings, tori, grazing (onset of sticking)");
   auto opt = std::make_shared<CommonOptions>();
-  struct Args {
-    std::string param = "sigma2";
-    double from_hopf = NAN, to = NAN;
-    CycleOptions cyc;
-  };
-  auto a = std::make_shared<Args>();
-  a->cyc.ntst = 200;
-  sub->add_option("--param", a->param, "Continuation parameter (any parameter of the model)")
-      ->capture_default_str();
-  // Required, but checked after the config's [cycles] table is applied (it may give them).
-  add_number_option(*sub, "--from-hopf", a->from_hopf, "Start at the Hopf point nearest this value (required)");
-  add_number_option(*sub, "--to", a->to, "End value of the parameter (required)");
-  add_count_option(*sub, "--ntst", a->cyc.ntst, "Mesh intervals (AUTO's NTST)", 2, 20'000);
-  add_count_option(*sub, "--ncol", a->cyc.ncol, "Collocation points per interval (AUTO's NCOL)", 2, 7);
-  add_number_option(*sub, "--ds", a->cyc.ds, "First arclength step (scaled units)");
-  add_number_option(*sub, "--ds-min", a->cyc.ds_min, "Smallest step");
-  add_number_option(*sub, "--ds-max", a->cyc.ds_max, "Largest step");
-  add_count_option(*sub, "--max-steps", a->cyc.max_steps, "Most continuation steps", 1, 100'000);
-  add_number_option(*sub, "--newton-tol", a->cyc.newton_tol, "Newton tolerance (scaled max-norm)");
-  add_count_option(*sub, "--adapt-every", a->cyc.adapt_every, "Adapt the mesh every N steps (0: never)", 0, 100'000);
-  sub->add_flag("--no-error-estimate{false}", a->cyc.error_estimate,
-                "Skip the per-point error estimates (each point re-solved on the halved mesh: "
-                "period_error, amplitude_error, min_vr_error; about a quarter of the run time)");
-  add_number_option(*sub, "--min-cos", a->cyc.min_cos, "Smallest cosine between successive tangents");
-  sub->add_flag("--segments,!--no-segments", a->cyc.segments,
-                "Past grazing, collocate the orbit as segments between its crossings of v_r = 0: "
-                "their times are Newton unknowns with event conditions, saltation matrices in "
-                "the multipliers (the default; docs/periodic.md). --no-segments: move mesh points "
-                "onto the crossings by re-solving instead");
+  // The options are the fields of a CyclesRequest (requests/cycles.hpp), as Python's arguments.
+  auto a = std::make_shared<CyclesRequest>();
+  add_request_options(*sub, a);
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
     const Parameters p = resolve(*opt);
+    // Required, but checked after the config's [cycles] table is applied (it may give them).
     require_given(*opt, "--from-hopf");
     require_given(*opt, "--to");
     const std::size_t which = p.index(a->param);
-    if (!std::isfinite(a->to)) throw InputError("--to must be a finite number");
-    CycleOptions cyc = a->cyc;
-    cyc.param_end = a->to;
+    CycleOptions cyc = a->validate();
     Progress progress("cycles", opt->quiet);
     double start = a->from_hopf;
     cyc.on_point = [&](const CyclePoint& pt) {
@@ -63,7 +37,7 @@ void setup(CLI::App& app) {
       progress.update(span > 0 ? 1.0 - std::abs(pt.param - a->to) / span : 1.0);
     };
     start_computation();
-    const CycleRun r = cycles(p, a->param, a->from_hopf, cyc);
+    const CycleRun r = a->run(p, cyc);
     progress.done();
     const CycleBranch& br = r.branch;
 

@@ -11,21 +11,12 @@
 #include "commands.hpp"
 #include "distributed.hpp"
 #include "stickslip/bifurcation/chart.hpp"
-#include "stickslip/integrate/basin.hpp"
+#include "request_options.hpp"
+#include "stickslip/requests/basin.hpp"
 #include "stickslip/io/results_json.hpp"
 
 namespace stickslip::cli {
 namespace {
-
-struct MapArgs {
-  std::string x = "sigma2", y = "vb", x_range = "0:200", y_range = "0.0005:0.005";
-  std::size_t nx = 41, ny = 31;
-  bool log_x = false, log_y = false, cont = false, no_figures = false, resume = false;
-  std::vector<std::string> initial;
-  double t_end = 500, rtol = 1e-8;
-  std::string method = "auto", checkpoint;
-  int threads = 0;
-};
 
 void setup(CLI::App& app) {
   auto* sub = app.add_subcommand(
@@ -33,62 +24,22 @@ void setup(CLI::App& app) {
              "cell of a grid of two parameters, with the linear stability boundary of chart; threads, "
              "or MPI processes under mpirun");
   auto opt = std::make_shared<CommonOptions>();
-  auto a = std::make_shared<MapArgs>();
-  sub->add_option("--x", a->x, "x parameter")->capture_default_str();
-  sub->add_option("--x-range", a->x_range, "x range A:B")->capture_default_str();
-  add_count_option(*sub, "--nx", a->nx, "Grid points in x (nx * ny <= 100000000)", 2, 100'000);
-  sub->add_option("--y", a->y, "y parameter")->capture_default_str();
-  sub->add_option("--y-range", a->y_range, "y range C:D")->capture_default_str();
-  add_count_option(*sub, "--ny", a->ny, "Grid points in y, the rows (one unit of work each; nx * ny <= 100000000)",
-                   2, 100'000);
-  sub->add_flag("--log-x", a->log_x, "Logarithmic x axis");
-  sub->add_flag("--log-y", a->log_y, "Logarithmic y axis");
-  sub->add_flag("--continue", a->cont, "Start each cell from the previous cell's attractor (rows in "
-                                       "increasing x): hysteresis shows");
-  sub->add_option("--initial", a->initial, "Initial value of one state, NAME=VALUE (repeatable; the "
-                                           "others: the model's initial state at the cell)")
-      ->take_all();
-  add_number_option(*sub, "--t-end", a->t_end, "Simulated time allowed per cell [s]; a cell stops once decided");
-  add_number_option(*sub, "--rtol", a->rtol, "Relative tolerance (1e-14 .. 1e-2)");
-  sub->add_option("--method", a->method, "auto, explicit (= dopri5), dop853, implicit (= rodas4) or rodas5p")
-      ->capture_default_str();
-  add_count_option(*sub, "--threads", a->threads, "Threads per process (0: all cores, 1 per process under mpirun)",
-                   0, 1024);
-  sub->add_option("--checkpoint", a->checkpoint,
-                  "Folder that keeps the finished rows (for --resume): new or empty, or this run's (its "
-                  "run.key) with --resume; not inside --out");
-  sub->add_flag("--resume", a->resume, "Finish the run of --checkpoint, computing only the unfinished rows");
-  sub->add_flag("--no-figures", a->no_figures, "Write data only (no matplotlib)");
+  // The options are the fields of a MapRequest (requests/basin.hpp), as Python's arguments;
+  // --checkpoint, --resume and --no-figures are the CLI's own fields there.
+  auto a = std::make_shared<MapRequest>();
+  const auto bound = add_request_options(*sub, a);
   add_common_options(*sub, *opt);
-  sub->callback([opt, a] {
+  sub->callback([opt, a, bound] {
     // Every check before any work, on every process (distributed.hpp).
     std::optional<Parameters> p_;
     std::optional<MapPlan> plan_;
     check_on_every_process([&] {
       p_.emplace(resolve(*opt));
-      const Parameters& p = *p_;
-      const ModelInfo& model = p.model().info();
-      const auto [x0, x1] = parse_range(a->x_range, "--x-range");
-      const auto [y0, y1] = parse_range(a->y_range, "--y-range");
-      MapOptions o;
-      o.x = {a->x, x0, x1, a->nx, a->log_x ? Spacing::logarithmic : Spacing::linear};
-      o.y = {a->y, y0, y1, a->ny, a->log_y ? Spacing::logarithmic : Spacing::linear};
-      o.continue_from_neighbour = a->cont;
-      if (!a->initial.empty()) {
-        Eigen::VectorXd w = paper_initial_state(p);
-        for (const std::string& s : a->initial) {
-          const auto eq = s.find('=');
-          if (eq == std::string::npos) throw InputError(fmt::format("--initial '{}' is not NAME=VALUE", s));
-          w[model.state_index(s.substr(0, eq))] = parse_finite(s.substr(eq + 1), "--initial " + s.substr(0, eq));
-        }
-        o.w0 = w;
-      }
-      o.t_end = a->t_end;
-      o.integrate.rtol = a->rtol;
-      o.integrate.method = method_from_name(a->method);
+      bound->finish();
+      MapOptions o = a->validate(*p_);
       o.threads = default_threads(a->threads);
       check_checkpoint_option(a->checkpoint, a->resume, opt->out);
-      plan_.emplace(p, o);
+      plan_.emplace(a->plan(*p_, o));
     });
     const Parameters& p = *p_;
     const ModelInfo& model = p.model().info();
@@ -155,7 +106,7 @@ void setup(CLI::App& app) {
                                      {"log", xr.spacing == Spacing::logarithmic}}},
                               {"y", {{"param", yr.param}, {"from", yr.from}, {"to", yr.to}, {"n", yr.n},
                                      {"log", yr.spacing == Spacing::logarithmic}}},
-                              {"continue", a->cont},
+                              {"continue", a->continue_from_neighbour},
                               {"cells", r.cells.size()},
                               {"equilibrium", counts[0]},
                               {"cycle", counts[1]},

@@ -1,5 +1,5 @@
 // stickslip.basin(params, samples, seed, box, ...) and stickslip.map(params, x, x_range, nx, y,
-// y_range, ny, ...): basin stability and attractor maps (integrate/basin.hpp) on threads; the
+// y_range, ny, ...), from their requests (requests/basin.hpp): basin stability and attractor maps (integrate/basin.hpp) on threads; the
 // CLI's `stickslip basin` and `stickslip map`, with the same results (the same plan, the same
 // chunks). The GIL is released while the simulations run.
 #include <cmath>
@@ -8,54 +8,23 @@
 #include <thread>
 
 #include "bindings.hpp"
-#include "stickslip/integrate/basin.hpp"
+#include "request_binding.hpp"
+#include "stickslip/requests/basin.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/sweep/chunks.hpp"
 
 namespace stickslip::python {
+
+// bind_simulate.cpp: the `initial` argument as the CLI's --initial NAME=VALUE texts.
+std::vector<std::string> initial_texts(const py::object& initial, const ModelInfo& model);
+
 namespace {
 
-py::dict basin_py(const std::optional<Parameters>& params, std::size_t samples, long long seed,
-                  const py::dict& box, const py::object& initial_states, const std::optional<std::string>& param,
-                  std::optional<double> start, std::optional<double> stop, std::size_t n, double t_end, double rtol,
-                  const std::string& method, double match_tol, std::size_t chunk, int threads,
-                  const py::object& model) {
-  const Parameters p = resolve_params(params, model);
+py::dict basin_py(const Parameters& p, const BasinRequest& req) {
   const ModelInfo& info = p.model().info();
-  BasinOptions o;
-  o.samples = samples;
-  if (seed < 0) throw InputError(fmt::format("--seed {} is out of range (allowed: an integer >= 0)", seed));
-  o.seed = static_cast<std::uint64_t>(seed);
-  for (const auto& [k, v] : box) {
-    const auto lohi = v.cast<std::pair<double, double>>();
-    o.boxes.push_back({k.cast<std::string>(), lohi.first, lohi.second});
-  }
-  if (!initial_states.is_none()) {
-    const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(initial_states);
-    if (!a || a.ndim() != 2 || a.shape(1) != info.dim())
-      throw InputError(fmt::format("initial_states must be an array of shape (samples, {}) (the states of {})",
-                                   info.dim(), info.name));
-    for (py::ssize_t i = 0; i < a.shape(0); ++i) {
-      Eigen::VectorXd w(info.dim());
-      for (int j = 0; j < info.dim(); ++j) w[j] = a.at(i, j);
-      o.initial_states.push_back(w);
-    }
-  }
-  if (param) {
-    if (!start || !stop) throw InputError("--param needs --from and --to (and --n, default 11)");
-    o.param = *param;
-    o.from = *start;
-    o.to = *stop;
-    o.n = n;
-  }
-  o.t_end = t_end;
-  o.integrate.rtol = rtol;
-  o.integrate.method = method_from_name(method);
-  o.match_tol = match_tol;
-  o.chunk = chunk;
-  o.threads = thread_count(threads);
-  const BasinPlan plan(p, o);
+  const BasinOptions o = req.validate(p);
+  const BasinPlan plan = req.plan(p, o);
   BasinResult r;
   {
     py::gil_scoped_release release;
@@ -93,36 +62,8 @@ py::dict basin_py(const std::optional<Parameters>& params, std::size_t samples, 
   return d;
 }
 
-std::pair<double, double> range_arg(const py::object& r, const char* name) {
-  try {
-    return r.cast<std::pair<double, double>>();
-  } catch (const py::cast_error&) {
-    throw InputError(fmt::format("{} must be a pair (from, to)", name));
-  }
-}
-
-py::dict map_py(const std::optional<Parameters>& params, const std::string& x, const py::object& x_range,
-                std::size_t nx, const std::string& y, const py::object& y_range, std::size_t ny, bool log_x,
-                bool log_y, bool continue_, const py::object& initial, double t_end, double rtol,
-                const std::string& method, int threads, const py::object& model) {
-  const Parameters p = resolve_params(params, model);
-  const ModelInfo& info = p.model().info();
-  const auto [x0, x1] = range_arg(x_range, "x_range");
-  const auto [y0, y1] = range_arg(y_range, "y_range");
-  MapOptions o;
-  o.x = {x, x0, x1, nx, log_x ? Spacing::logarithmic : Spacing::linear};
-  o.y = {y, y0, y1, ny, log_y ? Spacing::logarithmic : Spacing::linear};
-  o.continue_from_neighbour = continue_;
-  if (!initial.is_none()) {
-    Eigen::VectorXd w = paper_initial_state(p);
-    for (const auto& [k, v] : initial.cast<py::dict>()) w[info.state_index(k.cast<std::string>())] = v.cast<double>();
-    o.w0 = w;
-  }
-  o.t_end = t_end;
-  o.integrate.rtol = rtol;
-  o.integrate.method = method_from_name(method);
-  o.threads = thread_count(threads);
-  const MapPlan plan(p, o);
+py::dict map_py(const Parameters& p, const MapRequest& req) {
+  const MapPlan plan = req.plan(p, req.validate(p));
   MapResult r;
   {
     py::gil_scoped_release release;
@@ -155,31 +96,65 @@ py::dict map_py(const std::optional<Parameters>& params, const std::string& x, c
   return d;
 }
 
+// basin's `box` as the CLI's --box texts: {state: (lo, hi)} -> "state:lo:hi" (shortest
+// round-trip numbers, so the values are exact).
+void box_arg(BasinRequest& r, py::handle v, const Parameters&) {
+  r.box.clear();
+  if (v.is_none()) return;
+  if (!py::isinstance<py::dict>(v))
+    throw py::type_error(fmt::format("basin(): box must be a dict {{state: (lo, hi)}}, not {}", type_name(v)));
+  for (const auto& [k, lohi] : v.cast<py::dict>()) {
+    std::pair<double, double> range;
+    try {
+      range = lohi.cast<std::pair<double, double>>();
+    } catch (const py::cast_error&) {
+      throw py::type_error(fmt::format("basin(): box[{}] must be a pair (lo, hi) of numbers, not {}",
+                                       py::repr(k).cast<std::string>(), type_name(lohi)));
+    }
+    r.box.push_back(py::str(k).cast<std::string>() + ":" + format_double(range.first) + ":" +
+                    format_double(range.second));
+  }
+}
+
+// basin's `initial_states`: an array of shape (samples, states), one initial state per row.
+void initial_states_arg(BasinRequest& r, py::handle v, const Parameters&) {
+  r.initial_states.clear();
+  if (v.is_none()) return;
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v);
+  if (!a || a.ndim() != 2)
+    throw py::type_error(fmt::format("basin(): initial_states must be a 2-D array (samples, states), not {}",
+                                     type_name(v)));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    Eigen::VectorXd w(a.shape(1));
+    for (py::ssize_t j = 0; j < a.shape(1); ++j) w[j] = a.at(i, j);
+    r.initial_states.push_back(w);
+  }
+}
+
 void setup(py::module_& m) {
-  m.def("basin", &basin_py, py::arg("params") = py::none(), py::arg("samples") = 1000, py::arg("seed") = 1,
-        py::arg("box") = py::dict(), py::arg("initial_states") = py::none(), py::arg("param") = py::none(),
-        py::arg("start") = py::none(), py::arg("stop") = py::none(), py::arg("n") = 11, py::arg("t_end") = 500.0,
-        py::arg("rtol") = 1e-8, py::arg("method") = "auto", py::arg("match_tol") = 1e-3, py::arg("chunk") = 32,
-        py::arg("threads") = 0, py::kw_only(), py::arg("model") = py::none(),
-        "Basin stability (the CLI's `stickslip basin`): `samples` initial states uniform in `box` "
-        "({state: (lo, hi)}; other states at the model's initial state) or the rows of "
-        "`initial_states`, each integrated to its attractor; optionally at n values of `param` from "
-        "`start` to `stop`. Returns the --json summary as a dict ({'points': [{'param_value', "
-        "'samples', 'undecided', 'attractors': [{'label', 'kind', 'fraction', 'standard_error', "
-        "'count', 'period', 'amplitude'}]}], ...}) plus arrays: 'initial_states' (samples, n), and "
-        "per (value, sample) 'label', 'kind' (0 equilibrium, 1 cycle, 2 undecided), 'period', "
-        "'amplitude', 'stick_fraction', 'min_vr'. threads=0: all cores.");
-  m.def("map", &map_py, py::arg("params") = py::none(), py::arg("x") = "sigma2",
-        py::arg("x_range") = py::make_tuple(0.0, 200.0), py::arg("nx") = 41, py::arg("y") = "vb",
-        py::arg("y_range") = py::make_tuple(0.0005, 0.005), py::arg("ny") = 31, py::arg("log_x") = false,
-        py::arg("log_y") = false, py::arg("continue_") = false, py::arg("initial") = py::none(),
-        py::arg("t_end") = 500.0, py::arg("rtol") = 1e-8, py::arg("method") = "auto", py::arg("threads") = 0,
-        py::kw_only(), py::arg("model") = py::none(),
-        "Attractor map (the CLI's `stickslip map`): the attractor at each cell of the grid of x and y, "
-        "from the model's initial state (or `initial`, {state: value}), or with continue_=True from the "
-        "previous cell's attractor along each row. Returns a dict: 'x', 'y' (the axes) and arrays of "
-        "shape (ny, nx): 'kind' (0 equilibrium, 1 cycle, 2 undecided), 'amplitude', 'period', "
-        "'min_vr', 'stick_fraction', 'linear_label' (the chart's, 0: linearly stable).");
+  def_request<BasinRequest>(
+      m, "basin", "basin",
+      "Basin stability (the CLI's `stickslip basin`): `samples` initial states uniform in `box` "
+      "({state: (lo, hi)}; other states at the model's initial state) or the rows of "
+      "`initial_states`, each integrated to its attractor; optionally at n values of `param` from "
+      "`start` to `stop`. Returns the --json summary as a dict ({'points': [{'param_value', "
+      "'samples', 'undecided', 'attractors': [{'label', 'kind', 'fraction', 'standard_error', "
+      "'count', 'period', 'amplitude'}]}], ...}) plus arrays: 'initial_states' (samples, n), and "
+      "per (value, sample) 'label', 'kind' (0 equilibrium, 1 cycle, 2 undecided), 'period', "
+      "'amplitude', 'stick_fraction', 'min_vr'. threads=0: all cores. Raises InputError "
+      "(ValueError), naming the argument.",
+      &basin_py, {{"box", &box_arg}, {"initial_states", &initial_states_arg}});
+  def_request<MapRequest>(
+      m, "map", "map",
+      "Attractor map (the CLI's `stickslip map`): the attractor at each cell of the grid of x and y, "
+      "from the model's initial state (or `initial`, {state: value}), or with continue_=True from the "
+      "previous cell's attractor along each row. Returns a dict: 'x', 'y' (the axes) and arrays of "
+      "shape (ny, nx): 'kind' (0 equilibrium, 1 cycle, 2 undecided), 'amplitude', 'period', "
+      "'min_vr', 'stick_fraction', 'linear_label' (the chart's, 0: linearly stable). Raises "
+      "InputError (ValueError), naming the argument.",
+      &map_py, {{"initial", [](MapRequest& r, py::handle v, const Parameters& p) {
+                   r.initial = initial_texts(py::reinterpret_borrow<py::object>(v), p.model().info());
+                 }}});
 }
 
 STICKSLIP_PY_BINDING(60, setup);

@@ -1,4 +1,4 @@
-// stickslip.cycles(params, param, from_hopf, to, ntst, ..., *, model) -> CycleBranch: the branch
+// stickslip.cycles(params, param, ntst, ..., *, from_hopf, to, ..., model) -> CycleBranch: the branch
 // of periodic orbits born at the Hopf point nearest from_hopf, by orthogonal collocation
 // (bifurcation/periodic.hpp, cycles.hpp), with Floquet multipliers and special points. The CLI's
 // `stickslip cycles`.
@@ -8,7 +8,8 @@
 #include <fmt/format.h>
 
 #include "bindings.hpp"
-#include "stickslip/bifurcation/cycles.hpp"
+#include "request_binding.hpp"
+#include "stickslip/requests/cycles.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
@@ -101,70 +102,45 @@ void setup(py::module_& m) {
         return t + ">";
       });
 
-  const CycleOptions d;
-  m.def("cycles",
-        [](const std::optional<Parameters>& params, const std::string& param, double from_hopf,
-           double to, int ntst, int ncol, double ds, double ds_min, double ds_max, int max_steps,
-           double newton_tol, int adapt_every, double min_cos, const py::object& model,
-           bool error_estimate, bool segments) {
-          const Parameters p = resolve_params(params, model);
-          p.index(param);  // unknown names first, as the CLI
-          // The CLI's check (apps/stickslip/cmd_cycles.cpp), same message.
-          if (!std::isfinite(to)) throw InputError("--to must be a finite number");
-          Cycles c;
-          c.params = p;
-          c.param = param;
-          c.dim = p.model().dim();
-          CycleOptions& o = c.options;
-          o.ntst = ntst;
-          o.ncol = ncol;
-          o.ds = ds;
-          o.ds_min = ds_min;
-          o.ds_max = ds_max;
-          o.max_steps = max_steps;
-          o.newton_tol = newton_tol;
-          o.adapt_every = adapt_every;
-          o.min_cos = min_cos;
-          o.param_end = to;
-          o.error_estimate = error_estimate;
-          o.segments = segments;
-          {
-            py::gil_scoped_release nogil;
-            c.result = cycles(p, param, from_hopf, o);
+  def_request<CyclesRequest>(
+      m, "cycles", "cycles",
+      "The branch of periodic orbits from the Hopf point of `param` nearest from_hopf up to "
+      "`to` (the CLI's `cycles`, same defaults). params None: the model's defaults; model: a "
+      "Model or name to re-bind params to. Raises InputError (ValueError), naming the argument, "
+      "if no Hopf point is found or for bad options. error_estimate: each point re-solved on the "
+      "halved mesh for period_error, amplitude_error, min_vr_error (about a quarter of the cost). "
+      "segments: the crossings of v_r = 0 as segment ends with event conditions (the default; "
+      "False: mesh points moved onto them by re-solving, the CLI's --no-segments).",
+      [](const Parameters& p, const CyclesRequest& r) {
+        p.index(r.param);  // unknown names first, as the CLI
+        Cycles c;
+        c.params = p;
+        c.param = r.param;
+        c.dim = p.model().dim();
+        c.options = r.validate();
+        {
+          py::gil_scoped_release nogil;
+          c.result = r.run(p, c.options);
+        }
+        const auto nd = static_cast<std::size_t>(c.dim);
+        for (const auto& pt : c.result.branch.points) {
+          c.mu.push_back(pt.param);
+          c.period.push_back(pt.period);
+          c.amplitude.push_back(cycle_amplitude(pt));
+          c.min_vr.push_back(pt.grazing_value);
+          c.period_error.push_back(pt.period_error);
+          c.amplitude_error.push_back(cycle_amplitude_error(pt));
+          c.min_vr_error.push_back(pt.grazing_error);
+          c.stable.push_back(pt.stable ? 1 : 0);
+          for (std::size_t i = 0; i < nd; ++i) {
+            c.multipliers.push_back(i < pt.multipliers.size() ? pt.multipliers[i]
+                                                              : std::complex<double>(NAN, NAN));
+            c.state_min.push_back(Eigen::Index(i) < pt.min.size() ? pt.min[Eigen::Index(i)] : NAN);
+            c.state_max.push_back(Eigen::Index(i) < pt.max.size() ? pt.max[Eigen::Index(i)] : NAN);
           }
-          const auto nd = static_cast<std::size_t>(c.dim);
-          for (const auto& pt : c.result.branch.points) {
-            c.mu.push_back(pt.param);
-            c.period.push_back(pt.period);
-            c.amplitude.push_back(cycle_amplitude(pt));
-            c.min_vr.push_back(pt.grazing_value);
-            c.period_error.push_back(pt.period_error);
-            c.amplitude_error.push_back(cycle_amplitude_error(pt));
-            c.min_vr_error.push_back(pt.grazing_error);
-            c.stable.push_back(pt.stable ? 1 : 0);
-            for (std::size_t i = 0; i < nd; ++i) {
-              c.multipliers.push_back(i < pt.multipliers.size() ? pt.multipliers[i]
-                                                                : std::complex<double>(NAN, NAN));
-              c.state_min.push_back(Eigen::Index(i) < pt.min.size() ? pt.min[Eigen::Index(i)] : NAN);
-              c.state_max.push_back(Eigen::Index(i) < pt.max.size() ? pt.max[Eigen::Index(i)] : NAN);
-            }
-          }
-          return c;
-        },
-        py::arg("params") = py::none(), py::arg("param") = "sigma2", py::arg("from_hopf"),
-        py::arg("to"), py::arg("ntst") = 200, py::arg("ncol") = d.ncol, py::arg("ds") = d.ds,
-        py::arg("ds_min") = d.ds_min, py::arg("ds_max") = d.ds_max,
-        py::arg("max_steps") = d.max_steps, py::arg("newton_tol") = d.newton_tol,
-        py::arg("adapt_every") = d.adapt_every, py::arg("min_cos") = d.min_cos, py::kw_only(),
-        py::arg("model") = py::none(), py::arg("error_estimate") = d.error_estimate,
-        py::arg("segments") = d.segments,
-        "The branch of periodic orbits from the Hopf point of `param` nearest from_hopf up to "
-        "`to` (the CLI's `cycles`, same defaults). params None: the model's defaults; model: a "
-        "Model or name to re-bind params to. Raises InputError (ValueError) if no Hopf point is "
-        "found or for bad options. error_estimate: each point re-solved on the halved mesh for "
-        "period_error, amplitude_error, min_vr_error (about a quarter of the cost). segments: the "
-        "crossings of v_r = 0 as segment ends with event conditions (the default; False: mesh "
-        "points moved onto them by re-solving, the CLI's --no-segments).");
+        }
+        return c;
+      });
 }
 
 STICKSLIP_PY_BINDING(70, setup);

@@ -142,7 +142,11 @@ void def_request(py::module_& m, const std::string& command, const std::string& 
         else
           std::visit([&](auto member) { detail::convert(function, f.info, r.*member, v); }, f.member);
       }
-      return py::cast(run(p, r));
+      auto result = run(p, r);
+      if constexpr (std::is_base_of_v<py::object, decltype(result)>)
+        return result;  // already a Python object (basin's and map's dicts)
+      else
+        return py::cast(std::move(result));
     } catch (const RequestError& e) {
       throw InputError(e.spelled(Spelling::python));
     }

@@ -52,5 +52,5 @@ def test_map_shapes_and_linear_stability():
     assert m["x"].tolist() == pytest.approx([60, 60 + 50 / 3, 60 + 100 / 3, 110])
     # An equilibrium cell is linearly stable (the chart's label 0).
     assert np.all(m["linear_label"][m["kind"] == 0] == 0)
-    with pytest.raises(ss.InputError, match="--x and --y name the same parameter"):
+    with pytest.raises(ss.InputError, match=r"^x and y name the same parameter \(sigma2\)$"):
         ss.map(x="sigma2", y="sigma2", nx=2, ny=2)

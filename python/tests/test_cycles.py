@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
-from conftest import cli_error, cli_json, without_run_metadata
+from conftest import cli_error, cli_json, respelled, without_run_metadata
 
 S2 = 86.76  # paper Sec. 4.2: Hopf point in sigma2 at vb = 1.75e-3
 
@@ -63,15 +63,25 @@ def test_parity_with_cli():
     assert py["special_points"] == short_branch().special_points
 
 
-@pytest.mark.parametrize("args,cli", [
-    (dict(from_hopf=10, to=20), ["--from-hopf", "10", "--to", "20"]),
-    (dict(param="nope", from_hopf=S2, to=86), ["--param", "nope", "--from-hopf", "86.76", "--to", "86"]),
-    (dict(from_hopf=S2, to=86, ntst=1), ["--from-hopf", "86.76", "--to", "86", "--ntst", "1"]),
+@pytest.mark.parametrize("args,cli,spellings", [
+    (dict(from_hopf=10, to=20), ["--from-hopf", "10", "--to", "20"], [("--from-hopf 10", "from_hopf 10")]),
+    (dict(param="nope", from_hopf=S2, to=86), ["--param", "nope", "--from-hopf", "86.76", "--to", "86"], []),
+    (dict(from_hopf=S2, to=86, ntst=1), ["--from-hopf", "86.76", "--to", "86", "--ntst", "1"],
+     [("--ntst 1", "ntst=1")]),
+    (dict(from_hopf=S2, to=86, ds=1), ["--from-hopf", "86.76", "--to", "86", "--ds", "1"],
+     [("--ds 1", "ds=1"), ("--ds-min", "ds_min"), ("--ds-max", "ds_max")]),
 ])
-def test_bad_input_raises_the_cli_message(args, cli):
+def test_bad_input_raises_the_cli_message_naming_the_argument(args, cli, spellings):
     with pytest.raises(ValueError) as e:
         ss.cycles(ss.Parameters(), **args)
-    assert str(e.value) == cli_error("cycles", *cli)
+    assert str(e.value) == respelled(cli_error("cycles", *cli), spellings)
+
+
+def test_from_hopf_and_to_are_required_keywords():
+    with pytest.raises(TypeError, match=r"cycles\(\) missing required argument 'to'"):
+        ss.cycles(from_hopf=S2)
+    with pytest.raises(ss.InputError, match=r"^to must be a finite number$"):
+        ss.cycles(from_hopf=S2, to=float("nan"))
 
 
 def test_error_estimates_per_point():

@@ -19,7 +19,26 @@ def python_names(table):
 
 
 def test_the_commands_on_requests():
-    assert {"analyze", "hopf", "hopf-curve", "chart", "eigen", "simulate", "sweep"} <= set(TABLES)
+    assert set(TABLES) == {"analyze", "hopf", "hopf-curve", "chart", "eigen", "simulate", "sweep",
+                           "cycles", "basin", "map"}
+
+
+# The fields that one front end takes alone (requests/basin.hpp says why): the CLI's checkpoint,
+# MPI job and figures, basin's figure plane, and basin's initial states as a file on the command
+# line and as an array here. Every other field is an option and an argument both.
+ONE_FRONT_END = {
+    "basin": {"cli": {"initial_states_file", "checkpoint", "resume", "plane", "no_figures"},
+              "python": {"initial_states"}},
+    "map": {"cli": {"checkpoint", "resume", "no_figures"}, "python": set()},
+}
+
+
+@pytest.mark.parametrize("command", sorted(TABLES))
+def test_only_the_listed_fields_belong_to_one_front_end(command):
+    fields = TABLES[command]["fields"]
+    expected = ONE_FRONT_END.get(command, {"cli": set(), "python": set()})
+    assert {f["name"] for f in fields if f["keyword"] is None} == expected["cli"]
+    assert {f["name"] for f in fields if f["flag"] is None} == expected["python"]
 
 
 @pytest.mark.parametrize("command", sorted(TABLES))

@@ -1,0 +1,37 @@
+// A branch of periodic orbits from a Hopf point, as `stickslip cycles` and Python's
+// stickslip.cycles take it (bifurcation/cycles.hpp, docs/periodic.md), with its field table
+// (requests/field.hpp). from_hopf and to have no default: the CLI requires them (require_given,
+// after the config's [cycles] table), Python takes them as required keyword arguments.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/requests/field.hpp"
+
+namespace stickslip {
+
+struct CyclesRequest {
+  std::string param = "sigma2";
+  double from_hopf = std::nan("");  ///< start at the Hopf point nearest this value
+  double to = std::nan("");         ///< end value of the parameter, finite
+  int ntst = 200;                   ///< mesh intervals, 2 .. 20000
+  int ncol = 4;                     ///< collocation points per interval, 2 .. 7
+  double ds = 1e-2, ds_min = 1e-8, ds_max = 0.5;  ///< arclength steps, 0 < ds_min <= ds <= ds_max
+  int max_steps = 2000;             ///< 1 .. 100000
+  double newton_tol = 1e-10;        ///< 0 < newton_tol < 1e-2
+  int adapt_every = 3;              ///< 0: never
+  bool error_estimate = true;       ///< each point re-solved on the halved mesh
+  double min_cos = 0.95;            ///< -1 < min_cos < 1
+  bool segments = true;             ///< the crossings of v_r = 0 as segment ends
+
+  static const FieldTable<CyclesRequest>& fields();
+  /// The continuation's options (param_end = to). @throws RequestError naming the field.
+  CycleOptions validate() const;
+  /// From the Hopf point of `param` nearest from_hopf (its errors about --from-hopf are about
+  /// that field). `o` from validate(), with the front end's on_point.
+  CycleRun run(const Parameters& p, const CycleOptions& o) const;
+};
+
+}  // namespace stickslip

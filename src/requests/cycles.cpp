@@ -1,0 +1,88 @@
+#include "stickslip/requests/cycles.hpp"
+
+#include <fmt/format.h>
+
+namespace stickslip {
+
+using R = CyclesRequest;
+
+const FieldTable<CyclesRequest>& CyclesRequest::fields() {
+  static const FieldTable<R> t = {
+      {&R::param, {.name = "param", .meaning = "Continuation parameter (any parameter of the model)",
+                   .allowed = "a parameter of the model"}},
+      {&R::from_hopf, {.name = "from_hopf", .meaning = "Start at the Hopf point nearest this value (required)",
+                       .allowed = "finite", .keyword_only = true, .required = true}},
+      {&R::to, {.name = "to", .meaning = "End value of the parameter (required)", .allowed = "finite",
+                .keyword_only = true, .required = true}},
+      {&R::ntst, {.name = "ntst", .meaning = "Mesh intervals (AUTO's NTST)", .min = 2, .max = 20'000}},
+      {&R::ncol, {.name = "ncol", .meaning = "Collocation points per interval (AUTO's NCOL)", .min = 2, .max = 7}},
+      {&R::ds, {.name = "ds", .meaning = "First arclength step (scaled units)", .allowed = "ds_min <= ds <= ds_max"}},
+      {&R::ds_min, {.name = "ds_min", .meaning = "Smallest step", .allowed = "finite, > 0"}},
+      {&R::ds_max, {.name = "ds_max", .meaning = "Largest step", .allowed = "finite, >= ds_min"}},
+      {&R::max_steps, {.name = "max_steps", .meaning = "Most continuation steps", .min = 1, .max = 100'000}},
+      {&R::newton_tol, {.name = "newton_tol", .meaning = "Newton tolerance (scaled max-norm)",
+                        .allowed = "0 < newton_tol < 1e-2"}},
+      {&R::adapt_every, {.name = "adapt_every", .meaning = "Adapt the mesh every N steps (0: never)", .min = 0,
+                         .max = 100'000}},
+      {&R::error_estimate, {.name = "error_estimate",
+                            .meaning = "Skip the per-point error estimates (each point re-solved on the halved "
+                                       "mesh: period_error, amplitude_error, min_vr_error; about a quarter of the "
+                                       "run time)",
+                            .cli = "--no-error-estimate{false}", .keyword_only = true}},
+      {&R::min_cos, {.name = "min_cos", .meaning = "Smallest cosine between successive tangents",
+                     .allowed = "-1 < min_cos < 1"}},
+      {&R::segments, {.name = "segments",
+                      .meaning = "Past grazing, collocate the orbit as segments between its crossings of v_r = 0: "
+                                 "their times are Newton unknowns with event conditions, saltation matrices in "
+                                 "the multipliers (the default; docs/periodic.md). --no-segments: move mesh points "
+                                 "onto the crossings by re-solving instead",
+                      .cli = "--segments,!--no-segments", .keyword_only = true}},
+  };
+  return t;
+}
+
+CycleOptions CyclesRequest::validate() const {
+  for (const auto& [name, v] : {std::pair<const char*, double>{"from_hopf", from_hopf}, {"to", to}})
+    if (!std::isfinite(v)) fail<R>({{name, ""}}, "must be a finite number");
+  auto count = [](const char* name, long long v, long long lo, long long hi) {
+    if (v < lo || v > hi)
+      fail<R>({{name, fmt::format("{}", v)}}, fmt::format("is out of range (allowed: an integer from {} to {})", lo, hi));
+  };
+  count("ntst", ntst, 2, 20'000);
+  count("ncol", ncol, 2, 7);
+  count("max_steps", max_steps, 1, 100'000);
+  count("adapt_every", adapt_every, 0, 100'000);
+  for (const auto& [name, v] : {std::pair<const char*, double>{"ds", ds}, {"ds_min", ds_min}, {"ds_max", ds_max},
+                                {"newton_tol", newton_tol}, {"min_cos", min_cos}})
+    if (!std::isfinite(v)) fail<R>({{name, value_text(v)}}, "is out of range (allowed: a finite number)");
+  if (!(ds_min > 0)) fail<R>({{"ds_min", value_text(ds_min)}}, "is out of range (allowed: > 0)");
+  if (!(ds_max >= ds_min))
+    fail<R>({{"ds_max", value_text(ds_max)}}, fmt::format("is out of range (allowed: >= `ds_min` {})", value_text(ds_min)));
+  if (!(ds >= ds_min && ds <= ds_max))
+    fail<R>({{"ds", value_text(ds)}}, fmt::format("is out of range (allowed: `ds_min` {} <= `=ds` <= `ds_max` {})",
+                                                  value_text(ds_min), value_text(ds_max)));
+  if (!(newton_tol > 0 && newton_tol < 1e-2))
+    fail<R>({{"newton_tol", value_text(newton_tol)}}, "is out of range (allowed: 0 < `=newton_tol` < 1e-2)");
+  if (!(min_cos > -1 && min_cos < 1))
+    fail<R>({{"min_cos", value_text(min_cos)}}, "is out of range (allowed: -1 < `=min_cos` < 1)");
+  CycleOptions o;
+  o.ntst = ntst;
+  o.ncol = ncol;
+  o.ds = ds;
+  o.ds_min = ds_min;
+  o.ds_max = ds_max;
+  o.max_steps = max_steps;
+  o.newton_tol = newton_tol;
+  o.adapt_every = adapt_every;
+  o.min_cos = min_cos;
+  o.param_end = to;
+  o.error_estimate = error_estimate;
+  o.segments = segments;
+  return o;
+}
+
+CycleRun CyclesRequest::run(const Parameters& p, const CycleOptions& o) const {
+  return as_fields<R>([&] { return cycles(p, param, from_hopf, o); });
+}
+
+}  // namespace stickslip
