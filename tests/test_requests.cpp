@@ -3,6 +3,7 @@
 // spelling of their errors for each front end.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -160,6 +161,64 @@ TEST(Requests, AnErrorIsSpelledWithEachFrontEndsNames) {
     EXPECT_EQ(e.spelled(Spelling::cli), "--x-range for sigma2: 10:5 is empty or inverted (allowed: A < B)");
     EXPECT_EQ(e.spelled(Spelling::python), "x_range for sigma2: 10:5 is empty or inverted (allowed: A < B)");
   }
+}
+
+// The checks of cycles, basin and map, once in the library: each message names the field as the
+// CLI's flag and as Python's argument (the values are the ones each check refuses).
+TEST(Requests, CyclesBasinAndMapChecksNameTheirFieldsForEachFrontEnd) {
+  const Parameters p;
+  auto spellings = [](auto&& call) -> std::pair<std::string, std::string> {
+    try {
+      call();
+    } catch (const RequestError& e) {
+      return {e.spelled(Spelling::cli), e.spelled(Spelling::python)};
+    }
+    return {"no error", "no error"};
+  };
+  CyclesRequest cyc;
+  cyc.from_hopf = 86.76;
+  cyc.to = 90;
+  cyc.ds = 1;
+  EXPECT_EQ(spellings([&] { cyc.validate(); }),
+            std::make_pair(std::string("--ds 1 is out of range (allowed: --ds-min 1e-08 <= ds <= --ds-max 0.5)"),
+                           std::string("ds=1 is out of range (allowed: ds_min 1e-08 <= ds <= ds_max 0.5)")));
+  cyc.ds = 1e-2;
+  cyc.to = std::nan("");
+  EXPECT_EQ(spellings([&] { cyc.validate(); }),
+            std::make_pair(std::string("--to must be a finite number"), std::string("to must be a finite number")));
+
+  BasinRequest basin;
+  basin.param = "sigma2";
+  basin.box = {"y:0:0.002"};
+  EXPECT_EQ(spellings([&] { basin.validate(p); }),
+            std::make_pair(std::string("--param needs --from and --to (and --n, default 11)"),
+                           std::string("param needs start and stop (and n, default 11)")));
+  basin.param.reset();
+  basin.initial_states = {Eigen::Vector3d(0.01, 0.002, 0)};
+  EXPECT_EQ(spellings([&] { basin.validate(p); }),
+            std::make_pair(std::string("--box and --initial-states exclude each other (give one)"),
+                           std::string("box and initial_states exclude each other (give one)")));
+  basin.initial_states.clear();
+  basin.box = {"q:0:1"};
+  EXPECT_EQ(spellings([&] { basin.validate(p); }).first,
+            "--box q: model belt has no state 'q' (its states: x, y, z)");
+  basin.box = {"y:0:0.002"};
+  basin.match_tol = 0.5;
+  EXPECT_EQ(spellings([&] { basin.validate(p); }).second,
+            "match_tol=0.5 is out of range (allowed: 0 < match_tol < 0.1)");
+
+  MapRequest map;
+  map.y = "sigma2";
+  EXPECT_EQ(spellings([&] { map.validate(p); }),
+            std::make_pair(std::string("--x and --y name the same parameter (sigma2)"),
+                           std::string("x and y name the same parameter (sigma2)")));
+  map.y = "vb";
+  map.continue_from_neighbour = true;
+  map.x_range = {10, 5};
+  map.nx = map.ny = 2;
+  EXPECT_EQ(spellings([&] { map.plan(p, map.validate(p)); }),
+            std::make_pair(std::string("--x-range for sigma2: 10:5 is empty or inverted (allowed: A < B)"),
+                           std::string("x_range for sigma2: 10:5 is empty or inverted (allowed: A < B)")));
 }
 
 }  // namespace
