@@ -34,6 +34,7 @@ set(STICKSLIP_SOURCES
   io/integrate_json.cpp
   io/output.cpp
   io/results_json.cpp
+  io/summaries.cpp
   linear/analysis.cpp
   linear/eigen_track.cpp
   linear/polynomial.cpp

@@ -5,6 +5,7 @@
 #include "request_options.hpp"
 #include "stickslip/requests/analyze.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -23,10 +24,7 @@ void setup(CLI::App& app) {
     start_computation();
     const LinearAnalysis a = request->run(p);
     const ModelInfo& model = p.model().info();
-    nlohmann::json summary = to_json(a, model);
-    summary["model"] = model_json(model);
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("analyze", p, argv());
+    const nlohmann::json summary = analyze_summary(p, a, argv());
 
     Outputs out;
     CsvTable eig;

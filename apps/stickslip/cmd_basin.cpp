@@ -12,6 +12,7 @@
 #include "request_options.hpp"
 #include "stickslip/requests/basin.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -31,14 +32,13 @@ void setup(CLI::App& app) {
     // Every check before any work, on every process (distributed.hpp).
     std::optional<Parameters> p_;
     std::optional<BasinPlan> plan_;
-    std::array<int, 2> plane = {-1, -1};
     check_on_every_process([&] {
       p_.emplace(resolve(*opt));
       BasinOptions o = a->validate(*p_);
       o.threads = default_threads(a->threads);
       check_checkpoint_option(a->checkpoint, a->resume, opt->out);
       plan_.emplace(a->plan(*p_, o));
-      plane = a->plane_states(p_->model().info());
+      a->plane_states(p_->model().info());  // a bad --plane before any work
     });
     const Parameters& p = *p_;
     const ModelInfo& model = p.model().info();
@@ -89,14 +89,7 @@ void setup(CLI::App& app) {
     t.add_column("linear_rule", "", linear);
     t.add_column("status", "", status);
 
-    nlohmann::json summary = basin_json(r, plan);
-    summary["plane"] = {model.states[std::size_t(plane[0])].name, model.states[std::size_t(plane[1])].name};
-    summary["processes"] = process_count();
-    summary["threads"] = plan.options().threads;
-    summary["model"] = model_json(model);
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("basin", p, argv());
-    summary["metadata"]["seeds"] = {o.seed};
+    const nlohmann::json summary = basin_summary(p, *a, plan, r, process_count(), argv());
     Outputs out;
     out.add_csv("samples.csv", t);
     std::string text;

@@ -6,6 +6,7 @@
 #include "stickslip/requests/chart.hpp"
 #include "stickslip/io/chart_tables.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -27,10 +28,7 @@ void setup(CLI::App& app) {
     Progress progress("chart", opt->quiet);
     const StabilityChart chart = a->run(p);
     progress.done();
-    nlohmann::json summary = to_json(chart, p.set());
-    summary["model"] = model_json(p.model().info());
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("chart", p, argv());
+    const nlohmann::json summary = chart_summary(p, chart, argv());
 
     Outputs out;
     out.add_csv("region_map.csv", region_map_table(chart, p.set()));

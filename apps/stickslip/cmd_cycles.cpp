@@ -9,6 +9,7 @@
 #include "stickslip/requests/cycles.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -89,10 +90,7 @@ void setup(CLI::App& app) {
     t.add_column("crossings", "", crossings);
     t.add_column("kink_offset", "", kink_offset);
 
-    nlohmann::json summary = cycles_json(r, a->param, cyc);
-    summary["model"] = model_json(p.model().info());
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("cycles", p, argv());
+    const nlohmann::json summary = cycles_summary(p, *a, cyc, r, argv());
     Outputs out;
     out.add_csv("cycles.csv", t);
 

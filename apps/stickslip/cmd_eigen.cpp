@@ -7,6 +7,7 @@
 #include "stickslip/io/chart_tables.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/linear/eigen_track.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -26,10 +27,7 @@ void setup(CLI::App& app) {
     const EigenTrack track = a->run(p);
     Outputs out;
     out.add_csv("eigenvalues.csv", eigen_track_table(track, a->param, p.set()));
-    nlohmann::json summary = to_json(track);
-    summary["model"] = model_json(p.model().info());
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("eigen", p, argv());
+    const nlohmann::json summary = eigen_summary(p, track, argv());
     std::string text = fmt::format("{} samples of {} in [{}, {}]; eigenvalues.csv in --out\n", a->n,
                                    a->param, a->from, a->to);
     out.commit(*opt, summary, text);

@@ -5,6 +5,7 @@
 #include "request_options.hpp"
 #include "stickslip/requests/hopf.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -24,12 +25,7 @@ void setup(CLI::App& app) {
     a->validate();
     start_computation();
     const HopfScan scan = a->run(p);
-    nlohmann::json summary = to_json(scan);
-    summary["model"] = model_json(p.model().info());
-    summary["param"] = a->param;
-    summary["range"] = {{"from", a->from}, {"to", a->to}, {"n", a->n}, {"log", a->log}};
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("hopf", p, argv());
+    const nlohmann::json summary = hopf_summary(p, *a, scan, argv());
 
     CsvTable t;
     std::vector<double> value, omega, trans, accepted;

@@ -10,6 +10,7 @@
 #include "stickslip/requests/hopf_curve.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/bifurcation/hopf_curve.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -32,10 +33,7 @@ void setup(CLI::App& app) {
     start_computation();
     const HopfCurve c = a->run(p);
 
-    nlohmann::json summary = to_json(c, a->x, a->y);
-    summary["model"] = model_json(p.model().info());
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("hopf-curve", p, argv());
+    const nlohmann::json summary = hopf_curve_summary(p, *a, c, argv());
 
     CsvTable t;
     std::vector<double> xs, ys, om, l1, crit;

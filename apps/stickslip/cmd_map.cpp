@@ -14,6 +14,7 @@
 #include "request_options.hpp"
 #include "stickslip/requests/basin.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -44,7 +45,6 @@ void setup(CLI::App& app) {
     const Parameters& p = *p_;
     const ModelInfo& model = p.model().info();
     const MapPlan& plan = *plan_;
-    const MapOptions& o = plan.options();
     start_computation();
     const auto chunks = run_plan(plan, "map", opt->quiet, a->checkpoint, a->resume);
     if (!is_output_rank()) return;
@@ -97,33 +97,13 @@ void setup(CLI::App& app) {
     bt.add_column(yr.param, "", by);
     bt.add_column("branch", "", bb);
 
-    std::size_t counts[3] = {0, 0, 0}, eq_unstable = 0;
-    for (const MapCell& c : r.cells) {
-      ++counts[c.result.kind == AttractorKind::equilibrium ? 0 : c.result.kind == AttractorKind::cycle ? 1 : 2];
-      if (c.result.kind == AttractorKind::equilibrium && c.linear_label != 0) ++eq_unstable;
-    }
-    nlohmann::json summary = {{"x", {{"param", xr.param}, {"from", xr.from}, {"to", xr.to}, {"n", xr.n},
-                                     {"log", xr.spacing == Spacing::logarithmic}}},
-                              {"y", {{"param", yr.param}, {"from", yr.from}, {"to", yr.to}, {"n", yr.n},
-                                     {"log", yr.spacing == Spacing::logarithmic}}},
-                              {"continue", a->continue_from_neighbour},
-                              {"cells", r.cells.size()},
-                              {"equilibrium", counts[0]},
-                              {"cycle", counts[1]},
-                              {"undecided", counts[2]},
-                              {"equilibrium_where_linearly_unstable", eq_unstable},
-                              {"t_end", o.t_end},
-                              {"rtol", o.integrate.rtol},
-                              {"processes", process_count()},
-                              {"threads", plan.options().threads}};
-    summary["model"] = model_json(model);
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("map", p, argv());
+    const nlohmann::json summary = map_summary(p, *a, plan, r, process_count(), argv());
     Outputs out;
     out.add_csv("map.csv", t);
     out.add_csv("boundaries.csv", bt);
     const std::string text = fmt::format("{} cells: {} equilibrium, {} cycle, {} undecided\n", r.cells.size(),
-                                         counts[0], counts[1], counts[2]);
+                                         summary["equilibrium"].get<std::size_t>(),
+                                         summary["cycle"].get<std::size_t>(), summary["undecided"].get<std::size_t>());
     const bool figures = !a->no_figures && !opt->out.empty(), quiet = opt->quiet;
     out.commit(*opt, summary, text, [&](const std::filesystem::path& staging) {
       if (figures) draw_figures("map", staging, {"attractor_map"}, quiet);

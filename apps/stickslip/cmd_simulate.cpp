@@ -14,6 +14,7 @@
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/model/model_concept.hpp"
 #include "stickslip/requests/simulate.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 
@@ -35,7 +36,6 @@ void setup(CLI::App& app) {
     const Parameters p = resolve(*opt);
     const SimulateSetup setup = a->validate(p);
     start_computation();
-    const Eigen::VectorXd& w0 = setup.w0;
     const int user_sections = setup.user_sections;
     const SimulationResult r = a->run(p, setup);
     const IntegrationResult& ir = r.integration;
@@ -115,10 +115,7 @@ void setup(CLI::App& app) {
       transitions.add_column("to", "", to);
     }
 
-    nlohmann::json summary = simulation_json(r, w0, a->method, a->rtol, thr, model);
-    summary["model"] = model_json(p.model().info());
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("simulate", p, argv());
+    const nlohmann::json summary = simulate_summary(p, *a, setup, r, argv());
 
     Outputs out;
     out.add_csv("timeseries.csv", series);

@@ -8,6 +8,7 @@
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/requests/sweep.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::cli {
 namespace {
@@ -69,10 +70,7 @@ void setup(CLI::App& app) {
     t.add_column("t_used", "s", tused);
     t.add_column("steps", "", steps);
 
-    nlohmann::json summary = sweep_json(res, so, a->direction, a->method, model);
-    summary["model"] = model_json(p.model().info());
-    summary["parameters"] = parameters_json(p);
-    summary["metadata"] = metadata_json("sweep", p, argv());
+    const nlohmann::json summary = sweep_summary(p, *a, so, res, argv());
     Outputs out;
     out.add_csv("sweep.csv", t);
     std::string text;

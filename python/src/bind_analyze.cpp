@@ -10,6 +10,7 @@
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/linear/analysis.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::python {
 namespace {
@@ -109,12 +110,7 @@ void setup(py::module_& m) {
       .def_property_readonly("polynomial_trusted",
                              [](const Analysis& a) { return a.result.polynomial_trusted; })
       .def("to_json", [](const Analysis& a) {
-        const ModelInfo& info = a.params.model().info();
-        nlohmann::json j = to_json(a.result, info);
-        j["model"] = model_json(info);
-        j["parameters"] = parameters_json(a.params);
-        j["metadata"] = python_metadata("analyze", a.params);
-        return to_python(j);
+        return to_python(analyze_summary(a.params, a.result, {}));
       }, "The CLI's `analyze --json` summary as a dict.")
       .def("__repr__", &repr);
 

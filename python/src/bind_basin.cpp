@@ -13,6 +13,7 @@
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/sweep/chunks.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::python {
 
@@ -30,12 +31,8 @@ py::dict basin_py(const Parameters& p, const BasinRequest& req) {
     py::gil_scoped_release release;
     r = run(plan);
   }
-  nlohmann::json j = basin_json(r, plan);
-  j["model"] = model_json(info);
-  j["parameters"] = parameters_json(p);
-  j["metadata"] = python_metadata("basin", p);
-  j["metadata"]["seeds"] = {o.seed};
-  py::dict d = to_python(j).cast<py::dict>();
+  // The CLI's summary (one process), with the arrays beside it.
+  py::dict d = to_python(basin_summary(p, req, plan, r, 1, {})).cast<py::dict>();
   const auto K = static_cast<py::ssize_t>(r.points.size()), N = static_cast<py::ssize_t>(plan.samples());
   std::vector<double> w0;
   for (const auto& w : r.initial_states)
@@ -93,6 +90,7 @@ py::dict map_py(const Parameters& p, const MapRequest& req) {
   d["min_vr"] = owning_array(std::move(minvr), shape);
   d["stick_fraction"] = owning_array(std::move(stick), shape);
   d["metadata"] = to_python(python_metadata("map", p));
+  d["summary"] = to_python(map_summary(p, req, plan, r, 1, {}));
   return d;
 }
 

@@ -11,6 +11,7 @@
 #include "stickslip/bifurcation/chart.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::python {
 namespace {
@@ -104,11 +105,7 @@ void setup(py::module_& m) {
       .def("label_name", [](const Chart& c, int label) { return label_name(label, c.chart.degree); },
            py::arg("label"), "The name of a region label of this chart.")
       .def("to_json", [](const Chart& c) {
-        nlohmann::json j = to_json(c.chart, c.params.set());
-        j["model"] = model_json(c.params.model().info());
-        j["parameters"] = parameters_json(c.params);
-        j["metadata"] = python_metadata("chart", c.params);
-        return to_python(j);
+        return to_python(chart_summary(c.params, c.chart, {}));
       }, "The CLI's `chart --json` summary as a dict.")
       .def("__repr__", [](const Chart& c) {
         std::size_t stable = 0;

@@ -13,6 +13,7 @@
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::python {
 namespace {
@@ -22,6 +23,7 @@ struct Cycles {
   std::string param;  ///< as the caller spelled it (the CLI writes its --param text)
   CycleOptions options;
   CycleRun result;
+  CyclesRequest request;
   std::vector<double> mu, period, amplitude, min_vr;
   std::vector<double> period_error, amplitude_error, min_vr_error;  ///< NaN: not estimated
   std::vector<double> state_min, state_max;       ///< (N, dim)
@@ -82,11 +84,7 @@ void setup(py::module_& m) {
       })
       .def("__len__", [](const Cycles& c) { return c.mu.size(); })
       .def("to_json", [](const Cycles& c) {
-        nlohmann::json j = cycles_json(c.result, c.param, c.options);
-        j["model"] = model_json(c.params.model().info());
-        j["parameters"] = parameters_json(c.params);
-        j["metadata"] = python_metadata("cycles", c.params);
-        return to_python(j);
+        return to_python(cycles_summary(c.params, c.request, c.options, c.result, {}));
       }, "The CLI's `cycles --json` summary as a dict.")
       .def("__repr__", [](const Cycles& c) {
         const auto& br = c.result.branch;
@@ -116,6 +114,7 @@ void setup(py::module_& m) {
         Cycles c;
         c.params = p;
         c.param = r.param;
+        c.request = r;
         c.dim = p.model().dim();
         c.options = r.validate();
         {

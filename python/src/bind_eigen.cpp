@@ -11,6 +11,7 @@
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/linear/eigen_track.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::python {
 namespace {
@@ -45,11 +46,7 @@ void setup(py::module_& m) {
       }, "eigenvalues [1/s], complex128, shape (n, dim): roots[k, i] is branch i at values[k]")
       .def("to_json", [](const Track& t) {
         // The CLI's `eigen --json` summary (apps/stickslip/cmd_eigen.cpp).
-        nlohmann::json j = to_json(t.track);
-        j["model"] = model_json(t.params.model().info());
-        j["parameters"] = parameters_json(t.params);
-        j["metadata"] = python_metadata("eigen", t.params);
-        return to_python(j);
+        return to_python(eigen_summary(t.params, t.track, {}));
       }, "The CLI's `eigen --json` summary as a dict.")
       .def("__repr__", [](const Track& t) {
         std::string s = fmt::format("<stickslip.EigenTrack: {} samples of {} in [{}, {}], {} branches",

@@ -10,6 +10,7 @@
 #include "stickslip/bifurcation/hopf.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::python {
 namespace {
@@ -19,6 +20,7 @@ struct Scan {
   std::string param;  ///< as the caller spelled it (the CLI writes its --param text)
   ParamRange range;
   HopfScan scan;
+  HopfRequest request;
   std::vector<double> values, omega, transversality;  ///< accepted points, for array views
 };
 
@@ -147,14 +149,7 @@ void setup(py::module_& m) {
       })
       .def("__len__", [](const Scan& s) { return s.scan.points.size(); })
       .def("to_json", [](const Scan& s) {
-        nlohmann::json j = to_json(s.scan);
-        j["model"] = model_json(s.params.model().info());
-        j["param"] = s.param;
-        j["range"] = {{"from", s.range.from}, {"to", s.range.to}, {"n", s.range.n},
-                      {"log", s.range.spacing == Spacing::logarithmic}};
-        j["parameters"] = parameters_json(s.params);
-        j["metadata"] = python_metadata("hopf", s.params);
-        return to_python(j);
+        return to_python(hopf_summary(s.params, s.request, s.scan, {}));
       }, "The CLI's `hopf --json` summary as a dict.")
       .def("__repr__", [](const Scan& s) {
         std::string t = fmt::format("<stickslip.HopfScan: {} on [{}, {}] ({} points{}), {} Hopf "
@@ -177,7 +172,7 @@ void setup(py::module_& m) {
       "the same defaults). params None: the model's defaults; model: a Model or name to re-bind "
       "params to. Raises InputError (ValueError) for a bad range.",
       [](const Parameters& p, const HopfRequest& r) {
-        Scan s{p, r.param, r.range(), {}, {}, {}, {}};
+        Scan s{p, r.param, r.range(), {}, r, {}, {}, {}};
         r.validate();
         {
           py::gil_scoped_release nogil;

@@ -11,6 +11,7 @@
 #include "stickslip/bifurcation/hopf_curve.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::python {
 namespace {
@@ -20,15 +21,12 @@ struct Curve {
   std::string x, y;  ///< as the caller spelled them (the CLI writes its --x, --y texts)
   ParamRange xr, yr;
   HopfCurve curve;
+  HopfCurveRequest request;
 };
 
 /// The CLI's `hopf-curve --json` summary (apps/stickslip/cmd_hopf_curve.cpp).
 nlohmann::json summary(const Curve& c) {
-  nlohmann::json j = to_json(c.curve, c.x, c.y);
-  j["model"] = model_json(c.params.model().info());
-  j["parameters"] = parameters_json(c.params);
-  j["metadata"] = python_metadata("hopf-curve", c.params);
-  return j;
+  return hopf_curve_summary(c.params, c.request, c.curve, {});
 }
 
 void setup(py::module_& m) {
@@ -91,6 +89,7 @@ void setup(py::module_& m) {
         c.params = p;
         c.x = r.x;
         c.y = r.y;
+        c.request = r;
         r.validate();
         {
           py::gil_scoped_release nogil;

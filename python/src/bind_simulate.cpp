@@ -14,6 +14,7 @@
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/model/model_concept.hpp"
 #include "stickslip/requests/simulate.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::python {
 
@@ -58,6 +59,8 @@ struct Simulation {
   double rtol = 0, stick_threshold = 0;
   int user_sections = 0;
   SimulationResult result;
+  SimulateRequest request;  ///< and its setup, for the summary
+  SimulateSetup setup;
 };
 
 const SampleTable& samples(const Simulation& s) { return s.result.integration.samples; }
@@ -275,12 +278,7 @@ void setup(py::module_& m) {
       })
       .def("__len__", [](const Simulation& s) { return samples(s).size(); })
       .def("to_json", [](const Simulation& s) {
-        const ModelInfo& info = s.params.model().info();
-        nlohmann::json j = simulation_json(s.result, s.w0, s.method, s.rtol, s.stick_threshold, info);
-        j["model"] = model_json(info);
-        j["parameters"] = parameters_json(s.params);
-        j["metadata"] = python_metadata("simulate", s.params);
-        return to_python(j);
+        return to_python(simulate_summary(s.params, s.request, s.setup, s.result, {}));
       }, "The CLI's `simulate --json` summary as a dict.")
       .def("__repr__", [](const Simulation& s) {
         const auto& ir = s.result.integration;
@@ -305,7 +303,7 @@ void setup(py::module_& m) {
       "to. Raises InputError (ValueError) for bad input, naming the argument.",
       [](const Parameters& p, const SimulateRequest& r) {
         const SimulateSetup setup = r.validate(p);
-        Simulation s{p, setup.w0, r.method, r.rtol, setup.stick_threshold, setup.user_sections, {}};
+        Simulation s{p, setup.w0, r.method, r.rtol, setup.stick_threshold, setup.user_sections, {}, r, setup};
         {
           py::gil_scoped_release nogil;
           s.result = r.run(p, setup);

@@ -12,6 +12,7 @@
 #include "stickslip/io/output.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/requests/sweep.hpp"
+#include "stickslip/io/summaries.hpp"
 
 namespace stickslip::python {
 
@@ -25,6 +26,7 @@ struct Sweep {
   SweepOptions options;
   std::string direction, method;
   SweepResult result;
+  SweepRequest request;
   // Per point (up points first, then down, as in the CLI's sweep.csv and JSON):
   std::vector<double> value, amplitude, period, min_vr;
   std::vector<std::int8_t> attractor, dir;  ///< 0 equilibrium, 1 cycle, 2 undecided; +1 / -1
@@ -65,12 +67,7 @@ void setup(py::module_& m) {
       })
       .def("__len__", [](const Sweep& s) { return s.value.size(); })
       .def("to_json", [](const Sweep& s) {
-        const ModelInfo& info = s.params.model().info();
-        nlohmann::json j = sweep_json(s.result, s.options, s.direction, s.method, info);
-        j["model"] = model_json(info);
-        j["parameters"] = parameters_json(s.params);
-        j["metadata"] = python_metadata("sweep", s.params);
-        return to_python(j);
+        return to_python(sweep_summary(s.params, s.request, s.options, s.result, {}));
       }, "The CLI's `sweep --json` summary as a dict.")
       .def("__repr__", [](const Sweep& s) {
         int c[3] = {0, 0, 0};
@@ -96,6 +93,7 @@ void setup(py::module_& m) {
         s.params = p;
         s.direction = r.direction;
         s.method = r.method;
+        s.request = r;
         s.options = r.validate(p);
         {
           py::gil_scoped_release nogil;

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
+from conftest import cli_json, without_run_metadata
 
 CLI = os.environ.get("STICKSLIP_CLI")
 BOX = {"x": (0.01233, 0.01245), "y": (-0.0003, 0.0003)}
@@ -54,3 +55,21 @@ def test_map_shapes_and_linear_stability():
     assert np.all(m["linear_label"][m["kind"] == 0] == 0)
     with pytest.raises(ss.InputError, match=r"^x and y name the same parameter \(sigma2\)$"):
         ss.map(x="sigma2", y="sigma2", nx=2, ny=2)
+
+
+def test_basin_and_map_summaries_are_the_clis():
+    # One assembly (io/summaries.hpp) for both front ends: Python's basin dict without its arrays,
+    # and map's "summary", are the CLI's --json summaries (one process, the same threads).
+    if CLI is None:
+        pytest.skip("STICKSLIP_CLI not set")
+    py = ss.basin(samples=8, seed=3, box={"y": (0, 0.002)}, t_end=20, threads=1)
+    cli = cli_json("basin", "--samples", "8", "--seed", "3", "--box", "y:0:0.002", "--t-end", "20",
+                   "--threads", "1", "--no-figures")
+    summary = {k: v for k, v in py.items() if not isinstance(v, np.ndarray)}
+    assert without_run_metadata(summary) == without_run_metadata(cli)
+    assert summary["plane"] == ["x", "y"] and summary["processes"] == 1  # one box: the first two states
+    m = ss.map(nx=3, ny=2, t_end=20, threads=1, continue_=True, initial={"x": 0.011})
+    cli = cli_json("map", "--nx", "3", "--ny", "2", "--t-end", "20", "--threads", "1", "--continue",
+                   "--initial", "x=0.011", "--no-figures")
+    assert without_run_metadata(m["summary"]) == without_run_metadata(cli)
+    assert m["summary"]["continue"] is True and m["summary"]["cells"] == 6
