@@ -81,6 +81,11 @@ TEST(Requests, EveryCommandsCliOptionsAreItsRequestsFields) {
       if (!f.cli_second.empty()) fields.insert(f.cli_second);
     }
     EXPECT_EQ(cli_options(*sub), fields) << name;
+    // A meaning that names other fields names them as flags here (spell_names).
+    for (const CLI::Option* o : sub->get_options()) {
+      if (common_options.count(o->get_name())) continue;
+      EXPECT_EQ(o->get_description().find('`'), std::string::npos) << name << " " << o->get_name();
+    }
   }
   for (const auto& [name, fields] : request_tables()) EXPECT_TRUE(seen.count(name)) << name;
 }
@@ -97,6 +102,17 @@ TEST(Requests, OnlyTheListedFieldsBelongToOneFrontEnd) {
     EXPECT_EQ(cli, c == cli_only.end() ? std::set<std::string>{} : c->second) << command;
     EXPECT_EQ(python, p == python_only.end() ? std::set<std::string>{} : p->second) << command;
   }
+}
+
+TEST(Requests, AMeaningNamesOtherFieldsAsEachFrontEndSpellsThem) {
+  // basin's param: "with `from`, `to`, `n`" in the table.
+  const auto meaning = [](Spelling how) {
+    for (const FieldInfo& f : field_infos<BasinRequest>(how))
+      if (f.name == "param") return f.meaning;
+    return std::string();
+  };
+  EXPECT_EQ(meaning(Spelling::cli), "Parameter of a study (with --from, --to, --n)");
+  EXPECT_EQ(meaning(Spelling::python), "Parameter of a study (with start, stop, n)");
 }
 
 TEST(Requests, FieldNamesAreUniqueSnakeCaseWithAMeaning) {

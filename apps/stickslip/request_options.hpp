@@ -79,9 +79,11 @@ inline void add_field(CLI::App&, const FieldInfo& f, std::vector<Eigen::VectorXd
 template <class R>
 std::shared_ptr<BoundRequest> add_request_options(CLI::App& sub, const std::shared_ptr<R>& r) {
   auto bound = std::make_shared<BoundRequest>();
-  for (const Field<R>& f : R::fields()) {
+  const std::vector<FieldInfo> infos = field_infos<R>(Spelling::cli);  // meanings with the flags
+  for (std::size_t i = 0; i < R::fields().size(); ++i) {
+    const Field<R>& f = R::fields()[i];
     if (!f.info.on_cli()) continue;
-    std::visit([&](auto member) { detail::add_field(sub, f.info, (*r).*member, *bound); }, f.member);
+    std::visit([&](auto member) { detail::add_field(sub, infos[i], (*r).*member, *bound); }, f.member);
   }
   return bound;
 }

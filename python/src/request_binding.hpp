@@ -87,16 +87,18 @@ void def_request(py::module_& m, const std::string& command, const std::string& 
   std::vector<FieldInfo> infos;
   std::vector<std::string> defaults;
   const R initial{};
-  for (const Field<R>& f : R::fields()) {
+  const std::vector<FieldInfo> spelled = field_infos<R>(Spelling::python);  // meanings with the keywords
+  for (std::size_t i = 0; i < R::fields().size(); ++i) {
+    const Field<R>& f = R::fields()[i];
     if (!f.info.on_python()) continue;
-    infos.push_back(f.info);
+    infos.push_back(spelled[i]);
     // A field read by a converter (e.g. `initial`: a dict, texts or a state) defaults to None.
     defaults.push_back(converters.count(f.info.name)
                            ? std::string("None")
                            : std::visit([&](auto member) { return detail::default_text(initial.*member); },
                                         f.member));
   }
-  bound_requests().push_back({command, function, field_infos<R>()});
+  bound_requests().push_back({command, function, spelled});
   // Positional order: params, then the fields that are not keyword-only, in table order.
   std::vector<std::string> positional = {"params"};
   for (const FieldInfo& f : infos)

@@ -23,13 +23,13 @@ const FieldTable<BasinRequest>& BasinRequest::fields() {
                  .allowed = "NAME:LO:HI with a state of the model, finite LO <= HI (Python: {NAME: (LO, HI)})"}},
       {&R::initial_states_file,
        {.name = "initial_states_file",
-        .meaning = "CSV file of initial states (a header of state names, one row per sample) instead of --box; "
+        .meaning = "CSV file of initial states (a header of state names, one row per sample) instead of `box`; "
                    "a state without a column starts at the model's initial state",
         .cli = "--initial-states", .fronts = FrontEnds::cli}},
       {&R::initial_states, {.name = "initial_states",
                             .meaning = "Initial states instead of box, an array of shape (samples, states)",
                             .allowed = "finite values, one column per state", .fronts = FrontEnds::python}},
-      {&R::param, {.name = "param", .meaning = "Parameter of a study (with --from, --to, --n)",
+      {&R::param, {.name = "param", .meaning = "Parameter of a study (with `from`, `to`, `n`)",
                    .allowed = "a parameter of the model"}},
       {&R::from, {.name = "from", .meaning = "First value of the study", .allowed = "finite", .python = "start"}},
       {&R::to, {.name = "to", .meaning = "Last value of the study", .allowed = "finite", .python = "stop"}},

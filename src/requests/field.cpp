@@ -85,6 +85,10 @@ std::string RequestError::spelled(Spelling how) const {
   return spell(fields_, subjects_, detail_, how);
 }
 
+std::string spell_names(const std::vector<FieldInfo>& fields, const std::string& text, Spelling how) {
+  return spell(fields, {}, text, how);
+}
+
 std::string value_text(double v) { return fmt::format("{}", v); }
 
 }  // namespace stickslip

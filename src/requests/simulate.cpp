@@ -38,7 +38,7 @@ const FieldTable<SimulateRequest>& SimulateRequest::fields() {
                          .meaning = "Time-series step [s] (dense output); 0 = every accepted step",
                          .unit = "s", .allowed = ">= 0"}},
       {&R::max_rows, {.name = "max_rows",
-                      .meaning = "Limit of time-series rows (an --output-step that gives more is an error; "
+                      .meaning = "Limit of time-series rows (an `output_step` that gives more is an error; "
                                  "raise this to allow it)",
                       .min = 1, .max = 10'000'000}},
       {&R::cycle_tol, {.name = "cycle_tol",
@@ -51,7 +51,7 @@ const FieldTable<SimulateRequest>& SimulateRequest::fields() {
       {&R::transient, {.name = "transient", .meaning = "Returns before this time are not used [s]", .unit = "s",
                        .allowed = ">= 0"}},
       {&R::stop_when_converged, {.name = "stop_when_converged",
-                                 .meaning = "Stop as soon as the attractor is decided (default: run to --t-end)"}},
+                                 .meaning = "Stop as soon as the attractor is decided (default: run to `t_end`)"}},
       {&R::max_steps, {.name = "max_steps",
                        .meaning = "Accepted steps allowed per run (more: status max_steps, a failed point in a "
                                   "sweep)",

@@ -128,6 +128,22 @@ decltype(auto) as_fields(F&& f) {
   }
 }
 
+/// `text` with the fields it names in backquotes spelled for a front end, as a RequestError's
+/// detail is: a meaning may name other fields ("with `from`, `to`": the CLI's --help says "with
+/// --from, --to", Python's docstring "with start, stop").
+std::string spell_names(const std::vector<FieldInfo>& fields, const std::string& text, Spelling how);
+
+/// The untyped view of a table with its meanings spelled for a front end (spell_names).
+template <class R>
+std::vector<FieldInfo> field_infos(Spelling how) {
+  std::vector<FieldInfo> out = field_infos<R>();
+  for (FieldInfo& f : out) {
+    f.meaning = spell_names(field_infos<R>(), f.meaning, how);
+    f.meaning_second = spell_names(field_infos<R>(), f.meaning_second, how);
+  }
+  return out;
+}
+
 /// A number as the messages show it (shortest round trip, as fmt's "{}").
 std::string value_text(double v);
 
