@@ -34,6 +34,7 @@ set(STICKSLIP_SOURCES
   io/integrate_json.cpp
   io/output.cpp
   io/results_json.cpp
+  io/summaries.cpp
   linear/analysis.cpp
   linear/eigen_track.cpp
   linear/polynomial.cpp
@@ -64,11 +65,14 @@ set(STICKSLIP_SOURCES
   models/model_file/read.cpp
   models/model_file/text.cpp
   requests/analyze.cpp
+  requests/basin.cpp
   requests/chart.cpp
+  requests/cycles.cpp
   requests/eigen.cpp
   requests/field.cpp
   requests/hopf.cpp
   requests/hopf_curve.cpp
+  requests/map.cpp
   requests/simulate.cpp
   requests/sweep.cpp
   study/reproduce.cpp

@@ -88,9 +88,11 @@ void def_request(py::module_& m, const std::string& command, const std::string& 
   std::vector<FieldInfo> infos;
   std::vector<std::string> defaults;
   const R initial{};
-  for (const Field<R>& f : R::fields()) {
+  const std::vector<FieldInfo> spelled = field_infos<R>(Spelling::python);  // meanings with the keywords
+  for (std::size_t i = 0; i < R::fields().size(); ++i) {
+    const Field<R>& f = R::fields()[i];
     if (!f.info.on_python()) continue;
-    infos.push_back(f.info);
+    infos.push_back(spelled[i]);
     // A field read by a converter (e.g. `initial`: a dict, texts or a state) defaults to None.
     // (A request without members, analyze's, has no field: the visit is not compiled for it,
     // where GCC would warn of a member read outside the empty object.)
@@ -100,7 +102,7 @@ void def_request(py::module_& m, const std::string& command, const std::string& 
                              : std::visit([&](auto member) { return detail::default_text(initial.*member); },
                                           f.member));
   }
-  bound_requests().push_back({command, function, field_infos<R>()});
+  bound_requests().push_back({command, function, spelled});
   // Positional order: params, then the fields that are not keyword-only, in table order.
   std::vector<std::string> positional = {"params"};
   for (const FieldInfo& f : infos)
@@ -146,7 +148,11 @@ void def_request(py::module_& m, const std::string& command, const std::string& 
         else
           std::visit([&](auto member) { detail::convert(function, f.info, r.*member, v); }, f.member);
       }
-      return py::cast(run(p, r));
+      auto result = run(p, r);
+      if constexpr (std::is_base_of_v<py::object, decltype(result)>)
+        return result;  // already a Python object (basin's and map's dicts)
+      else
+        return py::cast(std::move(result));
     } catch (const RequestError& e) {
       throw InputError(e.spelled(Spelling::python));
     }
