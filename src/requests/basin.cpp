@@ -207,25 +207,25 @@ BasinPlan BasinRequest::plan(const Parameters& p, const BasinOptions& o) const {
 }
 
 std::array<int, 2> BasinRequest::plane_states(const ModelInfo& model) const {
-  std::array<int, 2> plane = {-1, -1};
-  if (!this->plane.empty()) {
-    const auto c = this->plane.find(',');
-    if (c == std::string::npos) fail<R>({{"plane", "'" + this->plane + "'"}}, "is not A,B (two state names)");
+  std::array<int, 2> states = {-1, -1};
+  if (!plane.empty()) {
+    const auto c = plane.find(',');
+    if (c == std::string::npos) fail<R>({{"plane", "'" + plane + "'"}}, "is not A,B (two state names)");
     as_fields<R>([&] {
-      plane[0] = model.state_index(this->plane.substr(0, c));
-      plane[1] = model.state_index(this->plane.substr(c + 1));
+      states[0] = model.state_index(plane.substr(0, c));
+      states[1] = model.state_index(plane.substr(c + 1));
     });
-    return plane;
+    return states;
   }
   std::vector<std::string> boxed;
   for (const std::string& b : box) boxed.push_back(b.substr(0, b.find(':')));
-  for (std::size_t b = 0; b < boxed.size() && b < 2; ++b) plane[b] = model.state_index(boxed[b]);
-  if (plane[1] < 0) {
-    plane[0] = 0;
-    plane[1] = model.dim() > 1 ? 1 : 0;
-    if (plane[0] == plane[1] && plane[0] >= 0 && !boxed.empty()) plane[0] = model.state_index(boxed[0]);
+  for (std::size_t b = 0; b < boxed.size() && b < 2; ++b) states[b] = model.state_index(boxed[b]);
+  if (states[1] < 0) {
+    states[0] = 0;
+    states[1] = model.dim() > 1 ? 1 : 0;
+    if (states[0] == states[1] && states[0] >= 0 && !boxed.empty()) states[0] = model.state_index(boxed[0]);
   }
-  return plane;
+  return states;
 }
 
 }  // namespace stickslip
