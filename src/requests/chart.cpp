@@ -33,16 +33,18 @@ std::pair<ParamRange, ParamRange> ChartRequest::validate() const {
 }
 
 StabilityChart ChartRequest::run(const Parameters& p) const {
-  const auto [xr, yr] = validate();
+  // A pair, not a structured binding: clang 14 (the sanitized build) refuses a binding captured by
+  // a lambda.
+  const auto ranges = validate();
   ChartOptions co;
   co.threads = threads;
   co.trace_boundaries = boundaries;
-  return as_fields<R>([&] { return stability_chart(p, xr, yr, co); });
+  return as_fields<R>([&] { return stability_chart(p, ranges.first, ranges.second, co); });
 }
 
 std::vector<std::int8_t> ChartRequest::run_region_map(const Parameters& p) const {
-  const auto [xr, yr] = validate();
-  return as_fields<R>([&] { return region_map(p, xr, yr, threads); });
+  const auto ranges = validate();
+  return as_fields<R>([&] { return region_map(p, ranges.first, ranges.second, threads); });
 }
 
 }  // namespace stickslip
