@@ -1,17 +1,30 @@
 # The library: one source per public header (include/stickslip/<concept>/<name>.hpp), listed
 # (not globbed) so that a new file is a reviewed change to this list; *_2, *_3, *_dyn are the
-# instantiations of a templated algorithm for 2, 3 and run-time-size states.
+# instantiations of a templated algorithm for 2, 3 and run-time-size states (the analyses on the
+# erased field, model/field.hpp; models/*.cpp compile what stays per model: model/model_impl.hpp).
 set(STICKSLIP_SOURCES
   bifurcation/chart.cpp
+  bifurcation/chart_2.cpp
+  bifurcation/chart_3.cpp
+  bifurcation/chart_dyn.cpp
   bifurcation/collocation.cpp
   bifurcation/continuation.cpp
   bifurcation/cycles.cpp
+  bifurcation/cycles_2.cpp
+  bifurcation/cycles_3.cpp
+  bifurcation/cycles_dyn.cpp
   bifurcation/cyclic_solver_2.cpp
   bifurcation/cyclic_solver_3.cpp
   bifurcation/cyclic_solver_dyn.cpp
   bifurcation/floquet.cpp
   bifurcation/hopf.cpp
+  bifurcation/hopf_2.cpp
+  bifurcation/hopf_3.cpp
+  bifurcation/hopf_dyn.cpp
   bifurcation/hopf_curve.cpp
+  bifurcation/hopf_curve_2.cpp
+  bifurcation/hopf_curve_3.cpp
+  bifurcation/hopf_curve_dyn.cpp
   bifurcation/lyapunov.cpp
   bifurcation/lyapunov_2.cpp
   bifurcation/lyapunov_3.cpp
@@ -34,6 +47,9 @@ set(STICKSLIP_SOURCES
   io/output.cpp
   io/results_json.cpp
   linear/analysis.cpp
+  linear/analysis_2.cpp
+  linear/analysis_3.cpp
+  linear/analysis_dyn.cpp
   linear/eigen_track.cpp
   linear/polynomial.cpp
   linear/spectrum_2.cpp
