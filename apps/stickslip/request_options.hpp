@@ -81,7 +81,7 @@ std::shared_ptr<BoundRequest> add_request_options(CLI::App& sub, const std::shar
   auto bound = std::make_shared<BoundRequest>();
   const std::vector<FieldInfo> infos = field_infos<R>(Spelling::cli);  // meanings with the flags
   for (std::size_t i = 0; i < R::fields().size(); ++i) {
-    const Field<R>& f = R::fields()[i];
+    const RequestField<R>& f = R::fields()[i];
     if (!f.info.on_cli()) continue;
     std::visit([&](auto member) { detail::add_field(sub, infos[i], (*r).*member, *bound); }, f.member);
   }

@@ -90,7 +90,7 @@ void def_request(py::module_& m, const std::string& command, const std::string& 
   const R initial{};
   const std::vector<FieldInfo> spelled = field_infos<R>(Spelling::python);  // meanings with the keywords
   for (std::size_t i = 0; i < R::fields().size(); ++i) {
-    const Field<R>& f = R::fields()[i];
+    const RequestField<R>& f = R::fields()[i];
     if (!f.info.on_python()) continue;
     infos.push_back(spelled[i]);
     // A field read by a converter (e.g. `initial`: a dict, texts or a state) defaults to None.
@@ -140,7 +140,7 @@ void def_request(py::module_& m, const std::string& command, const std::string& 
     const Parameters p = resolve_params(params, model);
     try {
       R r;
-      for (const Field<R>& f : R::fields()) {
+      for (const RequestField<R>& f : R::fields()) {
         if (!f.info.on_python() || !given.count(f.info.keyword())) continue;
         const py::handle v = given[f.info.keyword()];
         if (const auto c = converters.find(f.info.name); c != converters.end())

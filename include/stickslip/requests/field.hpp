@@ -28,7 +28,7 @@ namespace stickslip {
 /// states).
 enum class FrontEnds { both, cli, python };
 
-/// One field of a request, without its type (the typed Field below adds the member).
+/// One field of a request, without its type (the typed RequestField below adds the member).
 struct FieldInfo {
   std::string name{};       ///< snake_case; the key of the config file's command table
   std::string meaning{};    ///< the --help text and the docstring line
@@ -55,7 +55,7 @@ struct FieldInfo {
 /// of doubles a range "A:B" (or two options when cli_second is set), vectors of states an array
 /// (Python only, through a converter of the binding).
 template <class R>
-struct Field {
+struct RequestField {
   using Member =
       std::variant<double R::*, std::optional<double> R::*, std::size_t R::*, int R::*,
                    long long R::*, std::string R::*, std::optional<std::string> R::*, bool R::*,
@@ -66,13 +66,13 @@ struct Field {
 };
 
 template <class R>
-using FieldTable = std::vector<Field<R>>;
+using FieldTable = std::vector<RequestField<R>>;
 
 /// The untyped view of a table (for the front ends' checks and Python's exported table).
 template <class R>
 std::vector<FieldInfo> field_infos() {
   std::vector<FieldInfo> out;
-  for (const Field<R>& f : R::fields()) out.push_back(f.info);
+  for (const RequestField<R>& f : R::fields()) out.push_back(f.info);
   return out;
 }
 
