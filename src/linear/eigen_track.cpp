@@ -30,8 +30,7 @@ std::vector<std::complex<double>> continue_branches(const std::vector<std::compl
 }
 
 EigenTrack track_eigenvalues(const Parameters& base, const ParamRange& range) {
-  return with_field(base.model(),
-                    [&](const auto& f) { return generic::track_eigenvalues(f, base, range); });
+  return base.model().impl().track_eigenvalues(base, range);
 }
 
 }  // namespace stickslip
