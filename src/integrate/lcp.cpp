@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -29,7 +30,6 @@ struct Siconos {
   decltype(&::NM_create) nm_create = nullptr;
   decltype(&::NM_free) nm_free = nullptr;
   decltype(&::solver_options_create) options_create = nullptr;
-  decltype(&::solver_options_delete) options_delete = nullptr;
   decltype(&::lcp_driver_DenseMatrix) lcp_dense = nullptr;
   std::string error;  ///< why it could not be loaded ("" when loaded)
 };
@@ -51,11 +51,44 @@ const Siconos& siconos() {
     get(a.nm_create, "NM_create");
     get(a.nm_free, "NM_free");
     get(a.options_create, "solver_options_create");
-    get(a.options_delete, "solver_options_delete");
     get(a.lcp_dense, "lcp_driver_DenseMatrix");
     return a;
   }();
   return api;
+}
+
+/// Lemke's solver options, made once per concurrent solve and kept for the life of the process.
+/// Siconos 4.4.0 (Debian's, soname .so.7) frees in `solver_options_delete` what the options hold
+/// but not the options themselves (LeakSanitizer: 120 bytes per solve); later versions free both.
+/// So neither "delete" nor "delete, then free" is right for every version, and the options are
+/// not deleted: a pool hands them out, and a solve leaves them as Lemke's driver found them
+/// (it reads the iteration limit and tolerance and writes only its output slots).
+class LemkeOptions {
+ public:
+  SolverOptions* take(const Siconos& api) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!free_.empty()) {
+        SolverOptions* o = free_.back();
+        free_.pop_back();
+        return o;
+      }
+    }
+    return api.options_create(SICONOS_LCP_LEMKE);
+  }
+  void give_back(SolverOptions* o) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(o);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<SolverOptions*> free_;
+};
+
+LemkeOptions& lemke_options() {
+  static LemkeOptions* pool = new LemkeOptions;  // never destroyed: solves may run during exit
+  return *pool;
 }
 
 }  // namespace
@@ -81,9 +114,14 @@ LcpSolution solve_lcp(const Eigen::MatrixXd& m, const Eigen::VectorXd& q) {
   std::copy(m.data(), m.data() + std::size_t(n) * std::size_t(n), nm->matrix0);
   std::vector<double> qv(q.data(), q.data() + n);
   LinearComplementarityProblem problem{n, nm, qv.data()};
-  SolverOptions* options = api.options_create(SICONOS_LCP_LEMKE);
+  SolverOptions* options = lemke_options().take(api);
+  if (!options) {
+    api.nm_free(nm);
+    out.info = -1;
+    return out;
+  }
   out.info = api.lcp_dense(&problem, out.z.data(), out.w.data(), options);
-  api.options_delete(options);
+  lemke_options().give_back(options);
   api.nm_free(nm);
   if (out.info != 0) return out;
   // The answer is checked here, not trusted: w = M z + q, z >= 0, w >= 0, z_i w_i = 0, to 1e-10
