@@ -1,17 +1,30 @@
 # The library: one source per public header (include/stickslip/<concept>/<name>.hpp), listed
 # (not globbed) so that a new file is a reviewed change to this list; *_2, *_3, *_dyn are the
-# instantiations of a templated algorithm for 2, 3 and run-time-size states.
+# instantiations of a templated algorithm for 2, 3 and run-time-size states (the analyses on the
+# erased field, model/field.hpp; models/*.cpp compile what stays per model: model/model_impl.hpp).
 set(STICKSLIP_SOURCES
   bifurcation/chart.cpp
+  bifurcation/chart_2.cpp
+  bifurcation/chart_3.cpp
+  bifurcation/chart_dyn.cpp
   bifurcation/collocation.cpp
   bifurcation/continuation.cpp
   bifurcation/cycles.cpp
+  bifurcation/cycles_2.cpp
+  bifurcation/cycles_3.cpp
+  bifurcation/cycles_dyn.cpp
   bifurcation/cyclic_solver_2.cpp
   bifurcation/cyclic_solver_3.cpp
   bifurcation/cyclic_solver_dyn.cpp
   bifurcation/floquet.cpp
   bifurcation/hopf.cpp
+  bifurcation/hopf_2.cpp
+  bifurcation/hopf_3.cpp
+  bifurcation/hopf_dyn.cpp
   bifurcation/hopf_curve.cpp
+  bifurcation/hopf_curve_2.cpp
+  bifurcation/hopf_curve_3.cpp
+  bifurcation/hopf_curve_dyn.cpp
   bifurcation/lyapunov.cpp
   bifurcation/lyapunov_2.cpp
   bifurcation/lyapunov_3.cpp
@@ -36,6 +49,9 @@ set(STICKSLIP_SOURCES
   io/results_json.cpp
   io/summaries.cpp
   linear/analysis.cpp
+  linear/analysis_2.cpp
+  linear/analysis_3.cpp
+  linear/analysis_dyn.cpp
   linear/eigen_track.cpp
   linear/polynomial.cpp
   linear/spectrum_2.cpp
@@ -43,16 +59,6 @@ set(STICKSLIP_SOURCES
   linear/spectrum_dyn.cpp
   model/parameters.cpp
   model/registry.cpp
-  models/belt_coulomb.cpp
-  models/belt_dahl.cpp
-  models/belt_elastoplastic.cpp
-  models/belt_lugre.cpp
-  models/belt_lugre_vd.cpp
-  models/chain_coulomb.cpp
-  models/chain_dahl.cpp
-  models/chain_elastoplastic.cpp
-  models/chain_lugre.cpp
-  models/chain_lugre_vd.cpp
   models/compiled_model.cpp
   models/compiled/cache.cpp
   models/compiled/compiler_run.cpp
@@ -79,10 +85,48 @@ set(STICKSLIP_SOURCES
   sweep/chunks.cpp
   sweep/staged.cpp
 )
-add_library(stickslip ${STICKSLIP_SOURCES})
+# The library's friction laws, one line each: the law's header in include/stickslip/models/ and
+# its class. Each law is a model of every structure (belt, belt_chain): a translation
+# unit per structure and law, generated from models/structure_model.cpp.in, and the registry's
+# list of laws (models/friction_law_list.hpp.in). A new law is its header and its line here.
+set(STICKSLIP_FRICTION_LAWS
+  "lugre.hpp LuGre"
+  "lugre_vd.hpp LuGreVd"
+  "dahl.hpp Dahl"
+  "elastoplastic.hpp ElastoPlastic"
+  "coulomb.hpp Coulomb")
+# The structures: the name of their models' translation units, their header and class.
+set(STICKSLIP_STRUCTURES
+  "belt belt.hpp Belt"
+  "chain belt_chain.hpp BeltChain")
+set(STICKSLIP_MODEL_SOURCES "")
+set(LAW_INCLUDES "")
+set(_law_classes "")
+set(FACTORIES ${CMAKE_CURRENT_SOURCE_DIR}/models/factories.hpp)
+foreach(_law ${STICKSLIP_FRICTION_LAWS})
+  separate_arguments(_law)
+  list(GET _law 0 LAW_HEADER)
+  list(GET _law 1 LAW_CLASS)
+  string(REGEX REPLACE "\\.hpp$" "" LAW ${LAW_HEADER})
+  string(APPEND LAW_INCLUDES "#include \"stickslip/models/${LAW_HEADER}\"\n")
+  list(APPEND _law_classes "models::${LAW_CLASS}")
+  foreach(_structure ${STICKSLIP_STRUCTURES})
+    separate_arguments(_structure)
+    list(GET _structure 0 STRUCTURE)
+    list(GET _structure 1 STRUCTURE_HEADER)
+    list(GET _structure 2 STRUCTURE_CLASS)
+    set(_tu ${CMAKE_CURRENT_BINARY_DIR}/models/${STRUCTURE}_${LAW}.cpp)
+    configure_file(models/structure_model.cpp.in ${_tu} @ONLY)
+    list(APPEND STICKSLIP_MODEL_SOURCES ${_tu})
+  endforeach()
+endforeach()
+list(JOIN _law_classes ", " LAW_CLASSES)
+configure_file(models/friction_law_list.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/friction_law_list.hpp
+               @ONLY)
+add_library(stickslip ${STICKSLIP_SOURCES} ${STICKSLIP_MODEL_SOURCES})
 if(STICKSLIP_QUICK_MODEL_TUS)
-  set(STICKSLIP_DYNAMIC_MODEL_SOURCES ${STICKSLIP_SOURCES})
-  list(FILTER STICKSLIP_DYNAMIC_MODEL_SOURCES INCLUDE REGEX "^models/(chain_.*|file_model|file_contact_model)\\.cpp$")
+  set(STICKSLIP_DYNAMIC_MODEL_SOURCES ${STICKSLIP_SOURCES} ${STICKSLIP_MODEL_SOURCES})
+  list(FILTER STICKSLIP_DYNAMIC_MODEL_SOURCES INCLUDE REGEX "(^|/)models/(chain_.*|file_model|file_contact_model)\\.cpp$")
   set_source_files_properties(${STICKSLIP_DYNAMIC_MODEL_SOURCES} PROPERTIES COMPILE_OPTIONS -O0)
 endif()
 add_library(stickslip::stickslip ALIAS stickslip)

@@ -23,6 +23,7 @@ set_tests_properties(user_model_build PROPERTIES
                      COST 60)
 set_tests_properties(user_model_oracle PROPERTIES
                      FIXTURES_REQUIRED "consumer_installed;user_model_built" TIMEOUT 300)
-# The example's build is a compile of every generic algorithm for its model (40 s in the
-# sanitized build, which skips it: the consumer test covers the installed package there).
+# The example's build compiles the integrator and the field's slots for its model (the analyses
+# are the installed library's); the sanitized build skips it: the consumer test covers the
+# installed package there.
 set_tests_properties(user_model_configure user_model_build user_model_oracle PROPERTIES LABELS heavy)

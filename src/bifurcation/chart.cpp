@@ -192,7 +192,10 @@ std::vector<std::int8_t> region_map(const Parameters& base, const ParamRange& x,
 
 StabilityChart stability_chart(const Parameters& base, const ParamRange& x, const ParamRange& y,
                                const ChartOptions& opt) {
-  return base.model().impl().stability_chart(base, x, y, opt);
+  std::vector<std::int8_t> labels = base.model().impl().region_map(base, x, y, opt.threads);
+  return with_field(base.model(), [&](const auto& f) {
+    return generic::chart_from_map(f, base, x, y, opt, std::move(labels));
+  });
 }
 
 }  // namespace stickslip

@@ -35,7 +35,9 @@ CycleRun cycles(const Parameters& base, const std::string& param, double near, C
     values[base.index(param)] = opt.param_end;
     base.set().validate(values, "the end of the cycle branch (--to)");
   }
-  return base.model().impl().cycles(base, param, near, opt);
+  const std::size_t which = base.index(param);
+  return with_field(base.model(),
+                    [&](const auto& f) { return generic::cycles(f, base, which, near, opt); });
 }
 
 }  // namespace stickslip

@@ -76,15 +76,22 @@ std::vector<std::complex<double>> match_eigenvalues(const std::vector<std::compl
 }
 
 double hopf_function(const Parameters& base, const std::string& param, double value) {
-  return base.model().impl().hopf_function(base, base.index(param), value);
+  const std::size_t which = base.index(param);
+  return with_field(base.model(), [&](const auto& f) {
+    return generic::hopf_function(f, base.data(), which, value);
+  });
 }
 
 HopfPoint evaluate_hopf_candidate(const Parameters& base, const std::string& param, double value) {
-  return base.model().impl().hopf_candidate(base, base.index(param), value);
+  const std::size_t which = base.index(param);
+  return with_field(base.model(), [&](const auto& f) {
+    return generic::evaluate_hopf_candidate(f, base.data(), which, value);
+  });
 }
 
 HopfScan hopf_points(const Parameters& base, const ParamRange& range, const HopfOptions& opt) {
-  return base.model().impl().hopf_points(base, range, opt);
+  return with_field(base.model(),
+                    [&](const auto& f) { return generic::hopf_points(f, base, range, opt); });
 }
 
 }  // namespace stickslip

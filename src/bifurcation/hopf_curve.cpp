@@ -125,13 +125,16 @@ std::array<std::size_t, 2> validate_plane(const Parameters& base, const ParamRan
 
 HopfCurve hopf_curve(const Parameters& base, const ParamRange& x, const ParamRange& y,
                      const std::array<double, 2>& seed, const HopfCurveOptions& opt) {
-  return base.model().impl().hopf_curve(base, x, y, seed, opt);
+  return with_field(base.model(),
+                    [&](const auto& f) { return generic::hopf_curve(f, base, x, y, seed, opt); });
 }
 
 HopfCurve annotate_hopf_curve(const Parameters& base, const ParamRange& x, const ParamRange& y,
                               const std::vector<std::array<double, 2>>& points,
                               const HopfCurveOptions& opt) {
-  return base.model().impl().annotate_hopf_curve(base, x, y, points, opt);
+  return with_field(base.model(), [&](const auto& f) {
+    return generic::annotate_hopf_curve(f, base, x, y, points, opt);
+  });
 }
 
 }  // namespace stickslip

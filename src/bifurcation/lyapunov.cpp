@@ -1,5 +1,8 @@
 #include "stickslip/bifurcation/lyapunov.hpp"
 
+#include <type_traits>
+
+#include "stickslip/linear/analysis.hpp"
 #include "stickslip/linear/spectrum.hpp"
 #include "stickslip/model/model_concept.hpp"
 
@@ -26,7 +29,12 @@ std::string to_string(LyapunovStatus s) {
 }
 
 LyapunovResult first_lyapunov(const Parameters& p, const LyapunovOptions& opt) {
-  return p.model().impl().first_lyapunov(p, opt);
+  return with_field(p.model(), [&](const auto& f) {
+    constexpr int N = std::decay_t<decltype(f)>::dim;
+    const StateVec<double, N> w =
+        generic::require_equilibrium(f, p.data(), "first Lyapunov coefficient");
+    return to_dynamic(generic::first_lyapunov(f, p.data(), w, opt));
+  });
 }
 
 }  // namespace stickslip

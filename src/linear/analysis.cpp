@@ -65,7 +65,9 @@ void finish_analysis(LinearAnalysis& r) {
   r.verdict = r.polynomial_trusted ? "routh_hurwitz" : "eigenvalues";
 }
 
-LinearAnalysis analyze(const Parameters& p) { return p.model().impl().analyze(p); }
+LinearAnalysis analyze(const Parameters& p) {
+  return with_field(p.model(), [&](const auto& f) { return generic::analyze(f, p.data()); });
+}
 
 Eigen::VectorXd equilibrium(const Parameters& p) {
   Eigen::VectorXd w;

@@ -30,7 +30,8 @@ std::vector<std::complex<double>> continue_branches(const std::vector<std::compl
 }
 
 EigenTrack track_eigenvalues(const Parameters& base, const ParamRange& range) {
-  return base.model().impl().track_eigenvalues(base, range);
+  return with_field(base.model(),
+                    [&](const auto& f) { return generic::track_eigenvalues(f, base, range); });
 }
 
 }  // namespace stickslip

@@ -1,18 +1,14 @@
-// The constructors of the library's models, one translation unit each (every one instantiates
-// all algorithms for its model type: model/model_impl.hpp), used by the registry.
+// The constructors of the library's models: one per structure and friction law, each in a
+// translation unit of its own that src/CMakeLists.txt generates from structure_model.cpp.in for
+// every law of STICKSLIP_FRICTION_LAWS (it compiles what stays per model type:
+// model/model_impl.hpp), used by the registry.
 #pragma once
 
 #include "stickslip/model/parameters.hpp"
 
 namespace stickslip::models {
-Model make_belt_lugre();
-Model make_belt_lugre_vd();
-Model make_belt_dahl();
-Model make_belt_elastoplastic();
-Model make_belt_coulomb();
-Model make_chain_lugre(int blocks);
-Model make_chain_lugre_vd(int blocks);
-Model make_chain_dahl(int blocks);
-Model make_chain_elastoplastic(int blocks);
-Model make_chain_coulomb(int blocks);
+/// The model of `Structure` (Belt, BeltChain) with friction law `Law`; `blocks` is the chain's
+/// length (a Belt, one block, has no such option and ignores it).
+template <template <class> class Structure, class Law>
+Model make_structure(int blocks);
 }  // namespace stickslip::models

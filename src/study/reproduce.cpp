@@ -7,6 +7,7 @@
 
 #include "stickslip/core/error.hpp"
 #include "stickslip/io/output.hpp"
+#include "stickslip/linear/analysis.hpp"
 #include "stickslip/linear/polynomial.hpp"
 #include "stickslip/model/model_concept.hpp"
 #include "stickslip/model/registry.hpp"
@@ -96,7 +97,8 @@ ReproduceStudy reproduce_study(const Parameters& p, const std::function<void(dou
     std::vector<double> d1, d2;
     for (double x : s.sigma2) {
       const Parameters q = p.with("vb", vb).with("sigma2", x);
-      const Vector<double> c = q.model().impl().coefficients(q);
+      const Vector<double> c = with_field(
+          q.model(), [&](const auto& f) { return Vector<double>(generic::model_coefficients(f, q.data())); });
       const auto h = hurwitz_determinants(c);
       d1.push_back(h(0));
       d2.push_back(h(1));

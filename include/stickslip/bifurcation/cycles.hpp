@@ -169,5 +169,14 @@ CycleRun cycles(const M& model, const Parameters& base, std::size_t which, doubl
   return out;
 }
 
+// Compiled once per state size, on the erased field (src/bifurcation/cycles_2.cpp, _3, _dyn).
+extern template CycleRun cycles<Field<2>>(const Field<2>&, const Parameters&, std::size_t, double,
+                                          CycleOptions);
+extern template CycleRun cycles<Field<3>>(const Field<3>&, const Parameters&, std::size_t, double,
+                                          CycleOptions);
+extern template CycleRun cycles<Field<Eigen::Dynamic>>(const Field<Eigen::Dynamic>&,
+                                                       const Parameters&, std::size_t, double,
+                                                       CycleOptions);
+
 }  // namespace generic
 }  // namespace stickslip

@@ -51,6 +51,7 @@
 #include "stickslip/bifurcation/scan.hpp"
 #include "stickslip/linear/analysis.hpp"
 #include "stickslip/linear/liu.hpp"
+#include "stickslip/model/field.hpp"
 
 namespace stickslip {
 
@@ -630,6 +631,19 @@ HopfScan hopf_points(const M& model, const Parameters& base, const ParamRange& r
   }
   return finish_scan(model, p, which, range, bits, out, std::move(found), delta_vanishes);
 }
+
+// Compiled once per state size, on the erased field (src/bifurcation/hopf_2.cpp, _3, _dyn).
+#define STICKSLIP_HOPF_EXTERN(N)                                                                 \
+  extern template double hopf_function<Field<N>>(const Field<N>&, const double*, std::size_t,     \
+                                                 double);                                         \
+  extern template HopfPoint evaluate_hopf_candidate<Field<N>>(const Field<N>&, const double*,     \
+                                                              std::size_t, double);               \
+  extern template HopfScan hopf_points<Field<N>>(const Field<N>&, const Parameters&,              \
+                                                 const ParamRange&, const HopfOptions&);
+STICKSLIP_HOPF_EXTERN(2)
+STICKSLIP_HOPF_EXTERN(3)
+STICKSLIP_HOPF_EXTERN(Eigen::Dynamic)
+#undef STICKSLIP_HOPF_EXTERN
 
 }  // namespace generic
 }  // namespace stickslip

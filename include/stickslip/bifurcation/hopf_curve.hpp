@@ -35,6 +35,7 @@
 #include "stickslip/bifurcation/scan.hpp"
 #include "stickslip/linear/polynomial.hpp"
 #include "stickslip/model/concept.hpp"
+#include "stickslip/model/field.hpp"
 
 namespace stickslip {
 
@@ -218,6 +219,20 @@ HopfCurve annotate_hopf_curve(const M& model, const Parameters& base, const Para
   return stickslip::annotate_hopf_curve<M::dim>(plane.field(), plane.equilibrium(), curve_axis(x),
                                                 curve_axis(y), points, opt);
 }
+
+// Compiled once per state size, on the erased field (src/bifurcation/hopf_curve_2.cpp, _3, _dyn).
+#define STICKSLIP_HOPF_CURVE_EXTERN(N)                                                           \
+  extern template HopfCurve hopf_curve<Field<N>>(const Field<N>&, const Parameters&,              \
+                                                 const ParamRange&, const ParamRange&,            \
+                                                 const std::array<double, 2>&,                    \
+                                                 const HopfCurveOptions&);                        \
+  extern template HopfCurve annotate_hopf_curve<Field<N>>(                                        \
+      const Field<N>&, const Parameters&, const ParamRange&, const ParamRange&,                   \
+      const std::vector<std::array<double, 2>>&, const HopfCurveOptions&);
+STICKSLIP_HOPF_CURVE_EXTERN(2)
+STICKSLIP_HOPF_CURVE_EXTERN(3)
+STICKSLIP_HOPF_CURVE_EXTERN(Eigen::Dynamic)
+#undef STICKSLIP_HOPF_CURVE_EXTERN
 }  // namespace generic
 
 }  // namespace stickslip

@@ -55,6 +55,7 @@
 
 #include "stickslip/core/autodiff.hpp"
 #include "stickslip/model/concept.hpp"
+#include "stickslip/model/field.hpp"
 
 namespace stickslip {
 
@@ -308,6 +309,16 @@ FirstLyapunov<M::dim> first_lyapunov(const M& model, const double* p,
   }
   return r;
 }
+
+// Compiled once per state size, on the erased field (src/bifurcation/lyapunov_2.cpp, _3, _dyn).
+#define STICKSLIP_LYAPUNOV_EXTERN(N)                                                             \
+  extern template FirstLyapunov<N> first_lyapunov<Field<N>>(const Field<N>&, const double*,       \
+                                                            const StateVec<double, N>&,           \
+                                                            const LyapunovOptions&);
+STICKSLIP_LYAPUNOV_EXTERN(2)
+STICKSLIP_LYAPUNOV_EXTERN(3)
+STICKSLIP_LYAPUNOV_EXTERN(Eigen::Dynamic)
+#undef STICKSLIP_LYAPUNOV_EXTERN
 
 }  // namespace generic
 

@@ -22,6 +22,7 @@
 
 #include "stickslip/linear/polynomial.hpp"
 #include "stickslip/model/concept.hpp"
+#include "stickslip/model/field.hpp"
 
 namespace stickslip {
 
@@ -116,6 +117,12 @@ LinearAnalysis analyze(const M& model, const double* p) {
   finish_analysis(r);
   return r;
 }
+
+// Compiled once per state size, on the erased field (src/linear/analysis_2.cpp, _3, _dyn).
+extern template LinearAnalysis analyze<Field<2>>(const Field<2>&, const double*);
+extern template LinearAnalysis analyze<Field<3>>(const Field<3>&, const double*);
+extern template LinearAnalysis analyze<Field<Eigen::Dynamic>>(const Field<Eigen::Dynamic>&,
+                                                              const double*);
 
 }  // namespace generic
 }  // namespace stickslip

@@ -59,5 +59,14 @@ EigenTrack track_eigenvalues(const M& model, const Parameters& base, const Param
   return t;
 }
 
+// Compiled once per state size, on the erased field (src/linear/analysis_2.cpp, _3, _dyn).
+#define STICKSLIP_EIGEN_TRACK_EXTERN(N)                                                          \
+  extern template EigenTrack track_eigenvalues<Field<N>>(const Field<N>&, const Parameters&,      \
+                                                         const ParamRange&);
+STICKSLIP_EIGEN_TRACK_EXTERN(2)
+STICKSLIP_EIGEN_TRACK_EXTERN(3)
+STICKSLIP_EIGEN_TRACK_EXTERN(Eigen::Dynamic)
+#undef STICKSLIP_EIGEN_TRACK_EXTERN
+
 }  // namespace generic
 }  // namespace stickslip

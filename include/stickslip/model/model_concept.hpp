@@ -1,47 +1,36 @@
-// The analyses of a model behind one interface (type erasure): what the CLI, the Python package
-// and the convenience functions of every algorithm header call, so that they work for every model.
+// A model behind one interface (type erasure): what the CLI, the Python package and the
+// convenience functions of every algorithm header call, so that they work for every model.
 //
-// ModelImpl<M> (model_impl.hpp) implements this interface for a model type M by instantiating the
-// templated algorithms (the generic:: functions of each algorithm header) on M: inside, everything
-// is templates, so the vector field is inlined into the integrator's stages and nothing is slower
-// than code written for one model. The registry (registry.hpp) builds Models by name; a user's
-// own C++ model becomes a Model with make_model<M>(...) (model_impl.hpp).
+// Two parts. The model's vector field as a Field<N> (field.hpp, N = 2, 3 or run-time), which the
+// analyses of the equilibrium, Hopf points, l1, Hopf curves, charts, eigenvalue tracks and cycle
+// branches take: they are compiled once per state size, in the library (with_field below picks
+// the size). And what is compiled for each model type M, because its speed comes from the field
+// inlined into the loop: the integrator and the simulation, and the staged region map of a chart.
+// ModelImpl<M> (model_impl.hpp) implements both for M. The registry (registry.hpp) builds Models
+// by name; a user's own C++ model becomes a Model with make_model<M>(...) (model_impl.hpp).
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
-#include <complex>
 #include <cstdint>
 #include <functional>
+#include <utility>
+#include <variant>
 #include <string>
 #include <vector>
 
+#include "stickslip/model/field.hpp"
 #include "stickslip/model/parameters.hpp"
 
 namespace stickslip {
 
-// The results and options of the algorithms (defined in their headers).
-struct LinearAnalysis;
-struct HopfScan;
-struct HopfPoint;
-struct HopfOptions;
+// The options and results of what is compiled per model (defined in their headers).
 struct ParamRange;
-struct LyapunovOptions;
-template <int N>
-struct FirstLyapunov;
-struct HopfCurve;
-struct HopfCurveOptions;
-struct StabilityChart;
-struct ChartOptions;
-struct EigenTrack;
 struct IntegrateOptions;
 struct IntegrationResult;
 struct SampleTable;
 struct StepView;
 struct AttractorOptions;
 struct SimulationResult;
-struct CycleOptions;
-struct CycleRun;
 
 class ModelConcept {
  public:
@@ -65,28 +54,12 @@ class ModelConcept {
   virtual double stick_speed(const Parameters& p) const = 0;
   /// The equilibrium; false (and `why`) where there is no isolated one.
   virtual bool equilibrium(const Parameters& p, Eigen::VectorXd& w, std::string& why) const = 0;
-  /// Characteristic-polynomial coefficients at the equilibrium (assumed to exist).
-  virtual Eigen::VectorXd coefficients(const Parameters& p) const = 0;
 
-  // Linear analysis and Hopf points.
-  virtual LinearAnalysis analyze(const Parameters& p) const = 0;
-  virtual double hopf_function(const Parameters& p, std::size_t which, double value) const = 0;
-  virtual HopfPoint hopf_candidate(const Parameters& p, std::size_t which, double value) const = 0;
-  virtual HopfScan hopf_points(const Parameters& p, const ParamRange& r,
-                               const HopfOptions& o) const = 0;
-  virtual FirstLyapunov<-1> first_lyapunov(const Parameters& p, const LyapunovOptions& o) const = 0;
-  virtual HopfCurve hopf_curve(const Parameters& p, const ParamRange& x, const ParamRange& y,
-                               const std::array<double, 2>& seed,
-                               const HopfCurveOptions& o) const = 0;
-  virtual HopfCurve annotate_hopf_curve(const Parameters& p, const ParamRange& x,
-                                        const ParamRange& y,
-                                        const std::vector<std::array<double, 2>>& points,
-                                        const HopfCurveOptions& o) const = 0;
+  /// The vector field, of the model's state size, for the analyses compiled once per size.
+  virtual AnyField field() const = 0;
+  /// The labels of a chart's grid (chart.hpp, region_map): staged on the model's own field.
   virtual std::vector<std::int8_t> region_map(const Parameters& p, const ParamRange& x,
                                               const ParamRange& y, std::size_t threads) const = 0;
-  virtual StabilityChart stability_chart(const Parameters& p, const ParamRange& x,
-                                         const ParamRange& y, const ChartOptions& o) const = 0;
-  virtual EigenTrack track_eigenvalues(const Parameters& p, const ParamRange& r) const = 0;
 
   // Simulation.
   virtual IntegrationResult integrate(const Parameters& p, const Eigen::VectorXd& w0, double t0,
@@ -96,10 +69,17 @@ class ModelConcept {
                                     double t_end, const IntegrateOptions& o,
                                     const AttractorOptions& a) const = 0;
   virtual double spectral_radius(const Parameters& p, const Eigen::VectorXd& w) const = 0;
-
-  // Periodic orbits.
-  virtual CycleRun cycles(const Parameters& p, const std::string& param, double near,
-                          const CycleOptions& o) const = 0;
 };
+
+/// f(field) for the field of model m (a Field<2>, Field<3> or Field<Eigen::Dynamic>): the call of
+/// an analysis compiled once per state size.
+template <class F>
+decltype(auto) with_field(const ModelConcept& m, F&& f) {
+  return std::visit([&](const auto* field) -> decltype(auto) { return f(*field); }, m.field());
+}
+template <class F>
+decltype(auto) with_field(const Model& m, F&& f) {
+  return with_field(m.impl(), std::forward<F>(f));
+}
 
 }  // namespace stickslip

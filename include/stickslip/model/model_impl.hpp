@@ -1,35 +1,114 @@
-// ModelImpl<M>: the type-erased interface of model_concept.hpp implemented for a model type M by
-// the templated algorithms, and make_model<M>(...) to turn a model of one's own into a Model that
-// every function of the library (and the CLI's registry, registry.hpp) takes.
+// ModelImpl<M>: the type-erased interface of model_concept.hpp implemented for a model type M, and
+// make_model<M>(...) to turn a model of one's own into a Model that every function of the library
+// (and the CLI's registry, registry.hpp) takes.
+//
+// What is compiled here, once per model type: FieldImpl<M>, the model's rhs in each scalar type
+// of FieldScalars (field.hpp) behind the Field<N> that the analyses take (those are compiled once
+// per state size, in the library); the integrator and the simulation, with the field inlined
+// into every stage (integrate/integrate_impl.hpp); the staged region map of a chart, which
+// records the model's arithmetic (bifurcation/region_map_impl.hpp).
 //
 // Include this header in the one translation unit that instantiates a model (each model of the
 // library has one in src/models/; a user's model, one in their project: examples/cpp/
-// user_model.cpp): it pulls in every algorithm's templates.
+// user_model.cpp).
 #pragma once
 
+#include <array>
 #include <fmt/format.h>
 #include <memory>
 #include <string>
 #include <utility>
 
-#include "stickslip/bifurcation/chart_impl.hpp"
-#include "stickslip/bifurcation/cycles.hpp"
-#include "stickslip/bifurcation/hopf.hpp"
-#include "stickslip/bifurcation/hopf_curve.hpp"
-#include "stickslip/bifurcation/lyapunov.hpp"
+#include "stickslip/bifurcation/region_map_impl.hpp"
 #include "stickslip/integrate/attractor_impl.hpp"
 #include "stickslip/integrate/integrate_impl.hpp"
-#include "stickslip/linear/analysis.hpp"
-#include "stickslip/linear/eigen_track.hpp"
 #include "stickslip/model/concept.hpp"
+#include "stickslip/model/field.hpp"
 #include "stickslip/model/model_concept.hpp"
 
 namespace stickslip {
 
+namespace detail {
+template <class M, class Sig>
+void rhs_in(const M& m, const void* p, const void* w, void* f) {
+  using S = typename Sig::Param;
+  using T = typename Sig::State;
+  m.rhs(static_cast<const S*>(p), static_cast<const T*>(w), static_cast<T*>(f));
+}
+template <class M, class... Sigs>
+constexpr auto rhs_table(TypeList<Sigs...>) {
+  return std::array<void (*)(const M&, const void*, const void*, void*), sizeof...(Sigs)>{
+      &rhs_in<M, Sigs>...};
+}
+template <class M, class S>
+bool equilibrium_in(const M& m, const void* p, void* w) {
+  return equilibrium_of(m, static_cast<const S*>(p), static_cast<S*>(w));
+}
+template <class M, class... Ss>
+constexpr auto equilibrium_table(TypeList<Ss...>) {
+  return std::array<bool (*)(const M&, const void*, void*), sizeof...(Ss)>{
+      &equilibrium_in<M, Ss>...};
+}
+}  // namespace detail
+
+/// The field of a model M as a Field<field_size<M::dim>> (field.hpp): each slot of FieldScalars
+/// is M's templated rhs in those types, so the analyses compute what they would on M itself.
+template <class M>
+class FieldImpl final : public Field<field_size<M::dim>> {
+  static constexpr int N = field_size<M::dim>;
+
+ public:
+  explicit FieldImpl(const M& model) : model_(model) {}
+  FieldImpl(const FieldImpl&) = delete;
+  FieldImpl& operator=(const FieldImpl&) = delete;
+
+  const ModelInfo& info() const override { return model_.info(); }
+  int size() const override { return model_.size(); }
+  int switching_count() const override { return model_.switching_count(); }
+  void switching(const double* p, const double* w, double* g) const override {
+    model_.switching(p, w, g);
+  }
+  void switching_scales(const double* p, double* s) const override {
+    model_.switching_scales(p, s);
+  }
+  std::string equilibrium_obstacle(const double* p) const override {
+    if constexpr (closed_form_equilibrium<M>) {
+      return model_.equilibrium_obstacle(p);
+    } else {
+      StateVec<double, M::dim> w(model_.size());
+      EquilibriumSolve r;
+      return equilibrium_of(model_, p, w.data(), nullptr, &r) ? std::string() : r.message;
+    }
+  }
+  void scales(const double* p, double* s) const override { model_.scales(p, s); }
+  void continuation_scales(const double* p, double* s) const override {
+    if constexpr (detail::HasContinuationScales<M>)
+      model_.continuation_scales(p, s);
+    else
+      model_.scales(p, s);
+  }
+  void initial_state(const double* p, double* w) const override { model_.initial_state(p, w); }
+  double stick_speed(const double* p) const override { return model_.stick_speed(p); }
+
+ private:
+  void rhs_slot(std::size_t slot, const void* p, const void* w, void* f) const override {
+    static constexpr auto table = detail::rhs_table<M>(typename FieldScalars<N>::Rhs{});
+    table[slot](model_, p, w, f);
+  }
+  bool equilibrium_slot(std::size_t slot, const void* p, void* w) const override {
+    static constexpr auto table =
+        detail::equilibrium_table<M>(typename FieldScalars<N>::Equilibrium{});
+    return table[slot](model_, p, w);
+  }
+  const M& model_;
+};
+
 template <class M>
 class ModelImpl final : public ModelConcept {
  public:
-  explicit ModelImpl(M model) : model_(std::move(model)) {}
+  explicit ModelImpl(M model) : model_(std::move(model)), field_(model_) {}
+  ModelImpl(const ModelImpl&) = delete;
+  ModelImpl& operator=(const ModelImpl&) = delete;
   const ModelInfo& info() const override { return model_.info(); }
   const M& model() const { return model_; }
 
@@ -122,50 +201,11 @@ class ModelImpl final : public ModelConcept {
     why = r.message;
     return ok;
   }
-  Eigen::VectorXd coefficients(const Parameters& p) const override {
-    return generic::model_coefficients(model_, p.data());
-  }
-
-  LinearAnalysis analyze(const Parameters& p) const override {
-    return generic::analyze(model_, p.data());
-  }
-  double hopf_function(const Parameters& p, std::size_t which, double value) const override {
-    return generic::hopf_function(model_, p.data(), which, value);
-  }
-  HopfPoint hopf_candidate(const Parameters& p, std::size_t which, double value) const override {
-    return generic::evaluate_hopf_candidate(model_, p.data(), which, value);
-  }
-  HopfScan hopf_points(const Parameters& p, const ParamRange& r,
-                       const HopfOptions& o) const override {
-    return generic::hopf_points(model_, p, r, o);
-  }
-  LyapunovResult first_lyapunov(const Parameters& p, const LyapunovOptions& o) const override {
-    const Eigen::VectorXd w0 = generic::require_equilibrium(model_, p.data(),
-                                                            "first Lyapunov coefficient");
-    const StateVec<double, M::dim> w = w0;
-    return to_dynamic(generic::first_lyapunov(model_, p.data(), w, o));
-  }
-  HopfCurve hopf_curve(const Parameters& p, const ParamRange& x, const ParamRange& y,
-                       const std::array<double, 2>& seed, const HopfCurveOptions& o) const override {
-    return generic::hopf_curve(model_, p, x, y, seed, o);
-  }
-  HopfCurve annotate_hopf_curve(const Parameters& p, const ParamRange& x, const ParamRange& y,
-                                const std::vector<std::array<double, 2>>& points,
-                                const HopfCurveOptions& o) const override {
-    return generic::annotate_hopf_curve(model_, p, x, y, points, o);
-  }
+  AnyField field() const override { return &field_; }
   std::vector<std::int8_t> region_map(const Parameters& p, const ParamRange& x, const ParamRange& y,
                                       std::size_t threads) const override {
     return generic::region_map(model_, p, x, y, threads);
   }
-  StabilityChart stability_chart(const Parameters& p, const ParamRange& x, const ParamRange& y,
-                                 const ChartOptions& o) const override {
-    return generic::stability_chart(model_, p, x, y, o);
-  }
-  EigenTrack track_eigenvalues(const Parameters& p, const ParamRange& r) const override {
-    return generic::track_eigenvalues(model_, p, r);
-  }
-
   IntegrationResult integrate(const Parameters& p, const Eigen::VectorXd& w0, double t0,
                               double t_end, const IntegrateOptions& o,
                               const std::function<bool(const StepView&)>& observer) const override {
@@ -186,11 +226,6 @@ class ModelImpl final : public ModelConcept {
     return spectral_radius_of<M::dim>(state_jacobian(model_, p.data(), w.data()));
   }
 
-  CycleRun cycles(const Parameters& p, const std::string& param, double near,
-                  const CycleOptions& o) const override {
-    return generic::cycles(model_, p, p.index(param), near, o);
-  }
-
  private:
   void check(const Parameters& p, const Eigen::VectorXd& w) const {
     if (p.size() != model_.info().parameters->size())
@@ -201,6 +236,7 @@ class ModelImpl final : public ModelConcept {
                                    w.size(), model_.size(), model_.info().name));
   }
   M model_;
+  FieldImpl<M> field_;  // refers to model_
 };
 
 /// A Model (parameters.hpp) for a model type of one's own: every function of the library takes
