@@ -89,11 +89,25 @@ auto model_coefficients(const M& model, const S* p) {
   return characteristic_polynomial(state_jacobian(model, p, w.data()));
 }
 
+/// The same for a model's erased field: the model's own code computes them (field.hpp).
+template <int N, class S>
+typename Field<N>::template Coefficients<S> model_coefficients(const Field<N>& field, const S* p) {
+  return field.coefficients(p);
+}
+
 /// The coefficients with parameter `which` = mu (other parameters from p).
 template <class M, class S>
 auto model_coefficients_at(const M& model, const double* p, std::size_t which, const S& mu) {
   const auto ps = promote(model, p, which, mu);
   return model_coefficients(model, ps.data());
+}
+
+/// The same for a model's erased field: the model's own code computes them (field.hpp).
+template <int N, class S>
+typename Field<N>::template Coefficients<S> model_coefficients_at(const Field<N>& field,
+                                                                  const double* p,
+                                                                  std::size_t which, const S& mu) {
+  return field.coefficients_at(p, which, mu);
 }
 
 /// The equilibrium, or the model's reason why there is none (InputError).

@@ -42,6 +42,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
+#include <boost/container/small_vector.hpp>
 #include <cmath>
 #include <string>
 #include <type_traits>
@@ -74,9 +75,12 @@ FieldVec<T, N> field_vec(Eigen::Index n) {
 }  // namespace detail
 
 /// Storage for a model's parameters with scalar type S: a fixed array when the count is known at
-/// compile time, else a vector.
+/// compile time, else a vector that keeps up to 16 values in place (every library model's count):
+/// the analyses on the erased field (model/field.hpp) promote its parameters at every evaluation,
+/// and an allocation there cost the collocation 3-5 % of a cycle branch.
 template <class S, int NP>
-using ParamStore = std::conditional_t<NP == Eigen::Dynamic, std::vector<S>, std::array<S, std::size_t(NP > 0 ? NP : 1)>>;
+using ParamStore = std::conditional_t<NP == Eigen::Dynamic, boost::container::small_vector<S, 16>,
+                                      std::array<S, std::size_t(NP > 0 ? NP : 1)>>;
 
 namespace detail {
 template <class M>

@@ -99,8 +99,11 @@ struct FieldScalars {
       FieldSignature<Dual<double, jet>, Dual<double, jet>>,        // J_x of the cycles' start
       FieldSignature<Dual<double, jet_mu>, Dual<double, jet_mu>>   // f, J_x, J_mu of collocation
       >::type;
-  /// The parameter scalars of the equilibrium (values, d/dmu, d/dp).
+  /// The parameter scalars of the equilibrium and of the characteristic polynomial at it (values,
+  /// d/dmu, d/dp).
   using Equilibrium = detail::TypeList<double, D1, P2>;
+  /// The scalars of one parameter set to mu (a Hopf scan's samples, Liu's transversality).
+  using OneParameter = detail::TypeList<double, D1>;
 };
 
 /// A model's vector field of state size N (the file comment): the model concept of
@@ -111,6 +114,9 @@ class Field {
   static constexpr int dim = N;
   static constexpr int num_params = Eigen::Dynamic;
   static constexpr bool closed_form_equilibrium = true;  // the model's own solve (file comment)
+  /// The coefficients a_0 .. a_n of a characteristic polynomial.
+  template <class S>
+  using Coefficients = Eigen::Matrix<S, N == Eigen::Dynamic ? Eigen::Dynamic : N + 1, 1>;
 
   virtual ~Field() = default;
   virtual const ModelInfo& info() const = 0;
@@ -133,6 +139,31 @@ class Field {
                   "a field's equilibrium is taken in this scalar type: add it to FieldScalars");
     return equilibrium_slot(slot, p, w);
   }
+  /// det(lambda I - J_x) at the equilibrium (generic::model_coefficients, linear/analysis.hpp):
+  /// the inner loop of Hopf scans and chart boundaries, so it runs as one piece of the model's
+  /// code rather than as a virtual call per evaluation of the field.
+  template <class S>
+  Coefficients<S> coefficients(const S* p) const {
+    using Slots = typename FieldScalars<N>::Equilibrium;
+    constexpr std::size_t slot = detail::IndexOf<S, Slots>::value;
+    static_assert(slot < detail::Length<Slots>::value,
+                  "a field's coefficients are taken in this scalar type: add it to FieldScalars");
+    Coefficients<S> c;
+    coefficients_slot(slot, p, &c);
+    return c;
+  }
+  /// The same with parameter `which` = mu, the others from p (generic::model_coefficients_at):
+  /// one sample of a Hopf scan.
+  template <class S>
+  Coefficients<S> coefficients_at(const double* p, std::size_t which, const S& mu) const {
+    using Slots = typename FieldScalars<N>::OneParameter;
+    constexpr std::size_t slot = detail::IndexOf<S, Slots>::value;
+    static_assert(slot < detail::Length<Slots>::value,
+                  "a field's coefficients are taken in this scalar type: add it to FieldScalars");
+    Coefficients<S> c;
+    coefficients_at_slot(slot, p, which, &mu, &c);
+    return c;
+  }
   /// The switching functions at plain values (the analyses need no derivatives of them).
   virtual void switching(const double* p, const double* w, double* g) const = 0;
   virtual void switching_scales(const double* p, double* s) const = 0;
@@ -149,6 +180,13 @@ class Field {
   virtual void rhs_slot(std::size_t slot, const void* p, const void* w, void* f) const = 0;
   /// The model's equilibrium in the scalar type of slot `slot` of FieldScalars<N>::Equilibrium.
   virtual bool equilibrium_slot(std::size_t slot, const void* p, void* w) const = 0;
+  /// The model's coefficients in the scalar type of slot `slot` of FieldScalars<N>::Equilibrium
+  /// (c: a Coefficients<S>).
+  virtual void coefficients_slot(std::size_t slot, const void* p, void* c) const = 0;
+  /// The same with parameter `which` = *mu, in the scalar type of slot `slot` of
+  /// FieldScalars<N>::OneParameter.
+  virtual void coefficients_at_slot(std::size_t slot, const double* p, std::size_t which,
+                                    const void* mu, void* c) const = 0;
 };
 
 /// The field of a model, of whichever size it has.

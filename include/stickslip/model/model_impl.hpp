@@ -17,11 +17,13 @@
 #include <fmt/format.h>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "stickslip/bifurcation/region_map_impl.hpp"
 #include "stickslip/integrate/attractor_impl.hpp"
 #include "stickslip/integrate/integrate_impl.hpp"
+#include "stickslip/linear/analysis.hpp"
 #include "stickslip/model/concept.hpp"
 #include "stickslip/model/field.hpp"
 #include "stickslip/model/model_concept.hpp"
@@ -48,6 +50,53 @@ template <class M, class... Ss>
 constexpr auto equilibrium_table(TypeList<Ss...>) {
   return std::array<bool (*)(const M&, const void*, void*), sizeof...(Ss)>{
       &equilibrium_in<M, Ss>...};
+}
+template <class M, class S>
+void coefficients_in(const M& m, const void* p, void* c) {
+  using C = typename Field<field_size<M::dim>>::template Coefficients<S>;
+  *static_cast<C*>(c) = generic::model_coefficients(m, static_cast<const S*>(p));
+}
+// In plain values the coefficients are one flattened piece of the model's code, as the Hopf
+// scan's sample was when the scan was compiled per model: a scan and a chart's boundary spend
+// their time here (10^4 samples in about 0.6 ms). The Dual versions run once per point found
+// and are left to the inliner (flattened too, a chain model's unit took 36 s instead of 27 s).
+template <class M>
+[[gnu::flatten]] void coefficients_in_values(const M& m, const void* p, void* c) {
+  coefficients_in<M, double>(m, p, c);
+}
+template <class M, class S>
+constexpr auto coefficients_of() {
+  if constexpr (std::is_same_v<S, double>)
+    return &coefficients_in_values<M>;
+  else
+    return &coefficients_in<M, S>;
+}
+template <class M, class... Ss>
+constexpr auto coefficients_table(TypeList<Ss...>) {
+  return std::array<void (*)(const M&, const void*, void*), sizeof...(Ss)>{
+      coefficients_of<M, Ss>()...};
+}
+template <class M, class S>
+void coefficients_at_in(const M& m, const double* p, std::size_t which, const void* mu, void* c) {
+  using C = typename Field<field_size<M::dim>>::template Coefficients<S>;
+  *static_cast<C*>(c) = generic::model_coefficients_at(m, p, which, *static_cast<const S*>(mu));
+}
+template <class M>
+[[gnu::flatten]] void coefficients_at_in_values(const M& m, const double* p, std::size_t which,
+                                                const void* mu, void* c) {
+  coefficients_at_in<M, double>(m, p, which, mu, c);
+}
+template <class M, class S>
+constexpr auto coefficients_at_of() {
+  if constexpr (std::is_same_v<S, double>)
+    return &coefficients_at_in_values<M>;
+  else
+    return &coefficients_at_in<M, S>;
+}
+template <class M, class... Ss>
+constexpr auto coefficients_at_table(TypeList<Ss...>) {
+  return std::array<void (*)(const M&, const double*, std::size_t, const void*, void*),
+                    sizeof...(Ss)>{coefficients_at_of<M, Ss>()...};
 }
 }  // namespace detail
 
@@ -99,6 +148,17 @@ class FieldImpl final : public Field<field_size<M::dim>> {
     static constexpr auto table =
         detail::equilibrium_table<M>(typename FieldScalars<N>::Equilibrium{});
     return table[slot](model_, p, w);
+  }
+  void coefficients_slot(std::size_t slot, const void* p, void* c) const override {
+    static constexpr auto table =
+        detail::coefficients_table<M>(typename FieldScalars<N>::Equilibrium{});
+    table[slot](model_, p, c);
+  }
+  void coefficients_at_slot(std::size_t slot, const double* p, std::size_t which, const void* mu,
+                            void* c) const override {
+    static constexpr auto table =
+        detail::coefficients_at_table<M>(typename FieldScalars<N>::OneParameter{});
+    table[slot](model_, p, which, mu, c);
   }
   const M& model_;
 };
