@@ -24,6 +24,15 @@
 #include "stickslip/integrate/attractor_impl.hpp"
 #include "stickslip/integrate/integrate_impl.hpp"
 #include "stickslip/linear/analysis.hpp"
+// The analyses' headers, so that the translation unit of a model of one's own can call every
+// analysis on it (examples/cpp/user_model/user_model.cpp); their instantiations on the field are
+// extern, so nothing of them is compiled here.
+#include "stickslip/bifurcation/chart_impl.hpp"
+#include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/bifurcation/hopf.hpp"
+#include "stickslip/bifurcation/hopf_curve.hpp"
+#include "stickslip/bifurcation/lyapunov.hpp"
+#include "stickslip/linear/eigen_track.hpp"
 #include "stickslip/model/concept.hpp"
 #include "stickslip/model/field.hpp"
 #include "stickslip/model/model_concept.hpp"
