@@ -171,7 +171,10 @@ std::string parameters_key(const Parameters& p) {
   k += "\nfield";
   for (const Eigen::VectorXd& v : {w0, s, m.rhs(p, w0), m.switching(p, w0), m.rhs(p, w1), m.switching(p, w1)}) {
     k += " |";
-    for (double x : v) k += " " + key_number(x);
+    for (double x : v) {
+      k += ' ';  // (appended apart: GCC 12 warns falsely, -Wrestrict, on " " + a temporary)
+      k += key_number(x);
+    }
   }
   return k;
 }

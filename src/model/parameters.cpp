@@ -80,12 +80,12 @@ void ParameterSet::validate(std::span<const double> v, std::string_view context)
                                                 format_double(v[c.param]), c.allowed(v)));
 }
 
-int ModelInfo::state_index(std::string_view name) const {
+int ModelInfo::state_index(std::string_view wanted) const {
   for (std::size_t i = 0; i < states.size(); ++i)
-    if (states[i].name == name) return static_cast<int>(i);
+    if (states[i].name == wanted) return static_cast<int>(i);
   std::string names;
   for (const auto& s : states) names += (names.empty() ? "" : ", ") + s.name;
-  throw InputError(fmt::format("model {} has no state '{}' (its states: {})", this->name, name, names));
+  throw InputError(fmt::format("model {} has no state '{}' (its states: {})", name, wanted, names));
 }
 
 Model::Model() : impl_(default_model().handle()) {}
