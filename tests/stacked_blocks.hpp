@@ -9,8 +9,10 @@
 // W_ij = grad v_r,i . b_j = [[-1/m1, 1/m1], [1/m1, -(1/m1 + 1/m2)]]; both stuck: F2 = k2 x2, F1 =
 // k1 x1 + k2 x2. The template flag says whether the model declares its force directions constant
 // (the integrator then forms W once per mode set) or not (W by AD at every evaluation): the two
-// must give the same trajectory. `Sign` = -1 turns block 1's friction around (its force then
-// drives its own relative velocity: W_11 > 0), a model with no consistent modes.
+// must give the same trajectory. A sign of -1 (the constructor's argument) turns block 1's friction
+// around (its force then drives its own relative velocity: W_11 > 0), a model with no consistent
+// modes; it is a value, not a template argument, so that the test compiles the model's code (the
+// integrator with its contact modes, ~30 s) once per direction rule only.
 #pragma once
 
 #include <cmath>
@@ -22,7 +24,7 @@
 
 namespace stickslip::testing_models {
 
-template <bool Constant, int Sign = 1>
+template <bool Constant>
 class StackedBlocks {
  public:
   static constexpr int dim = 4;
@@ -30,7 +32,7 @@ class StackedBlocks {
   static constexpr bool contact_directions_constant = Constant;
   enum : int { m1, m2, k1, k2, fs1, fc1, fs2, fc2, vb };
 
-  StackedBlocks() : info_(make_info()) {}
+  explicit StackedBlocks(int sign = 1) : sign_(sign), info_(make_info()) {}
   int size() const { return dim; }
   const ModelInfo& info() const { return *info_; }
 
@@ -50,7 +52,7 @@ class StackedBlocks {
   template <class S, class T>
   void rhs_forces(const S* p, const T* w, const T* force, T* f) const {
     f[0] = w[1];
-    f[1] = (double(Sign) * force[0] - force[1] - p[k1] * w[0]) / p[m1];
+    f[1] = (double(sign_) * force[0] - force[1] - p[k1] * w[0]) / p[m1];
     f[2] = w[3];
     f[3] = (force[1] - p[k2] * w[2]) / p[m2];
   }
@@ -120,6 +122,7 @@ class StackedBlocks {
                        {"v_r_2", "m/s", SwitchingKind::contact, -1}};
     return info;
   }
+  int sign_;
   std::shared_ptr<const ModelInfo> info_;
 };
 

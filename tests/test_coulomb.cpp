@@ -428,9 +428,9 @@ TEST(ContactModes, StateDependentForceDirectionsGiveTheSameTrajectory) {
 }
 
 TEST(ContactModes, NoConsistentModeIsAStatusWithTheTimeAndTheContacts) {
-  // Block 1's friction turned around (Sign = -1): its force drives its own relative
+  // Block 1's friction turned around (sign -1): its force drives its own relative
   // acceleration, so at rest neither stick nor slip is consistent.
-  const Model m = make_model<testing_models::StackedBlocks<true, -1>>();
+  const Model m = make_model<testing_models::StackedBlocks<true>>(-1);
   Eigen::VectorXd w0(4);
   w0 << 0.02, 0.01, 0.0, 0.01;
   const IntegrationResult r = integrate(m.defaults(), w0, 0.0, 1.0, IntegrateOptions{});
