@@ -2,11 +2,8 @@
 // (sigma2 = 86.757..., v_b = 1.75e-3, paper parameters) to sigma2 = 50: wall time, continuation
 // steps, Newton iterations, and the convergence of the period at sigma2 = 50 (relative change
 // when the final orbit is re-solved on a mesh twice as fine), its error estimate and its distance
-// from the event-located simulation. Arguments: ntst, error estimates on (1) or off (0), mesh
-// following the crossings of v_r = 0 (1) or AUTO's adaptation only (0: CycleOptions::follow_kinks
-// = false, the plain collocation's cost and error for comparison), and the crossings as segment
-// ends with event conditions (1, CycleOptions::segments, the default) or mesh points moved onto
-// them by re-solving (0, --no-segments: a fixed-point alignment of the mesh).
+// from the event-located simulation. Arguments: ntst and error estimates on (1) or off (0); the
+// crossings of v_r = 0 are segment ends with event conditions (docs/periodic.md, "Segments").
 // Results: bench/README.md.
 #include <benchmark/benchmark.h>
 
@@ -24,8 +21,6 @@ void BM_CyclesS2To50(benchmark::State& state) {
   CycleOptions opt;
   opt.ntst = int(state.range(0));
   opt.error_estimate = state.range(1) != 0;
-  opt.follow_kinks = state.range(2) != 0;
-  opt.segments = state.range(3) != 0;
   opt.param_end = 50;
   CycleRun r;
   for (auto _ : state) {
@@ -55,18 +50,12 @@ void BM_CyclesS2To50(benchmark::State& state) {
       s.converged ? std::abs(s.point.period / br.points.back().period - 1) : NAN;
 }
 BENCHMARK(BM_CyclesS2To50)
-    ->Args({50, 1, 1, 1})
-    ->Args({100, 1, 1, 1})
-    ->Args({200, 1, 1, 1})
-    ->Args({400, 1, 1, 1})
-    ->Args({50, 1, 1, 0})
-    ->Args({100, 1, 1, 0})
-    ->Args({200, 1, 1, 0})
-    ->Args({400, 1, 1, 0})
-    ->Args({100, 0, 1, 1})
-    ->Args({200, 0, 1, 1})
-    ->Args({200, 0, 1, 0})
-    ->Args({200, 0, 0, 0})
+    ->Args({50, 1})
+    ->Args({100, 1})
+    ->Args({200, 1})
+    ->Args({400, 1})
+    ->Args({100, 0})
+    ->Args({200, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -38,18 +38,16 @@ using ChainLuGre = models::BeltChain<models::LuGre>;  // belt_chain(friction=lug
 // tests/test_cycle_convergence.cpp).
 inline constexpr double s3_period = 2.754838088669713;
 
-// The branch from the Hopf point at S2 (sigma2 = 86.7572) down to sigma2 = 50, per mesh size,
-// with segments (the default) or with the mesh points moved onto the crossings by re-solving
+// The branch from the Hopf point at S2 (sigma2 = 86.7572) down to sigma2 = 50, per mesh size
 // (computed once per process: several tests use it).
-inline const CycleRun& s2_branch(int ntst, bool segments = false) {
-  static std::map<std::pair<int, bool>, CycleRun> cache;
-  auto it = cache.find({ntst, segments});
+inline const CycleRun& s2_branch(int ntst) {
+  static std::map<int, CycleRun> cache;
+  auto it = cache.find(ntst);
   if (it == cache.end()) {
     CycleOptions opt;
     opt.ntst = ntst;
     opt.param_end = 50;
-    opt.segments = segments;
-    it = cache.emplace(std::pair{ntst, segments}, cycles(Parameters(), "sigma2", 86.76, opt)).first;
+    it = cache.emplace(ntst, cycles(Parameters(), "sigma2", 86.76, opt)).first;
   }
   return it->second;
 }
@@ -77,11 +75,9 @@ struct FieldOf {
   Parameters base;
   std::size_t which;
   generic::ParamField<M> field;
-  bool segments = CycleOptions{}.segments;  // the crossings as segment ends (the default)
   CycleOptions options(int ntst) const {
     CycleOptions o;
     o.ntst = ntst;
-    o.segments = segments;
     o.adapt_every = 0;  // the mesh stays the one given (doubled), except for the crossings
     o.error_estimate = false;
     o.newton_tol = 1e-12;

@@ -74,19 +74,13 @@ TEST(ConfigTables, SweepAndCyclesTables) {
 }
 
 // Flags in a table mean what they mean on the command line: `no_error_estimate = true` acts as
-// --no-error-estimate, `no_segments = true` as --no-segments (not the opposite, as storing the
-// value as it is would), and the positive spelling takes its value as it is.
+// --no-error-estimate (not the opposite, as storing the value as it is would).
 TEST(ConfigTables, NegatingFlagsKeepTheirMeaning) {
   struct Case {
     const char* line;
-    bool error_estimate, segments;
+    bool error_estimate;
   };
-  for (const Case& c : {Case{"no_error_estimate = true", false, true},
-                        Case{"no_error_estimate = false", true, true},
-                        Case{"no_segments = true", true, false},
-                        Case{"no_segments = false", true, true},
-                        Case{"segments = false", true, false},
-                        Case{"segments = true", true, true}}) {
+  for (const Case& c : {Case{"no_error_estimate = true", false}, Case{"no_error_estimate = false", true}}) {
     const fs::path cfg = write_config(
         "flags", std::string("[cycles]\nfrom_hopf = 86.76\nto = 86.8\nntst = 20\n") + c.line +
                      "\n");
@@ -94,7 +88,6 @@ TEST(ConfigTables, NegatingFlagsKeepTheirMeaning) {
     ASSERT_EQ(r.status, 0) << c.line << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["options"]["error_estimate"], c.error_estimate) << c.line;
-    EXPECT_EQ(j["options"]["segments"], c.segments) << c.line;
     fs::remove(cfg);
   }
 }

@@ -143,7 +143,7 @@ TEST(Floquet, SaltationMatrixCarriesTheFieldAcrossTheSurface) {
 // polar form r' = a r (1 - r^2), theta' = w. Guess: the exact circle from angle 0.3 (no crossing at
 // t = 0) on a uniform mesh.
 template <class F>
-CycleSolve circle_cycle(const F& field, double period, double mu, int ntst, bool segments) {
+CycleSolve circle_cycle(const F& field, double period, double mu, int ntst) {
   PeriodicOrbit g;
   g.mesh = uniform_mesh(ntst);
   g.ncol = 4;
@@ -161,7 +161,6 @@ CycleSolve circle_cycle(const F& field, double period, double mu, int ntst, bool
   o.adapt_every = 0;
   o.error_estimate = false;
   o.newton_tol = 1e-12;
-  o.segments = segments;
   o.switching = [](const Eigen::VectorXd& w, double, Eigen::VectorXd& out) {
     out.resize(1);
     out(0) = w(1);
@@ -186,13 +185,11 @@ TEST(SegmentedCycle, CircleWithAJumpInTheRadialRateHasTheExactMultiplier) {
     return std::array<T, 2>{-u[1] + q * u[0], u[0] + q * u[1]};
   };
   const double exact = std::exp(-2 * pi * (0.1 + 0.4));
-  for (bool segments : {true, false}) {
-    const CycleSolve s = circle_cycle(field, 2 * pi, 0.1, 40, segments);
-    ASSERT_TRUE(s.converged) << segments;
-    EXPECT_EQ(s.point.crossings, 2);
-    EXPECT_NEAR(s.point.period, 2 * pi, 1e-11) << segments;
-    EXPECT_NEAR(nontrivial_multiplier(s.point), exact, 1e-9) << segments;
-  }
+  const CycleSolve s = circle_cycle(field, 2 * pi, 0.1, 40);
+  ASSERT_TRUE(s.converged);
+  EXPECT_EQ(s.point.crossings, 2);
+  EXPECT_NEAR(s.point.period, 2 * pi, 1e-11);
+  EXPECT_NEAR(nontrivial_multiplier(s.point), exact, 1e-9);
 }
 
 // A field that jumps on y = 0: the angular speed is 1 above and 2 below (a Filippov field with a
@@ -207,7 +204,7 @@ TEST(SegmentedCycle, CircleWithAJumpInTheSpeedHasTheExactPeriodAndMultipliers) {
     const T q = 1.0 - u[0] * u[0] - u[1] * u[1];
     return std::array<T, 2>{-w * u[1] + q * u[0], w * u[0] + q * u[1]};
   };
-  const CycleSolve s = circle_cycle(field, 1.5 * pi, 1.0, 40, true);
+  const CycleSolve s = circle_cycle(field, 1.5 * pi, 1.0, 40);
   ASSERT_TRUE(s.converged);
   EXPECT_EQ(s.point.crossings, 2);
   EXPECT_NEAR(s.point.period, 1.5 * pi, 1e-11);
@@ -236,7 +233,7 @@ TEST(SegmentedCycle, SaltationMatricesGiveTheMultiplierOfAFieldWhoseSpeedVariesA
     return std::array<T, 2>{-w * u[1] + q * u[0], w * u[0] + q * u[1]};
   };
   const double period = pi + pi / std::sqrt(4 - c * c);
-  const CycleSolve s = circle_cycle(field, period, 1.0, 40, true);
+  const CycleSolve s = circle_cycle(field, period, 1.0, 40);
   ASSERT_TRUE(s.converged);
   EXPECT_EQ(s.point.crossings, 2);
   EXPECT_NEAR(s.point.period, period, 1e-11);

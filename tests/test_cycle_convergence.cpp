@@ -52,8 +52,9 @@ TEST(CycleAccuracy, PeriodAtS3AgreesWithTheEventLocatedSimulation) {
   EXPECT_EQ(p.param, 50.0);
   EXPECT_EQ(p.crossings, 2);  // v_r < 0 on one short stretch of the cycle
   EXPECT_LE(p.kink_offset, CycleOptions{}.kink_tol);
-  // 1e-10 because the crossings are mesh points: a polynomial across a crossing loses the order
-  // 2m; AUTO's adaptation alone (follow_kinks = false) is 1.3e-7 off here (bench/README.md).
+  // 1e-10 because the crossings are segment ends: a polynomial across a crossing loses the order
+  // 2m (AUTO's adaptation alone, with no mesh point on the crossings, is 1.3e-7 off here:
+  // docs/decisions.md).
   EXPECT_NEAR(p.period / sim.period, 1.0, 1e-10);
   EXPECT_NEAR(cycle_amplitude(p) / sim.amplitude, 1.0, 1e-10);
   // min v_r is an extremum inside the short stretch with v_r < 0 (8 intervals at N = 200), between

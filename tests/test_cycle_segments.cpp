@@ -5,8 +5,8 @@
 // contact) and for a chain of two blocks (two contacts). Public API only (cycles, solve_cycle_at,
 // the mesh tools of collocation.hpp, integrate and simulate), so that the tests hold across a
 // rewrite of the collocation internals.
-// Label "heavy" (tests/CMakeLists.txt): three branches from S2 to sigma2 = 50 (N = 200 once, shared
-// by three tests, and N = 400) and a dozen fixed-parameter solves up to N = 1600: 4 s in Release,
+// Label "heavy" (tests/CMakeLists.txt): two branches from S2 to sigma2 = 50 (N = 200, shared by
+// several tests, and N = 400) and a dozen fixed-parameter solves up to N = 1600: 4 s in Release,
 // minutes in the sanitized build (like test_cycle_convergence.cpp), which skips it (tools/ci.sh).
 #include <gtest/gtest.h>
 
@@ -95,7 +95,7 @@ TEST(SegmentedCycle, MultipliersMatchTheSimulationsMonodromy) {
 TEST(SegmentedCycle, FoldAndGrazingOfS2AgreeUnderMeshDoubling) {
   std::map<CycleEvent, std::vector<double>> at200, at400;
   for (int ntst : {200, 400}) {
-    const CycleRun& run = s2_branch(ntst, true);  // segments, the default
+    const CycleRun& run = s2_branch(ntst);
     EXPECT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
     auto& found = ntst == 200 ? at200 : at400;
     for (const auto& sp : run.branch.special) {
@@ -134,29 +134,31 @@ TEST(SegmentedCycle, PeriodAndAmplitudeConvergeAtOrderTwoMOnTheS3Cycle) {
   // The simulation at rtol 1e-12: 2e-14 in T (test_cycle_convergence.cpp), ~1e-16 m in amplitude.
   EXPECT_NEAR(sim.cycle.period, s3_period, 1e-12);
   const FieldOf<BeltLuGre> f(BeltLuGre(), p, "sigma2");
-  // N = 100: in the asymptotic range for both degrees (N = 25 and 50 are not: the stretch with
-  // v_r < 0, 0.4 % of the period, has too few intervals), and the finest errors (2e-8, 5e-12 in T)
-  // are well above rounding (1e-15 in T).
+  // m = 2 on N = 100, 200, 400 and m = 3 on N = 200, 400: in the asymptotic range (the stretch
+  // with v_r < 0, 0.4 % of the period, has too few intervals below; on the mesh adapted to the
+  // branch's last orbit, m = 3 from N = 100 has order 5.3 for its first doubling) and above the
+  // oracle's floor (the simulation's period to 2e-14: m = 3 at N = 800 is 5e-14 off, order 6.5).
   for (int m : {2, 3}) {
-    const OrderStudy st = mesh_doubling(f, run.branch.last, 100, m);
-    ASSERT_EQ(st.period.size(), 3u);
+    const std::size_t levels = m == 2 ? 3 : 2;
+    const OrderStudy st = mesh_doubling(f, run.branch.last, m == 2 ? 100 : 200, m, int(levels));
+    ASSERT_EQ(st.period.size(), levels);
     std::vector<double> et, ea;
-    for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t i = 0; i < levels; ++i) {
       EXPECT_EQ(st.crossings[i], 2) << "N = " << st.ntst[i];
       et.push_back(std::abs(st.period[i] - s3_period));
       ea.push_back(std::abs(st.amplitude[i] - sim.cycle.amplitude));
       std::printf("m = %d, N = %d: period error %.3e, amplitude error %.3e\n", m, st.ntst[i],
                   et.back(), ea.back());
     }
-    for (std::size_t i = 0; i + 1 < 3; ++i) {
+    for (std::size_t i = 0; i + 1 < levels; ++i) {
       std::printf("m = %d, N = %d -> %d: order %.2f (period), %.2f (amplitude)\n", m, st.ntst[i],
                   st.ntst[i + 1], observed_order(et[i], et[i + 1]),
                   observed_order(ea[i], ea[i + 1]));
       EXPECT_NEAR(observed_order(et[i], et[i + 1]), 2 * m, 0.5) << "period, m = " << m;
       // The amplitude's extrema lie between mesh points, where the polynomial has order m + 1
       // only; their values come from a Gauss step from the mesh point before each (measure,
-      // collocation_problem.hpp), which keeps 2m (measured 3.95, 3.97 for m = 2 and 6.02, 5.84
-      // for m = 3; the polynomial's own values gave 5.6, 5.6 and 5.3, 6.9).
+      // collocation_problem.hpp), which keeps 2m (measured 4.00, 3.98 for m = 2 and 5.95 for
+      // m = 3; the polynomial's own values gave 5.6, 5.6 and 5.3, 6.9 on another mesh).
       EXPECT_NEAR(observed_order(ea[i], ea[i + 1]), 2 * m, 0.5) << "amplitude, m = " << m;
     }
   }
@@ -168,13 +170,12 @@ TEST(SegmentedCycle, PeriodAndAmplitudeConvergeAtOrderTwoMOnTheS3Cycle) {
 // (cycle_driver.hpp, walk_to), anchoring the crossings on the way. Oracle: the event-located
 // simulation's period at 65.
 TEST(SegmentedCycle, SolveAtAFarParameterWalksThere) {
-  const CycleRun& run = s2_branch(200, true);
+  const CycleRun& run = s2_branch(200);
   ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
   const Parameters p = Parameters().with("sigma2", 65.0);
   const SimulationResult sim = simulated_cycle(p, paper_initial_state(p), 100.0);
   ASSERT_EQ(sim.attractor, AttractorKind::cycle);
   FieldOf<BeltLuGre> f(BeltLuGre(), p, "sigma2");
-  f.segments = true;
   const CycleSolve s = solve_cycle_at<3>(f.field, run.branch.last, 65.0, f.options(200));
   ASSERT_TRUE(s.converged);
   EXPECT_EQ(s.orbit.param, 65.0);

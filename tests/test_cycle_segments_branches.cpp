@@ -1,5 +1,5 @@
 // Collocation of stick-slip cycles, the branches (the oracles: test_cycle_segments.cpp's file
-// comment): segments against the aligned mesh, the branch past grazing and up to it, and the
+// comment): the order 2m up to the default degree, the branch past grazing and up to it, and the
 // two-contact chain's order 2m.
 // Label "heavy" with test_cycle_segments.cpp (one executable, tests/CMakeLists.txt).
 #include <gtest/gtest.h>
@@ -11,28 +11,27 @@ namespace {
 
 using namespace cycle_tests;
 
-TEST(SegmentedCycle, SegmentsAndTheAlignedMeshGiveTheSameDiscreteSolution) {
+// S3's period against the event-located simulation's under mesh doubling for m = 2 (N = 100, 200,
+// 400), 3 (N = 200, 400: test_cycle_segments.cpp) and the default 4 (N = 50, 100, 200): order 2m,
+// and within 1e-10 relative at the defaults (N = 200, m = 4).
+TEST(SegmentedCycle, PeriodConvergesAtOrderTwoMUpToTheDefaultDegree) {
   const CycleRun& run = s2_branch(200);
   ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
   const Parameters p = Parameters().with("sigma2", 50.0);
-  FieldOf<BeltLuGre> seg(BeltLuGre(), p, "sigma2"), aligned(BeltLuGre(), p, "sigma2");
-  seg.segments = true;
-  aligned.segments = false;
+  FieldOf<BeltLuGre> seg(BeltLuGre(), p, "sigma2");
   for (int m : {2, 3, 4}) {
-    const int n0 = m == 4 ? 50 : 100;
-    const OrderStudy a = mesh_doubling(seg, run.branch.last, n0, m);
-    const OrderStudy b = mesh_doubling(aligned, run.branch.last, n0, m);
-    ASSERT_EQ(a.period.size(), 3u);
-    ASSERT_EQ(b.period.size(), 3u);
+    const int n0 = m == 4 ? 50 : m == 3 ? 200 : 100;
+    const std::size_t levels = m == 3 ? 2 : 3;
+    const OrderStudy a = mesh_doubling(seg, run.branch.last, n0, m, int(levels));
+    ASSERT_EQ(a.period.size(), levels);
     std::vector<double> et;
-    for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t i = 0; i < levels; ++i) {
       EXPECT_EQ(a.crossings[i], 2) << "N = " << a.ntst[i];
-      EXPECT_NEAR(a.period[i], b.period[i], 1e-11) << "m = " << m << ", N = " << a.ntst[i];
       et.push_back(std::abs(a.period[i] - s3_period));
-      std::printf("segments m = %d, N = %d: period %.16g, error %.3e (aligned: %.3e)\n", m,
-                  a.ntst[i], a.period[i], et.back(), std::abs(b.period[i] - s3_period));
+      std::printf("segments m = %d, N = %d: period %.16g, error %.3e\n", m, a.ntst[i], a.period[i],
+                  et.back());
     }
-    for (std::size_t i = 0; i + 1 < 3; ++i)
+    for (std::size_t i = 0; i + 1 < levels; ++i)
       EXPECT_NEAR(observed_order(et[i], et[i + 1]), 2 * m, m == 4 ? 1.5 : 0.5) << "m = " << m;
     if (m == 4) {
       EXPECT_LT(et.back(), 1e-10 * s3_period);  // N = 200, m = 4: the defaults
@@ -40,12 +39,12 @@ TEST(SegmentedCycle, SegmentsAndTheAlignedMeshGiveTheSameDiscreteSolution) {
   }
 }
 
-// The branch with segments (CycleOptions::segments, the default) from S2's Hopf point to
-// sigma2 = 50: past the top of the canard explosion every point has its crossings as segment ends
-// to rounding, Newton takes at most 5 iterations there, and the period at 50 is the simulation's
-// to 1e-10; the fold and the grazing point are those of the aligned branch to 1e-11.
+// The branch from S2's Hopf point to sigma2 = 50: past the top of the canard explosion every point
+// has its crossings as segment ends to rounding, Newton takes at most 5 iterations there, and the
+// period at 50 is the simulation's to 1e-10 (the fold and the grazing point against N = 400 and
+// AUTO-07p: test_cycle_segments.cpp).
 TEST(SegmentedCycle, TheBranchPastGrazingIsSegmented) {
-  const CycleRun& run = s2_branch(200, true);
+  const CycleRun& run = s2_branch(200);
   ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
   int segmented = 0;
   for (const CyclePoint& q : run.branch.points) {
@@ -57,30 +56,18 @@ TEST(SegmentedCycle, TheBranchPastGrazingIsSegmented) {
   }
   EXPECT_GE(segmented, 10);
   EXPECT_NEAR(run.branch.points.back().period / s3_period, 1.0, 1e-10);
-  const CycleRun& aligned = s2_branch(200);
-  for (const CycleEvent e : {CycleEvent::fold, CycleEvent::grazing}) {
-    std::vector<double> a, b;
-    for (const auto& sp : run.branch.special)
-      if (sp.type == e) a.push_back(sp.point.param);
-    for (const auto& sp : aligned.branch.special)
-      if (sp.type == e) b.push_back(sp.point.param);
-    ASSERT_EQ(a.size(), 1u) << to_string(e);
-    ASSERT_EQ(b.size(), 1u) << to_string(e);
-    EXPECT_NEAR(a[0], b[0], 1e-11) << to_string(e);
-  }
 }
 
 // The S2 branch the other way round: from the stable stick-slip cycle at sigma2 = 50 up towards
 // the canard explosion, where the stretch with v_r < 0 shrinks to a tangency (grazing) and the two
 // crossings merge and vanish: the segmented steps fail there and are retried without anchors
 // (cycle_driver.hpp, trial). The grazing point is that of the branch from the Hopf point
-// (s2_branch(200, true)) to 1e-10 in sigma2.
+// (s2_branch(200)) to 1e-10 in sigma2.
 TEST(SegmentedCycle, TheBranchFromStickSlipUpToGrazingFindsIt) {
-  const CycleRun& fwd = s2_branch(200, true);
+  const CycleRun& fwd = s2_branch(200);
   ASSERT_EQ(fwd.branch.status, CycleStatus::reached_end) << fwd.branch.message;
   const Parameters p;
   FieldOf<BeltLuGre> f(BeltLuGre(), p, "sigma2");
-  f.segments = true;
   CycleOptions o = f.options(200);
   o.adapt_every = CycleOptions{}.adapt_every;
   o.newton_tol = CycleOptions{}.newton_tol;
@@ -140,15 +127,14 @@ TEST(SegmentedCycle, TwoContactChainConvergesAtOrderTwoM) {
   EXPECT_EQ(sim.cycle.switchings, 8);
   const PeriodicOrbit guess =
       orbit_from_simulation(p, sim.cycle.section_state, sim.cycle.period, 200, 4);
-  // First the mesh points moved onto the crossings by re-solving (segments off), then segments.
   FieldOf<ChainLuGre> f(ChainLuGre(2), p, "sigma2");
-  f.segments = false;
   CycleOptions o = f.options(200);
   o.adapt_every = 3;  // the reference orbit on an adapted mesh
   const CycleSolve ref = solve_cycle_at<Eigen::Dynamic>(f.field, guess, 20.0, o);
   ASSERT_TRUE(ref.converged);
   EXPECT_TRUE(ref.point.stable);
   EXPECT_EQ(ref.point.crossings, 8);
+  EXPECT_LT(ref.point.kink_offset, 1e-12);  // all 8 crossings are segment ends
   // Asymmetric: the blocks' states differ, and each contact sticks (v_r < 0 somewhere).
   const Eigen::VectorXd s = ref.orbit.at(0.0);
   EXPECT_GT(std::abs(s(0) - s(3)), 1e-6);
@@ -157,9 +143,10 @@ TEST(SegmentedCycle, TwoContactChainConvergesAtOrderTwoM) {
   // The simulation's period (2.8052208 s at 300 s; 2.8052211 s after 300 s more) agrees with the
   // collocation's (2.80522152 s) to its own drift.
   EXPECT_NEAR(sim.cycle.period, ref.point.period, 1e-6);
-  // m = 2 from N = 200 (4 meshes, 2 orders); m = 3 from N = 400 (3 meshes: from 200 the first
-  // difference is not yet asymptotic, order 3.4; beyond 1600 the differences near 1e-13).
-  for (const auto& [m, n0, levels] : {std::array{2, 200, 4}, std::array{3, 400, 3}}) {
+  // m = 2 from N = 200 (4 meshes, 2 orders; measured: differences 5.8e-7, 3.3e-8, 2.1e-9 in T,
+  // orders 4.16, 3.96; 4.8e-10, 2.5e-11, 1.7e-12 in A, orders 4.24, 3.93). (m = 3 has no
+  // asymptotic range here: from N = 400 its differences, 1.7e-11 and 5.5e-13, reach the floor.)
+  for (const auto& [m, n0, levels] : {std::array{2, 200, 4}}) {
     const OrderStudy st = mesh_doubling(f, ref.orbit, n0, m, levels);
     ASSERT_EQ(int(st.period.size()), levels);
     std::vector<double> d, da;
@@ -180,25 +167,6 @@ TEST(SegmentedCycle, TwoContactChainConvergesAtOrderTwoM) {
       EXPECT_NEAR(observed_order(da[i], da[i + 1]), 2 * m, 0.5) << "amplitude, m = " << m;
     }
   }
-  // With segments: all 8 crossings are segment ends, and the period converges at order 4 for
-  // m = 2 to the same value (measured: differences 5.8e-7, 3.3e-8, 2.1e-9, orders 4.16, 3.96; for
-  // m = 3 from N = 400 the finer difference, 5.5e-13, is too close to the floor for an order).
-  FieldOf<ChainLuGre> fs(ChainLuGre(2), p, "sigma2");
-  fs.segments = true;
-  CycleOptions os = fs.options(200);
-  os.adapt_every = 3;
-  const CycleSolve rs = solve_cycle_at<Eigen::Dynamic>(fs.field, guess, 20.0, os);
-  ASSERT_TRUE(rs.converged);
-  EXPECT_EQ(rs.point.crossings, 8);
-  EXPECT_LT(rs.point.kink_offset, 1e-12);
-  const OrderStudy st = mesh_doubling(fs, rs.orbit, 200, 2, 4);
-  ASSERT_EQ(st.period.size(), 4u);
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(st.crossings[i], 8) << "N = " << st.ntst[i];
-  const double d0 = std::abs(st.period[0] - st.period[1]), d1 = std::abs(st.period[1] - st.period[2]),
-               d2 = std::abs(st.period[2] - st.period[3]);
-  EXPECT_NEAR(observed_order(d0, d1), 4, 0.5);
-  EXPECT_NEAR(observed_order(d1, d2), 4, 0.5);
-  EXPECT_NEAR(st.period[3], ref.point.period, 1e-8);  // the aligned reference (N = 200, m = 4)
 }
 
 }  // namespace

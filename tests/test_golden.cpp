@@ -74,10 +74,8 @@ TEST(Golden, FoldOfCyclesAndGrazing) {
   opt.param_end = 50;
   const CycleRun r = cycles(Parameters(), "sigma2", 86.76, opt);
   EXPECT_EQ(r.branch.status, CycleStatus::reached_end);
-  // 138 with the crossings of v_r = 0 as segment ends (the default: fewer Newton iterations per
-  // point, longer steps); 151 with the mesh points moved onto the crossings by re-solving
-  // (--no-segments), 152 with AUTO's adaptation alone (follow_kinks = false). Fold and grazing
-  // below are the same in all three (both lie before the first crossing).
+  // 138 with the crossings of v_r = 0 as segment ends (docs/decisions.md: 151 and 152 points with
+  // the mesh modes they replaced, the same fold and grazing, both before the first crossing).
   EXPECT_EQ(r.branch.points.size(), 138u);
   bool fold = false, grazing = false;
   for (const CycleSpecialPoint& sp : r.branch.special) {

@@ -55,26 +55,21 @@ TEST(CliCycles, EndCloseToTheHopfPointIsNotOvershot) {
   EXPECT_EQ(std::stod(last.substr(0, last.find(','))), 86.8);
 }
 
-// Segments are the default; --no-segments moves mesh points onto the crossings by re-solving
-// instead. Both reach sigma2 = 80 past grazing, with crossings, and their periods there agree
-// within the points' error estimates; the choice is recorded in the summary's options.
-TEST(CliCycles, NoSegmentsSelectsTheResolvingAlignment) {
-  double period[2], error[2];
-  for (int off = 0; off < 2; ++off) {
-    const fs::path d = fresh_dir(off ? "no_segments" : "segments");
-    const CliRun r = run(std::string("cycles --from-hopf 86.76 --to 80 --ntst 100 --json --quiet") +
-                         (off ? " --no-segments" : "") + " --out " + d.string());
-    ASSERT_EQ(r.status, 0) << r.out;
-    const nlohmann::json j = nlohmann::json::parse(r.out);
-    EXPECT_EQ(j["status"], "reached_end");
-    EXPECT_EQ(j["options"]["segments"], off == 0);
-    const nlohmann::json& e = j["last_point"];
-    EXPECT_EQ(e["crossings"], 2);
-    period[off] = e["period"].get<double>();
-    error[off] = e["period_error"].get<double>();
-    fs::remove_all(d);
-  }
-  EXPECT_LT(std::abs(period[0] - period[1]), error[0] + error[1]);
+// The crossings of v_r = 0 are segment ends, the only collocation past grazing: the summary's
+// options say so, and the retired --no-segments is refused as an unknown option (status 2).
+TEST(CliCycles, PastGrazingTheCrossingsAreSegmentEnds) {
+  const fs::path d = fresh_dir("segments");
+  const CliRun r = run("cycles --from-hopf 86.76 --to 80 --ntst 100 --json --quiet --out " + d.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "reached_end");
+  EXPECT_EQ(j["options"]["segments"], true);
+  EXPECT_EQ(j["last_point"]["crossings"], 2);
+  fs::remove_all(d);
+  const CliRun off = run("cycles --from-hopf 86.76 --to 80 --ntst 100 --quiet --no-segments --out " + d.string());
+  EXPECT_EQ(off.status, 2);
+  EXPECT_NE(off.err.find("--no-segments"), std::string::npos) << off.err;
+  EXPECT_FALSE(fs::exists(d / "cycles.csv"));
 }
 
 TEST(CliCycles, BranchFromS2AgreesWithLibrary) {

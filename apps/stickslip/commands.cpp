@@ -172,8 +172,8 @@ void apply_command_table(const CommonOptions& o, const ConfigValues& cfg) {
     config_origins().emplace_back("--" + name, fmt::format("{}, [{}] {}", at, table, s.key));
     try {
       // A flag's value goes through the flag's own meaning, as on the command line: for a
-      // negating name (--no-error-estimate, --no-segments) `true` stores false. (add_result of
-      // the raw text stored `true` for `no_segments = true`.)
+      // negating name (--no-error-estimate) `true` stores false. (add_result of the raw text
+      // would store `true` for `no_error_estimate = true`.)
       opt->add_result(opt->get_expected_min() == 0 ? opt->get_flag_value(name, s.text) : s.text);
       opt->run_callback();
     } catch (const CLI::Error& e) {

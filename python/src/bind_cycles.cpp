@@ -106,9 +106,7 @@ void setup(py::module_& m) {
       "`to` (the CLI's `cycles`, same defaults). params None: the model's defaults; model: a "
       "Model or name to re-bind params to. Raises InputError (ValueError), naming the argument, "
       "if no Hopf point is found or for bad options. error_estimate: each point re-solved on the "
-      "halved mesh for period_error, amplitude_error, min_vr_error (about a quarter of the cost). "
-      "segments: the crossings of v_r = 0 as segment ends with event conditions (the default; "
-      "False: mesh points moved onto them by re-solving, the CLI's --no-segments).",
+      "halved mesh for period_error, amplitude_error, min_vr_error (about a quarter of the cost).",
       [](const Parameters& p, const CyclesRequest& r) {
         p.index(r.param);  // unknown names first, as the CLI
         Cycles c;

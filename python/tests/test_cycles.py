@@ -98,12 +98,9 @@ def test_error_estimates_per_point():
     np.testing.assert_array_equal(off.period, b.period)  # the estimate leaves the branch alone
 
 
-def test_segments_and_the_aligned_mesh_agree_past_grazing():
-    # The crossings of v_r = 0 as segment ends (the default) or mesh points moved onto them by
-    # re-solving (segments=False): both give the event-located simulation's period at sigma2 = 50,
-    # 2.754838088669713 s (tests/test_cycle_convergence.cpp), to 1e-10.
-    seg = ss.cycles(ss.Parameters(), "sigma2", from_hopf=86.76, to=50)
-    old = ss.cycles(ss.Parameters(), "sigma2", from_hopf=86.76, to=50, segments=False)
-    for b in (seg, old):
-        assert b.param[-1] == 50.0
-        assert abs(b.period[-1] / 2.754838088669713 - 1) < 1e-10
+def test_the_branch_past_grazing_has_the_simulations_period():
+    # The crossings of v_r = 0 as segment ends: the period at sigma2 = 50 is the event-located
+    # simulation's, 2.754838088669713 s (tests/test_cycle_convergence.cpp), to 1e-10.
+    b = ss.cycles(ss.Parameters(), "sigma2", from_hopf=86.76, to=50)
+    assert b.param[-1] == 50.0
+    assert abs(b.period[-1] / 2.754838088669713 - 1) < 1e-10

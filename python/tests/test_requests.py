@@ -56,7 +56,7 @@ def test_keyword_arguments_are_the_requests_fields(command):
     for f in table["fields"]:
         if f["keyword"] is not None:
             assert f"  {f['keyword']}: {f['meaning']}" in doc
-            assert "`" not in f["meaning"] and "--" not in f["meaning"].replace("--no-segments", ""), f["name"]
+            assert "`" not in f["meaning"] and "--" not in f["meaning"], f["name"]
 
 
 @pytest.mark.parametrize("command", sorted(TABLES))

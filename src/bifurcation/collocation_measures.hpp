@@ -14,7 +14,7 @@ inline void CollocationProblem<N>::estimate(const Vec& x, CyclePoint& p) {
   if (!opt_.error_estimate || ntst() < 4) return;
   sync(x);
   const std::vector<double> fine = mesh_;
-  const std::vector<int> fine_anchors = hints_, fine_events = events_;
+  const std::vector<int> fine_anchors = anchors_, fine_events = events_;
   const std::vector<double> fine_xi = xi_;  // (set_mesh would recompute it to within an ulp)
   const std::vector<double> k = kinks(x);
   const std::vector<double> coarse = halved_mesh(mesh_, k);

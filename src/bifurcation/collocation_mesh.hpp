@@ -13,8 +13,7 @@ template <int N>
 inline void CollocationProblem<N>::set_mesh(std::vector<double> mesh, std::vector<int> anchors,
                                             std::vector<int> events) {
   mesh_ = std::move(mesh);
-  hints_ = anchors;
-  if (!segmented() || events.size() != anchors.size()) anchors.clear();
+  if (!follows_kinks() || events.size() != anchors.size()) anchors.clear();
   anchors_ = std::move(anchors);
   events_ = std::move(events);
   events_.resize(anchors_.size());
@@ -164,7 +163,6 @@ inline int CollocationProblem<N>::align(Vec& x, std::vector<double> k, std::vect
   crossings = int(k.size());
   offset = 0;
   if (!follows_kinks()) return 0;
-  if (!segmented()) return align_mesh(x, std::move(k), states, tangents, crossings, offset);
   int total = 0;
   for (int pass = 0;; ++pass) {
     if (anchored_on(x, k, which)) {
@@ -225,41 +223,6 @@ inline int CollocationProblem<N>::align(Vec& x, int& crossings, double& offset) 
   std::vector<int> which;
   const std::vector<double> k = this->crossings(x, &which);
   return align(x, k, which, {}, {}, crossings, offset);
-}
-
-template <int N>
-inline int CollocationProblem<N>::align_mesh(Vec& x, std::vector<double> k,
-                                             std::initializer_list<Vec*> states,
-                                             std::initializer_list<Vec*> tangents, int& crossings,
-                                             double& offset) {
-  int total = 0;
-  for (int pass = 0;; ++pass) {
-    if (pass > 0) k = this->crossings(x);
-    crossings = int(k.size());
-    if (k.empty()) return total;
-    std::vector<int> anchors = hints_;
-    const std::vector<double> nm = snap_mesh(mesh_, k, &offset, &anchors);
-    if (offset <= opt_.kink_tol || pass >= opt_.kink_passes) return total;
-    Vec xa = remesh(x, nm);
-    std::vector<Vec> moved;
-    for (const Vec* v : tangents) moved.push_back(remesh(*v, nm));
-    for (const Vec* v : states) moved.push_back(remesh(*v, nm));
-    const std::vector<double> old = mesh_;
-    const std::vector<int> old_hints = hints_;
-    const double mu = x(imu());
-    set_mesh(nm, anchors);
-    int its = 0;
-    const bool ok = resolve_at(xa, mu, its);
-    total += its;
-    if (!ok) {
-      set_mesh(old, old_hints);
-      return total;
-    }
-    x = std::move(xa);
-    std::size_t i = 0;
-    for (Vec* v : tangents) *v = std::move(moved[i++]);
-    for (Vec* v : states) *v = std::move(moved[i++]);
-  }
 }
 
 template <int N>

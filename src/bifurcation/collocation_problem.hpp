@@ -9,8 +9,7 @@
 // compiled in src/bifurcation/periodic_{2,3,dyn}.cpp through cycle_driver.hpp. A private header
 // of the library.
 //
-// Segments (CycleOptions::segments; without it the mesh points on the crossings are put there by
-// a fixed-point iteration, align_mesh): a piecewise-smooth orbit as a multi-segment boundary
+// Segments: a piecewise-smooth orbit as a multi-segment boundary
 // value problem (COCO's hybrid-periodic-orbit toolbox, Dankowicz & Schilder, "Recipes for
 // Continuation", SIAM 2013, ch. 4; TC-HAT, Thota & Dankowicz, SIAM J. Appl. Dyn. Syst. 7 (2008) 1283-1322). Past grazing
 // the orbit crosses switching surfaces g_c(w, mu) = 0 (v_r = 0 of each contact); there the field's
@@ -86,8 +85,6 @@ class CollocationProblem {
   /// A new mesh; `anchors` (mesh point indices, increasing, interior) its points on crossings
   /// of the switching surfaces `events` (one component of CycleOptions::switching each), whose
   /// positions become unknowns (the file comment's segments).
-  /// (Without CycleOptions::segments the anchors are only hints for the next alignment, whose
-  /// fixed-point iteration moves the mesh itself: they are no unknowns then.)
   void set_mesh(std::vector<double> mesh, std::vector<int> anchors = {}, std::vector<int> events = {});
   const std::vector<int>& anchors() const { return anchors_; }
   const std::vector<int>& events() const { return events_; }
@@ -120,10 +117,9 @@ class CollocationProblem {
   /// and the tangents in `tangents` moved onto it.
   void adapt(Vec& x, std::initializer_list<Vec*> tangents);
 
-  bool follows_kinks() const { return opt_.follow_kinks && bool(opt_.switching); }
-  /// The crossings as segment ends with event conditions (CycleOptions::segments), rather than
-  /// mesh points moved onto them by a fixed-point iteration.
-  bool segmented() const { return opt_.segments && follows_kinks(); }
+  /// The field has switching surfaces (CycleOptions::switching): its crossings are segment ends
+  /// (the file comment).
+  bool follows_kinks() const { return bool(opt_.switching); }
 
   /// Times of the orbit's crossings of the switching surfaces (collocation.hpp) and, in
   /// `which`, the component of each; none without CycleOptions::switching.
@@ -159,13 +155,6 @@ class CollocationProblem {
   /// x re-solved at the parameter mu (mu fixed in place of the arclength row; x its own phase
   /// reference).
   bool resolve_at(Vec& x, double mu, int& its);
-
-  /// Without segments: mesh points onto the crossings k (snap_mesh) and x re-solved at its
-  /// parameter, until no mesh point moves by more than kink_tol or kink_passes solves are spent
-  /// (a fixed-point iteration: the crossings move 1e-6, 1e-9, 1e-13 in successive re-solves away
-  /// from grazing). A failed re-solve keeps the last solution and its mesh.
-  int align_mesh(Vec& x, std::vector<double> k, std::initializer_list<Vec*> states,
-                 std::initializer_list<Vec*> tangents, int& crossings, double& offset);
 
   /// The error estimates of point p at x (CyclePoint::period_error, ...): x re-solved at its
   /// parameter on the halved mesh, with the crossings kept as mesh points. The mesh is restored.
@@ -285,8 +274,7 @@ class CollocationProblem {
   double ts_, ms_;
   // The mesh follows the anchor positions of the state it is used with (sync), hence mutable.
   mutable std::vector<double> mesh_;
-  std::vector<int> hints_;    // mesh points on the orbit's crossings (align)
-  std::vector<int> anchors_;  // the same, when their positions are unknowns (segmented())
+  std::vector<int> anchors_;  // mesh points on the orbit's crossings, their positions unknowns
   std::vector<int> events_;   // the switching component of each anchor
   std::vector<double> xi_;    // each mesh point's fraction of its piece
   mutable Eigen::VectorXd weights_;

@@ -80,7 +80,7 @@ class CycleMarch {
     // the tangents follow onto its mesh).
     std::vector<int> which;
     const std::vector<double> k = prob_.crossings(xn_, &which);
-    const bool change = prob_.segmented() && !prob_.anchored_on(xn_, k, which);
+    const bool change = prob_.follows_kinks() && !prob_.anchored_on(xn_, k, which);
     if (change && opt_.detect) {
       const CyclePoint p0 = point_at(xn_, tn_, ds, iters);
       watch_events(p0, cycle_test_functions(p0, opt_.trivial_tol), ds);

@@ -144,7 +144,7 @@ nlohmann::json cycles_json(const CycleRun& r, std::string_view param, const Cycl
                   {"max_steps", cyc.max_steps}, {"newton_tol", cyc.newton_tol},
                   {"adapt_every", cyc.adapt_every}, {"to", cyc.param_end},
                   {"error_estimate", cyc.error_estimate}, {"kink_tol", cyc.kink_tol},
-                  {"segments", cyc.segments}};
+                  {"segments", true}};  // the crossings are segment ends (docs/periodic.md)
   return s;
 }
 

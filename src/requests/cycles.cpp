@@ -31,12 +31,6 @@ const FieldTable<CyclesRequest>& CyclesRequest::fields() {
                             .cli = "--no-error-estimate{false}", .keyword_only = true}},
       {&R::min_cos, {.name = "min_cos", .meaning = "Smallest cosine between successive tangents",
                      .allowed = "-1 < min_cos < 1"}},
-      {&R::segments, {.name = "segments",
-                      .meaning = "Past grazing, collocate the orbit as segments between its crossings of v_r = 0: "
-                                 "their times are Newton unknowns with event conditions, saltation matrices in "
-                                 "the multipliers (the default; docs/periodic.md). --no-segments: move mesh points "
-                                 "onto the crossings by re-solving instead",
-                      .cli = "--segments,!--no-segments", .keyword_only = true}},
   };
   return t;
 }
@@ -77,7 +71,6 @@ CycleOptions CyclesRequest::validate() const {
   o.min_cos = min_cos;
   o.param_end = to;
   o.error_estimate = error_estimate;
-  o.segments = segments;
   return o;
 }
 

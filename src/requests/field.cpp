@@ -11,7 +11,7 @@ std::string FieldInfo::flag() const {
     std::replace(s.begin(), s.end(), '_', '-');
     return s;
   }
-  // "--segments,!--no-segments", "--no-error-estimate{false}": the first name, without a value.
+  // "--name,!--no-name", "--no-error-estimate{false}": the first name, without a value.
   std::string s = cli.substr(0, cli.find(','));
   return s.substr(0, s.find('{'));
 }

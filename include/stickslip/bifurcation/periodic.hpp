@@ -147,19 +147,17 @@ struct CycleOptions {
   /// trivial multiplier is farther than this from 1.
   double trivial_tol = 1e-2;
   /// The field's switching functions g(w, mu, out) (its kinks, e.g. v_r = 0 of each contact);
-  /// empty: a smooth field. With them each point's mesh has a point on every crossing of the orbit
-  /// with a switching surface (collocation.hpp: the order 2m comes back): a segment end (segments)
-  /// or, without segments, a mesh point moved there by re-solving until the crossings move less
-  /// than kink_tol.
+  /// empty: a smooth field. With them the orbit's crossings of the switching surfaces are segment
+  /// ends (collocation_problem.hpp, docs/periodic.md "Segments"): their times are unknowns of
+  /// Newton's method with one event condition g_c(u(t_k), mu) = 0 each, so that no polynomial
+  /// straddles a kink (the order 2m comes back), and the monodromy matrix has a saltation matrix
+  /// at each.
   std::function<void(const Eigen::VectorXd& w, double mu, Eigen::VectorXd& out)> switching;
-  bool follow_kinks = true;  ///< false: switching ignored (the mesh of AUTO's adaptation only)
-  double kink_tol = 1e-9;   ///< alignment of the crossings with their mesh points (t in [0, 1])
-  int kink_passes = 6;      ///< at most this many re-solves per point for the alignment
-  /// The crossings as segment ends (the default; collocation_problem.hpp, docs/periodic.md
-  /// "Segments"): their times are unknowns of Newton's method with one event condition
-  /// g_c(u(t_k), mu) = 0 each, and the monodromy matrix has a saltation matrix at each. Off: the
-  /// mesh points are moved onto the crossings by re-solving (kink_tol, kink_passes).
-  bool segments = true;
+  /// A point's crossings are its segment ends when each is within kink_tol of its anchor (t in
+  /// [0, 1]); else the point is re-solved on a mesh anchored on them (the segment sequence
+  /// changed during the step), at most kink_passes times.
+  double kink_tol = 1e-9;
+  int kink_passes = 6;
   /// Per point, the orbit re-solved on the halved mesh (every other point, the crossings kept):
   /// the differences are the point's error estimates (CyclePoint::period_error, ...).
   bool error_estimate = true;
@@ -189,7 +187,7 @@ struct CyclePoint {
   Eigen::VectorXd max_error, min_error;  ///< of max and min, per component (empty: none)
   double grazing_error = std::numeric_limits<double>::quiet_NaN();
   int crossings = 0;          ///< crossings of the switching surfaces on the orbit
-  double kink_offset = 0;     ///< the last move of a mesh point onto a crossing (t in [0, 1])
+  double kink_offset = 0;     ///< the largest distance of a crossing from its segment end (t in [0, 1])
 };
 
 struct CycleSpecialPoint {

@@ -24,7 +24,6 @@ struct CyclesRequest {
   int adapt_every = 3;              ///< 0: never
   bool error_estimate = true;       ///< each point re-solved on the halved mesh
   double min_cos = 0.95;            ///< -1 < min_cos < 1
-  bool segments = true;             ///< the crossings of v_r = 0 as segment ends
 
   static const FieldTable<CyclesRequest>& fields();
   /// The continuation's options (param_end = to). @throws RequestError naming the field.
