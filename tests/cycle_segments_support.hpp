@@ -80,7 +80,7 @@ struct FieldOf {
     o.ntst = ntst;
     o.adapt_every = 0;  // the mesh stays the one given (doubled), except for the crossings
     o.error_estimate = false;
-    o.newton_tol = 1e-12;
+    o.continuation.newton.tolerance = 1e-12;
     const auto s = continuation_scales(model, base.data());
     o.state_scale.assign(s.data(), s.data() + s.size());
     o.param_scale = 0.1 * std::abs(base[which]);

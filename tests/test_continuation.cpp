@@ -197,20 +197,21 @@ TEST(Continuation, TestFunctionWatchSkipsTheNoiseFloor) {
 }
 
 // The step rule of the cycle branches: grow after an easy correction, shrink after a hard one,
-// within [min_step, max_step]; with newton_max_iterations = 0 (plane curves) always grow.
-TEST(Continuation, StepPolicyGrowsAndShrinksByTheCorrectorsIterations) {
-  StepPolicy p;
+// within [min_step, max_step]; without grow_by_iterations (plane curves) always grow.
+TEST(Continuation, StepRuleGrowsAndShrinksByTheCorrectorsIterations) {
+  ContinuationParams p;
   p.max_step = 1.0;
   p.min_step = 0.1;
   p.growth = 2.0;
-  p.newton_max_iterations = 8;
+  p.grow_by_iterations = true;
+  p.newton.max_iterations = 8;
   EXPECT_DOUBLE_EQ(p.accepted(0.3, 4), 0.6);   // 2 * 4 <= 8: grow
   EXPECT_DOUBLE_EQ(p.accepted(0.8, 2), 1.0);   // capped at max_step
   EXPECT_DOUBLE_EQ(p.accepted(0.3, 5), 0.3);   // in between: keep
   EXPECT_DOUBLE_EQ(p.accepted(0.3, 6), 0.21);  // 4 * 6 >= 3 * 8: shrink by 0.7
   EXPECT_DOUBLE_EQ(p.accepted(0.12, 7), 0.1);  // not below min_step
   EXPECT_DOUBLE_EQ(p.rejected(0.3), 0.15);
-  p.newton_max_iterations = 0;
+  p.grow_by_iterations = false;
   EXPECT_DOUBLE_EQ(p.accepted(0.3, 100), 0.6);
 }
 

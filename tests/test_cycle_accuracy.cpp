@@ -160,7 +160,7 @@ CycleSolve circle_cycle(const F& field, double period, double mu, int ntst) {
   o.ntst = ntst;
   o.adapt_every = 0;
   o.error_estimate = false;
-  o.newton_tol = 1e-12;
+  o.continuation.newton.tolerance = 1e-12;
   o.switching = [](const Eigen::VectorXd& w, double, Eigen::VectorXd& out) {
     out.resize(1);
     out(0) = w(1);

@@ -33,11 +33,11 @@ Reference simulated_s3() {
   return {r.cycle.period, r.cycle.amplitude, r.cycle.min_vr};
 }
 
-CyclePoint branch_end(int ntst, double newton_tol = CycleOptions{}.newton_tol) {
+CyclePoint branch_end(int ntst, double newton_tol = CycleOptions{}.continuation.newton.tolerance) {
   CycleOptions opt;
   opt.ntst = ntst;
   opt.param_end = 50;
-  opt.newton_tol = newton_tol;
+  opt.continuation.newton.tolerance = newton_tol;
   const CycleRun r = cycles(Parameters(), "sigma2", 86.76, opt);
   EXPECT_EQ(r.branch.status, CycleStatus::reached_end) << r.branch.message;
   return r.branch.points.back();

@@ -70,9 +70,9 @@ TEST(SegmentedCycle, TheBranchFromStickSlipUpToGrazingFindsIt) {
   FieldOf<BeltLuGre> f(BeltLuGre(), p, "sigma2");
   CycleOptions o = f.options(200);
   o.adapt_every = CycleOptions{}.adapt_every;
-  o.newton_tol = CycleOptions{}.newton_tol;
+  o.continuation.newton.tolerance = CycleOptions{}.continuation.newton.tolerance;
   o.param_scale = 0.1 * fwd.hopf.value;  // as cycles() sets it
-  o.max_steps = 80;  // past the grazing (measured: after point 50 or so)
+  o.continuation.max_steps = 80;  // past the grazing (measured: after point 50 or so)
   const BeltLuGre* mp = &f.model;
   const auto pb = promote<double>(f.model, p.data());
   const std::size_t w = f.which;

@@ -35,8 +35,8 @@ TEST(Periodic, TheBranchStopsAtAClosedEdgeOfTheParametersValidSetWithAPointOnIt)
   const HopfStart start = hopf_start<2>(f, Eigen::Vector2d::Zero(), 0.0);
   CycleOptions opt;
   opt.ntst = 20;
-  opt.ds = 0.05;
-  opt.ds_max = 0.1;
+  opt.continuation.first_step = 0.05;
+  opt.continuation.max_step = 0.1;
   opt.param_end = 1.0;
   opt.param_max = 0.3;
   const CycleBranch br = continue_cycles<2>(f, start, opt);
@@ -70,7 +70,7 @@ TEST(Periodic, AHopfPointFarBelowItsParametersScaleStartsABranch) {
   ASSERT_LT(hopf, 1e-12);
   CycleOptions opt;
   opt.ntst = 20;
-  opt.max_steps = 60;
+  opt.continuation.max_steps = 60;
   opt.error_estimate = false;
   opt.param_end = 10;
   const CycleRun run = cycles(p, "sigma2", hopf, opt);
@@ -108,8 +108,8 @@ TEST(Periodic, HopfNormalFormRadiusPeriodMultipliers) {
   EXPECT_NEAR(start.omega, 1.0, 1e-14);  // eigenvalues mu +- i at the origin
   CycleOptions opt;
   opt.ntst = 20;
-  opt.ds = 0.05;
-  opt.ds_max = 0.1;
+  opt.continuation.first_step = 0.05;
+  opt.continuation.max_step = 0.1;
   opt.param_end = 0.5;
   opt.keep_orbits = true;
   const CycleBranch br = continue_cycles<2>(f, start, opt);
@@ -156,8 +156,8 @@ TEST(Periodic, ContinueFromAGivenOrbit) {
   o.period = 6.0;
   o.param = 0.25;
   CycleOptions opt;
-  opt.ds = 0.02;
-  opt.ds_max = 0.05;
+  opt.continuation.first_step = 0.02;
+  opt.continuation.max_step = 0.05;
   opt.param_end = 0.1;
   const CycleBranch br = continue_cycles<2>(f, o, -1.0, opt);
   ASSERT_EQ(br.status, CycleStatus::reached_end) << br.message;
@@ -189,8 +189,8 @@ TEST(Periodic, BautinFoldOfCyclesAtMinusOne) {
   const HopfStart start = hopf_start<2>(f, Eigen::Vector2d::Zero(), 0.0);
   CycleOptions opt;
   opt.ntst = 40;
-  opt.ds = 0.02;
-  opt.ds_max = 0.1;
+  opt.continuation.first_step = 0.02;
+  opt.continuation.max_step = 0.1;
   opt.param_end = 0.5;
   const CycleBranch br = continue_cycles<2>(f, start, opt);
   ASSERT_EQ(br.status, CycleStatus::reached_end) << br.message;
@@ -239,8 +239,8 @@ double vdp_period(int ntst, int ncol) {
   opt.ntst = ntst;
   opt.ncol = ncol;
   opt.adapt_every = 0;  // uniform mesh: a clean convergence order
-  opt.ds = 0.05;
-  opt.ds_max = 0.2;
+  opt.continuation.first_step = 0.05;
+  opt.continuation.max_step = 0.2;
   opt.param_end = 1.0;
   opt.detect = false;
   const CycleBranch br = continue_cycles<2>(f, hopf_start<2>(f, Eigen::Vector2d::Zero(), 0.0), opt);
@@ -270,10 +270,10 @@ TEST(Periodic, VanDerPolPeriodConvergesAtOrderTwoM) {
 TEST(Periodic, BeltSmallCyclesNearS2) {
   CycleOptions opt;
   opt.ntst = 40;
-  opt.ds = 1e-4;
-  opt.ds_max = 1e-3;
-  opt.max_steps = 4;
-  opt.newton_tol = 1e-11;  // Newton's error well below the 1e-10 mesh-doubling check below
+  opt.continuation.first_step = 1e-4;
+  opt.continuation.max_step = 1e-3;
+  opt.continuation.max_steps = 4;
+  opt.continuation.newton.tolerance = 1e-11;  // Newton's error well below the 1e-10 mesh-doubling check below
   const CycleRun r = cycles(Parameters(), "sigma2", 86.76, opt);
   ASSERT_GE(r.branch.points.size(), 2u) << r.branch.message;
   const double t_hopf = 2 * pi / r.hopf.omega;
@@ -295,7 +295,7 @@ TEST(Periodic, BeltSmallCyclesNearS2) {
   // This close to the Hopf point the 80-interval problem is ill-conditioned: its Newton updates
   // stagnate at 3e-11 .. 2e-10 (rounding in f, measured), so 1e-11 is out of reach there; 1e-10
   // is Newton's default and the floor.
-  fine.newton_tol = 1e-10;
+  fine.continuation.newton.tolerance = 1e-10;
   const models::Belt<models::LuGre> model;  // the default model's type
   const Parameters p;
   const generic::ParamField<models::Belt<models::LuGre>> field{

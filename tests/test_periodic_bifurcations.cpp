@@ -72,8 +72,8 @@ PeriodicOrbit circle_orbit(double a) {
 CycleOptions options() {
   CycleOptions opt;
   opt.ntst = 40;
-  opt.ds = 0.05;
-  opt.ds_max = 0.1;
+  opt.continuation.first_step = 0.05;
+  opt.continuation.max_step = 0.1;
   opt.param_end = 0.4;
   return opt;
 }

@@ -219,7 +219,7 @@ TEST(Properties, ShortCycleBranchesAreFiniteOrSayWhy) {
       if (!h.simple) continue;
       CycleOptions opt;
       opt.ntst = 20;
-      opt.max_steps = 15;
+      opt.continuation.max_steps = 15;
       CycleRun run;
       try {
         run = cycles(d.p, "vb", h.value, opt);

@@ -179,7 +179,8 @@ TEST(Robustness, SizesAndEndsOutsideTheirBoundsAreInputErrors) {
             "the end of the cycle branch (--to): parameter sigma2 = -5 is out of range (allowed: "
             "sigma2 >= 0 N*s/m)");
   CycleOptions inf_steps;
-  inf_steps.ds = inf_steps.ds_max = INFINITY;  // the step halving loop never reached ds_min
+  // The step halving loop never reached the smallest step.
+  inf_steps.continuation.first_step = inf_steps.continuation.max_step = INFINITY;
   EXPECT_EQ(error_of([&] { cycles(p, "sigma2", 86.76, inf_steps); }),
-            "ds inf is out of range (allowed: a finite number)");
+            "continuation.first_step inf is out of range (allowed: a finite number)");
 }

@@ -18,7 +18,7 @@ int main() {
   opt.param_end = 86.85;
   // A small first step: the period moves fast with the amplitude here (l1 is large), so with the
   // default ds = 1e-2 the first cycle is already 0.05 from the Hopf point and 7 % longer.
-  opt.ds = 1e-3;
+  opt.continuation.first_step = 1e-3;
   const CycleRun r = cycles(base, "sigma2", 86.76, opt);
   const HopfPoint& h = r.hopf;
   const CycleBranch& br = r.branch;

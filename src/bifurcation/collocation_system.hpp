@@ -221,7 +221,7 @@ inline bool CollocationProblem<N>::newton(Vec& x, const Vec& phase, const Vec& a
   double previous = INFINITY;
   bool reuse = false;  // use the last factorisation for this iteration
   bool fresh = false;  // the factorisation is at the iterate before the last update
-  for (iterations = 1; iterations <= opt_.newton_max_iter; ++iterations) {
+  for (iterations = 1; iterations <= opt_.continuation.newton.max_iterations; ++iterations) {
     if (reuse) {
       if (!residual(x, phase, a, b, res)) return false;
       fresh = false;
@@ -247,7 +247,7 @@ inline bool CollocationProblem<N>::newton(Vec& x, const Vec& phase, const Vec& a
     // Converged when the update, or the next one predicted from the observed contraction
     // rate (the test of SUNDIALS' Newton solvers), is below the tolerance.
     const double rate = std::isfinite(previous) ? size / previous : 1.0;
-    if (size * std::min(1.0, rate) < opt_.newton_tol) {
+    if (size * std::min(1.0, rate) < opt_.continuation.newton.tolerance) {
       if (tangent) {
         if (!fresh && !linearize(x, phase, a, b, res, nullptr)) return false;
         Vec e = Vec::Zero(nv());

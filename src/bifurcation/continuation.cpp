@@ -130,11 +130,7 @@ class PlaneMarch {
 CurveEnd march_one_way(const PlaneCurveProblem& p, const U& u0, const Eval& e0, double dir,
                const ContinuationParams& cp, std::vector<U>& pts, ContinuationStats& stats) {
   PlaneMarch m(p, u0, e0, dir, cp, pts, stats);
-  const StepPolicy policy{
-      .max_step = cp.max_step, .min_step = cp.min_step, .growth = cp.growth, .min_cos = cp.min_cos};
-  // pts holds the start and one point per accepted step: max_points - 1 steps.
-  return stickslip::march(m, policy, cp.max_step * cp.first_step,
-                          cp.max_points == 0 ? 0 : cp.max_points - 1, stats);
+  return stickslip::march(m, cp, stats);
 }
 
 }  // namespace

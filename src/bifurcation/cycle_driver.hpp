@@ -342,11 +342,8 @@ CycleBranch run_continuation(CollocationProblem<N>& prob, Eigen::VectorXd x,
   const auto clock_start = std::chrono::steady_clock::now();
   CycleBranch br;
   CycleMarch<N> m(prob, std::move(x), std::move(tangent), std::move(phase_ref), opt, from_hopf, br);
-  const StepPolicy policy{.max_step = opt.ds_max, .min_step = opt.ds_min, .growth = opt.grow,
-                          .min_cos = opt.min_cos, .newton_max_iterations = opt.newton_max_iter,
-                          .shrink = 0.7};
   ContinuationStats stats;
-  march(m, policy, opt.ds, std::size_t(opt.max_steps), stats);
+  march(m, opt.continuation, stats);
   br.steps = int(stats.steps);
   br.rejected = int(stats.rejected);
   br.factorizations = prob.factorizations();

@@ -37,12 +37,15 @@ void require(bool ok, const std::string& name, double value, const std::string& 
 }  // namespace
 
 void validate(const CycleOptions& o, int dim) {
+  const ContinuationParams& c = o.continuation;
   // Every step size and tolerance finite: ds = ds_max = inf would make the step halving loop
   // endless.
-  for (const auto& [name, v] : {std::pair<const char*, double>{"ds", o.ds}, {"ds_min", o.ds_min},
-                                {"ds_max", o.ds_max}, {"grow", o.grow}, {"newton_tol", o.newton_tol},
+  for (const auto& [name, v] : {std::pair<const char*, double>{"continuation.first_step", c.first_step},
+                                {"continuation.min_step", c.min_step}, {"continuation.max_step", c.max_step},
+                                {"continuation.growth", c.growth}, {"continuation.shrink", c.shrink},
+                                {"continuation.newton.tolerance", c.newton.tolerance},
                                 {"refine_tol", o.refine_tol}, {"trivial_tol", o.trivial_tol},
-                                {"fold_noise", o.fold_noise}, {"min_cos", o.min_cos},
+                                {"fold_noise", o.fold_noise}, {"continuation.min_cos", c.min_cos},
                                 {"adapt_floor", o.adapt_floor}, {"param_scale", o.param_scale},
                                 {"period_scale", o.period_scale}, {"chord_below", o.chord_below},
                                 {"kink_tol", o.kink_tol}})
@@ -52,18 +55,22 @@ void validate(const CycleOptions& o, int dim) {
   require(!(o.param_min > o.param_max), "param_min", o.param_min, "<= param_max");
   require(o.ntst >= 2 && o.ntst <= 20000, "ntst", o.ntst, "2..20000");
   require(o.ncol >= 2 && o.ncol <= 7, "ncol", o.ncol, "2..7");
-  require(o.ds_min > 0, "ds_min", o.ds_min, "> 0");
-  require(o.ds_max >= o.ds_min, "ds_max", o.ds_max, ">= ds_min");
-  require(o.ds >= o.ds_min && o.ds <= o.ds_max, "ds", o.ds, "ds_min..ds_max");
-  require(o.grow >= 1, "grow", o.grow, ">= 1");
-  require(o.max_steps >= 1, "max_steps", o.max_steps, ">= 1");
-  require(o.newton_tol > 0 && o.newton_tol < 1e-2, "newton_tol", o.newton_tol, "0 < tol < 1e-2");
-  require(o.newton_max_iter >= 1, "newton_max_iter", o.newton_max_iter, ">= 1");
+  require(c.min_step > 0, "continuation.min_step", c.min_step, "> 0");
+  require(c.max_step >= c.min_step, "continuation.max_step", c.max_step, ">= min_step");
+  require(c.first_step >= c.min_step && c.first_step <= c.max_step, "continuation.first_step",
+          c.first_step, "min_step..max_step");
+  require(c.growth >= 1, "continuation.growth", c.growth, ">= 1");
+  require(c.shrink > 0 && c.shrink <= 1, "continuation.shrink", c.shrink, "0 < shrink <= 1");
+  require(c.max_steps >= 1, "continuation.max_steps", double(c.max_steps), ">= 1");
+  require(c.newton.tolerance > 0 && c.newton.tolerance < 1e-2, "continuation.newton.tolerance",
+          c.newton.tolerance, "0 < tol < 1e-2");
+  require(c.newton.max_iterations >= 1, "continuation.newton.max_iterations", c.newton.max_iterations,
+          ">= 1");
   require(o.chord_below >= 0 && o.chord_below < 1, "chord_below", o.chord_below, "0 <= value < 1");
   require(o.refine_tol > 0 && o.refine_tol < 1, "refine_tol", o.refine_tol, "0 < tol < 1");
   require(o.trivial_tol > 0, "trivial_tol", o.trivial_tol, "> 0");
   require(o.fold_noise >= 0, "fold_noise", o.fold_noise, ">= 0");
-  require(o.min_cos > -1 && o.min_cos < 1, "min_cos", o.min_cos, "-1 < min_cos < 1");
+  require(c.min_cos > -1 && c.min_cos < 1, "continuation.min_cos", c.min_cos, "-1 < min_cos < 1");
   require(o.adapt_every >= 0, "adapt_every", o.adapt_every, ">= 0");
   require(o.kink_tol > 0, "kink_tol", o.kink_tol, "> 0");
   require(o.kink_passes >= 0 && o.kink_passes <= 100, "kink_passes", o.kink_passes, "0..100");

@@ -139,9 +139,9 @@ nlohmann::json cycles_json(const CycleRun& r, std::string_view param, const Cycl
                    {"factorizations", br.factorizations},
                    {"estimate_iterations", br.estimate_iterations},
                    {"seconds", br.seconds}};
-  s["options"] = {{"ntst", cyc.ntst}, {"ncol", cyc.ncol}, {"ds", cyc.ds},
-                  {"ds_min", cyc.ds_min}, {"ds_max", cyc.ds_max},
-                  {"max_steps", cyc.max_steps}, {"newton_tol", cyc.newton_tol},
+  s["options"] = {{"ntst", cyc.ntst}, {"ncol", cyc.ncol}, {"ds", cyc.continuation.first_step},
+                  {"ds_min", cyc.continuation.min_step}, {"ds_max", cyc.continuation.max_step},
+                  {"max_steps", cyc.continuation.max_steps}, {"newton_tol", cyc.continuation.newton.tolerance},
                   {"adapt_every", cyc.adapt_every}, {"to", cyc.param_end},
                   {"error_estimate", cyc.error_estimate}, {"kink_tol", cyc.kink_tol},
                   {"segments", true}};  // the crossings are segment ends (docs/periodic.md)

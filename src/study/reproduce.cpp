@@ -283,7 +283,7 @@ ReproduceStudy reproduce_study(const Parameters& p, const std::function<void(dou
   co.param_end = pp.s3;
   // First step 1e-3 (not the default 1e-2): the first cycle then lies 5e-4 from the Hopf
   // point instead of 0.05, so the drawn branch visibly starts there.
-  co.ds = 1e-3;
+  co.continuation.first_step = 1e-3;
   s.cycles = cycles(at_vb, "sigma2", pp.s2, co);
   const CycleBranch& br = s.cycles.branch;
   std::string fold_text;

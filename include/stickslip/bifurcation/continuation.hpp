@@ -5,9 +5,9 @@
 //
 //   march         the loop every curve runs on (template below): a trial step of size h from the
 //                 current point (the problem's predictor and corrector), the turn control
-//                 cos(t_k, t_(k+1)) >= min_cos, on failure h halved (StepPolicy::rejected) down to
+//                 cos(t_k, t_(k+1)) >= min_cos, on failure h halved (ContinuationParams::rejected) down to
 //                 min_step, on success the problem's accept (its events and ends) and the next h
-//                 (StepPolicy::accepted: fixed growth, or by the corrector's iterations)
+//                 (ContinuationParams::accepted: fixed growth, or by the corrector's iterations)
 //   events        test functions watched for sign changes against the last value above their noise
 //                 floor (TestFunctionWatch), each zero located by one locator: locate_zero, an
 //                 Illinois iteration on the step length, every trial corrected onto the curve
@@ -51,7 +51,7 @@ namespace stickslip {
 enum class CurveEnd {
   edge,           ///< left the window; the last point is on its edge
   closed,         ///< came back to its start (a closed curve inside the window)
-  max_points,     ///< ContinuationParams::max_points reached
+  max_points,     ///< ContinuationParams::max_steps reached (the options' max_points)
   step_collapse,  ///< the step fell below min_step (the corrector failed, or the curve turns too fast)
   bad_seed,       ///< the seed is not on the curve (no gradient, or its corrector failed)
   split           ///< (chart) a piece of a Delta_(n-1) branch cut where Liu's side conditions change
@@ -73,34 +73,57 @@ std::string to_string(const CurveEnds& e);
 /// Newton corrector (the NewtonPar of BifurcationKit.jl).
 struct NewtonParams {
   int max_iterations = 16;
-  double tolerance = 1e-14;   ///< on the update, in window units
-  double max_update = 0.5;    ///< a larger update is a divergence (window units)
+  /// On the update: window units (plane curves), the max-norm of the scaled update (cycles).
+  double tolerance = 1e-14;
+  double max_update = 0.5;    ///< a larger update is a divergence (plane curves, window units)
   /// An update below this that is no smaller than half the one before has stopped converging: the
   /// point is at the rounding noise of F (where F is a difference of large terms, e.g. Delta_2 =
   /// l1 l2 - l0 with l1 itself cancelling, the noise in the position is well above `tolerance`)
-  /// and counts as converged. Newton on the AD gradient converges quadratically until then.
+  /// and counts as converged (plane curves). Newton on the AD gradient converges quadratically
+  /// until then.
   double noise_tolerance = 1e-8;
 };
 
-/// Step control and limits of a march (ContinuationPar).
+/// Step control and limits of a march with its corrector's settings (ContinuationPar of
+/// BifurcationKit.jl: ds, dsmin, dsmax, max_steps, NewtonPar), one struct for every problem:
+/// the plane curves in window units (chart.hpp, hopf_curve.hpp), the cycle branches in the
+/// collocation's scaled arclength (CycleOptions::continuation).
 struct ContinuationParams {
-  double max_step = 0.01;             ///< largest step [window units]
-  double min_step = 1e-9;             ///< smallest step before the march gives up
-  double first_step = 0.25;           ///< the first step, as a fraction of max_step
+  double max_step = 0.01;             ///< largest step (dsmax)
+  double min_step = 1e-9;             ///< smallest step before the march gives up (dsmin)
+  double first_step = 0.0025;         ///< the first step (ds)
   double growth = 1.3;                ///< step growth after an accepted step
-  double min_cos = 0.98;              ///< smallest cosine between successive tangents (~11 degrees)
-  std::size_t max_points = 20000;     ///< per direction
+  /// The step rule. False: grow by `growth` after every accepted step. True: grow when the
+  /// corrector took at most half of newton.max_iterations, shrink by `shrink` when it took three
+  /// quarters or more, else keep the step.
+  bool grow_by_iterations = false;
+  double shrink = 0.7;
+  /// The smallest cosine between successive tangents (turn control; 0.98: ~11 degrees; -inf: none).
+  double min_cos = 0.98;
+  std::size_t max_steps = 19999;      ///< accepted steps per march (per direction of a plane curve)
   NewtonParams newton;
+
+  /// The step after a rejected trial.
+  double rejected(double h) const { return 0.5 * h; }
+  /// The step after an accepted one that took `iterations` corrector iterations.
+  double accepted(double h, int iterations) const {
+    if (!grow_by_iterations) return std::min(h * growth, max_step);
+    if (2 * iterations <= newton.max_iterations) return std::min(h * growth, max_step);
+    if (4 * iterations >= 3 * newton.max_iterations) return std::max(h * shrink, min_step);
+    return h;
+  }
 };
 
 /// The step limits of an algorithm's options (ChartOptions, HopfCurveOptions: max_step, min_step,
-/// max_points) on the engine's defaults for the rest.
+/// max_points per direction) on the engine's defaults for the rest: the first step a quarter of
+/// max_step, and max_points - 1 steps (the start is a point).
 template <class Options>
 ContinuationParams continuation_params(const Options& o) {
   ContinuationParams cp;
   cp.max_step = o.max_step;
   cp.min_step = o.min_step;
-  cp.max_points = o.max_points;
+  cp.first_step = o.max_step * 0.25;
+  cp.max_steps = o.max_points == 0 ? 0 : o.max_points - 1;
   return cp;
 }
 
@@ -119,29 +142,6 @@ struct ContinuationStats {
   }
 };
 
-/// Step-size control of a march (ContinuationPar's dsmin, dsmax and its step rule).
-struct StepPolicy {
-  double max_step = 0.01;
-  double min_step = 1e-9;
-  double growth = 1.3;
-  /// The smallest cosine between successive tangents (turn control; -inf: none).
-  double min_cos = -std::numeric_limits<double>::infinity();
-  /// 0: grow by `growth` after every accepted step. Else grow when the corrector took at most
-  /// half of these iterations, shrink by `shrink` when it took three quarters or more.
-  int newton_max_iterations = 0;
-  double shrink = 0.7;
-
-  /// The step after a rejected trial.
-  double rejected(double h) const { return 0.5 * h; }
-  /// The step after an accepted one that took `iterations` corrector iterations.
-  double accepted(double h, int iterations) const {
-    if (newton_max_iterations == 0) return std::min(h * growth, max_step);
-    if (2 * iterations <= newton_max_iterations) return std::min(h * growth, max_step);
-    if (4 * iterations >= 3 * newton_max_iterations) return std::max(h * shrink, min_step);
-    return h;
-  }
-};
-
 /// The march every curve runs on. Problem (the curve's state lives in it):
 ///   bool trial(double h, int& iterations)  predict from the current point with step h and
 ///                                           correct; false: the corrector failed
@@ -150,15 +150,17 @@ struct StepPolicy {
 ///   std::optional<End> accept(double h, int iterations)
 ///                                           make the trial the current point; its events and
 ///                                           ends; an End stops the march
-///   End collapsed()                         the step fell below policy.min_step
-///   End out_of_steps()                      max_steps accepted steps taken
-/// Counts accepted and rejected steps into stats.
+///   End collapsed()                         the step fell below params.min_step
+///   End out_of_steps()                      params.max_steps accepted steps taken
+/// The first trial has params.first_step. Counts accepted and rejected steps into stats.
 template <class Problem>
-auto march(Problem& problem, const StepPolicy& policy, double h, std::size_t max_steps,
-           ContinuationStats& stats) -> decltype(problem.collapsed()) {
+auto march(Problem& problem, const ContinuationParams& params, ContinuationStats& stats)
+    -> decltype(problem.collapsed()) {
+  const ContinuationParams& policy = params;
+  double h = params.first_step;
   std::size_t steps = 0;
   while (true) {
-    if (steps >= max_steps) return problem.out_of_steps();
+    if (steps >= params.max_steps) return problem.out_of_steps();
     int iterations = 0;
     if (!problem.trial(h, iterations) || problem.turn_cos() < policy.min_cos) {
       ++stats.rejected;

@@ -39,8 +39,9 @@
 //                   pair at the refined point is complex (otherwise a neutral saddle)
 //   grazing         the user function CycleOptions::grazing (e.g. min over the cycle of v_r)
 //
-// Step control: halve ds when Newton fails or when the tangent turns by more than acos(min_cos);
-// grow it by 1.5 after fast convergence. The mesh is adapted every `adapt_every` steps.
+// Step control (the engine's, continuation.hpp; CycleOptions::continuation): halve ds when Newton
+// fails or when the tangent turns by more than acos(min_cos); grow it by 1.5 after fast convergence.
+// The mesh is adapted every `adapt_every` steps.
 //
 // Start at a Hopf point (hopf_start): u = w_e + ds Re(q exp(2 pi i t)) with q the critical
 // eigenvector, T = 2 pi / omega, the first tangent (Re(q e^(2 pi i t)), 0, 0) and the first phase
@@ -62,6 +63,7 @@
 #include <vector>
 
 #include "stickslip/bifurcation/collocation.hpp"
+#include "stickslip/bifurcation/continuation.hpp"
 #include "stickslip/bifurcation/floquet.hpp"
 #include "stickslip/bifurcation/lyapunov.hpp"
 #include "stickslip/core/autodiff.hpp"
@@ -107,11 +109,20 @@ struct CyclePoint;
 struct CycleOptions {
   int ntst = 100;                 ///< mesh intervals N (2 .. 20000)
   int ncol = 4;                   ///< degree m of the polynomials (2 .. 7)
-  double ds = 1e-2;               ///< first arclength step (scaled units)
-  double ds_min = 1e-8;
-  double ds_max = 0.5;
-  double grow = 1.5;              ///< step growth after convergence in <= newton_max_iter/2 iterations
-  int max_steps = 2000;
+  /// The engine's step control and corrector (continuation.hpp) in the scaled arclength: first
+  /// step ds = 1e-2 (first_step), ds_min = 1e-8, ds_max = 0.5, growth 1.5 after a corrector of at
+  /// most half newton.max_iterations, shrink 0.7 after three quarters or more, min_cos 0.95
+  /// between successive tangents (turn control), max_steps 2000; Newton to newton.tolerance 1e-10
+  /// (max-norm of the scaled update) in at most newton.max_iterations = 10 iterations.
+  ContinuationParams continuation{.max_step = 0.5,
+                                  .min_step = 1e-8,
+                                  .first_step = 1e-2,
+                                  .growth = 1.5,
+                                  .grow_by_iterations = true,
+                                  .shrink = 0.7,
+                                  .min_cos = 0.95,
+                                  .max_steps = 2000,
+                                  .newton = {.max_iterations = 10, .tolerance = 1e-10}};
   double param_end = std::numeric_limits<double>::quiet_NaN();  ///< stop there (NaN: never)
   /// The parameter's valid set (the model's ParameterInfo; cycles() fills it in): the branch
   /// stops at its edge, with a last point on a closed edge (sigma2 = 0) and none past an open
@@ -122,12 +133,9 @@ struct CycleOptions {
   double param_max = std::numeric_limits<double>::infinity();
   bool param_min_open = false, param_max_open = false;
   double period_max = std::numeric_limits<double>::infinity();  ///< stop beyond this period
-  double newton_tol = 1e-10;      ///< max-norm of the scaled Newton update
-  int newton_max_iter = 10;
   /// Chord iterations: once the scaled update is below chord_below and still contracting fast,
   /// Newton reuses the last factorised Jacobian (only the residual is evaluated); 0: never.
   double chord_below = 1e-3;
-  double min_cos = 0.95;          ///< smallest cosine between successive tangents (turn control)
   int adapt_every = 3;            ///< adapt the mesh every this many steps (0: never)
   double adapt_floor = 0.05;      ///< density floor of the mesh adaptation (collocation.hpp)
   double param_scale = 1;         ///< mu_s
@@ -181,7 +189,7 @@ struct CyclePoint {
   int ntst = 0;
   /// Error estimates (CycleOptions::error_estimate): |value - the value on the halved mesh|. When
   /// the error behaves like C h^p with p >= 1 this bounds it (it is (2^p - 1) times the error),
-  /// down to what newton_tol leaves (about 1e-11 s in the period of S3 at the default 1e-10);
+  /// down to what the Newton tolerance leaves (about 1e-11 s in the period of S3 at the default 1e-10);
   /// NaN when not estimated (ntst < 4, or the coarse solve failed).
   double period_error = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd max_error, min_error;  ///< of max and min, per component (empty: none)
