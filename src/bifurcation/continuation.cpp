@@ -62,7 +62,7 @@ class PlaneMarch {
   }
 
   bool trial(double h, int&) {
-    uc_ = {u_[0] + h * t_[0], u_[1] + h * t_[1]};
+    uc_ = tangent_predictor(u_, t_, h);
     const U n{t_[1], -t_[0]};  // the corrector moves across the predicted direction
     Eval ec;
     if (!correct_along(p_, uc_, n, cp_.newton, stats_, ec)) return false;

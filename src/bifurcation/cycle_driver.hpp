@@ -135,7 +135,7 @@ class CycleMarch {
   // One pseudo-arclength step of size h from (x, tangent); phase reference ref.
   bool step(double h, const Vec& ref, Vec& xn, Vec& tn, int& iters) {
     prob_.sync(x_);  // the arclength weights on x_'s mesh
-    xn = x_ + h * tangent_;
+    xn = tangent_predictor(x_, tangent_, h);
     const Vec a = prob_.weighted(tangent_);
     const bool ok = prob_.newton(xn, prob_.phase_row(ref), a, a.dot(x_) + h, iters, &tn);
     br_.newton_iterations += iters;
@@ -283,56 +283,59 @@ class CycleMarch {
   std::vector<std::array<double, 4>> point_tests_;
 };
 
-// x (an orbit at its own parameter x(imu), or near it) solved at the parameter `param`: directly
-// when Newton converges from x, else by natural continuation in the parameter from x's own value
-// (each step from the secant through the last two orbits, its crossings anchored again (align);
-// a failed step halved, a good one doubled, down to 1e-6 of the distance). A guess from a branch
-// point can lie far from `param` where the orbit changes fast (the stick phase grows): a jump of
-// 1.7 in sigma2 near 60 on the S2 branch, from which Newton does not converge at once. Returns
-// whether x converged at `param`; a failure leaves x at the last parameter reached. `its`
+// The walk of walk_to as a problem of the engine's natural continuation (continuation.hpp): the
+// corrector is the bordered Newton at a fixed parameter, the finalise hook anchors the orbit's
+// crossings (align), and a failed correction gives the mesh back to the last orbit. `its`
 // accumulates every Newton iteration spent.
 template <int N>
-bool walk_to(CollocationProblem<N>& prob, Eigen::VectorXd& x, double param, int& its) {
-  auto solve = [&](Eigen::VectorXd& y, double mu) {
+struct ParameterWalk {
+  CollocationProblem<N>& prob;
+  int& its;
+  bool correct(Eigen::VectorXd& y, double mu) {
     int n = 0;  // (newton counts from 0 each call)
     const bool ok = prob.resolve_at(y, mu, n);
     its += n;
     return ok;
-  };
-  const Eigen::VectorXd x0 = x;
-  if (solve(x, param)) return true;
-  x = x0;
-  double at = x(prob.imu());
-  if (!solve(x, at)) {
-    x = x0;
-    return false;
   }
-  const double span = param - at;
-  double step = 0.5 * span;
-  Eigen::VectorXd prev;  // the orbit before x on the walk, on x's segments (secant predictor)
-  double at_prev = at;
-  while (at != param) {
+  bool finalise(Eigen::VectorXd& x) {
     int crossings = 0;
     double offset = 0;
     const std::vector<int> anchors = prob.anchors();
     its += prob.align(x, crossings, offset);
-    if (prob.anchors() != anchors) prev.resize(0);
-    const double to = std::abs(param - at) <= std::abs(step) ? param : at + step;
-    Eigen::VectorXd xt = x;
-    if (prev.size() == x.size()) xt += (to - at) / (at - at_prev) * (x - prev);
-    if (solve(xt, to)) {
-      prev = std::move(x);
-      at_prev = at;
-      x = std::move(xt);
-      at = to;
-      step *= 2;
-    } else {
-      prob.sync(x);
-      step *= 0.5;
-      if (std::abs(step) < 1e-6 * std::abs(span)) return false;
-    }
+    return prob.anchors() != anchors;
   }
-  return true;
+  void restore(const Eigen::VectorXd& x) { prob.sync(x); }
+};
+
+// x (an orbit at its own parameter x(imu), or near it) solved at the parameter `param`: directly
+// when Newton converges from x, else by natural continuation in the parameter from x's own value
+// (natural_continuation: each step from the secant through the last two orbits, its crossings
+// anchored again; the first step half the distance, a failed step halved, a good one doubled,
+// down to 1e-6 of the distance). A guess from a branch point can lie far from `param` where the
+// orbit changes fast (the stick phase grows): a jump of 1.7 in sigma2 near 60 on the S2 branch,
+// from which Newton does not converge at once. Returns whether x converged at `param`; a failure
+// leaves x at the last parameter reached. `its` accumulates every Newton iteration spent.
+template <int N>
+bool walk_to(CollocationProblem<N>& prob, Eigen::VectorXd& x, double param, int& its) {
+  ParameterWalk<N> walk{prob, its};
+  const Eigen::VectorXd x0 = x;
+  if (walk.correct(x, param)) return true;
+  x = x0;
+  const double at = x(prob.imu());
+  if (!walk.correct(x, at)) {
+    x = x0;
+    return false;
+  }
+  const double span = param - at;
+  ContinuationParams cp;
+  cp.first_step = std::abs(0.5 * span);
+  cp.max_step = std::numeric_limits<double>::infinity();
+  cp.min_step = 1e-6 * std::abs(span);
+  cp.growth = 2;
+  cp.min_cos = -std::numeric_limits<double>::infinity();
+  cp.max_steps = std::numeric_limits<std::size_t>::max();
+  ContinuationStats stats;
+  return natural_continuation(walk, x, at, param, cp, stats);
 }
 
 template <int N>

@@ -13,7 +13,9 @@
 //                 Illinois iteration on the step length, every trial corrected onto the curve
 //
 // A problem supplies its residual, its Jacobian and its corrector; the engine owns the loop, the
-// step control and the location of events. Two problems run on it:
+// predictors (tangent_predictor: PALC along the unit tangent; secant_predictor: natural
+// continuation in the parameter, natural_continuation), the step control and the location of
+// events. Two problems run on it:
 //
 // Plane curves (continue_plane_curve): a scalar F(u) and its gradient in window coordinates
 // u in [0, 1]^2 (linear or logarithmic per axis, CurveAxis):
@@ -28,8 +30,9 @@
 // traced curve (the Bautin points, l1 = 0 on a Hopf curve) are located between two consecutive
 // points by locate_on_chord: locate_zero on the chord, each trial corrected onto F = 0.
 //
-// Cycle branches (src/bifurcation/cycle_driver.hpp): the bordered collocation Newton with chord
-// reuse as the corrector (collocation_problem.hpp), the step grown or shrunk by its iterations;
+// Cycle branches (src/bifurcation/cycle_driver.hpp): PALC with the bordered collocation Newton
+// with chord reuse as the corrector (collocation_problem.hpp), the step grown or shrunk by its
+// iterations; a fixed-parameter solve far from its guess walks there by natural_continuation;
 // folds, period doublings, tori and grazing are TestFunctionWatch events (floquet.hpp's test
 // functions) located by locate_zero along the arclength; the parameter end is a boundary event
 // (docs/architecture.md).
@@ -254,6 +257,79 @@ Located locate_zero(Trial&& trial, double s0, double s1, double f0, double f1,
 }
 
 using WindowPoint = std::array<double, 2>;
+
+/// The engine's predictors. PALC (pseudo-arclength continuation, BifurcationKit's PALC()): from x
+/// along the unit tangent t, x + h t. Natural continuation (Natural()): in the parameter, from the
+/// secant through the last two points (prev at p_prev, x at p) extended to the parameter q,
+/// x + (q - p) / (p - p_prev) (x - prev); x itself when there is no previous point (prev empty).
+template <class V>
+V tangent_predictor(const V& x, const V& t, double h) {
+  return x + h * t;
+}
+inline WindowPoint tangent_predictor(const WindowPoint& u, const WindowPoint& t, double h) {
+  return {u[0] + h * t[0], u[1] + h * t[1]};
+}
+template <class V>
+V secant_predictor(const V& x, const V& prev, double p, double p_prev, double q) {
+  V y = x;
+  if (prev.size() == x.size()) y += (q - p) / (p - p_prev) * (x - prev);
+  return y;
+}
+
+namespace detail {
+// Natural continuation as a problem of the march: each trial finalises the current point, predicts
+// by the secant and corrects at the fixed parameter of the step; the march ends at the target.
+template <class Problem, class V>
+class NaturalMarch {
+ public:
+  NaturalMarch(Problem& problem, V& x, double from, double to)
+      : problem_(problem), x_(x), at_(from), at_prev_(from), to_(to), dir_(to >= from ? 1.0 : -1.0) {}
+  bool trial(double h, int&) {
+    if (problem_.finalise(x_)) prev_.resize(0);  // new unknowns: no secant through the old ones
+    next_ = std::abs(to_ - at_) <= h ? to_ : at_ + dir_ * h;
+    y_ = secant_predictor(x_, prev_, at_, at_prev_, next_);
+    if (problem_.correct(y_, next_)) return true;
+    problem_.restore(x_);
+    return false;
+  }
+  double turn_cos() const { return std::numeric_limits<double>::infinity(); }
+  std::optional<bool> accept(double, int) {
+    prev_ = std::move(x_);
+    at_prev_ = at_;
+    x_ = std::move(y_);
+    at_ = next_;
+    if (at_ == to_) return true;
+    return std::nullopt;
+  }
+  bool collapsed() const { return false; }
+  bool out_of_steps() const { return false; }
+
+ private:
+  Problem& problem_;
+  V& x_;
+  V prev_, y_;
+  double at_, at_prev_, to_, dir_, next_ = 0;
+};
+}  // namespace detail
+
+/// Natural continuation in the parameter (BifurcationKit's Natural()) on the engine's march: x, a
+/// point at the parameter `from`, carried to the parameter `to`, each step predicted by the secant
+/// (secant_predictor) and corrected at its fixed parameter, its length under params (a failed
+/// correction halves it, down to params.min_step; a good one grows it; the last step is cut to end
+/// exactly at `to`). Problem:
+///   bool correct(V& y, double p)   y corrected at the fixed parameter p; false: failed
+///   bool finalise(V& x)            the hook of the current point before each step (a cycle's
+///                                  mesh anchored on its crossings); true if it changed x's
+///                                  unknowns (the secant restarts)
+///   void restore(const V& x)       after a failed correction, the problem's state of x again
+/// Returns whether x reached `to`; a failure leaves x at the last parameter reached.
+template <class Problem, class V>
+bool natural_continuation(Problem& problem, V& x, double from, double to,
+                          const ContinuationParams& params, ContinuationStats& stats) {
+  if (from == to) return true;
+  detail::NaturalMarch<Problem, V> m(problem, x, from, to);
+  return march(m, params, stats);
+}
 
 /// One axis of the continuation window: [from, to], linear or logarithmic; u in [0, 1].
 struct CurveAxis {
