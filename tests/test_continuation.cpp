@@ -1,9 +1,12 @@
 // The continuation engine (bifurcation/continuation.hpp) on curves whose zero sets are known in
 // closed form: a circle (closed), a line across the window (two edge ends, exact end points), a
 // parabola that folds back in u0 (followed through the turn), a field that is NaN beyond a line
-// (step size collapse), a seed with no gradient, and the chord locator against an exact zero.
+// (step size collapse), a seed with no gradient, the chord locator against an exact zero, the
+// zeros of a test function located during the march, and natural continuation of a known
+// solution branch.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <optional>
 
 #include <cmath>
@@ -213,6 +216,97 @@ TEST(Continuation, StepRuleGrowsAndShrinksByTheCorrectorsIterations) {
   EXPECT_DOUBLE_EQ(p.rejected(0.3), 0.15);
   p.grow_by_iterations = false;
   EXPECT_DOUBLE_EQ(p.accepted(0.3, 100), 0.6);
+}
+
+// The zeros of a test function located during the march (PlaneCurveTest), in the order of the
+// listed curve whichever direction of the march found them. The line u1 = 0.2 + 0.5 u0 with the
+// test (u0 - 0.3) (u0 - 0.8): the forward march (to u0 = 0) passes 0.3, the backward one (to
+// u0 = 1) 0.8; exact zeros (0.3, 0.35) and (0.8, 0.6), the second listed first.
+TEST(Continuation, ZerosOfATestFunctionAreLocatedDuringTheMarchInTheCurvesOrder) {
+  struct Quadratic final : PlaneCurveTest {
+    int calls = 0;
+    double value(const WindowPoint& u) override {
+      ++calls;
+      return (u[0] - 0.3) * (u[0] - 0.8);
+    }
+  } test;
+  const Line l;
+  const PlaneCurve pc = continue_plane_curve(l, {0.5, 0.45}, ContinuationParams{}, &test);
+  ASSERT_EQ(pc.tests.size(), pc.points.size());
+  for (std::size_t k = 0; k < pc.points.size(); ++k)
+    EXPECT_EQ(pc.tests[k], (pc.points[k][0] - 0.3) * (pc.points[k][0] - 0.8)) << k;
+  ASSERT_EQ(pc.zeros.size(), 2u);
+  const double want[2][2] = {{0.8, 0.6}, {0.3, 0.35}};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const PlaneCurveZero& z = pc.zeros[i];
+    EXPECT_NEAR(z.u[0], want[i][0], 1e-12) << i;
+    EXPECT_NEAR(z.u[1], want[i][1], 1e-12) << i;
+    // Between the listed points of its segment.
+    ASSERT_LT(z.segment + 1, pc.points.size());
+    const double a = pc.points[z.segment][0], b = pc.points[z.segment + 1][0];
+    EXPECT_LE(std::min(a, b), z.u[0]) << i;
+    EXPECT_GE(std::max(a, b), z.u[0]) << i;
+  }
+  // Without a test: the same curve, no tests, no zeros.
+  const PlaneCurve bare = continue_plane_curve(l, {0.5, 0.45}, ContinuationParams{});
+  EXPECT_EQ(bare.points, pc.points);
+  EXPECT_TRUE(bare.tests.empty());
+  EXPECT_TRUE(bare.zeros.empty());
+  // The closed circle (marched one way): the test u0 - 0.5 vanishes at its top and bottom.
+  struct Vertical final : PlaneCurveTest {
+    double value(const WindowPoint& u) override { return u[0] - 0.5; }
+  } v;
+  const PlaneCurve circle = continue_plane_curve(Circle{}, {0.8, 0.5}, ContinuationParams{}, &v);
+  ASSERT_TRUE(circle.closed);
+  ASSERT_EQ(circle.zeros.size(), 2u);
+  EXPECT_NEAR(circle.zeros[0].u[0], 0.5, 1e-12);
+  EXPECT_NEAR(std::abs(circle.zeros[0].u[1] - 0.5), 0.3, 1e-12);
+  EXPECT_NEAR(circle.zeros[1].u[1], 1.0 - circle.zeros[0].u[1], 1e-12);
+  EXPECT_LT(circle.zeros[0].segment, circle.zeros[1].segment);
+}
+
+// Natural continuation (secant predictor, fixed-parameter corrector) of the branch x = sqrt(p)
+// from p = 1 to 4, with a corrector that converges only from within 0.05 of the branch: the
+// march halves the step where the secant misses and grows it (by 2) where it hits, ends exactly
+// at p = 4 on x = 2, runs finalise before every trial and restore after every failure.
+TEST(Continuation, NaturalContinuationFollowsAKnownBranchToItsTarget) {
+  struct Sqrt {
+    int corrections = 0, finalised = 0, restored = 0;
+    double cap = INFINITY;  // the corrector fails beyond this parameter
+    bool correct(Eigen::VectorXd& y, double p) {
+      ++corrections;
+      if (p > cap || !(std::abs(y(0) - std::sqrt(p)) < 0.05)) return false;
+      y(0) = std::sqrt(p);
+      return true;
+    }
+    bool finalise(Eigen::VectorXd&) {
+      ++finalised;
+      return false;
+    }
+    void restore(const Eigen::VectorXd&) { ++restored; }
+  } branch;
+  ContinuationParams cp;
+  cp.first_step = 1.5;
+  cp.max_step = INFINITY;
+  cp.min_step = 1e-6;
+  cp.growth = 2;
+  cp.min_cos = -INFINITY;
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(1, 1.0);
+  ContinuationStats st;
+  ASSERT_TRUE(natural_continuation(branch, x, 1.0, 4.0, cp, st));
+  EXPECT_EQ(x(0), 2.0);
+  EXPECT_GT(st.rejected, 0u);  // the first prediction (no secant: x itself) misses by 0.58
+  EXPECT_EQ(branch.corrections, branch.finalised);
+  EXPECT_EQ(std::size_t(branch.restored), st.rejected);
+  EXPECT_EQ(std::size_t(branch.corrections), st.steps + st.rejected);
+  // A corrector that fails beyond p = 2: the march collapses, x stays on the branch below 2.
+  Sqrt capped;
+  capped.cap = 2.0;
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(1, 1.0);
+  ContinuationStats st2;
+  EXPECT_FALSE(natural_continuation(capped, y, 1.0, 4.0, cp, st2));
+  EXPECT_LE(y(0) * y(0), 2.0 + 1e-12);
+  EXPECT_GT(y(0) * y(0), 2.0 - 1e-5);  // within a smallest step of the cap
 }
 
 }  // namespace

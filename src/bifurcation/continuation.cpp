@@ -48,15 +48,25 @@ void onto_edge(const PlaneCurveProblem& p, U& u, int fixed, const NewtonParams& 
   }
 }
 
+// The test function of one direction's march: its value at every point, and its zeros between
+// consecutive points located at once (by the index of the later point in the march).
+struct MarchTest {
+  PlaneCurveTest* test = nullptr;
+  double at_start = 0;  // the test at u0 (shared by both directions)
+  std::vector<double> values;
+  std::vector<std::pair<std::size_t, U>> zeros;
+};
+
 // One direction of a plane curve on the engine's march (dir = +1: along perp(grad F) =
 // (-g_y, g_x); -1: the other way). pts starts with u0; the march ends on the window's edge, back
 // at its start, at max_points or at a step collapse.
 class PlaneMarch {
  public:
   PlaneMarch(const PlaneCurveProblem& p, const U& u0, const Eval& e0, double dir,
-             const ContinuationParams& cp, std::vector<U>& pts, ContinuationStats& stats)
-      : p_(p), cp_(cp), pts_(pts), stats_(stats), u0_(u0), u_(u0) {
-    pts_.push_back(u0);
+             const ContinuationParams& cp, std::vector<U>& pts, ContinuationStats& stats,
+             MarchTest& test)
+      : p_(p), cp_(cp), pts_(pts), stats_(stats), test_(test), u0_(u0), u_(u0), forward_(dir > 0) {
+    add(u0, test_.at_start);
     const double g0 = std::hypot(e0.g[0], e0.g[1]);
     t_ = {-dir * e0.g[1] / g0, dir * e0.g[0] / g0};
   }
@@ -101,16 +111,16 @@ class PlaneMarch {
       onto_edge(p_, ue, fixed, cp_.newton, stats_);
       // A march that starts on the edge (a seed on the grid's border) leaves at once: its edge
       // point is the start itself, which must not be listed twice.
-      if (std::hypot(ue[0] - u_[0], ue[1] - u_[1]) > 1e-12) pts_.push_back(ue);
+      if (std::hypot(ue[0] - u_[0], ue[1] - u_[1]) > 1e-12) add(ue);
       return CurveEnd::edge;
     }
     const double d0 = std::hypot(uc_[0] - u0_[0], uc_[1] - u0_[1]);
     farthest_ = std::max(farthest_, d0);
     if (farthest_ > 3 * cp_.max_step && d0 < 1.5 * h) {
-      pts_.push_back(u0_);
+      add(u0_, test_.at_start);
       return CurveEnd::closed;
     }
-    pts_.push_back(uc_);
+    add(uc_);
     u_ = uc_;
     t_ = tn_;
     return std::nullopt;
@@ -119,17 +129,41 @@ class PlaneMarch {
   CurveEnd out_of_steps() const { return CurveEnd::max_points; }
 
  private:
+  void add(const U& u) { add(u, test_.test ? test_.test->value(u) : 0.0); }
+  // A point of the curve, its test value watched: a sign change against the point before it is
+  // located on their chord, oriented along the curve as it is listed (the backward march is
+  // listed reversed).
+  void add(const U& u, double value) {
+    pts_.push_back(u);
+    if (!test_.test) return;
+    test_.values.push_back(value);
+    const std::size_t k = pts_.size() - 1;
+    const auto change = watch_.update(value, k);
+    if (!change || !change->adjacent) return;
+    const U& ua = forward_ ? pts_[k - 1] : pts_[k];
+    const U& ub = forward_ ? pts_[k] : pts_[k - 1];
+    const double fa = forward_ ? test_.values[k - 1] : value, fb = forward_ ? value : test_.values[k - 1];
+    U at{};
+    if (locate_on_chord(p_, ua, ub, fa, fb, [this](const U& v) { return test_.test->value(v); },
+                        test_.test->lambda_tol, cp_.newton, at, stats_))
+      test_.zeros.emplace_back(k, at);
+  }
+
   const PlaneCurveProblem& p_;
   const ContinuationParams& cp_;
   std::vector<U>& pts_;
   ContinuationStats& stats_;
+  MarchTest& test_;
+  TestFunctionWatch watch_;
   U u0_, u_, t_{0, 0}, uc_{0, 0}, tn_{0, 0};
+  bool forward_;
   double farthest_ = 0;
 };
 
 CurveEnd march_one_way(const PlaneCurveProblem& p, const U& u0, const Eval& e0, double dir,
-               const ContinuationParams& cp, std::vector<U>& pts, ContinuationStats& stats) {
-  PlaneMarch m(p, u0, e0, dir, cp, pts, stats);
+               const ContinuationParams& cp, std::vector<U>& pts, ContinuationStats& stats,
+               MarchTest& test) {
+  PlaneMarch m(p, u0, e0, dir, cp, pts, stats, test);
   return stickslip::march(m, cp, stats);
 }
 
@@ -168,25 +202,42 @@ bool correct_seed(const PlaneCurveProblem& problem, WindowPoint& u, const Newton
 }
 
 PlaneCurve continue_plane_curve(const PlaneCurveProblem& problem, const WindowPoint& seed,
-                                const ContinuationParams& params) {
+                                const ContinuationParams& params, PlaneCurveTest* test) {
   PlaneCurve c;
   const Eval e = evaluate(problem, seed, c.stats);
   if (!(std::hypot(e.g[0], e.g[1]) > 0)) {
     c.ends = {CurveEnd::bad_seed, CurveEnd::bad_seed};
     return c;
   }
+  MarchTest ft{test, test ? test->value(seed) : 0.0, {}, {}};
   std::vector<U> fwd;
-  const CurveEnd fwd_end = march_one_way(problem, seed, e, +1.0, params, fwd, c.stats);
+  const CurveEnd fwd_end = march_one_way(problem, seed, e, +1.0, params, fwd, c.stats, ft);
+  // The zeros in the order of the listed points: the backward march reversed, then the forward
+  // one after the shared start. A zero found between the march's points k - 1 and k lies on the
+  // listed segment (nb - 1) + (k - 1) forward, (nb - 1) - k backward (nb: the backward points).
+  auto forward_zeros = [&](std::size_t nb) {
+    for (const auto& z : ft.zeros) c.zeros.push_back({nb - 1 + z.first - 1, z.second});
+  };
   if (fwd_end == CurveEnd::closed) {
     c.points = std::move(fwd);
+    c.tests = std::move(ft.values);
+    forward_zeros(1);
     c.closed = true;
     c.ends = {CurveEnd::closed, CurveEnd::closed};
     return c;
   }
+  MarchTest bt{test, ft.at_start, {}, {}};
   std::vector<U> bwd;
-  const CurveEnd bwd_end = march_one_way(problem, seed, e, -1.0, params, bwd, c.stats);
+  const CurveEnd bwd_end = march_one_way(problem, seed, e, -1.0, params, bwd, c.stats, bt);
   c.points.assign(bwd.rbegin(), bwd.rend());
   c.points.insert(c.points.end(), fwd.begin() + 1, fwd.end());
+  if (test) {
+    c.tests.assign(bt.values.rbegin(), bt.values.rend());
+    c.tests.insert(c.tests.end(), ft.values.begin() + 1, ft.values.end());
+  }
+  for (auto z = bt.zeros.rbegin(); z != bt.zeros.rend(); ++z)
+    c.zeros.push_back({bwd.size() - 1 - z->first, z->second});
+  forward_zeros(bwd.size());
   c.ends = {bwd_end, fwd_end};
   return c;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <map>
 
 #include "stickslip/model/model_concept.hpp"
 
@@ -58,6 +59,25 @@ void annotate(const HopfCurveKernel& kernel, const CurveAxis& ax, const CurveAxi
     }
 }
 
+// l1 as the test function of the Hopf curve's march (continuation.hpp: its zeros, the Bautin
+// points, are located during the march). Every result is kept by its point, so that omega and
+// the criticality of the listed points and of the located zeros need no second evaluation.
+class FirstLyapunovTest final : public PlaneCurveTest {
+ public:
+  FirstLyapunovTest(const HopfCurveKernel& kernel, double lambda_tol) : kernel_(kernel) {
+    this->lambda_tol = lambda_tol;
+  }
+  double value(const U& u) override {
+    const LyapunovResult& l = results_.insert_or_assign(u, kernel_.lyapunov(u)).first->second;
+    return l.status == LyapunovStatus::ok ? l.l1 : std::numeric_limits<double>::quiet_NaN();
+  }
+  const LyapunovResult& at(const U& u) const { return results_.at(u); }
+
+ private:
+  const HopfCurveKernel& kernel_;
+  std::map<U, LyapunovResult> results_;
+};
+
 }  // namespace
 
 // Continue the Hopf curve of x' = f(x, p), p = (p1, p2), through (or near) `seed` inside the
@@ -73,12 +93,30 @@ HopfCurve continue_hopf_curve(const HopfCurveKernel& kernel, const CurveAxis& ax
     c.ends = {CurveEnd::bad_seed, CurveEnd::bad_seed};
     return c;
   }
-  PlaneCurve pc = continue_plane_curve(kernel, u, cp);
+  FirstLyapunovTest l1(kernel, opt.bautin_lambda_tol);
+  PlaneCurve pc = continue_plane_curve(kernel, u, cp, &l1);
   c.stats += pc.stats;
   c.closed = pc.closed;
   c.ends = pc.ends;
-  for (const U& p : pc.points) c.points.push_back(param_of(ax, ay, p));
-  annotate(kernel, ax, ay, opt, pc.points, c);
+  for (const U& p : pc.points) {
+    c.points.push_back(param_of(ax, ay, p));
+    const LyapunovResult& l = l1.at(p);
+    const bool good = l.status == LyapunovStatus::ok;
+    c.omega.push_back(good ? l.omega : std::numeric_limits<double>::quiet_NaN());
+    c.first_lyapunov.push_back(good ? l.l1 : std::numeric_limits<double>::quiet_NaN());
+    c.criticality.push_back(good ? l.criticality : Criticality::degenerate);
+  }
+  for (const PlaneCurveZero& z : pc.zeros) {
+    const LyapunovResult& l = l1.at(z.u);
+    if (l.status == LyapunovStatus::ok)
+      c.bautin.push_back({param_of(ax, ay, z.u), l.omega, l.l1, l.scale, z.segment});
+  }
+  // An l1 exactly zero at a point of the curve is a Bautin point too.
+  for (std::size_t k = 0; k < pc.points.size(); ++k)
+    if (c.first_lyapunov[k] == 0) {
+      const LyapunovResult& l = l1.at(pc.points[k]);
+      c.bautin.push_back({param_of(ax, ay, pc.points[k]), l.omega, 0.0, l.scale, k});
+    }
   return c;
 }
 

@@ -1,21 +1,24 @@
-// One pseudo-arclength continuation engine for every curve stickslip traces: the stability
-// chart's boundaries (chart.hpp: Delta_(n-1) = 0 and l0 = 0), the Hopf curves (hopf_curve.hpp:
-// Delta_(n-1) = 0 with l1 along it) and the cycle branches (periodic.hpp). The shape is
-// BifurcationKit.jl's continuation(problem, PALC, ContinuationPar{NewtonPar}, events):
+// One continuation engine for every curve stickslip traces: the stability chart's boundaries
+// (chart.hpp: Delta_(n-1) = 0 and l0 = 0), the Hopf curves (hopf_curve.hpp: Delta_(n-1) = 0 with
+// l1 along it) and the cycle branches (periodic.hpp). The shape is BifurcationKit.jl's
+// continuation(problem, PALC() | Natural(), ContinuationPar{NewtonPar}, events): the engine owns
+// the loop, the predictors, the step control and the location of events; a problem supplies its
+// residual and Jacobian as its corrector (a Newton solve, bordered for the cycles), its tangent
+// and its test functions.
 //
-//   march         the loop every curve runs on (template below): a trial step of size h from the
-//                 current point (the problem's predictor and corrector), the turn control
-//                 cos(t_k, t_(k+1)) >= min_cos, on failure h halved (ContinuationParams::rejected) down to
-//                 min_step, on success the problem's accept (its events and ends) and the next h
-//                 (ContinuationParams::accepted: fixed growth, or by the corrector's iterations)
-//   events        test functions watched for sign changes against the last value above their noise
-//                 floor (TestFunctionWatch), each zero located by one locator: locate_zero, an
-//                 Illinois iteration on the step length, every trial corrected onto the curve
-//
-// A problem supplies its residual, its Jacobian and its corrector; the engine owns the loop, the
-// predictors (tangent_predictor: PALC along the unit tangent; secant_predictor: natural
-// continuation in the parameter, natural_continuation), the step control and the location of
-// events. Two problems run on it:
+//   march           the loop (template below): a trial step of size h from the current point
+//                   (predict, correct), the turn control cos(t_k, t_(k+1)) >= min_cos, on failure
+//                   h halved (ContinuationParams::rejected) down to min_step, on success the
+//                   problem's accept (its events and ends) and the next h
+//                   (ContinuationParams::accepted: fixed growth, or by the corrector's iterations)
+//   predictors      tangent_predictor, x + h t along the unit tangent (PALC: pseudo-arclength);
+//                   secant_predictor, the secant through the last two points extended in the
+//                   parameter (natural continuation: natural_continuation runs it on the march)
+//   settings        ContinuationParams with its NewtonParams, one struct for every problem
+//   events          test functions watched for sign changes at every accepted point, against the
+//                   last value above their noise floor (TestFunctionWatch); each zero located
+//                   when the watch sees it, by one locator: locate_zero, an Illinois iteration on
+//                   the step length (or the chord), every trial corrected onto the curve
 //
 // Plane curves (continue_plane_curve): a scalar F(u) and its gradient in window coordinates
 // u in [0, 1]^2 (linear or logarithmic per axis, CurveAxis):
@@ -26,16 +29,17 @@
 //   ends        the window's edge (the end point placed on the edge, F = 0 solved along it), a
 //               closed curve (back within 1.5 h of the start after having been 3 max_step away),
 //               max_points
-// The curve is marched both ways from a seed on F = 0 (one way if it closes). Special points on a
-// traced curve (the Bautin points, l1 = 0 on a Hopf curve) are located between two consecutive
-// points by locate_on_chord: locate_zero on the chord, each trial corrected onto F = 0.
+//   events      a PlaneCurveTest (the Hopf curve's l1: its zeros are the Bautin points), a sign
+//               change between two consecutive points located on their chord (locate_on_chord)
+// The curve is marched both ways from a seed on F = 0 (one way if it closes).
 //
-// Cycle branches (src/bifurcation/cycle_driver.hpp): PALC with the bordered collocation Newton
-// with chord reuse as the corrector (collocation_problem.hpp), the step grown or shrunk by its
-// iterations; a fixed-parameter solve far from its guess walks there by natural_continuation;
-// folds, period doublings, tori and grazing are TestFunctionWatch events (floquet.hpp's test
-// functions) located by locate_zero along the arclength; the parameter end is a boundary event
-// (docs/architecture.md).
+// Cycle branches (src/bifurcation/cycle_driver.hpp): PALC in the collocation's scaled arclength,
+// the bordered collocation Newton with chord reuse as the corrector (collocation_problem.hpp), the
+// step grown or shrunk by its iterations, a finalise hook on every accepted point (the mesh
+// aligned with the crossings, adapted every adapt_every steps); folds, period doublings, tori and
+// grazing are TestFunctionWatch events (floquet.hpp's test functions) located by locate_zero along
+// the arclength; the parameter end is a boundary event. A fixed-parameter solve far from its guess
+// walks there by natural_continuation (docs/architecture.md).
 #pragma once
 
 #include <algorithm>
@@ -353,12 +357,32 @@ class PlaneCurveProblem {
   virtual Eval eval(const WindowPoint& u) const = 0;
 };
 
+/// A test function watched along a plane curve's march (the Hopf curve's l1, whose zeros are the
+/// Bautin points): evaluated at every point the march accepts, each sign change between two
+/// consecutive points (TestFunctionWatch) located on their chord as soon as the march has both
+/// (locate_on_chord, to lambda_tol in the chord's parameter).
+class PlaneCurveTest {
+ public:
+  virtual ~PlaneCurveTest() = default;
+  /// The test at u, a point of the curve or a trial of the locator (NaN: not evaluable there).
+  virtual double value(const WindowPoint& u) = 0;
+  double lambda_tol = 1e-12;
+};
+
+/// A zero of the test located during the march, between points[segment] and points[segment + 1].
+struct PlaneCurveZero {
+  std::size_t segment = 0;
+  WindowPoint u{0, 0};  ///< on the curve (the locator's last trial)
+};
+
 /// A traced curve in window coordinates.
 struct PlaneCurve {
   std::vector<WindowPoint> points;  ///< in order along the curve (a closed curve repeats its start)
   CurveEnds ends;
   bool closed = false;
   ContinuationStats stats;
+  std::vector<double> tests;         ///< the test at each point (with a PlaneCurveTest)
+  std::vector<PlaneCurveZero> zeros; ///< its located zeros, in order along the curve
 };
 
 /// Newton from u along the unit direction n until F = 0. On success `at` holds F and grad F at
@@ -368,10 +392,11 @@ bool correct_along(const PlaneCurveProblem& problem, WindowPoint& u, const Windo
                    PlaneCurveProblem::Eval& at);
 
 /// Trace the curve through `seed` (on F = 0 to the corrector's tolerance; see
-/// correct_seed) both ways until each end leaves the window or the curve closes. Numerical
-/// trouble ends a march with its CurveEnd; nothing is thrown.
+/// correct_seed) both ways until each end leaves the window or the curve closes, with the zeros
+/// of `test` (if given) located on the way. Numerical trouble ends a march with its CurveEnd;
+/// nothing is thrown.
 PlaneCurve continue_plane_curve(const PlaneCurveProblem& problem, const WindowPoint& seed,
-                                const ContinuationParams& params);
+                                const ContinuationParams& params, PlaneCurveTest* test = nullptr);
 
 /// Put a seed near the curve onto it, along the gradient. False: no gradient or no convergence.
 bool correct_seed(const PlaneCurveProblem& problem, WindowPoint& u, const NewtonParams& newton,

@@ -11,8 +11,9 @@
 // so folds of the curve (turning points in p1 or p2) are followed. Gradients of Delta come from
 // automatic differentiation through x_e(p) and J (nested Dual).
 //
-// At every accepted point l1 is computed (lyapunov.hpp). Where l1 changes sign between two
-// consecutive points, the Bautin point is refined on the chord between them: u(lambda) = u_a +
+// l1 (lyapunov.hpp) is the march's test function (continuation.hpp, PlaneCurveTest): computed at
+// every accepted point, and where it changes sign between two consecutive points the Bautin point
+// is refined on the chord between them as soon as the march has both: u(lambda) = u_a +
 // lambda (u_b - u_a), corrected onto Delta = 0 along the chord's normal, and l1(u(lambda)) = 0 is
 // solved by the engine's locator (locate_zero, Illinois) to |d lambda| <= 1e-12 (so the point is
 // located to ~1e-14 in window units;
