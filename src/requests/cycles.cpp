@@ -31,12 +31,6 @@ const FieldTable<CyclesRequest>& CyclesRequest::fields() {
                             .cli = "--no-error-estimate{false}", .keyword_only = true}},
       {&R::min_cos, {.name = "min_cos", .meaning = "Smallest cosine between successive tangents",
                      .allowed = "-1 < min_cos < 1"}},
-      {&R::segments, {.name = "segments",
-                      .meaning = "Past grazing, collocate the orbit as segments between its crossings of v_r = 0: "
-                                 "their times are Newton unknowns with event conditions, saltation matrices in "
-                                 "the multipliers (the default; docs/periodic.md). --no-segments: move mesh points "
-                                 "onto the crossings by re-solving instead",
-                      .cli = "--segments,!--no-segments", .keyword_only = true}},
   };
   return t;
 }
@@ -68,16 +62,15 @@ CycleOptions CyclesRequest::validate() const {
   CycleOptions o;
   o.ntst = ntst;
   o.ncol = ncol;
-  o.ds = ds;
-  o.ds_min = ds_min;
-  o.ds_max = ds_max;
-  o.max_steps = max_steps;
-  o.newton_tol = newton_tol;
+  o.continuation.first_step = ds;
+  o.continuation.min_step = ds_min;
+  o.continuation.max_step = ds_max;
+  o.continuation.max_steps = max_steps;
+  o.continuation.newton.tolerance = newton_tol;
   o.adapt_every = adapt_every;
-  o.min_cos = min_cos;
+  o.continuation.min_cos = min_cos;
   o.param_end = to;
   o.error_estimate = error_estimate;
-  o.segments = segments;
   return o;
 }
 

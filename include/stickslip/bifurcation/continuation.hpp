@@ -1,19 +1,24 @@
-// One pseudo-arclength continuation engine for every curve stickslip traces: the stability
-// chart's boundaries (chart.hpp: Delta_(n-1) = 0 and l0 = 0), the Hopf curves (hopf_curve.hpp:
-// Delta_(n-1) = 0 with l1 along it) and the cycle branches (periodic.hpp). The shape is
-// BifurcationKit.jl's continuation(problem, PALC, ContinuationPar{NewtonPar}, events):
+// One continuation engine for every curve stickslip traces: the stability chart's boundaries
+// (chart.hpp: Delta_(n-1) = 0 and l0 = 0), the Hopf curves (hopf_curve.hpp: Delta_(n-1) = 0 with
+// l1 along it) and the cycle branches (periodic.hpp). The shape is BifurcationKit.jl's
+// continuation(problem, PALC() | Natural(), ContinuationPar{NewtonPar}, events): the engine owns
+// the loop, the predictors, the step control and the location of events; a problem supplies its
+// residual and Jacobian as its corrector (a Newton solve, bordered for the cycles), its tangent
+// and its test functions.
 //
-//   march         the loop every curve runs on (template below): a trial step of size h from the
-//                 current point (the problem's predictor and corrector), the turn control
-//                 cos(t_k, t_(k+1)) >= min_cos, on failure h halved (StepPolicy::rejected) down to
-//                 min_step, on success the problem's accept (its events and ends) and the next h
-//                 (StepPolicy::accepted: fixed growth, or by the corrector's iterations)
-//   events        test functions watched for sign changes against the last value above their noise
-//                 floor (TestFunctionWatch), each zero located by one locator: locate_zero, an
-//                 Illinois iteration on the step length, every trial corrected onto the curve
-//
-// A problem supplies its residual, its Jacobian and its corrector; the engine owns the loop, the
-// step control and the location of events. Two problems run on it:
+//   march           the loop (template below): a trial step of size h from the current point
+//                   (predict, correct), the turn control cos(t_k, t_(k+1)) >= min_cos, on failure
+//                   h halved (ContinuationParams::rejected) down to min_step, on success the
+//                   problem's accept (its events and ends) and the next h
+//                   (ContinuationParams::accepted: fixed growth, or by the corrector's iterations)
+//   predictors      tangent_predictor, x + h t along the unit tangent (PALC: pseudo-arclength);
+//                   secant_predictor, the secant through the last two points extended in the
+//                   parameter (natural continuation: natural_continuation runs it on the march)
+//   settings        ContinuationParams with its NewtonParams, one struct for every problem
+//   events          test functions watched for sign changes at every accepted point, against the
+//                   last value above their noise floor (TestFunctionWatch); each zero located
+//                   when the watch sees it, by one locator: locate_zero, an Illinois iteration on
+//                   the step length (or the chord), every trial corrected onto the curve
 //
 // Plane curves (continue_plane_curve): a scalar F(u) and its gradient in window coordinates
 // u in [0, 1]^2 (linear or logarithmic per axis, CurveAxis):
@@ -24,15 +29,17 @@
 //   ends        the window's edge (the end point placed on the edge, F = 0 solved along it), a
 //               closed curve (back within 1.5 h of the start after having been 3 max_step away),
 //               max_points
-// The curve is marched both ways from a seed on F = 0 (one way if it closes). Special points on a
-// traced curve (the Bautin points, l1 = 0 on a Hopf curve) are located between two consecutive
-// points by locate_on_chord: locate_zero on the chord, each trial corrected onto F = 0.
+//   events      a PlaneCurveTest (the Hopf curve's l1: its zeros are the Bautin points), a sign
+//               change between two consecutive points located on their chord (locate_on_chord)
+// The curve is marched both ways from a seed on F = 0 (one way if it closes).
 //
-// Cycle branches (src/bifurcation/cycle_driver.hpp): the bordered collocation Newton with chord
-// reuse as the corrector (collocation_problem.hpp), the step grown or shrunk by its iterations;
-// folds, period doublings, tori and grazing are TestFunctionWatch events (floquet.hpp's test
-// functions) located by locate_zero along the arclength; the parameter end is a boundary event
-// (docs/architecture.md).
+// Cycle branches (src/bifurcation/cycle_driver.hpp): PALC in the collocation's scaled arclength,
+// the bordered collocation Newton with chord reuse as the corrector (collocation_problem.hpp), the
+// step grown or shrunk by its iterations, a finalise hook on every accepted point (the mesh
+// aligned with the crossings, adapted every adapt_every steps); folds, period doublings, tori and
+// grazing are TestFunctionWatch events (floquet.hpp's test functions) located by locate_zero along
+// the arclength; the parameter end is a boundary event. A fixed-parameter solve far from its guess
+// walks there by natural_continuation (docs/architecture.md).
 #pragma once
 
 #include <algorithm>
@@ -51,7 +58,7 @@ namespace stickslip {
 enum class CurveEnd {
   edge,           ///< left the window; the last point is on its edge
   closed,         ///< came back to its start (a closed curve inside the window)
-  max_points,     ///< ContinuationParams::max_points reached
+  max_points,     ///< ContinuationParams::max_steps reached (the options' max_points)
   step_collapse,  ///< the step fell below min_step (the corrector failed, or the curve turns too fast)
   bad_seed,       ///< the seed is not on the curve (no gradient, or its corrector failed)
   split           ///< (chart) a piece of a Delta_(n-1) branch cut where Liu's side conditions change
@@ -73,34 +80,57 @@ std::string to_string(const CurveEnds& e);
 /// Newton corrector (the NewtonPar of BifurcationKit.jl).
 struct NewtonParams {
   int max_iterations = 16;
-  double tolerance = 1e-14;   ///< on the update, in window units
-  double max_update = 0.5;    ///< a larger update is a divergence (window units)
+  /// On the update: window units (plane curves), the max-norm of the scaled update (cycles).
+  double tolerance = 1e-14;
+  double max_update = 0.5;    ///< a larger update is a divergence (plane curves, window units)
   /// An update below this that is no smaller than half the one before has stopped converging: the
   /// point is at the rounding noise of F (where F is a difference of large terms, e.g. Delta_2 =
   /// l1 l2 - l0 with l1 itself cancelling, the noise in the position is well above `tolerance`)
-  /// and counts as converged. Newton on the AD gradient converges quadratically until then.
+  /// and counts as converged (plane curves). Newton on the AD gradient converges quadratically
+  /// until then.
   double noise_tolerance = 1e-8;
 };
 
-/// Step control and limits of a march (ContinuationPar).
+/// Step control and limits of a march with its corrector's settings (ContinuationPar of
+/// BifurcationKit.jl: ds, dsmin, dsmax, max_steps, NewtonPar), one struct for every problem:
+/// the plane curves in window units (chart.hpp, hopf_curve.hpp), the cycle branches in the
+/// collocation's scaled arclength (CycleOptions::continuation).
 struct ContinuationParams {
-  double max_step = 0.01;             ///< largest step [window units]
-  double min_step = 1e-9;             ///< smallest step before the march gives up
-  double first_step = 0.25;           ///< the first step, as a fraction of max_step
+  double max_step = 0.01;             ///< largest step (dsmax)
+  double min_step = 1e-9;             ///< smallest step before the march gives up (dsmin)
+  double first_step = 0.0025;         ///< the first step (ds)
   double growth = 1.3;                ///< step growth after an accepted step
-  double min_cos = 0.98;              ///< smallest cosine between successive tangents (~11 degrees)
-  std::size_t max_points = 20000;     ///< per direction
+  /// The step rule. False: grow by `growth` after every accepted step. True: grow when the
+  /// corrector took at most half of newton.max_iterations, shrink by `shrink` when it took three
+  /// quarters or more, else keep the step.
+  bool grow_by_iterations = false;
+  double shrink = 0.7;
+  /// The smallest cosine between successive tangents (turn control; 0.98: ~11 degrees; -inf: none).
+  double min_cos = 0.98;
+  std::size_t max_steps = 19999;      ///< accepted steps per march (per direction of a plane curve)
   NewtonParams newton;
+
+  /// The step after a rejected trial.
+  double rejected(double h) const { return 0.5 * h; }
+  /// The step after an accepted one that took `iterations` corrector iterations.
+  double accepted(double h, int iterations) const {
+    if (!grow_by_iterations) return std::min(h * growth, max_step);
+    if (2 * iterations <= newton.max_iterations) return std::min(h * growth, max_step);
+    if (4 * iterations >= 3 * newton.max_iterations) return std::max(h * shrink, min_step);
+    return h;
+  }
 };
 
 /// The step limits of an algorithm's options (ChartOptions, HopfCurveOptions: max_step, min_step,
-/// max_points) on the engine's defaults for the rest.
+/// max_points per direction) on the engine's defaults for the rest: the first step a quarter of
+/// max_step, and max_points - 1 steps (the start is a point).
 template <class Options>
 ContinuationParams continuation_params(const Options& o) {
   ContinuationParams cp;
   cp.max_step = o.max_step;
   cp.min_step = o.min_step;
-  cp.max_points = o.max_points;
+  cp.first_step = o.max_step * 0.25;
+  cp.max_steps = o.max_points == 0 ? 0 : o.max_points - 1;
   return cp;
 }
 
@@ -119,29 +149,6 @@ struct ContinuationStats {
   }
 };
 
-/// Step-size control of a march (ContinuationPar's dsmin, dsmax and its step rule).
-struct StepPolicy {
-  double max_step = 0.01;
-  double min_step = 1e-9;
-  double growth = 1.3;
-  /// The smallest cosine between successive tangents (turn control; -inf: none).
-  double min_cos = -std::numeric_limits<double>::infinity();
-  /// 0: grow by `growth` after every accepted step. Else grow when the corrector took at most
-  /// half of these iterations, shrink by `shrink` when it took three quarters or more.
-  int newton_max_iterations = 0;
-  double shrink = 0.7;
-
-  /// The step after a rejected trial.
-  double rejected(double h) const { return 0.5 * h; }
-  /// The step after an accepted one that took `iterations` corrector iterations.
-  double accepted(double h, int iterations) const {
-    if (newton_max_iterations == 0) return std::min(h * growth, max_step);
-    if (2 * iterations <= newton_max_iterations) return std::min(h * growth, max_step);
-    if (4 * iterations >= 3 * newton_max_iterations) return std::max(h * shrink, min_step);
-    return h;
-  }
-};
-
 /// The march every curve runs on. Problem (the curve's state lives in it):
 ///   bool trial(double h, int& iterations)  predict from the current point with step h and
 ///                                           correct; false: the corrector failed
@@ -150,15 +157,17 @@ struct StepPolicy {
 ///   std::optional<End> accept(double h, int iterations)
 ///                                           make the trial the current point; its events and
 ///                                           ends; an End stops the march
-///   End collapsed()                         the step fell below policy.min_step
-///   End out_of_steps()                      max_steps accepted steps taken
-/// Counts accepted and rejected steps into stats.
+///   End collapsed()                         the step fell below params.min_step
+///   End out_of_steps()                      params.max_steps accepted steps taken
+/// The first trial has params.first_step. Counts accepted and rejected steps into stats.
 template <class Problem>
-auto march(Problem& problem, const StepPolicy& policy, double h, std::size_t max_steps,
-           ContinuationStats& stats) -> decltype(problem.collapsed()) {
+auto march(Problem& problem, const ContinuationParams& params, ContinuationStats& stats)
+    -> decltype(problem.collapsed()) {
+  const ContinuationParams& policy = params;
+  double h = params.first_step;
   std::size_t steps = 0;
   while (true) {
-    if (steps >= max_steps) return problem.out_of_steps();
+    if (steps >= params.max_steps) return problem.out_of_steps();
     int iterations = 0;
     if (!problem.trial(h, iterations) || problem.turn_cos() < policy.min_cos) {
       ++stats.rejected;
@@ -253,6 +262,79 @@ Located locate_zero(Trial&& trial, double s0, double s1, double f0, double f1,
 
 using WindowPoint = std::array<double, 2>;
 
+/// The engine's predictors. PALC (pseudo-arclength continuation, BifurcationKit's PALC()): from x
+/// along the unit tangent t, x + h t. Natural continuation (Natural()): in the parameter, from the
+/// secant through the last two points (prev at p_prev, x at p) extended to the parameter q,
+/// x + (q - p) / (p - p_prev) (x - prev); x itself when there is no previous point (prev empty).
+template <class V>
+V tangent_predictor(const V& x, const V& t, double h) {
+  return x + h * t;
+}
+inline WindowPoint tangent_predictor(const WindowPoint& u, const WindowPoint& t, double h) {
+  return {u[0] + h * t[0], u[1] + h * t[1]};
+}
+template <class V>
+V secant_predictor(const V& x, const V& prev, double p, double p_prev, double q) {
+  V y = x;
+  if (prev.size() == x.size()) y += (q - p) / (p - p_prev) * (x - prev);
+  return y;
+}
+
+namespace detail {
+// Natural continuation as a problem of the march: each trial finalises the current point, predicts
+// by the secant and corrects at the fixed parameter of the step; the march ends at the target.
+template <class Problem, class V>
+class NaturalMarch {
+ public:
+  NaturalMarch(Problem& problem, V& x, double from, double to)
+      : problem_(problem), x_(x), at_(from), at_prev_(from), to_(to), dir_(to >= from ? 1.0 : -1.0) {}
+  bool trial(double h, int&) {
+    if (problem_.finalise(x_)) prev_.resize(0);  // new unknowns: no secant through the old ones
+    next_ = std::abs(to_ - at_) <= h ? to_ : at_ + dir_ * h;
+    y_ = secant_predictor(x_, prev_, at_, at_prev_, next_);
+    if (problem_.correct(y_, next_)) return true;
+    problem_.restore(x_);
+    return false;
+  }
+  double turn_cos() const { return std::numeric_limits<double>::infinity(); }
+  std::optional<bool> accept(double, int) {
+    prev_ = std::move(x_);
+    at_prev_ = at_;
+    x_ = std::move(y_);
+    at_ = next_;
+    if (at_ == to_) return true;
+    return std::nullopt;
+  }
+  bool collapsed() const { return false; }
+  bool out_of_steps() const { return false; }
+
+ private:
+  Problem& problem_;
+  V& x_;
+  V prev_, y_;
+  double at_, at_prev_, to_, dir_, next_ = 0;
+};
+}  // namespace detail
+
+/// Natural continuation in the parameter (BifurcationKit's Natural()) on the engine's march: x, a
+/// point at the parameter `from`, carried to the parameter `to`, each step predicted by the secant
+/// (secant_predictor) and corrected at its fixed parameter, its length under params (a failed
+/// correction halves it, down to params.min_step; a good one grows it; the last step is cut to end
+/// exactly at `to`). Problem:
+///   bool correct(V& y, double p)   y corrected at the fixed parameter p; false: failed
+///   bool finalise(V& x)            the hook of the current point before each step (a cycle's
+///                                  mesh anchored on its crossings); true if it changed x's
+///                                  unknowns (the secant restarts)
+///   void restore(const V& x)       after a failed correction, the problem's state of x again
+/// Returns whether x reached `to`; a failure leaves x at the last parameter reached.
+template <class Problem, class V>
+bool natural_continuation(Problem& problem, V& x, double from, double to,
+                          const ContinuationParams& params, ContinuationStats& stats) {
+  if (from == to) return true;
+  detail::NaturalMarch<Problem, V> m(problem, x, from, to);
+  return march(m, params, stats);
+}
+
 /// One axis of the continuation window: [from, to], linear or logarithmic; u in [0, 1].
 struct CurveAxis {
   double from = 0, to = 1;
@@ -275,12 +357,32 @@ class PlaneCurveProblem {
   virtual Eval eval(const WindowPoint& u) const = 0;
 };
 
+/// A test function watched along a plane curve's march (the Hopf curve's l1, whose zeros are the
+/// Bautin points): evaluated at every point the march accepts, each sign change between two
+/// consecutive points (TestFunctionWatch) located on their chord as soon as the march has both
+/// (locate_on_chord, to lambda_tol in the chord's parameter).
+class PlaneCurveTest {
+ public:
+  virtual ~PlaneCurveTest() = default;
+  /// The test at u, a point of the curve or a trial of the locator (NaN: not evaluable there).
+  virtual double value(const WindowPoint& u) = 0;
+  double lambda_tol = 1e-12;
+};
+
+/// A zero of the test located during the march, between points[segment] and points[segment + 1].
+struct PlaneCurveZero {
+  std::size_t segment = 0;
+  WindowPoint u{0, 0};  ///< on the curve (the locator's last trial)
+};
+
 /// A traced curve in window coordinates.
 struct PlaneCurve {
   std::vector<WindowPoint> points;  ///< in order along the curve (a closed curve repeats its start)
   CurveEnds ends;
   bool closed = false;
   ContinuationStats stats;
+  std::vector<double> tests;         ///< the test at each point (with a PlaneCurveTest)
+  std::vector<PlaneCurveZero> zeros; ///< its located zeros, in order along the curve
 };
 
 /// Newton from u along the unit direction n until F = 0. On success `at` holds F and grad F at
@@ -290,10 +392,11 @@ bool correct_along(const PlaneCurveProblem& problem, WindowPoint& u, const Windo
                    PlaneCurveProblem::Eval& at);
 
 /// Trace the curve through `seed` (on F = 0 to the corrector's tolerance; see
-/// correct_seed) both ways until each end leaves the window or the curve closes. Numerical
-/// trouble ends a march with its CurveEnd; nothing is thrown.
+/// correct_seed) both ways until each end leaves the window or the curve closes, with the zeros
+/// of `test` (if given) located on the way. Numerical trouble ends a march with its CurveEnd;
+/// nothing is thrown.
 PlaneCurve continue_plane_curve(const PlaneCurveProblem& problem, const WindowPoint& seed,
-                                const ContinuationParams& params);
+                                const ContinuationParams& params, PlaneCurveTest* test = nullptr);
 
 /// Put a seed near the curve onto it, along the gradient. False: no gradient or no convergence.
 bool correct_seed(const PlaneCurveProblem& problem, WindowPoint& u, const NewtonParams& newton,
