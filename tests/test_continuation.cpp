@@ -2,16 +2,21 @@
 // closed form: a circle (closed), a line across the window (two edge ends, exact end points), a
 // parabola that folds back in u0 (followed through the turn), a field that is NaN beyond a line
 // (step size collapse), a seed with no gradient, the chord locator against an exact zero, the
-// zeros of a test function located during the march, and natural continuation of a known
-// solution branch.
+// zeros of a test function located during the march, natural continuation of a known solution
+// branch, and the PALC of a problem in vectors (palc.hpp) with its tests' zeros located.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
+#include <array>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include <cmath>
 
 #include "stickslip/bifurcation/continuation.hpp"
+#include "stickslip/bifurcation/palc.hpp"
 
 namespace stickslip {
 namespace {
@@ -307,6 +312,97 @@ TEST(Continuation, NaturalContinuationFollowsAKnownBranchToItsTarget) {
   EXPECT_FALSE(natural_continuation(capped, y, 1.0, 4.0, cp, st2));
   EXPECT_LE(y(0) * y(0), 2.0 + 1e-12);
   EXPECT_GT(y(0) * y(0), 2.0 - 1e-5);  // within a smallest step of the cap
+}
+
+// The unit circle x^2 + y^2 = 1 as a PALC problem (palc.hpp) in Eigen vectors: the corrector is
+// Newton on (x^2 + y^2 - 1, <v - x, t> - h), the tests are x and y (their zeros the points
+// (0, +-1) and (+-1, 0), where the tangent is along an axis), the march ends after max_steps.
+struct CirclePalc {
+  using Vector = Eigen::VectorXd;
+  using Point = Eigen::Vector2d;
+  using End = int;
+  struct Event {
+    std::size_t test, segment;
+    Point at;
+    bool refined;
+  };
+  std::vector<Point> points;
+  std::vector<Event> events;
+  int finalised = 0;
+
+  bool correct(const Vector& x, const Vector& t, double h, bool, Vector& y, Vector& ty, int& its) {
+    for (its = 1; its <= 20; ++its) {
+      Eigen::Matrix2d j;
+      j << 2 * y(0), 2 * y(1), t(0), t(1);
+      const Eigen::Vector2d r(y.squaredNorm() - 1, t.dot(y - x) - h);
+      const Eigen::Vector2d d = j.partialPivLu().solve(r);
+      y -= d;
+      if (d.norm() < 1e-14) {
+        ty = Eigen::Vector2d(-y(1), y(0));  // the circle's tangent, counter-clockwise
+        if (ty.dot(t) < 0) ty = -ty;
+        return true;
+      }
+    }
+    return false;
+  }
+  bool retry(Vector&, Vector&, int&) { return false; }
+  double norm(const Vector& t) const { return t.norm(); }
+  double cosine(const Vector& a, const Vector& b) const { return a.dot(b); }
+  Point point(const Vector& y, const Vector&, double, int) const { return {y(0), y(1)}; }
+  std::array<double, 2> tests(const Point& p) const { return {p(0), p(1)}; }
+  std::array<double, 2> noise() const { return {0, 0}; }
+  bool detect() const { return true; }
+  LocatorParams locator(double h) const {
+    LocatorParams lp;
+    lp.width_tol = 1e-12 * h;
+    return lp;
+  }
+  bool watch_before_finalise(const Vector&) const { return false; }
+  void finalise(Vector&, Vector&, Vector&, Vector&) { ++finalised; }
+  Point measured(const Vector& y, const Vector& ty, double h, int its) const {
+    return point(y, ty, h, its);
+  }
+  std::optional<int> boundary(const Vector&, const Vector&, const Vector&, double, bool) const {
+    return std::nullopt;
+  }
+  void record(const Point& p, const Vector&) { points.push_back(p); }
+  const Point& recorded(std::size_t q) const { return points[q]; }
+  std::optional<int> accepted(Vector&, Vector&, const Point&) const { return std::nullopt; }
+  void event(std::size_t e, const Point& best, const Vector&, std::size_t segment, bool refined) {
+    events.push_back({e, segment, best, refined});
+  }
+  int collapsed(const Vector&, bool) const { return 1; }
+  int out_of_steps(const Vector&) const { return 2; }
+};
+
+TEST(Continuation, PalcLocatesTheZerosOfItsTestsAroundACircle) {
+  CirclePalc circle;
+  ContinuationParams cp;
+  cp.first_step = 0.05;
+  cp.max_step = 0.2;
+  cp.min_cos = 0.9;
+  cp.max_steps = 30;  // an arclength of 5.44, between 3 pi / 2 and 2 pi
+  ContinuationStats stats;
+  const int end = palc_continuation(circle, Eigen::VectorXd(Eigen::Vector2d(1, 0)),
+                                    Eigen::VectorXd(Eigen::Vector2d(0, 3)), cp, stats);
+  EXPECT_EQ(end, 2);
+  ASSERT_EQ(circle.points.size(), 30u);
+  EXPECT_EQ(circle.finalised, 30);
+  for (const auto& p : circle.points) EXPECT_NEAR(p.norm(), 1.0, 1e-13);
+  // Counter-clockwise from (1, 0): x vanishes at (0, 1), y at (-1, 0), x again at (0, -1).
+  ASSERT_EQ(circle.events.size(), 3u);
+  const std::array<std::pair<std::size_t, Eigen::Vector2d>, 3> expected{
+      {{0, {0, 1}}, {1, {-1, 0}}, {0, {0, -1}}}};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& ev = circle.events[k];
+    EXPECT_EQ(ev.test, expected[k].first) << k;
+    EXPECT_TRUE(ev.refined) << k;
+    EXPECT_NEAR((ev.at - expected[k].second).norm(), 0.0, 1e-9) << k;
+    // Between the two recorded points that bracket it.
+    const double f0 = circle.tests(circle.points[ev.segment])[ev.test];
+    const double f1 = circle.tests(circle.points[ev.segment + 1])[ev.test];
+    EXPECT_LT(f0 * f1, 0) << k;
+  }
 }
 
 }  // namespace

@@ -1,13 +1,14 @@
-// The driver of a cycle branch (periodic.hpp) on the continuation engine (continuation.hpp):
-// pseudo-arclength steps of the collocation problem (collocation_problem.hpp) under the engine's
-// step and turn control, the mesh adaptation and the alignment with the crossings, the special
-// points (folds, period doublings, tori, grazing) as sign changes of their test functions
-// (floquet.hpp) located by the engine's locate_zero along the arclength, and the parameter end. Compiled in src/bifurcation/periodic_{2,3,dyn}.cpp. A private
-// header of the library.
+// The driver of a cycle branch (periodic.hpp) on the continuation engine's PALC (palc.hpp): the
+// collocation problem (collocation_problem.hpp) as the engine's problem, that is its bordered
+// Newton as the corrector, the anchors dropped at a grazing as the retry, the alignment with the
+// crossings and the mesh adaptation as the hooks of an accepted point, the measures and the test
+// functions of folds, period doublings, tori and grazing (floquet.hpp), which the engine watches
+// and locates, and the parameter end; walk_to, natural continuation in the parameter. Compiled in
+// src/bifurcation/periodic_{2,3,dyn}.cpp. A private header of the library.
 #pragma once
 
 #include "collocation_problem.hpp"
-#include "stickslip/bifurcation/continuation.hpp"
+#include "stickslip/bifurcation/palc.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>
@@ -18,188 +19,153 @@ namespace stickslip {
 
 namespace detail {
 
-// A cycle branch as a problem of the engine's march (continuation.hpp): the trial is one
-// pseudo-arclength step of the bordered collocation Newton; accepting a point aligns its mesh
-// with the crossings, measures it, watches its four test functions (the events), and ends the
-// branch at the parameter end or the period limit.
+// A cycle branch as a problem of the engine's PALC (palc.hpp): the corrector is the bordered
+// collocation Newton under the arclength constraint, the retry after a failed corrector drops the
+// anchors at a grazing, the finalisation aligns the mesh with the crossings, an accepted point is
+// measured and may end the branch at the parameter end or the period limit, and every
+// adapt_every points the mesh is adapted. The engine watches and locates the four test functions.
 template <int N>
-class CycleMarch {
+class CycleProblem {
  public:
   using Vec = Eigen::VectorXd;
+  using Point = CyclePoint;
+  using End = CycleStatus;
 
-  CycleMarch(CollocationProblem<N>& prob, Vec x, Vec tangent, Vec phase_ref, const CycleOptions& opt,
-             bool from_hopf, CycleBranch& br)
-      : prob_(prob), opt_(opt), br_(br), x_(std::move(x)), tangent_(std::move(tangent)),
-        phase_ref_(std::move(phase_ref)), from_hopf_(from_hopf),
-        watch_{TestFunctionWatch(opt.fold_noise), TestFunctionWatch(), TestFunctionWatch(),
-               TestFunctionWatch()} {
-    tangent_ /= prob_.norm(tangent_);
+  CycleProblem(CollocationProblem<N>& prob, Vec phase_ref, const CycleOptions& opt, bool from_hopf,
+               CycleBranch& br)
+      : prob_(prob), opt_(opt), br_(br), phase_ref_(std::move(phase_ref)), from_hopf_(from_hopf) {}
+
+  // The phase reference of the first step from a Hopf point is the eigenvector's ripple (the
+  // start guess, the equilibrium, has no phase); of every other step the point it starts from.
+  bool correct(const Vec& x, const Vec& t, double h, bool start, Vec& y, Vec& ty, int& iters) {
+    prob_.sync(x);  // the arclength weights on x's mesh
+    const Vec a = prob_.weighted(t);
+    const bool ok = prob_.newton(y, prob_.phase_row((from_hopf_ && start) ? phase_ref_ : x), a,
+                                 a.dot(x) + h, iters, &ty);
+    br_.newton_iterations += iters;
+    return ok;
   }
-
-  bool trial(double h, int& iterations) {
-    if (step(h, (from_hopf_ && !have_point_) ? phase_ref_ : x_, xn_, tn_, iterations)) return true;
+  bool retry(Vec& x, Vec& t, int& iters) {
     if (prob_.ns() == 0) return false;
-    // The segments of x_ may not hold along the whole step: at a grazing two crossings merge and
-    // the event conditions have no solution beyond it. The step again on x_'s mesh as it is,
+    // The segments of x may not hold along the whole step: at a grazing two crossings merge and
+    // the event conditions have no solution beyond it. The step again on x's mesh as it is,
     // without anchors; the next point's alignment finds its own segment sequence.
-    prob_.drop_anchors({&x_, &tangent_});
+    prob_.drop_anchors({&x, &t});
     // The anchored tangent's node rates are taken in the frame of a mesh that moves with the
     // anchors; on the now fixed mesh they are not the branch's direction (measured: a cosine of
     // 0.897 with the next point's tangent at the canard's top, below min_cos for every step
     // length). The tangent again, from the system without anchors.
-    int more = 0;
-    {
-      Vec t;
-      if (prob_.tangent_at(x_, tangent_, t, more)) tangent_ = t / prob_.norm(t);
-      iterations += more;
-      more = 0;
-    }
-    const bool ok = step(h, x_, xn_, tn_, more);
-    iterations += more;
-    return ok;
+    Vec tn;
+    if (prob_.tangent_at(x, t, tn, iters)) t = tn / prob_.norm(tn);
+    return true;
   }
-  double turn_cos() const {
-    return have_point_ ? prob_.weighted(tn_).dot(tangent_) : std::numeric_limits<double>::infinity();
+  double norm(const Vec& t) const { return prob_.norm(t); }
+  double cosine(const Vec& a, const Vec& b) const { return prob_.weighted(a).dot(b); }
+
+  CyclePoint point(const Vec& y, const Vec& ty, double h, int iters) {
+    CyclePoint p = prob_.measure(y, true);
+    p.param_rate = ty(prob_.imu());
+    p.ds = h;
+    p.newton_iterations = iters;
+    return p;
   }
-  CycleStatus collapsed() {
-    if (!have_point_) return finish(CycleStatus::start_failed, "no first cycle converged");
-    br_.last = prob_.orbit(x_);
-    return finish(CycleStatus::step_too_small,
-                  "continuation step below ds_min at param " + format_double(x_(prob_.imu())));
+  std::array<double, 4> tests(const CyclePoint& p) const {
+    return cycle_test_functions(p, opt_.trivial_tol);
   }
-  CycleStatus out_of_steps() {
-    br_.last = prob_.orbit(x_);
-    return finish(CycleStatus::max_steps, "max_steps reached");
+  std::array<double, 4> noise() const { return {opt_.fold_noise, 0, 0, 0}; }  // by CycleEvent
+  bool detect() const { return opt_.detect; }
+  LocatorParams locator(double h) const {
+    LocatorParams lp;
+    lp.max_iterations = opt_.refine_max_iter;
+    lp.width_tol = opt_.refine_tol * h;
+    return lp;
   }
 
-  std::optional<CycleStatus> accept(double ds, int iters) {
-    // The new orbit's crossings of the switching surfaces. Are they its anchors (the segments of
-    // the previous point, carried through the step)? If not (a grazing was passed: crossings
-    // appeared or merged), the events between the two points are found first, on the segments
-    // the two points share, and then the new point gets its own (align: the previous point and
-    // the tangents follow onto its mesh).
-    std::vector<int> which;
-    const std::vector<double> k = prob_.crossings(xn_, &which);
-    const bool change = prob_.follows_kinks() && !prob_.anchored_on(xn_, k, which);
-    if (change && opt_.detect) {
-      const CyclePoint p0 = point_at(xn_, tn_, ds, iters);
-      watch_events(p0, cycle_test_functions(p0, opt_.trivial_tol), ds);
-    }
-    int crossings = 0;
-    double offset = 0;
-    br_.newton_iterations += prob_.align(xn_, k, which, {&x_}, {&tn_, &tangent_}, crossings, offset);
-    if (change && prob_.ns() > 0) {
+  // The new orbit's crossings of the switching surfaces. Are they its anchors (the segments of
+  // the previous point, carried through the step)? If not (a grazing was passed: crossings
+  // appeared or merged), the events between the two points are found first, on the segments the
+  // two points share, and then the new point gets its own (finalise).
+  bool watch_before_finalise(const Vec& y) {
+    k_ = prob_.crossings(y, &which_);
+    change_ = prob_.follows_kinks() && !prob_.anchored_on(y, k_, which_);
+    return change_;
+  }
+  // The alignment: the previous point and the tangents follow onto the new point's mesh.
+  void finalise(Vec& y, Vec& ty, Vec& x, Vec& t) {
+    crossings_ = 0;
+    offset_ = 0;
+    br_.newton_iterations += prob_.align(y, k_, which_, {&x}, {&ty, &t}, crossings_, offset_);
+    if (change_ && prob_.ns() > 0) {
       // The new anchors' rates: the tangent of the extended system (one more factorisation), so
       // that the next predictor moves the crossings with the orbit.
-      Vec t;
+      Vec tn;
       int its = 0;
-      if (prob_.tangent_at(xn_, tn_, t, its)) tn_ = t;
+      if (prob_.tangent_at(y, ty, tn, its)) ty = tn;
       br_.newton_iterations += its;
     }
-    if (crossings > 0 || change) {
-      tn_ /= prob_.norm(tn_);
-      tangent_ /= prob_.norm(tangent_);
+    if (crossings_ > 0 || change_) {
+      ty /= prob_.norm(ty);
+      t /= prob_.norm(t);
     }
-    const CyclePoint p = measured(xn_, tn_, ds, iters, crossings, offset);
-    const std::array<double, 4> tests = cycle_test_functions(p, opt_.trivial_tol);
-    if (opt_.detect && !change) watch_events(p, tests, ds);
-    if (auto end = parameter_end(ds)) return end;
-
+  }
+  // A point of the branch: measured, its crossings, and its error estimates.
+  CyclePoint measured(const Vec& y, const Vec& ty, double h, int iters) {
+    return measured(y, ty, h, iters, crossings_, offset_);
+  }
+  std::optional<CycleStatus> boundary(const Vec& x, const Vec& y, const Vec& ty, double h,
+                                      bool have_point) {
+    return parameter_end(x, y, ty, h, have_point);
+  }
+  void record(const CyclePoint& p, const Vec& y) {
     br_.points.push_back(p);
     if (opt_.on_point) opt_.on_point(p);
-    point_tests_.push_back(tests);
-    if (opt_.keep_orbits) br_.orbits.push_back(prob_.orbit(xn_));
-    tests_prev_ = tests;
-    have_point_ = true;
-    x_ = xn_;
-    tangent_ = tn_;
+    if (opt_.keep_orbits) br_.orbits.push_back(prob_.orbit(y));
+  }
+  const CyclePoint& recorded(std::size_t q) const { return br_.points[q]; }
+  std::optional<CycleStatus> accepted(Vec& x, Vec& t, const CyclePoint& p) {
     if (p.period > opt_.period_max) {
-      br_.last = prob_.orbit(x_);
+      br_.last = prob_.orbit(x);
       return finish(CycleStatus::period_limit, "period above period_max");
     }
     if (opt_.adapt_every > 0 && ++since_adapt_ >= opt_.adapt_every) {
       since_adapt_ = 0;
-      prob_.adapt(x_, {&tangent_});
-      tangent_ /= prob_.norm(tangent_);
+      prob_.adapt(x, {&t});
+      t /= prob_.norm(t);
     }
     return std::nullopt;
   }
+  // The torus test is also zero at a neutral saddle (a real pair m, 1/m; floquet.hpp): a torus
+  // only with a complex pair on the unit circle.
+  void event(std::size_t e, CyclePoint best, const Vec& best_y, std::size_t segment, bool refined) {
+    const auto type = static_cast<CycleEvent>(e);
+    if (type == CycleEvent::torus && !has_complex_nontrivial_pair_on_circle(best)) return;
+    if (best_y.size() > 0) prob_.estimate(best_y, best);
+    br_.special.push_back({type, std::move(best), segment, refined});
+  }
 
+  CycleStatus collapsed(const Vec& x, bool have_point) {
+    if (!have_point) return finish(CycleStatus::start_failed, "no first cycle converged");
+    br_.last = prob_.orbit(x);
+    return finish(CycleStatus::step_too_small,
+                  "continuation step below ds_min at param " + format_double(x(prob_.imu())));
+  }
+  CycleStatus out_of_steps(const Vec& x) {
+    br_.last = prob_.orbit(x);
+    return finish(CycleStatus::max_steps, "max_steps reached");
+  }
+
+ private:
   CycleStatus finish(CycleStatus s, std::string msg) {
     br_.status = s;
     br_.message = std::move(msg);
     return s;
   }
-
- private:
-  // One pseudo-arclength step of size h from (x, tangent); phase reference ref.
-  bool step(double h, const Vec& ref, Vec& xn, Vec& tn, int& iters) {
-    prob_.sync(x_);  // the arclength weights on x_'s mesh
-    xn = tangent_predictor(x_, tangent_, h);
-    const Vec a = prob_.weighted(tangent_);
-    const bool ok = prob_.newton(xn, prob_.phase_row(ref), a, a.dot(x_) + h, iters, &tn);
-    br_.newton_iterations += iters;
-    if (ok) tn /= prob_.norm(tn);
-    return ok;
-  }
-  CyclePoint point_at(const Vec& xn, const Vec& tn, double h, int iters) {
-    CyclePoint p = prob_.measure(xn, true);
-    p.param_rate = tn(prob_.imu());
-    p.ds = h;
-    p.newton_iterations = iters;
-    return p;
-  }
-  // A point of the branch: measured, its crossings, and its error estimates.
   CyclePoint measured(const Vec& x, const Vec& t, double h, int iters, int crossings, double offset) {
-    CyclePoint p = point_at(x, t, h, iters);
+    CyclePoint p = point(x, t, h, iters);
     p.crossings = crossings;
     p.kink_offset = offset;
     prob_.estimate(x, p);
     return p;
-  }
-
-  // The events: folds, period doublings, tori and grazing between the previous point and this
-  // one (refined on the old mesh). A sign change is counted against the last value above the noise
-  // floor of its test function (TestFunctionWatch); when that value is the previous point's it is
-  // located by locate_zero on the step length s in [0, ds], each trial a step of length s from the
-  // previous point; else the point of smallest |test| since then is reported, unrefined.
-  void watch_events(const CyclePoint& p, const std::array<double, 4>& tests, double ds) {
-    const std::size_t here = br_.points.size();  // index this point will have
-    for (int e = 0; e < 4; ++e) {
-      const auto change = watch_[std::size_t(e)].update(tests[std::size_t(e)], here);
-      if (!change) continue;
-      CyclePoint best = p;
-      Vec best_x;  // the state of a refined point (for its error estimate)
-      bool refined = false;
-      if (change->adjacent) {
-        if (std::abs(tests_prev_[std::size_t(e)]) < std::abs(tests[std::size_t(e)]))
-          best = br_.points.back();
-        auto trial = [&](double s) -> std::optional<double> {
-          Vec xs, ts;
-          int its = 0;
-          if (!step(s, x_, xs, ts, its)) return std::nullopt;
-          best = point_at(xs, ts, s, its);
-          best_x = xs;
-          return cycle_test_functions(best, opt_.trivial_tol)[std::size_t(e)];
-        };
-        LocatorParams lp;
-        lp.max_iterations = opt_.refine_max_iter;
-        lp.width_tol = opt_.refine_tol * ds;
-        refined = locate_zero(trial, 0.0, ds, tests_prev_[std::size_t(e)], tests[std::size_t(e)], lp)
-                      .refined;
-      } else {
-        double smallest = std::abs(tests[std::size_t(e)]);
-        for (std::size_t q = change->since + 1; q < here; ++q)
-          if (std::abs(point_tests_[q][std::size_t(e)]) < smallest) {
-            smallest = std::abs(point_tests_[q][std::size_t(e)]);
-            best = br_.points[q];
-          }
-      }
-      const auto type = static_cast<CycleEvent>(e);
-      if (type == CycleEvent::torus && !has_complex_nontrivial_pair_on_circle(best)) continue;
-      if (best_x.size() > 0) prob_.estimate(best_x, best);
-      br_.special.push_back({type, best, here == 0 ? 0 : here - 1, refined});
-    }
   }
 
   // The parameter end, a boundary event: a last point exactly at param_end (fixed-parameter
@@ -207,15 +173,16 @@ class CycleMarch {
   // Hopf point or the given orbit), which can pass an end close to the start.
   // The edges of the parameter's valid set (CycleOptions::param_min, param_max) end the branch
   // the same way; past an open edge (no point may lie on it) the branch ends without a point.
-  std::optional<CycleStatus> parameter_end(double ds) {
-    const double mu0 = x_(prob_.imu()), mu1 = xn_(prob_.imu());
+  std::optional<CycleStatus> parameter_end(const Vec& x, const Vec& y, const Vec& ty, double ds,
+                                           bool have_point) {
+    const double mu0 = x(prob_.imu()), mu1 = y(prob_.imu());
     if (mu1 == mu0) return std::nullopt;
-    struct End {
+    struct Bound {
       double value;
       CycleStatus status;
       bool open;
     };
-    std::optional<End> first;
+    std::optional<Bound> first;
     double first_frac = 2.0;
     // `slack`: a bound counts as crossed only beyond it by more than the parameter's rounding
     // level on the branch (a vertical branch at a bound wanders +-1e-13 about it).
@@ -228,7 +195,7 @@ class CycleMarch {
       const double f = std::clamp((v - mu0) / (mu1 - mu0), 0.0, 1.0);
       if (f < first_frac) {
         first_frac = f;
-        first = End{v, s, open};
+        first = Bound{v, s, open};
       }
     };
     const double slack = 1e-6 * std::abs(opt_.param_scale);
@@ -241,31 +208,31 @@ class CycleMarch {
                                 : fmt::format("reached the edge {} of the parameter's valid set",
                                               first->value);
     if (first->open) {
-      br_.last = prob_.orbit(have_point_ ? x_ : xn_);
+      br_.last = prob_.orbit(have_point ? x : y);
       return finish(first->status, why + " (open: no point on it)");
     }
     const double end_value = first->value;
     const double frac = first_frac;
-    Vec xe = x_ + frac * (xn_ - x_);
+    Vec xe = x + frac * (y - x);
     Vec a = Vec::Zero(prob_.nv());
     a(prob_.imu()) = 1;
     int its = 0;
-    bool ok = prob_.newton(xe, prob_.phase_row(have_point_ ? x_ : xn_), a, end_value, its, nullptr);
+    bool ok = prob_.newton(xe, prob_.phase_row(have_point ? x : y), a, end_value, its, nullptr);
     if (!ok) {
       // Interpolating can fail: the start guess is no cycle (at a Hopf point it is the
       // equilibrium plus a small eigenvector ripple), or the step was long and the two orbits
       // differ in shape (e.g. where a stick phase appears), so that even a guess 99% of the
       // way to the new orbit is outside Newton's basin. Start again from the new orbit.
       br_.newton_iterations += its;
-      xe = xn_;
-      ok = prob_.newton(xe, prob_.phase_row(xn_), a, end_value, its, nullptr);
+      xe = y;
+      ok = prob_.newton(xe, prob_.phase_row(y), a, end_value, its, nullptr);
     }
     if (!ok) return std::nullopt;
     br_.newton_iterations += its;
     int crossings_e = 0;
     double offset_e = 0;
     br_.newton_iterations += prob_.align(xe, crossings_e, offset_e);
-    br_.points.push_back(measured(xe, tn_, frac * ds, its, crossings_e, offset_e));
+    br_.points.push_back(measured(xe, ty, frac * ds, its, crossings_e, offset_e));
     if (opt_.keep_orbits) br_.orbits.push_back(prob_.orbit(xe));
     br_.last = prob_.orbit(xe);
     return finish(first->status, why);
@@ -274,13 +241,16 @@ class CycleMarch {
   CollocationProblem<N>& prob_;
   const CycleOptions& opt_;
   CycleBranch& br_;
-  Vec x_, tangent_, phase_ref_, xn_, tn_;
+  Vec phase_ref_;
   bool from_hopf_;
-  bool have_point_ = false;
   int since_adapt_ = 0;
-  std::array<TestFunctionWatch, 4> watch_;  // indexed by CycleEvent
-  std::array<double, 4> tests_prev_{};
-  std::vector<std::array<double, 4>> point_tests_;
+  // Between watch_before_finalise and finalise: the new orbit's crossings and whether they differ
+  // from its anchors; after finalise: the aligned point's crossings and kink offset.
+  std::vector<double> k_;
+  std::vector<int> which_;
+  bool change_ = false;
+  int crossings_ = 0;
+  double offset_ = 0;
 };
 
 // The walk of walk_to as a problem of the engine's natural continuation (continuation.hpp): the
@@ -344,9 +314,9 @@ CycleBranch run_continuation(CollocationProblem<N>& prob, Eigen::VectorXd x,
                              const CycleOptions& opt, bool from_hopf) {
   const auto clock_start = std::chrono::steady_clock::now();
   CycleBranch br;
-  CycleMarch<N> m(prob, std::move(x), std::move(tangent), std::move(phase_ref), opt, from_hopf, br);
+  CycleProblem<N> problem(prob, std::move(phase_ref), opt, from_hopf, br);
   ContinuationStats stats;
-  march(m, opt.continuation, stats);
+  palc_continuation(problem, std::move(x), std::move(tangent), opt.continuation, stats);
   br.steps = int(stats.steps);
   br.rejected = int(stats.rejected);
   br.factorizations = prob.factorizations();

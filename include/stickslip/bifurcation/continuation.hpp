@@ -33,13 +33,18 @@
 //               change between two consecutive points located on their chord (locate_on_chord)
 // The curve is marched both ways from a seed on F = 0 (one way if it closes).
 //
-// Cycle branches (src/bifurcation/cycle_driver.hpp): PALC in the collocation's scaled arclength,
-// the bordered collocation Newton with chord reuse as the corrector (collocation_problem.hpp), the
-// step grown or shrunk by its iterations, a finalise hook on every accepted point (the mesh
-// aligned with the crossings, adapted every adapt_every steps); folds, period doublings, tori and
-// grazing are TestFunctionWatch events (floquet.hpp's test functions) located by locate_zero along
-// the arclength; the parameter end is a boundary event. A fixed-parameter solve far from its guess
-// walks there by natural_continuation (docs/architecture.md).
+// PALC problems with a vector of unknowns (palc.hpp, palc_continuation): the engine holds the
+// point and its tangent and runs the trial (tangent_predictor, the problem's corrector under the
+// arclength constraint, one retry after it fails), the turn control, the order of the acceptance
+// (finalise hook, measures, boundary events, the point recorded) and the events: the problem's
+// test functions watched by TestFunctionWatch and located by locate_zero along the step length.
+// The cycle branches (src/bifurcation/cycle_driver.hpp) are such a problem: PALC in the
+// collocation's scaled arclength, the bordered collocation Newton with chord reuse as the
+// corrector (collocation_problem.hpp), the anchors dropped at a grazing as its retry, the step
+// grown or shrunk by its iterations, the mesh aligned with the crossings on every accepted point
+// and adapted every adapt_every steps; folds, period doublings, tori and grazing (floquet.hpp's
+// test functions) are the events, the parameter end a boundary event. A fixed-parameter solve
+// far from its guess walks there by natural_continuation (docs/architecture.md).
 #pragma once
 
 #include <algorithm>
