@@ -17,48 +17,6 @@ std::array<double, 2> param_of(const CurveAxis& ax, const CurveAxis& ay, const U
   return {ax.value(u[0]), ay.value(u[1])};
 }
 
-// l1, omega and criticality at every point; Bautin points between sign changes, located on the
-// chord by the engine's locator (continuation.hpp).
-void annotate(const HopfCurveKernel& kernel, const CurveAxis& ax, const CurveAxis& ay,
-              const HopfCurveOptions& opt, const std::vector<U>& us, HopfCurve& c) {
-  c.omega.clear();
-  c.first_lyapunov.clear();
-  c.criticality.clear();
-  c.bautin.clear();
-  for (const U& u : us) {
-    const LyapunovResult l = kernel.lyapunov(u);
-    const bool good = l.status == LyapunovStatus::ok;
-    c.omega.push_back(good ? l.omega : std::numeric_limits<double>::quiet_NaN());
-    c.first_lyapunov.push_back(good ? l.l1 : std::numeric_limits<double>::quiet_NaN());
-    c.criticality.push_back(good ? l.criticality : Criticality::degenerate);
-  }
-  const ContinuationParams cp = continuation_params(opt);
-  // The locator returns the point of its last trial, so the last l1 computed is the Bautin point's.
-  LyapunovResult last;
-  auto l1_test = [&](const U& u) {
-    last = kernel.lyapunov(u);
-    return last.status == LyapunovStatus::ok ? last.l1 : std::numeric_limits<double>::quiet_NaN();
-  };
-  for (std::size_t k = 0; k + 1 < us.size(); ++k) {
-    const double la = c.first_lyapunov[k], lb = c.first_lyapunov[k + 1];
-    if (!std::isfinite(la) || !std::isfinite(lb) || la == 0 || lb == 0 ||
-        std::signbit(la) == std::signbit(lb))
-      continue;
-    U at{};
-    if (!locate_on_chord(kernel, us[k], us[k + 1], la, lb, l1_test, opt.bautin_lambda_tol,
-                         cp.newton, at, c.stats))
-      continue;
-    if (last.status != LyapunovStatus::ok) continue;
-    c.bautin.push_back({param_of(ax, ay, at), last.omega, last.l1, last.scale, k});
-  }
-  // An l1 exactly zero at a point of the curve is a Bautin point too.
-  for (std::size_t k = 0; k < us.size(); ++k)
-    if (c.first_lyapunov[k] == 0) {
-      const LyapunovResult l = kernel.lyapunov(us[k]);
-      c.bautin.push_back({param_of(ax, ay, us[k]), l.omega, 0.0, l.scale, k});
-    }
-}
-
 // l1 as the test function of the Hopf curve's march (continuation.hpp: its zeros, the Bautin
 // points, are located during the march). Every result is kept by its point, so that omega and
 // the criticality of the listed points and of the located zeros need no second evaluation.
@@ -77,6 +35,47 @@ class FirstLyapunovTest final : public PlaneCurveTest {
   const HopfCurveKernel& kernel_;
   std::map<U, LyapunovResult> results_;
 };
+
+// l1, omega and criticality at every given point, and the Bautin points by the march's path
+// (continuation.cpp): l1 as the curve's PlaneCurveTest, watched point by point (TestFunctionWatch)
+// and each sign change between two consecutive points located on their chord (locate_on_chord).
+// A pass over the points, not a march: a chart's boundary comes in pieces split where Liu's side
+// conditions change, each piece already on the curve.
+void annotate(const HopfCurveKernel& kernel, const CurveAxis& ax, const CurveAxis& ay,
+              const HopfCurveOptions& opt, const std::vector<U>& us, HopfCurve& c) {
+  c.omega.clear();
+  c.first_lyapunov.clear();
+  c.criticality.clear();
+  c.bautin.clear();
+  FirstLyapunovTest l1(kernel, opt.bautin_lambda_tol);
+  TestFunctionWatch watch;
+  const ContinuationParams cp = continuation_params(opt);
+  for (std::size_t k = 0; k < us.size(); ++k) {
+    const double value = l1.value(us[k]);
+    const LyapunovResult& l = l1.at(us[k]);
+    const bool good = l.status == LyapunovStatus::ok;
+    c.omega.push_back(good ? l.omega : std::numeric_limits<double>::quiet_NaN());
+    c.first_lyapunov.push_back(good ? l.l1 : std::numeric_limits<double>::quiet_NaN());
+    c.criticality.push_back(good ? l.criticality : Criticality::degenerate);
+    const auto change = watch.update(value, k);
+    if (!change || !change->adjacent) continue;
+    U at{};
+    if (!locate_on_chord(kernel, us[k - 1], us[k], c.first_lyapunov[k - 1], value,
+                         [&l1](const U& v) { return l1.value(v); }, l1.lambda_tol, cp.newton, at,
+                         c.stats))
+      continue;
+    // The locator's point is that of its last trial, whose result the test keeps.
+    const LyapunovResult& z = l1.at(at);
+    if (z.status != LyapunovStatus::ok) continue;
+    c.bautin.push_back({param_of(ax, ay, at), z.omega, z.l1, z.scale, k - 1});
+  }
+  // An l1 exactly zero at a point of the curve is a Bautin point too.
+  for (std::size_t k = 0; k < us.size(); ++k)
+    if (c.first_lyapunov[k] == 0) {
+      const LyapunovResult& l = l1.at(us[k]);
+      c.bautin.push_back({param_of(ax, ay, us[k]), l.omega, 0.0, l.scale, k});
+    }
+}
 
 }  // namespace
 
