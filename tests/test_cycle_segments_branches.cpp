@@ -61,8 +61,8 @@ TEST(SegmentedCycle, TheBranchPastGrazingIsSegmented) {
 // The S2 branch the other way round: from the stable stick-slip cycle at sigma2 = 50 up towards
 // the canard explosion, where the stretch with v_r < 0 shrinks to a tangency (grazing) and the two
 // crossings merge and vanish: the segmented steps fail there and are retried without anchors
-// (cycle_driver.hpp, trial). The grazing point is that of the branch from the Hopf point
-// (s2_branch(200)) to 1e-10 in sigma2.
+// (cycle_driver.hpp, CycleProblem::retry). The grazing point is that of the branch from the Hopf
+// point (s2_branch(200)) to 1e-10 in sigma2.
 TEST(SegmentedCycle, TheBranchFromStickSlipUpToGrazingFindsIt) {
   const CycleRun& fwd = s2_branch(200);
   ASSERT_EQ(fwd.branch.status, CycleStatus::reached_end) << fwd.branch.message;
