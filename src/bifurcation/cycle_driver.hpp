@@ -414,9 +414,9 @@ CycleSolve solve_cycle_at_kernel(const CollocationKernel<N>& field, const Period
   for (int pass = 1; out.converged && pass < 3 && opt.adapt_every != 0; ++pass) {
     // Re-adapt the mesh to the converged orbit and solve again.
     prob.adapt(x, {});
-    int n = 0;
-    out.converged = prob.resolve_at(x, param, n);
-    its += n;
+    int pass_its = 0;
+    out.converged = prob.resolve_at(x, param, pass_its);
+    its += pass_its;
   }
   int crossings = 0;
   double offset = 0;

@@ -22,8 +22,8 @@ std::array<double, 2> param_of(const CurveAxis& ax, const CurveAxis& ay, const U
 // the criticality of the listed points and of the located zeros need no second evaluation.
 class FirstLyapunovTest final : public PlaneCurveTest {
  public:
-  FirstLyapunovTest(const HopfCurveKernel& kernel, double lambda_tol) : kernel_(kernel) {
-    this->lambda_tol = lambda_tol;
+  FirstLyapunovTest(const HopfCurveKernel& kernel, double tol) : kernel_(kernel) {
+    lambda_tol = tol;
   }
   double value(const U& u) override {
     const LyapunovResult& l = results_.insert_or_assign(u, kernel_.lyapunov(u)).first->second;
