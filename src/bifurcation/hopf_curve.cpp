@@ -36,6 +36,26 @@ class FirstLyapunovTest final : public PlaneCurveTest {
   std::map<U, LyapunovResult> results_;
 };
 
+// omega, l1 and the criticality of each point from the test's kept results (NaN and degenerate
+// where l1 could not be computed), and the points where l1 is exactly zero as Bautin points too.
+void fill_points(const FirstLyapunovTest& l1, const std::vector<U>& us, HopfCurve& c) {
+  for (const U& u : us) {
+    const LyapunovResult& l = l1.at(u);
+    const bool good = l.status == LyapunovStatus::ok;
+    c.omega.push_back(good ? l.omega : std::numeric_limits<double>::quiet_NaN());
+    c.first_lyapunov.push_back(good ? l.l1 : std::numeric_limits<double>::quiet_NaN());
+    c.criticality.push_back(good ? l.criticality : Criticality::degenerate);
+  }
+}
+void add_exact_zeros(const FirstLyapunovTest& l1, const CurveAxis& ax, const CurveAxis& ay,
+                     const std::vector<U>& us, HopfCurve& c) {
+  for (std::size_t k = 0; k < us.size(); ++k)
+    if (c.first_lyapunov[k] == 0) {
+      const LyapunovResult& l = l1.at(us[k]);
+      c.bautin.push_back({param_of(ax, ay, us[k]), l.omega, 0.0, l.scale, k});
+    }
+}
+
 // l1, omega and criticality at every given point, and the Bautin points by the march's path
 // (continuation.cpp): l1 as the curve's PlaneCurveTest, watched point by point (TestFunctionWatch)
 // and each sign change between two consecutive points located on their chord (locate_on_chord).
@@ -48,19 +68,16 @@ void annotate(const HopfCurveKernel& kernel, const CurveAxis& ax, const CurveAxi
   c.criticality.clear();
   c.bautin.clear();
   FirstLyapunovTest l1(kernel, opt.bautin_lambda_tol);
+  std::vector<double> values;
+  for (const U& u : us) values.push_back(l1.value(u));
+  fill_points(l1, us, c);
   TestFunctionWatch watch;
   const ContinuationParams cp = continuation_params(opt);
   for (std::size_t k = 0; k < us.size(); ++k) {
-    const double value = l1.value(us[k]);
-    const LyapunovResult& l = l1.at(us[k]);
-    const bool good = l.status == LyapunovStatus::ok;
-    c.omega.push_back(good ? l.omega : std::numeric_limits<double>::quiet_NaN());
-    c.first_lyapunov.push_back(good ? l.l1 : std::numeric_limits<double>::quiet_NaN());
-    c.criticality.push_back(good ? l.criticality : Criticality::degenerate);
-    const auto change = watch.update(value, k);
+    const auto change = watch.update(values[k], k);
     if (!change || !change->adjacent) continue;
     U at{};
-    if (!locate_on_chord(kernel, us[k - 1], us[k], c.first_lyapunov[k - 1], value,
+    if (!locate_on_chord(kernel, us[k - 1], us[k], c.first_lyapunov[k - 1], values[k],
                          [&l1](const U& v) { return l1.value(v); }, l1.lambda_tol, cp.newton, at,
                          c.stats))
       continue;
@@ -69,12 +86,7 @@ void annotate(const HopfCurveKernel& kernel, const CurveAxis& ax, const CurveAxi
     if (z.status != LyapunovStatus::ok) continue;
     c.bautin.push_back({param_of(ax, ay, at), z.omega, z.l1, z.scale, k - 1});
   }
-  // An l1 exactly zero at a point of the curve is a Bautin point too.
-  for (std::size_t k = 0; k < us.size(); ++k)
-    if (c.first_lyapunov[k] == 0) {
-      const LyapunovResult& l = l1.at(us[k]);
-      c.bautin.push_back({param_of(ax, ay, us[k]), l.omega, 0.0, l.scale, k});
-    }
+  add_exact_zeros(l1, ax, ay, us, c);
 }
 
 }  // namespace
@@ -97,25 +109,14 @@ HopfCurve continue_hopf_curve(const HopfCurveKernel& kernel, const CurveAxis& ax
   c.stats += pc.stats;
   c.closed = pc.closed;
   c.ends = pc.ends;
-  for (const U& p : pc.points) {
-    c.points.push_back(param_of(ax, ay, p));
-    const LyapunovResult& l = l1.at(p);
-    const bool good = l.status == LyapunovStatus::ok;
-    c.omega.push_back(good ? l.omega : std::numeric_limits<double>::quiet_NaN());
-    c.first_lyapunov.push_back(good ? l.l1 : std::numeric_limits<double>::quiet_NaN());
-    c.criticality.push_back(good ? l.criticality : Criticality::degenerate);
-  }
+  for (const U& p : pc.points) c.points.push_back(param_of(ax, ay, p));
+  fill_points(l1, pc.points, c);
   for (const PlaneCurveZero& z : pc.zeros) {
     const LyapunovResult& l = l1.at(z.u);
     if (l.status == LyapunovStatus::ok)
       c.bautin.push_back({param_of(ax, ay, z.u), l.omega, l.l1, l.scale, z.segment});
   }
-  // An l1 exactly zero at a point of the curve is a Bautin point too.
-  for (std::size_t k = 0; k < pc.points.size(); ++k)
-    if (c.first_lyapunov[k] == 0) {
-      const LyapunovResult& l = l1.at(pc.points[k]);
-      c.bautin.push_back({param_of(ax, ay, pc.points[k]), l.omega, 0.0, l.scale, k});
-    }
+  add_exact_zeros(l1, ax, ay, pc.points, c);
   return c;
 }
 
