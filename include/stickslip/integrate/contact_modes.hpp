@@ -99,7 +99,12 @@ class ContactModes {
   }
 
   /// The field of the current modes at w (double: the integrator's stages).
-  void field(const State& w, State& f) const { field_impl(w.data(), f.data(), force_.data()); }
+  void field(const State& w, State& f) const {
+    if constexpr (constant_directions)
+      field_impl(w.data(), f.data(), force_.data());
+    else
+      field_out_of_line(w, f);
+  }
   /// The same for any scalar type (the AD Jacobian of the mode's field).
   template <class T>
   void field_t(const T* w, T* f) const {
@@ -302,6 +307,13 @@ class ContactModes {
             out[std::size_t(c0 + j)].push_back({int(i), fd[std::size_t(i)].der[std::size_t(j)]});
     }
     return out;
+  }
+
+  /// With directions that depend on the state, the field (their AD, an LU of the stuck set) is
+  /// one function called by every stage: inlined into each of dop853's 13 stages it made its
+  /// step 380 kB of code and the file contact model's translation unit 90 s of GCC's time.
+  [[gnu::noinline]] void field_out_of_line(const State& w, State& f) const {
+    field_impl(w.data(), f.data(), force_.data());
   }
 
   /// f with the slipping contacts' kinetic forces and the stuck ones' required forces; `force`
