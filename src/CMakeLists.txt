@@ -156,6 +156,21 @@ set_source_files_properties(integrate/lcp.cpp PROPERTIES
   INCLUDE_DIRECTORIES "${_siconos_inc}"
   COMPILE_DEFINITIONS "STICKSLIP_SICONOS_NUMERICS_SONAME=\"${_siconos_soname}\"")
 target_compile_options(stickslip PRIVATE ${STICKSLIP_WARNINGS})
+# One precompiled header for the library's ~100 translation units: Eigen, fmt, nlohmann-json,
+# Boost.Math's roots and the library's most included headers were parsed again in each (about 2 s
+# a unit: docs/decisions.md, "Build time").
+target_precompile_headers(stickslip PRIVATE
+  <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp> <boost/math/tools/roots.hpp>
+  <algorithm> <array> <cmath> <complex> <functional> <limits> <map> <memory> <optional>
+  <string> <string_view> <utility> <vector>
+  "${PROJECT_SOURCE_DIR}/include/stickslip/core/error.hpp"
+  "${PROJECT_SOURCE_DIR}/include/stickslip/core/autodiff.hpp"
+  "${PROJECT_SOURCE_DIR}/include/stickslip/model/parameters.hpp"
+  "${PROJECT_SOURCE_DIR}/include/stickslip/model/field.hpp"
+  "${PROJECT_SOURCE_DIR}/include/stickslip/model/model_concept.hpp"
+  "${PROJECT_SOURCE_DIR}/include/stickslip/linear/analysis.hpp"
+  "${PROJECT_SOURCE_DIR}/include/stickslip/bifurcation/hopf.hpp"
+  "${PROJECT_SOURCE_DIR}/include/stickslip/bifurcation/chart.hpp")
 set_target_properties(stickslip PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The compiled backend of model files (src/models/compiled_model.cpp) compiles generated C++ at
 # run time with this build's compiler, flags, include folders and definitions; the shared object

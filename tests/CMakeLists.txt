@@ -69,6 +69,27 @@ foreach(src ${STICKSLIP_TEST_SOURCES})
   target_compile_options(${name} PRIVATE ${STICKSLIP_WARNINGS})
   if(STICKSLIP_QUICK_CALLERS)
     target_compile_options(${name} PRIVATE -O0)
+  elseif(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    # -O1: a test's time is in the library it calls (-O3), its own code is set-up and checks;
+    # a third less compile time than -O3, the same IEEE arithmetic (no fast-math, no FMA
+    # contraction on x86-64), so every value is the one -O3 gives (docs/decisions.md).
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
+  # One precompiled header for every test (gtest, Eigen, fmt, json and the most included
+  # headers of the library): built with the first test, reused by the others.
+  if(NOT _stickslip_test_pch)
+    set(_stickslip_test_pch ${name})
+    target_precompile_headers(${name} PRIVATE
+      <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>
+      <algorithm> <array> <cmath> <complex> <filesystem> <fstream> <functional> <map> <memory>
+      <numbers> <sstream> <string> <vector>
+      "${PROJECT_SOURCE_DIR}/include/stickslip/linear/analysis.hpp"
+      "${PROJECT_SOURCE_DIR}/include/stickslip/integrate/attractor.hpp"
+      "${PROJECT_SOURCE_DIR}/include/stickslip/bifurcation/cycles.hpp"
+      "${PROJECT_SOURCE_DIR}/include/stickslip/bifurcation/hopf.hpp"
+      "${PROJECT_SOURCE_DIR}/include/stickslip/model/registry.hpp")
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${_stickslip_test_pch})
   endif()
   target_compile_definitions(${name} PRIVATE
     STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

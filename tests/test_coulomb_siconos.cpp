@@ -43,7 +43,13 @@ std::vector<std::array<double, 5>> read_rows(const std::string& path) {
   return rows;
 }
 
-std::string data(const std::string& name) { return std::string(STICKSLIP_SOURCE_DIR) + "/tests/data/" + name; }
+std::string data(const std::string& name) {
+  // Appended in place: GCC 12 at -O1 warns (a false -Warray-bounds) on string + literal + string.
+  std::string path(STICKSLIP_SOURCE_DIR);
+  path += "/tests/data/";
+  path += name;
+  return path;
+}
 
 // Our solution on the script's grid (every 0.01 s to 4 s): the script's system and start.
 IntegrationResult ours() {

@@ -145,15 +145,15 @@ ConfigValues load_config_text(std::string_view text, const std::filesystem::path
             throw InputError(fmt::format("config file {}: [model] options must be a table (e.g. "
                                          "options = {{ blocks = 5 }})", where(file, mnode.source())));
           for (const auto& [okey, onode] : *ot) {
-            std::string text;
+            std::string value;  // not `text`: that is the file's text (reject_underflow)
             if (const auto* i = onode.as_integer())
-              text = std::to_string(i->get());
+              value = std::to_string(i->get());
             else if (const auto* str = onode.as_string())
-              text = str->get();
+              value = str->get();
             else
               throw InputError(fmt::format("config file {}: [model] option {} must be an integer "
                                            "or a string", where(file, onode.source()), okey.str()));
-            m.options.emplace_back(std::string(okey.str()), text);
+            m.options.emplace_back(std::string(okey.str()), value);
           }
         } else if (mk == "file") {
           const auto* str = mnode.as_string();

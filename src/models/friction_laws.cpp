@@ -14,14 +14,24 @@ namespace stickslip::models {
 namespace {
 ParameterInfo positive(std::string name, std::string unit, std::string description, double value,
                        std::vector<std::string> aliases = {}) {
-  ParameterInfo p{std::move(name), std::move(unit), std::move(description), value, 0.0};
+  ParameterInfo p;
+  p.name = std::move(name);
+  p.unit = std::move(unit);
+  p.description = std::move(description);
+  p.default_value = value;
+  p.min = 0.0;
   p.min_open = true;
   p.aliases = std::move(aliases);
   return p;
 }
 ParameterInfo nonnegative(std::string name, std::string unit, std::string description, double value,
                           std::vector<std::string> aliases = {}) {
-  ParameterInfo p{std::move(name), std::move(unit), std::move(description), value, 0.0};
+  ParameterInfo p;
+  p.name = std::move(name);
+  p.unit = std::move(unit);
+  p.description = std::move(description);
+  p.default_value = value;
+  p.min = 0.0;
   p.aliases = std::move(aliases);
   return p;
 }
@@ -35,7 +45,11 @@ std::vector<ParameterInfo> block_parameters() {
 }
 
 ParameterInfo belt_speed_parameter() {
-  ParameterInfo p{"vb", "m/s", "belt velocity", 1.75e-3};
+  ParameterInfo p;
+  p.name = "vb";
+  p.unit = "m/s";
+  p.description = "belt velocity";
+  p.default_value = 1.75e-3;
   p.aliases = {"v_belt", "v_b"};
   return p;
 }

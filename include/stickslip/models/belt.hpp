@@ -126,7 +126,9 @@ class Belt {
     double st[dim];
     scales(p, st);
     s[0] = st[1];
-    for (int i = 1; i < switching_total; ++i) s[i] = st[2];
+    // The kinks' scale is the internal state's (a law without kinks, Coulomb, has no st[2]).
+    if constexpr (Law::kink_count > 0)
+      for (int i = 1; i < switching_total; ++i) s[i] = st[2];
   }
 
   /// The sliding equilibrium in closed form (file comment); false at v_b = 0.

@@ -130,7 +130,10 @@ class BeltChain {
   void switching_scales(const double* p, double* s) const {
     double st[block_dim];
     block_scales(p, st);
-    for (int i = 0; i < switching_count(); ++i) s[i] = i < blocks_ ? st[1] : st[2];
+    for (int b = 0; b < blocks_; ++b) s[b] = st[1];
+    // The kinks' scale is the internal state's (a law without kinks, Coulomb, has no st[2]).
+    if constexpr (Law::kink_count > 0)
+      for (int i = blocks_; i < switching_count(); ++i) s[i] = st[2];
   }
 
   template <class S>
