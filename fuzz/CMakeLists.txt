@@ -16,8 +16,10 @@ if(STICKSLIP_FUZZ)
   file(GLOB parsing_sources ${PROJECT_SOURCE_DIR}/src/io/*.cpp ${PROJECT_SOURCE_DIR}/src/model/*.cpp
        ${PROJECT_SOURCE_DIR}/src/core/*.cpp ${PROJECT_SOURCE_DIR}/src/models/model_file.cpp
        ${PROJECT_SOURCE_DIR}/src/integrate/simulate_request.cpp ${PROJECT_SOURCE_DIR}/src/bifurcation/scan.cpp)
+  # Without the library's precompiled header: clang refuses one built without this feature.
   set_source_files_properties(${parsing_sources} DIRECTORY ${PROJECT_SOURCE_DIR}/src
-                              PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+                              PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link
+                                         SKIP_PRECOMPILE_HEADERS ON)
 endif()
 add_test(NAME fuzz_make_seeds
          COMMAND ${STICKSLIP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py ${PROJECT_SOURCE_DIR}
