@@ -12,18 +12,6 @@
 namespace stickslip::models {
 
 namespace {
-ParameterInfo positive(std::string name, std::string unit, std::string description, double value,
-                       std::vector<std::string> aliases = {}) {
-  ParameterInfo p;
-  p.name = std::move(name);
-  p.unit = std::move(unit);
-  p.description = std::move(description);
-  p.default_value = value;
-  p.min = 0.0;
-  p.min_open = true;
-  p.aliases = std::move(aliases);
-  return p;
-}
 ParameterInfo nonnegative(std::string name, std::string unit, std::string description, double value,
                           std::vector<std::string> aliases = {}) {
   ParameterInfo p;
@@ -33,6 +21,13 @@ ParameterInfo nonnegative(std::string name, std::string unit, std::string descri
   p.default_value = value;
   p.min = 0.0;
   p.aliases = std::move(aliases);
+  return p;
+}
+ParameterInfo positive(std::string name, std::string unit, std::string description, double value,
+                       std::vector<std::string> aliases = {}) {
+  ParameterInfo p = nonnegative(std::move(name), std::move(unit), std::move(description), value,
+                                std::move(aliases));
+  p.min_open = true;
   return p;
 }
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <fmt/format.h>
+#include <limits>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -264,6 +265,7 @@ class ModelImpl final : public ModelConcept {
   double stick_speed(const Parameters& p) const override { return model_.stick_speed(p.data()); }
   bool equilibrium(const Parameters& p, Eigen::VectorXd& w, std::string& why) const override {
     StateVec<double, M::dim> we(model_.size());
+    we.setConstant(std::numeric_limits<double>::quiet_NaN());  // NaN where no equilibrium is found
     EquilibriumSolve r;
     const bool ok = equilibrium_of(model_, p.data(), we.data(), nullptr, &r);
     w = we;

@@ -226,8 +226,10 @@ template <class L>
 std::shared_ptr<const ModelInfo> belt_info() {
   auto info = std::make_shared<ModelInfo>();
   info->name = "belt";
-  info->description = std::string("a mass on a spring on a moving belt (the paper's model), with ") +
-                      L::name + " friction";
+  // Appended in place: GCC 12 at -O1 warns (a false -Warray-bounds) on string + literal + ...
+  info->description = "a mass on a spring on a moving belt (the paper's model), with ";
+  info->description += L::name;
+  info->description += " friction";
   info->options = {{"friction", L::name}};
   info->option_info = belt_options();
   std::vector<ParameterInfo> params = block_parameters();
