@@ -21,6 +21,7 @@ set(STICKSLIP_TEST_SOURCES
   test_cycle_accuracy.cpp
   test_cycle_convergence.cpp
   test_cycle_segments.cpp
+  test_cycles_from_simulation.cpp
   test_cyclic_solver.cpp
   test_golden.cpp
   test_hopf.cpp

@@ -16,9 +16,10 @@ namespace {
 
 void setup(CLI::App& app) {
   auto* sub = app.add_subcommand(
-      "cycles", "Branch of periodic orbits from the Hopf point nearest --from-hopf to --to: "
-                "orthogonal collocation with mesh adaptation; period, amplitude, min v_r, Floquet "
-                "multipliers, stability; folds, period doublings, tori, grazing (onset of sticking)");
+      "cycles", "Branch of periodic orbits from the Hopf point nearest --from-hopf, or from the "
+                "cycle a simulation reaches (--from-simulation), to --to: orthogonal collocation "
+                "with mesh adaptation; period, amplitude, min v_r, Floquet multipliers, stability; "
+                "folds, period doublings, tori, grazing (onset of sticking)");
   auto opt = std::make_shared<CommonOptions>();
   // The options are the fields of a CyclesRequest (requests/cycles.hpp), as Python's arguments.
   auto a = std::make_shared<CyclesRequest>();
@@ -26,13 +27,13 @@ void setup(CLI::App& app) {
   add_common_options(*sub, *opt);
   sub->callback([opt, a] {
     const Parameters p = resolve(*opt);
-    // Required, but checked after the config's [cycles] table is applied (it may give them).
-    require_given(*opt, "--from-hopf");
+    // Required, but checked after the config's [cycles] table is applied (it may give it);
+    // validate() asks for one of --from-hopf and --from-simulation.
     require_given(*opt, "--to");
     const std::size_t which = p.index(a->param);
     CycleOptions cyc = a->validate();
     Progress progress("cycles", opt->quiet);
-    double start = a->from_hopf;
+    double start = a->from_hopf ? *a->from_hopf : p.values()[which];
     cyc.on_point = [&](const CyclePoint& pt) {
       const double span = std::abs(a->to - start);
       progress.update(span > 0 ? 1.0 - std::abs(pt.param - a->to) / span : 1.0);
@@ -94,17 +95,25 @@ void setup(CLI::App& app) {
     Outputs out;
     out.add_csv("cycles.csv", t);
 
-    std::string text = fmt::format("Hopf point: {} = {} (omega = {} rad/s, T = {} s)\n", a->param,
-                                   r.hopf.value, r.hopf.omega, 2 * M_PI / r.hopf.omega);
+    std::string text =
+        r.start == CycleStart::hopf
+            ? fmt::format("Hopf point: {} = {} (omega = {} rad/s, T = {} s)\n", a->param,
+                          r.hopf.value, r.hopf.omega, 2 * M_PI / r.hopf.omega)
+            : fmt::format("simulated cycle: {} = {}, T = {} s (the return at t = {} s)\n", a->param,
+                          p.values()[which], r.simulated_period, r.section_time);
     text += fmt::format("branch: {} points, status {} ({}), {} steps, {:.3f} s\n", br.points.size(),
                         to_string(br.status), br.message, br.steps, br.seconds);
     if (!br.points.empty()) {
       const auto& f = br.points.front();
-      text += fmt::format("first cycle: {} = {}, {} (the Hopf bifurcation is {})\n", a->param,
-                          f.param, f.stable ? "stable" : "unstable",
-                          (f.param - r.hopf.value) * r.hopf.transversality < 0
-                              ? (f.stable ? "supercritical" : "subcritical?")
-                              : (f.stable ? "supercritical?" : "subcritical"));
+      if (r.start == CycleStart::hopf)
+        text += fmt::format("first cycle: {} = {}, {} (the Hopf bifurcation is {})\n", a->param,
+                            f.param, f.stable ? "stable" : "unstable",
+                            (f.param - r.hopf.value) * r.hopf.transversality < 0
+                                ? (f.stable ? "supercritical" : "subcritical?")
+                                : (f.stable ? "supercritical?" : "subcritical"));
+      else
+        text += fmt::format("first cycle: {} = {}, T = {} s (+- {:.1e}), {}\n", a->param, f.param,
+                            f.period, f.period_error, f.stable ? "stable" : "unstable");
       const auto& l = br.points.back();
       text += fmt::format("last cycle: {} = {}, T = {} s (+- {:.1e}), amplitude = {} m (+- {:.1e}), "
                           "min v_r = {} m/s (+- {:.1e}), {}\n",

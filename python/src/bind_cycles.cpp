@@ -1,5 +1,6 @@
-// stickslip.cycles(params, param, ntst, ..., *, from_hopf, to, ..., model) -> CycleBranch: the branch
-// of periodic orbits born at the Hopf point nearest from_hopf, by orthogonal collocation
+// stickslip.cycles(params, param, ntst, ..., *, from_hopf | from_simulation, to, ..., model) ->
+// CycleBranch: the branch of periodic orbits born at the Hopf point nearest from_hopf, or through
+// the cycle a simulation reaches, by orthogonal collocation
 // (bifurcation/periodic.hpp, cycles.hpp), with Floquet multipliers and special points. The CLI's
 // `stickslip cycles`.
 #include <cmath>
@@ -72,8 +73,14 @@ void setup(py::module_& m) {
         const auto& c = self.cast<const Cycles&>();
         return readonly_view(self, {static_cast<py::ssize_t>(c.mu.size()), c.dim}, c.multipliers.data());
       }, "Floquet multipliers, complex128 (N, dim), decreasing modulus")
-      .def_property_readonly("hopf", [](const Cycles& c) { return c.result.hopf; },
-                             "the HopfPoint the branch starts from")
+      .def_property_readonly("hopf", [](const Cycles& c) -> py::object {
+        if (c.result.start != CycleStart::hopf) return py::none();
+        return py::cast(c.result.hopf);
+      }, "the HopfPoint the branch starts from (None when it starts from a simulation)")
+      .def_property_readonly("start", [](const Cycles& c) {
+        return to_python(cycles_json(c.result, c.param, c.options).at("start"));
+      }, "where the branch starts: {kind: 'hopf'}, or {kind: 'simulation', initial_state, period, "
+         "section_time, section_state} (the simulated cycle's period and the return it started from)")
       .def_property_readonly("status", [](const Cycles& c) { return std::string(to_string(c.result.branch.status)); })
       .def_property_readonly("message", [](const Cycles& c) { return c.result.branch.message; })
       .def_property_readonly("special_points", [](const Cycles& c) {
@@ -88,10 +95,14 @@ void setup(py::module_& m) {
       }, "The CLI's `cycles --json` summary as a dict.")
       .def("__repr__", [](const Cycles& c) {
         const auto& br = c.result.branch;
-        std::string t = fmt::format("<stickslip.CycleBranch: from the Hopf point {} = {} to {}: {} "
-                                    "points, status {} ({})",
-                                    c.param, format_double(c.result.hopf.value),
-                                    format_double(c.options.param_end), br.points.size(),
+        const std::string from =
+            c.result.start == CycleStart::hopf
+                ? fmt::format("the Hopf point {} = {}", c.param, format_double(c.result.hopf.value))
+                : fmt::format("the simulated cycle at {} = {} (T = {:.6g} s)", c.param,
+                              format_double(c.params.values()[c.params.index(c.param)]),
+                              c.result.simulated_period);
+        std::string t = fmt::format("<stickslip.CycleBranch: from {} to {}: {} points, status {} ({})",
+                                    from, format_double(c.options.param_end), br.points.size(),
                                     to_string(br.status), br.message);
         for (const auto& sp : br.special)
           t += fmt::format("\n  {}: {} = {:.8g}, T = {:.6g} s, amplitude = {:.6g} m{}",
@@ -102,7 +113,8 @@ void setup(py::module_& m) {
 
   def_request<CyclesRequest>(
       m, "cycles", "cycles",
-      "The branch of periodic orbits from the Hopf point of `param` nearest from_hopf up to "
+      "The branch of periodic orbits from the Hopf point of `param` nearest from_hopf, or from the "
+      "cycle a simulation reaches (from_simulation=True, initial state x0, y0, z0, initial), up to "
       "`to` (the CLI's `cycles`, same defaults). params None: the model's defaults; model: a "
       "Model or name to re-bind params to. Raises InputError (ValueError), naming the argument, "
       "if no Hopf point is found or for bad options. error_estimate: each point re-solved on the "

@@ -77,11 +77,29 @@ def test_bad_input_raises_the_cli_message_naming_the_argument(args, cli, spellin
     assert str(e.value) == respelled(cli_error("cycles", *cli), spellings)
 
 
-def test_from_hopf_and_to_are_required_keywords():
+def test_to_is_required_and_the_branch_needs_one_start():
     with pytest.raises(TypeError, match=r"cycles\(\) missing required argument 'to'"):
         ss.cycles(from_hopf=S2)
     with pytest.raises(ss.InputError, match=r"^to must be a finite number$"):
         ss.cycles(from_hopf=S2, to=float("nan"))
+    with pytest.raises(ss.InputError,
+                       match=r"^from_hopf is required \(or from_simulation\): where the branch starts$"):
+        ss.cycles(to=86)
+    with pytest.raises(ss.InputError, match=r"^from_hopf=86.76 and from_simulation are two starts"):
+        ss.cycles(from_hopf=S2, from_simulation=True, to=86)
+
+
+def test_branch_from_a_simulated_stick_slip_cycle():
+    # The stable stick-slip cycle at sigma2 = 50 (docs/periodic.md: the event-located simulation's
+    # period 2.754838088669713 at rtol 1e-12), reached from the paper's initial state.
+    p = ss.Parameters(sigma2=50)
+    b = ss.cycles(p, "sigma2", from_simulation=True, to=49, ntst=100, error_estimate=False)
+    assert b.status == "reached_end", b
+    assert b.hopf is None and b.start["kind"] == "simulation"
+    assert b.param[0] == 50.0 and b.param[-1] == 49.0
+    assert abs(b.period[0] - 2.754838088669713) < 1e-9
+    assert abs(b.start["period"] - 2.754838088669713) < 1e-5
+    assert "simulated cycle at sigma2 = 50" in repr(b)
 
 
 def test_error_estimates_per_point():

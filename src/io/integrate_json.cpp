@@ -115,7 +115,20 @@ nlohmann::json cycles_json(const CycleRun& r, std::string_view param, const Cycl
                        {"refined", sp.refined}});
   nlohmann::json s;
   s["param"] = std::string(param);
-  s["hopf"] = to_json(r.hopf);
+  // Where the branch starts: the Hopf point ("hopf"), or the simulated cycle ("hopf" null).
+  if (r.start == CycleStart::hopf) {
+    s["start"] = {{"kind", to_string(r.start)}};
+    s["hopf"] = to_json(r.hopf);
+  } else {
+    s["start"] = {{"kind", to_string(r.start)},
+                  {"initial_state", std::vector<double>(r.initial_state.data(),
+                                                        r.initial_state.data() + r.initial_state.size())},
+                  {"period", r.simulated_period},
+                  {"section_time", r.section_time},
+                  {"section_state", std::vector<double>(r.section_state.data(),
+                                                        r.section_state.data() + r.section_state.size())}};
+    s["hopf"] = nullptr;
+  }
   s["status"] = to_string(br.status);
   s["message"] = br.message;
   s["special_points"] = special;

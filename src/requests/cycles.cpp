@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "stickslip/requests/simulate.hpp"
+
 namespace stickslip {
 
 using R = CyclesRequest;
@@ -10,8 +12,25 @@ const FieldTable<CyclesRequest>& CyclesRequest::fields() {
   static const FieldTable<R> t = {
       {&R::param, {.name = "param", .meaning = "Continuation parameter (any parameter of the model)",
                    .allowed = "a parameter of the model"}},
-      {&R::from_hopf, {.name = "from_hopf", .meaning = "Start at the Hopf point nearest this value (required)",
-                       .allowed = "finite", .keyword_only = true, .required = true}},
+      {&R::from_hopf, {.name = "from_hopf", .meaning = "Start at the Hopf point nearest this value (or `from_simulation`)",
+                       .allowed = "finite", .keyword_only = true}},
+      {&R::from_simulation, {.name = "from_simulation",
+                             .meaning = "Start from the cycle that a simulation from the initial state reaches "
+                                        "(`x0`, `y0`, `z0`, `initial`; at most `t_end`, rtol 1e-10), for models "
+                                        "and parameters without a Hopf point at hand",
+                             .keyword_only = true}},
+      {&R::x0, {.name = "x0", .meaning = "Simulation's initial displacement (`from_simulation`; default the model's)",
+                .unit = "m", .allowed = "finite", .keyword_only = true}},
+      {&R::y0, {.name = "y0", .meaning = "Simulation's initial velocity (`from_simulation`; default the model's)",
+                .unit = "m/s", .allowed = "finite", .keyword_only = true}},
+      {&R::z0, {.name = "z0", .meaning = "Simulation's initial bristle deflection (`from_simulation`; default the model's)",
+                .unit = "m", .allowed = "finite", .keyword_only = true}},
+      {&R::initial, {.name = "initial",
+                     .meaning = "Simulation's initial value of one state by name, NAME=VALUE, e.g. x_2=0.02 "
+                                "(`from_simulation`; repeatable)",
+                     .keyword_only = true}},
+      {&R::t_end, {.name = "t_end", .meaning = "Longest simulation (`from_simulation`; it stops once the cycle is decided)",
+                   .unit = "s", .allowed = "finite, > 0", .keyword_only = true}},
       {&R::to, {.name = "to", .meaning = "End value of the parameter (required)", .allowed = "finite",
                 .keyword_only = true, .required = true}},
       {&R::ntst, {.name = "ntst", .meaning = "Mesh intervals (AUTO's NTST)", .min = 2, .max = 20'000}},
@@ -36,8 +55,17 @@ const FieldTable<CyclesRequest>& CyclesRequest::fields() {
 }
 
 CycleOptions CyclesRequest::validate() const {
-  for (const auto& [name, v] : {std::pair<const char*, double>{"from_hopf", from_hopf}, {"to", to}})
-    if (!std::isfinite(v)) fail<R>({{name, ""}}, "must be a finite number");
+  if (from_hopf && from_simulation)
+    fail<R>({{"from_hopf", value_text(*from_hopf)}}, "and `from_simulation` are two starts of a branch: give one");
+  if (!from_hopf && !from_simulation)
+    fail<R>({{"from_hopf", ""}}, "is required (or `from_simulation`): where the branch starts");
+  if (from_hopf && !std::isfinite(*from_hopf)) fail<R>({{"from_hopf", ""}}, "must be a finite number");
+  if (!std::isfinite(to)) fail<R>({{"to", ""}}, "must be a finite number");
+  if (!from_simulation && (x0 || y0 || z0 || !initial.empty()))
+    fail<R>({{x0 ? "x0" : y0 ? "y0" : z0 ? "z0" : "initial", ""}},
+            "is the simulation's initial state: it needs `from_simulation`");
+  if (!(t_end > 0) || !std::isfinite(t_end))
+    fail<R>({{"t_end", value_text(t_end)}}, "is out of range (allowed: a finite number > 0)");
   auto count = [](const char* name, long long v, long long lo, long long hi) {
     if (v < lo || v > hi)
       fail<R>({{name, fmt::format("{}", v)}}, fmt::format("is out of range (allowed: an integer from {} to {})", lo, hi));
@@ -75,7 +103,13 @@ CycleOptions CyclesRequest::validate() const {
 }
 
 CycleRun CyclesRequest::run(const Parameters& p, const CycleOptions& o) const {
-  return as_fields<R>([&] { return cycles(p, param, from_hopf, o); });
+  return as_fields<R>([&] {
+    if (!from_simulation) return cycles(p, param, *from_hopf, o);
+    SimulationStart s;
+    s.initial = initial_state_of(p, x0, y0, z0, initial, field_infos<R>());
+    s.t_end = t_end;
+    return cycles_from_simulation(p, param, s, o);
+  });
 }
 
 }  // namespace stickslip

@@ -25,9 +25,30 @@
 
 namespace stickslip {
 
+/// Where a branch starts: at a Hopf point of the equilibrium (cycles), or on the cycle that a
+/// simulation reaches (cycles_from_simulation).
+enum class CycleStart { hopf, simulation };
+const char* to_string(CycleStart s);
+
 struct CycleRun {
-  HopfPoint hopf;      ///< the Hopf point the branch starts from
+  CycleStart start = CycleStart::hopf;
+  HopfPoint hopf;      ///< the Hopf point the branch starts from (start == hopf)
+  /// start == simulation: the simulation's initial state, its cycle's period [s], and the state
+  /// and time [s] of the return to its section that the branch started from.
+  Eigen::VectorXd initial_state;
+  double simulated_period = 0;
+  Eigen::VectorXd section_state;
+  double section_time = 0;
   CycleBranch branch;  ///< grazing_value of each point = min v_r
+};
+
+/// The simulation a branch starts from (cycles_from_simulation): integrate (integrate/
+/// attractor.hpp) from `initial` until the attractor is decided or t_end.
+struct SimulationStart {
+  Eigen::VectorXd initial;  ///< the initial state, one value per state of the model
+  double t_end = 1000.0;    ///< [s] the longest simulation (> 0)
+  double rtol = 1e-10;      ///< the simulation's relative tolerance
+  double transient = 0.0;   ///< [s] returns before this are not used
 };
 
 /// The Hopf point of `param` nearest `near` (searched on [near/2, 3 near/2], or [-1, 1] for 0,
@@ -35,6 +56,16 @@ struct CycleRun {
 /// scales of opt if empty and sets opt.grazing to min v_r. @throws InputError if no Hopf point is
 /// found or for bad options.
 CycleRun cycles(const Parameters& base, const std::string& param, double near, CycleOptions opt);
+
+/// The branch from the cycle that a simulation of base reaches (a stable cycle, or any attractor
+/// the return map decides as a cycle): one period from its last section return, sampled on a fine
+/// uniform mesh, solved at base's value of `param` on an adapted mesh of opt.ntst intervals with
+/// its crossings as segment ends, then continued towards opt.param_end (periodic.hpp). For models
+/// and parameters where no Hopf point is at hand. @throws InputError when the simulation ends in
+/// an equilibrium, undecided, or a cycle with stuck contacts (set-valued friction: a hybrid
+/// orbit, which the collocation of one field does not represent), or for bad options.
+CycleRun cycles_from_simulation(const Parameters& base, const std::string& param,
+                                const SimulationStart& start, CycleOptions opt);
 
 /// Amplitude of the first state (x) [m] at a branch point.
 inline double cycle_amplitude(const CyclePoint& p) { return 0.5 * (p.max(0) - p.min(0)); }
@@ -108,6 +139,67 @@ double min_relative_velocity(const M& model, const double* base, std::size_t whi
   return best;
 }
 
+/// What every branch of a model takes from it, for a start at `value` of parameter `which`: the
+/// state scales (if not given), the parameter's scale (a tenth of |value|, but not below 1e-3 of
+/// the parameter's own scale), its valid set as the branch's bounds, min v_r as the grazing
+/// measure and the model's switching functions (mesh points on their crossings).
+template <class M>
+void prepare_cycle_options(const M& model, const Parameters& base, std::size_t which, double value,
+                           CycleOptions& opt) {
+  if (opt.state_scale.empty()) {
+    const auto s = continuation_scales(model, base.data());
+    opt.state_scale.assign(s.data(), s.data() + s.size());
+  }
+  // mu_s: a tenth of the start's value, but not below the parameter's own scale by more than 1e-3
+  // (a Hopf point at sigma2 = 1.9e-14 would make every parameter step vanish).
+  if (opt.param_scale == 1.0 && value != 0)
+    opt.param_scale = 0.1 * std::max(std::abs(value), 1e-3 * parameter_scale(base, which, value));
+  // The parameter's valid set bounds the branch (CycleOptions::param_min).
+  {
+    const ParameterInfo& pi = base.set().info(which);
+    opt.param_min = pi.min;
+    opt.param_max = pi.max;
+    opt.param_min_open = pi.min_open;
+    opt.param_max_open = pi.max_open;
+  }
+  const M* mp = &model;
+  const auto pbase = promote<double>(model, base.data());
+  opt.grazing = [mp, pbase, which](const PeriodicOrbit& o, const CyclePoint& pt) {
+    return min_relative_velocity(*mp, pbase.data(), which, o, pt);
+  };
+  if (!opt.switching && model.switching_count() > 0)
+    // Every switching function of the model (contacts and the friction law's own kinks): the
+    // mesh keeps a point on each crossing (periodic.hpp, CycleOptions::switching).
+    opt.switching = [mp, pbase, which](const Eigen::VectorXd& w, double mu, Eigen::VectorXd& g) {
+      auto q = pbase;
+      q[which] = mu;
+      g.resize(mp->switching_count());
+      mp->switching(q.data(), w.data(), g.data());
+    };
+}
+
+/// The branch from an orbit near a cycle at guess.param (cycles_from_simulation): solved there on
+/// an adapted mesh of opt.ntst intervals (solve_cycle_at), then continued towards opt.param_end.
+template <class M>
+CycleBranch cycles_from_orbit(const M& model, const Parameters& base, std::size_t which,
+                              const PeriodicOrbit& guess, CycleOptions opt) {
+  prepare_cycle_options(model, base, which, guess.param, opt);
+  const ParamField<M> field{&model, promote<double>(model, base.data()), which};
+  const CycleSolve first = solve_cycle_at<M::dim>(field, guess, guess.param, opt);
+  if (!first.converged) {
+    CycleBranch br;
+    br.status = CycleStatus::start_failed;
+    br.message = "the simulated cycle did not converge as a collocation orbit at its parameter";
+    return br;
+  }
+  const double direction = opt.param_end >= guess.param ? 1.0 : -1.0;
+  CycleBranch br = continue_cycles<M::dim>(field, first.orbit, direction, opt);
+  // The branch's first point is the solved start (continue_cycles records the points after it).
+  br.points.insert(br.points.begin(), first.point);
+  if (opt.keep_orbits) br.orbits.insert(br.orbits.begin(), first.orbit);
+  return br;
+}
+
 template <class M>
 CycleRun cycles(const M& model, const Parameters& base, std::size_t which, double near,
                 CycleOptions opt) {
@@ -135,36 +227,7 @@ CycleRun cycles(const M& model, const Parameters& base, std::size_t which, doubl
   const ParamField<M> field{&model, promote<double>(model, base.data()), which};
   const Eigen::VectorXd eq = we;
   const HopfStart start = hopf_start<M::dim>(field, eq, best->value);
-  if (opt.state_scale.empty()) {
-    const auto s = continuation_scales(model, base.data());
-    opt.state_scale.assign(s.data(), s.data() + s.size());
-  }
-  // mu_s: a tenth of the Hopf value, but not below the parameter's own scale by more than 1e-3
-  // (a Hopf point at sigma2 = 1.9e-14 would make every parameter step vanish).
-  if (opt.param_scale == 1.0 && best->value != 0)
-    opt.param_scale = 0.1 * std::max(std::abs(best->value), 1e-3 * parameter_scale(base, which, best->value));
-  // The parameter's valid set bounds the branch (CycleOptions::param_min).
-  {
-    const ParameterInfo& pi = base.set().info(which);
-    opt.param_min = pi.min;
-    opt.param_max = pi.max;
-    opt.param_min_open = pi.min_open;
-    opt.param_max_open = pi.max_open;
-  }
-  const M* mp = &model;
-  const auto pbase = promote<double>(model, base.data());
-  opt.grazing = [mp, pbase, which](const PeriodicOrbit& o, const CyclePoint& pt) {
-    return min_relative_velocity(*mp, pbase.data(), which, o, pt);
-  };
-  if (!opt.switching && model.switching_count() > 0)
-    // Every switching function of the model (contacts and the friction law's own kinks): the
-    // mesh keeps a point on each crossing (periodic.hpp, CycleOptions::switching).
-    opt.switching = [mp, pbase, which](const Eigen::VectorXd& w, double mu, Eigen::VectorXd& g) {
-      auto q = pbase;
-      q[which] = mu;
-      g.resize(mp->switching_count());
-      mp->switching(q.data(), w.data(), g.data());
-    };
+  prepare_cycle_options(model, base, which, best->value, opt);
   out.branch = continue_cycles<M::dim>(field, start, opt);
   return out;
 }
@@ -177,6 +240,15 @@ extern template CycleRun cycles<Field<3>>(const Field<3>&, const Parameters&, st
 extern template CycleRun cycles<Field<Eigen::Dynamic>>(const Field<Eigen::Dynamic>&,
                                                        const Parameters&, std::size_t, double,
                                                        CycleOptions);
+extern template CycleBranch cycles_from_orbit<Field<2>>(const Field<2>&, const Parameters&,
+                                                        std::size_t, const PeriodicOrbit&,
+                                                        CycleOptions);
+extern template CycleBranch cycles_from_orbit<Field<3>>(const Field<3>&, const Parameters&,
+                                                        std::size_t, const PeriodicOrbit&,
+                                                        CycleOptions);
+extern template CycleBranch cycles_from_orbit<Field<Eigen::Dynamic>>(
+    const Field<Eigen::Dynamic>&, const Parameters&, std::size_t, const PeriodicOrbit&,
+    CycleOptions);
 
 }  // namespace generic
 }  // namespace stickslip

@@ -1,11 +1,14 @@
-// A branch of periodic orbits from a Hopf point, as `stickslip cycles` and Python's
-// stickslip.cycles take it (bifurcation/cycles.hpp, docs/periodic.md), with its field table
-// (requests/field.hpp). from_hopf and to have no default: the CLI requires them (require_given,
-// after the config's [cycles] table), Python takes them as required keyword arguments.
+// A branch of periodic orbits from a Hopf point or from the cycle a simulation reaches, as
+// `stickslip cycles` and Python's stickslip.cycles take it (bifurcation/cycles.hpp,
+// docs/periodic.md), with its field table (requests/field.hpp). `to` has no default: the CLI
+// requires it (require_given, after the config's [cycles] table), Python takes it as a required
+// keyword argument; exactly one of from_hopf and from_simulation says where the branch starts.
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/requests/field.hpp"
@@ -14,7 +17,13 @@ namespace stickslip {
 
 struct CyclesRequest {
   std::string param = "sigma2";
-  double from_hopf = std::nan("");  ///< start at the Hopf point nearest this value
+  std::optional<double> from_hopf;  ///< start at the Hopf point nearest this value
+  bool from_simulation = false;     ///< start from the cycle a simulation reaches
+  /// The simulation's initial state (from_simulation; simulate's fields): the model's initial
+  /// state with x0, y0, z0 and NAME=VALUE assignments.
+  std::optional<double> x0, y0, z0;
+  std::vector<std::string> initial;
+  double t_end = 1000.0;            ///< [s] longest simulation (from_simulation), > 0
   double to = std::nan("");         ///< end value of the parameter, finite
   int ntst = 200;                   ///< mesh intervals, 2 .. 20000
   int ncol = 4;                     ///< collocation points per interval, 2 .. 7
@@ -29,7 +38,8 @@ struct CyclesRequest {
   /// The continuation's options (param_end = to). @throws RequestError naming the field.
   CycleOptions validate() const;
   /// From the Hopf point of `param` nearest from_hopf (its errors about --from-hopf are about
-  /// that field). `o` from validate(), with the front end's on_point.
+  /// that field), or from the simulated cycle (from_simulation). `o` from validate(), with the
+  /// front end's on_point.
   CycleRun run(const Parameters& p, const CycleOptions& o) const;
 };
 
