@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/model/registry.hpp"
 #include "stickslip/models/belt.hpp"
 #include "stickslip/models/lugre.hpp"
 
@@ -58,6 +59,27 @@ BENCHMARK(BM_CyclesS2To50)
     ->Args({200, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// The Stribeck belt with friction=coulomb (set-valued friction that sticks): the branch from its
+// Hopf point (sigma2 = 500 exp(-1.75) = 86.887) through the grazing-sliding point to sigma2 = 50,
+// pure-slip cycles then hybrid stick-slip cycles (docs/periodic.md, "Hybrid cycles"); the period
+// at 50 against the event-located simulation's 3.0183762794291624 s (rtol 1e-13).
+void BM_CoulombCyclesHopfTo50(benchmark::State& state) {
+  CycleOptions opt;
+  opt.ntst = int(state.range(0));
+  opt.param_end = 50;
+  const Parameters p = make_model("belt", {{"friction", "coulomb"}}).defaults();
+  CycleRun r;
+  for (auto _ : state) {
+    r = cycles(p, "sigma2", 86.9, opt);
+    benchmark::DoNotOptimize(r.branch.points.data());
+  }
+  const CycleBranch& br = r.branch;
+  state.counters["points"] = double(br.points.size());
+  state.counters["reached_end"] = br.status == CycleStatus::reached_end ? 1 : 0;
+  state.counters["period_error_vs_simulation"] = std::abs(br.points.back().period - 3.0183762794291624);
+}
+BENCHMARK(BM_CoulombCyclesHopfTo50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -10,6 +10,7 @@ set(STICKSLIP_SOURCES
   bifurcation/collocation.cpp
   bifurcation/continuation.cpp
   bifurcation/cycles.cpp
+  bifurcation/hybrid_cycles.cpp
   bifurcation/cycles_2.cpp
   bifurcation/cycles_3.cpp
   bifurcation/cycles_dyn.cpp

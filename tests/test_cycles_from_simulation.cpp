@@ -5,7 +5,8 @@
 //   field": T = 2.754838088669713);
 // - the branch from the Hopf point at S2 (sigma2 = 86.76, the paper's Sec. 4.2), which reaches the
 //   same cycles from the other end;
-// and the bad starts (an equilibrium, stuck contacts, two starts at once) refused by name.
+// and the bad starts (an equilibrium, two starts at once) refused by name. (A cycle with stuck
+// contacts is a hybrid branch: tests/test_hybrid_cycles.cpp.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -82,15 +83,6 @@ TEST(CyclesFromSimulation, AnEquilibriumReachedIsRefusedNamingTheStart) {
       [&] { cycles_from_simulation(p, "sigma2", paper_start(p), options(110.0)); });
   EXPECT_EQ(e.rfind("--from-simulation: the simulation from the initial state reached an equilibrium", 0), 0u)
       << e;
-}
-
-TEST(CyclesFromSimulation, ACycleWithStuckContactsIsRefusedAsHybrid) {
-  // Coulomb friction that sticks: the default belt's stick-slip cycle has stick phases, which
-  // one vector field's collocation cannot represent.
-  const Parameters p = make_model("belt", {{"friction", "coulomb"}}).defaults();
-  const std::string e = testing_input::error_of(
-      [&] { cycles_from_simulation(p, "sigma2", paper_start(p), options(0.3)); });
-  EXPECT_EQ(e.rfind("--from-simulation: the simulated cycle has stick phases", 0), 0u) << e;
 }
 
 TEST(CyclesFromSimulationCli, StartsFromTheSimulationAndWritesWhereTheBranchStarted) {

@@ -2,6 +2,7 @@
 // (bifurcation/periodic.hpp, docs/periodic.md), with Floquet multipliers and special points.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "commands.hpp"
@@ -19,7 +20,8 @@ void setup(CLI::App& app) {
       "cycles", "Branch of periodic orbits from the Hopf point nearest --from-hopf, or from the "
                 "cycle a simulation reaches (--from-simulation), to --to: orthogonal collocation "
                 "with mesh adaptation; period, amplitude, min v_r, Floquet multipliers, stability; "
-                "folds, period doublings, tori, grazing (onset of sticking)");
+                "folds, period doublings, tori, grazing (onset of sticking); with friction=coulomb the "
+                "stick-slip cycles as hybrid orbits (stick and slip segments, grazing-sliding)");
   auto opt = std::make_shared<CommonOptions>();
   // The options are the fields of a CyclesRequest (requests/cycles.hpp), as Python's arguments.
   auto a = std::make_shared<CyclesRequest>();
@@ -48,6 +50,15 @@ void setup(CLI::App& app) {
     const std::size_t nm = std::size_t(p.model().dim());
     std::vector<double> mu, period, amp, minvr, stable, triv, iters, ntst;
     std::vector<double> period_err, amp_err, minvr_err, crossings, kink_offset;
+    std::vector<double> nseg, stick_time, zeros;
+    // segments.csv (hybrid cycles): one row per segment of each point.
+    CsvTable st;
+    std::vector<double> seg_point, seg_index, seg_duration;
+    const int ncontacts = br.points.empty() || br.points.front().segments.empty()
+                              ? 0
+                              : int(br.points.front().segments.front().modes.size());
+    std::vector<std::vector<double>> seg_modes(std::size_t(std::max(ncontacts, 0)));
+    bool hybrid = false;
     std::vector<std::vector<double>> re(nm), im(nm), mod(nm);
     for (const auto& pt : br.points) {
       mu.push_back(pt.param);
@@ -63,6 +74,20 @@ void setup(CLI::App& app) {
       minvr_err.push_back(pt.grazing_error);
       crossings.push_back(pt.crossings);
       kink_offset.push_back(pt.kink_offset);
+      nseg.push_back(double(pt.segments.size()));
+      double stuck = 0;
+      for (std::size_t k = 0; k < pt.segments.size(); ++k) {
+        const CycleSegment& sg = pt.segments[k];
+        hybrid = true;
+        if (std::find(sg.modes.begin(), sg.modes.end(), ContactMode::stick) != sg.modes.end()) stuck += sg.duration;
+        seg_point.push_back(double(&pt - br.points.data()));
+        seg_index.push_back(double(k));
+        seg_duration.push_back(sg.duration);
+        for (std::size_t c = 0; c < seg_modes.size(); ++c)
+          seg_modes[c].push_back(c < sg.modes.size() ? double(static_cast<int>(sg.modes[c])) : NAN);
+      }
+      stick_time.push_back(stuck);
+      zeros.push_back(pt.zero_multipliers);
       for (std::size_t i = 0; i < nm; ++i) {
         const std::complex<double> m = i < pt.multipliers.size() ? pt.multipliers[i] : NAN;
         re[i].push_back(m.real());
@@ -90,10 +115,23 @@ void setup(CLI::App& app) {
     t.add_column("min_vr_error", "m/s", minvr_err);
     t.add_column("crossings", "", crossings);
     t.add_column("kink_offset", "", kink_offset);
+    // Hybrid cycles (contacts that stick): the number of segments, the time with a contact stuck
+    // and the multipliers that are exactly zero (0, 0, 0 for a smooth cycle).
+    t.add_column("segments", "", nseg);
+    t.add_column("stick_time", "s", stick_time);
+    t.add_column("zero_multipliers", "", zeros);
+    if (hybrid) {
+      st.add_column("point", "", seg_point);
+      st.add_column("segment", "", seg_index);
+      st.add_column("duration", "s", seg_duration);
+      for (std::size_t c = 0; c < seg_modes.size(); ++c)
+        st.add_column(fmt::format("mode_{}", c + 1), "", seg_modes[c]);
+    }
 
     const nlohmann::json summary = cycles_summary(p, *a, cyc, r, argv());
     Outputs out;
     out.add_csv("cycles.csv", t);
+    if (hybrid) out.add_csv("segments.csv", st);
 
     std::string text =
         r.start == CycleStart::hopf

@@ -81,6 +81,30 @@ void setup(py::module_& m) {
         return to_python(cycles_json(c.result, c.param, c.options).at("start"));
       }, "where the branch starts: {kind: 'hopf'}, or {kind: 'simulation', initial_state, period, "
          "section_time, section_state} (the simulated cycle's period and the return it started from)")
+      .def_property_readonly("segments", [](const Cycles& c) {
+        py::list out;
+        for (const CyclePoint& pt : c.result.branch.points) {
+          py::list segs;
+          for (const CycleSegment& s : pt.segments) {
+            py::list modes;
+            for (ContactMode m : s.modes) modes.append(std::string(mode_name(m)));
+            py::dict d;
+            d["modes"] = modes;
+            d["duration"] = s.duration;
+            segs.append(d);
+          }
+          out.append(segs);
+        }
+        return out;
+      }, "per point, the segments of a hybrid cycle (contacts that stick, friction=coulomb): a list "
+         "of dicts {modes: ['stick' | 'slip+' | 'slip-', one per contact], duration [s]}, from the "
+         "first event; [] for a smooth cycle")
+      .def_property_readonly("zero_multipliers", [](const Cycles& c) {
+        std::vector<int> z;
+        for (const CyclePoint& pt : c.result.branch.points) z.push_back(pt.zero_multipliers);
+        return z;
+      }, "per point, how many Floquet multipliers are exactly 0 (a stick phase removes that many "
+         "directions; they are listed as 0 in multipliers)")
       .def_property_readonly("status", [](const Cycles& c) { return std::string(to_string(c.result.branch.status)); })
       .def_property_readonly("message", [](const Cycles& c) { return c.result.branch.message; })
       .def_property_readonly("special_points", [](const Cycles& c) {

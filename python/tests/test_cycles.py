@@ -122,3 +122,21 @@ def test_the_branch_past_grazing_has_the_simulations_period():
     b = ss.cycles(ss.Parameters(), "sigma2", from_hopf=86.76, to=50)
     assert b.param[-1] == 50.0
     assert abs(b.period[-1] / 2.754838088669713 - 1) < 1e-10
+
+
+def test_hybrid_stick_slip_branch_has_segments_and_exact_zero_multipliers():
+    # friction=coulomb with vs = 0 (constant kinetic level Fc = 1 below Fs = 1.5), sigma2 = 0: the
+    # closed-form stick-slip cycle of the Coulomb block, T = (pi + 2 atan2(vb / w, (Fs - Fc) / k)) / w
+    # + 2 (Fs - Fc) / (k vb), w = sqrt(k / m) = 10 rad/s (tests/test_hybrid_cycles.cpp derives it).
+    model = ss.Model("belt", friction="coulomb")
+    p = model.defaults().replace(vs=0.0, sigma2=0.0, vb=0.01)
+    b = ss.cycles(p, "vb", from_simulation=True, x0=0.02, to=0.02)
+    assert b.status == "reached_end", b
+    w, dx = 10.0, 0.5 / 100.0
+    exact = (np.pi + 2 * np.arctan2(b.param / w, dx)) / w + 2 * dx / b.param
+    np.testing.assert_allclose(b.period, exact, rtol=0, atol=1e-10)
+    assert len(b.segments) == len(b)
+    for segs, zeros, mult, period in zip(b.segments, b.zero_multipliers, b.multipliers, b.period):
+        assert sorted(s["modes"][0] for s in segs) == ["slip+", "stick"]
+        assert abs(sum(s["duration"] for s in segs) - period) < 1e-12
+        assert zeros == 1 and mult[1] == 0

@@ -123,6 +123,22 @@ class CycleProblem {
   }
   const CyclePoint& recorded(std::size_t q) const { return br_.points[q]; }
   std::optional<CycleStatus> accepted(Vec& x, Vec& t, const CyclePoint& p) {
+    if (grazed_ && grazing_orbit_.nodes.size() == 0) {
+      br_.last = prob_.orbit(x);  // not located: the first point past it ends the branch
+      return finish(CycleStatus::grazing_stop, "the cycle touches v_r = 0 near param " +
+                                                   format_double(p.param));
+    }
+    if (grazed_) {
+      // The points past the grazing are not cycles of a contact that sticks there: the located
+      // grazing orbit is the branch's last point (CycleOptions::stop_at_grazing).
+      br_.points.pop_back();
+      if (opt_.keep_orbits) br_.orbits.pop_back();
+      br_.points.push_back(br_.special.back().point);
+      br_.last = grazing_orbit_;
+      if (opt_.keep_orbits) br_.orbits.push_back(grazing_orbit_);
+      return finish(CycleStatus::grazing_stop, "the cycle touches v_r = 0 at param " +
+                                                   format_double(br_.special.back().point.param));
+    }
     if (p.period > opt_.period_max) {
       br_.last = prob_.orbit(x);
       return finish(CycleStatus::period_limit, "period above period_max");
@@ -140,6 +156,10 @@ class CycleProblem {
     const auto type = static_cast<CycleEvent>(e);
     if (type == CycleEvent::torus && !has_complex_nontrivial_pair_on_circle(best)) return;
     if (best_y.size() > 0) prob_.estimate(best_y, best);
+    if (type == CycleEvent::grazing && opt_.stop_at_grazing && !grazed_) {
+      grazed_ = true;
+      grazing_orbit_ = best_y.size() > 0 ? prob_.orbit(best_y) : PeriodicOrbit{};
+    }
     br_.special.push_back({type, std::move(best), segment, refined});
   }
 
@@ -251,6 +271,8 @@ class CycleProblem {
   bool change_ = false;
   int crossings_ = 0;
   double offset_ = 0;
+  bool grazed_ = false;           // CycleOptions::stop_at_grazing: the grazing was seen
+  PeriodicOrbit grazing_orbit_;   // its located orbit
 };
 
 // The walk of walk_to as a problem of the engine's natural continuation (continuation.hpp): the

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
 
+#include "stickslip/bifurcation/hybrid_cycles.hpp"
 #include "stickslip/integrate/attractor.hpp"
 #include "stickslip/model/model_concept.hpp"
 
@@ -69,13 +71,202 @@ PeriodicOrbit sampled_orbit(const Parameters& base, const Eigen::VectorXd& w0, d
   for (; next < nodes; ++next) o.nodes.col(next) = r.w;  // t = period, past the last step's end by rounding
   return o;
 }
+
+// The hybrid solver's view of the model at base (hybrid_cycles.hpp), with the scales of opt.
+HybridSetup hybrid_setup(const Parameters& base, std::size_t which, ContactField& cf,
+                         const CycleOptions& opt) {
+  HybridSetup su;
+  su.field = &cf;
+  su.base = base.values();
+  su.which = which;
+  su.state_scale = Eigen::Map<const Eigen::VectorXd>(opt.state_scale.data(), Eigen::Index(opt.state_scale.size()));
+  // A relative velocity's scale: its largest change along one state's scale.
+  const Eigen::Index n = su.state_scale.size();
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+  double vs = 0;
+  for (int c = 0; c < cf.contacts(); ++c)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      Eigen::VectorXd e = z;
+      e[i] = su.state_scale[i];
+      vs = std::max(vs, std::abs(cf.relative_velocity(e.data(), c) - cf.relative_velocity(z.data(), c)));
+    }
+  su.vr_scale = vs > 0 ? vs : 1.0;
+  return su;
+}
+
+// b's points and special points after a's (b's first point, a repeat of a's last, skipped when
+// `skip_first`); b's status, message and last orbit.
+void append_branch(CycleBranch& a, const CycleBranch& b, bool skip_first) {
+  const std::size_t from = skip_first && !b.points.empty() ? 1 : 0;
+  const std::size_t shift = a.points.size() - from;
+  a.points.insert(a.points.end(), b.points.begin() + std::ptrdiff_t(from), b.points.end());
+  if (b.orbits.size() >= from) a.orbits.insert(a.orbits.end(), b.orbits.begin() + std::ptrdiff_t(from), b.orbits.end());
+  for (CycleSpecialPoint sp : b.special) {
+    sp.after += shift;
+    a.special.push_back(std::move(sp));
+  }
+  a.status = b.status;
+  a.message = b.message;
+  a.last = b.last;
+  a.steps += b.steps;
+  a.rejected += b.rejected;
+  a.newton_iterations += b.newton_iterations;
+  a.factorizations += b.factorizations;
+  a.seconds += b.seconds;
+}
+
+// The hybrid branch from `guess` (a stick-slip cycle), and, where its stick segments vanish at a
+// grazing-sliding point, on as the pure-slip cycles of the smooth collocation.
+CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const HybridOrbit& guess,
+                          const CycleOptions& opt, double direction) {
+  const auto cf = base.model().impl().contact_field(base);
+  const HybridSetup su = hybrid_setup(base, which, *cf, opt);
+  HybridBranch hb = continue_hybrid(su, guess, opt, direction);
+  CycleBranch br = std::move(hb.branch);
+  if (br.status != CycleStatus::sequence_change || br.special.empty() ||
+      br.special.back().type != CycleEvent::grazing_sliding)
+    return br;
+  HybridOrbit o = hb.last_orbit;
+  const double period = o.period();
+  std::erase_if(o.segments, [&](const HybridSegment& s) { return s.duration <= 1e-7 * period; });
+  const bool sticks = std::any_of(o.segments.begin(), o.segments.end(), [](const HybridSegment& s) {
+    return std::find(s.modes.begin(), s.modes.end(), ContactMode::stick) != s.modes.end();
+  });
+  if (o.segments.empty() || sticks) return br;
+  // Only slip left: the smooth collocation takes over, until it grazes again.
+  CycleOptions smooth = opt;
+  smooth.stop_at_grazing = true;
+  const PeriodicOrbit po = o.joined();
+  const CycleBranch sm = with_field(base.model(), [&](const auto& f) {
+    return generic::cycles_from_orbit(f, base, which, po, smooth);
+  });
+  append_branch(br, sm, true);
+  return br;
+}
+
+// The stick-slip cycle just past a grazing orbit g (the smooth branch's end, moving in the
+// parameter's direction `direction`): simulated from g's state of smallest v_r at a parameter a
+// little beyond, its hybrid orbit, and the grazing-sliding point where its stick segment's
+// duration is 0 (a secant on the parameter, the hybrid system solved at each value).
+struct PastGrazing {
+  bool ok = false;
+  std::string why;
+  HybridOrbit start;
+  double side = 0;  ///< the side of the grazing point where the stick-slip cycles are (+-1)
+  std::optional<HybridSolve> onset;
+  CycleBranch toward;  ///< the hybrid branch from `start` back to the onset (without it)
+};
+PastGrazing past_grazing(const Parameters& base, std::size_t which, const PeriodicOrbit& g,
+                         double direction, const CycleOptions& opt) {
+  PastGrazing out;
+  const double mu_g = g.param;
+  const double delta = 1e-3 * std::max(std::abs(mu_g), opt.param_scale);
+  IntegrateOptions io;
+  io.rtol = 1e-11;
+  AttractorOptions ao;
+  ao.stop_when_converged = true;
+  const Eigen::VectorXd w0 = g.nodes.col(0);
+  // The stick-slip cycles lie on one side of the grazing point: on the branch's way on, or back
+  // (a nonsmooth fold, where an unstable pure-slip cycle meets the stick-slip one).
+  for (const double side : {direction, -direction}) {
+    const Parameters p1 = base.with(which, mu_g + side * delta);
+    const SimulationResult sim = simulate(p1, w0, 0.0, 500.0 * g.period, io, ao);
+    if (sim.attractor != AttractorKind::cycle) {
+      out.why = "a simulation just past the grazing point reaches no cycle";
+      continue;
+    }
+    out.start = hybrid_orbit_from_simulation(p1, sim.cycle.section_state, sim.cycle.period,
+                                             opt.ntst, opt.ncol, 1e-12, out.why);
+    if (out.start.segments.empty()) continue;
+    out.start.param = mu_g + side * delta;
+    out.side = side;
+    out.ok = true;
+    break;
+  }
+  if (!out.ok) return out;
+  direction = out.side;
+  // The stick segment (the one with a stuck contact) and its duration's zero.
+  const auto cf = base.model().impl().contact_field(base);
+  const HybridSetup su = hybrid_setup(base, which, *cf, opt);
+  int k = -1;
+  for (std::size_t i = 0; i < out.start.segments.size(); ++i) {
+    const auto& m = out.start.segments[i].modes;
+    if (std::find(m.begin(), m.end(), ContactMode::stick) != m.end()) k = int(i);
+  }
+  if (k < 0 || out.start.segments.size() != 2) return out;
+  HybridSolve a = solve_hybrid_at(su, out.start, out.start.param, opt);
+  if (!a.converged) return out;
+  out.start = a.orbit;
+  // Back towards the grazing point: the branch's stretch there, which ends where the stick
+  // segment's duration reaches 0 (the grazing-sliding point, located on the hybrid side).
+  CycleOptions back = opt;
+  back.param_end = mu_g;
+  back.on_point = nullptr;
+  HybridBranch hb = continue_hybrid(su, a.orbit, back, -direction);
+  if (hb.branch.status == CycleStatus::sequence_change && !hb.branch.special.empty() &&
+      hb.branch.special.back().type == CycleEvent::grazing_sliding) {
+    HybridSolve onset;
+    onset.converged = true;
+    onset.orbit = hb.last_orbit;
+    onset.point = hb.branch.special.back().point;
+    out.onset = std::move(onset);
+    hb.branch.points.pop_back();  // the located point: the onset
+  }
+  out.toward = std::move(hb.branch);
+  return out;
+}
 }  // namespace
 
 CycleRun cycles(const Parameters& base, const std::string& param, double near, CycleOptions opt) {
   check_branch_end(base, param, opt);
   const std::size_t which = base.index(param);
-  return with_field(base.model(),
-                    [&](const auto& f) { return generic::cycles(f, base, which, near, opt); });
+  const auto cf = base.model().impl().contact_field(base);
+  // Contacts that stick: the pure-slip branch ends where the cycle first touches v_r = 0, and goes
+  // on as a hybrid cycle with a stick segment (hybrid_cycles.hpp).
+  if (cf) opt.stop_at_grazing = true;
+  CycleRun run = with_field(base.model(),
+                            [&](const auto& f) { return generic::cycles(f, base, which, near, opt); });
+  if (!cf || run.branch.status != CycleStatus::grazing_stop || run.branch.points.size() < 2) return run;
+  CycleBranch& br = run.branch;
+  const double direction =
+      br.points.back().param >= br.points[br.points.size() - 2].param ? 1.0 : -1.0;
+  if (opt.state_scale.empty()) {
+    const Eigen::VectorXd sc = base.model().impl().continuation_scales(base);
+    opt.state_scale.assign(sc.data(), sc.data() + sc.size());
+  }
+  if (opt.param_scale == 1.0 && run.hopf.value != 0)
+    opt.param_scale = 0.1 * std::max(std::abs(run.hopf.value), 1e-3 * parameter_scale(base, which, run.hopf.value));
+  {
+    const ParameterInfo& pi = base.set().info(which);
+    opt.param_min = pi.min;
+    opt.param_max = pi.max;
+    opt.param_min_open = pi.min_open;
+    opt.param_max_open = pi.max_open;
+  }
+  const PastGrazing pg = past_grazing(base, which, br.last, direction, opt);
+  if (!pg.ok) {
+    br.message = "the cycle touches v_r = 0 and sticks there; the hybrid branch could not start (" + pg.why + ")";
+    return run;
+  }
+  // The grazing point is the grazing-sliding point; located from the hybrid side when it could be.
+  for (CycleSpecialPoint& sp : br.special)
+    if (sp.type == CycleEvent::grazing) {
+      sp.type = CycleEvent::grazing_sliding;
+      if (pg.onset) {
+        sp.point = pg.onset->point;
+        sp.refined = true;
+        br.points.back() = pg.onset->point;
+      }
+    }
+  // The stretch from the onset to the start (the march back, reversed), then on from the start.
+  CycleBranch between;
+  between.points.assign(pg.toward.points.rbegin(), pg.toward.points.rend());
+  for (CyclePoint& q : between.points) q.param_rate = -q.param_rate;
+  between.status = br.status;
+  append_branch(br, between, false);
+  const CycleBranch hy = hybrid_branch(base, which, pg.start, opt, pg.side);
+  append_branch(br, hy, !between.points.empty());
+  return run;
 }
 
 CycleRun cycles_from_simulation(const Parameters& base, const std::string& param,
@@ -105,22 +296,32 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
                                   [&](const ModeTransition& m) {
                                     return m.to == ContactMode::stick && m.t >= last_period_from;
                                   });
-  if (sticks)
-    throw InputError(
-        "--from-simulation: the simulated cycle has stick phases (a contact of set-valued friction at rest): a hybrid "
-        "orbit, which the collocation of one vector field does not represent (not supported yet)");
-  // Sampled on four times the branch's mesh, so that solve_cycle_at adapts its ntst intervals to
-  // the orbit (a stick-slip cycle's fast slip needs them bunched) rather than to a coarse guess.
-  const int fine = std::min(4 * opt.ntst, 20'000);
-  PeriodicOrbit guess =
-      sampled_orbit(base, sim.cycle.section_state, sim.cycle.period, fine, opt.ncol, io);
-  guess.param = base.values()[which];
   CycleRun out;
   out.start = CycleStart::simulation;
   out.initial_state = start.initial;
   out.simulated_period = sim.cycle.period;
   out.section_state = sim.cycle.section_state;
   out.section_time = sim.cycle.section_time;
+  if (sticks) {
+    // A hybrid orbit: its segments from the simulation's mode changes (hybrid_cycles.hpp).
+    std::string why;
+    HybridOrbit guess = hybrid_orbit_from_simulation(base, sim.cycle.section_state, sim.cycle.period,
+                                                     opt.ntst, opt.ncol, 1e-12, why);
+    if (guess.segments.empty()) throw InputError("--from-simulation: " + why);
+    guess.param = base.values()[which];
+    with_field(base.model(), [&](const auto& f) {
+      generic::prepare_cycle_options(f, base, which, guess.param, opt);
+      return 0;
+    });
+    out.branch = hybrid_branch(base, which, guess, opt, 0.0);
+    return out;
+  }
+  // Sampled on four times the branch's mesh, so that solve_cycle_at adapts its ntst intervals to
+  // the orbit (a stick-slip cycle's fast slip needs them bunched) rather than to a coarse guess.
+  const int fine = std::min(4 * opt.ntst, 20'000);
+  PeriodicOrbit guess =
+      sampled_orbit(base, sim.cycle.section_state, sim.cycle.period, fine, opt.ncol, io);
+  guess.param = base.values()[which];
   out.branch = with_field(base.model(), [&](const auto& f) {
     return generic::cycles_from_orbit(f, base, which, guess, opt);
   });

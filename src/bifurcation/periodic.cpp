@@ -15,6 +15,8 @@ const char* to_string(CycleStatus s) {
     case CycleStatus::step_too_small: return "step_too_small";
     case CycleStatus::period_limit: return "period_limit";
     case CycleStatus::start_failed: return "start_failed";
+    case CycleStatus::grazing_stop: return "grazing_stop";
+    case CycleStatus::sequence_change: return "sequence_change";
   }
   return "unknown";
 }
@@ -25,6 +27,8 @@ const char* to_string(CycleEvent e) {
     case CycleEvent::period_doubling: return "period_doubling";
     case CycleEvent::torus: return "torus";
     case CycleEvent::grazing: return "grazing";
+    case CycleEvent::grazing_sliding: return "grazing_sliding";
+    case CycleEvent::sequence_change: return "sequence_change";
   }
   return "unknown";
 }

@@ -98,6 +98,19 @@ nlohmann::json sweep_json(const SweepResult& r, const SweepOptions& o, std::stri
   return s;
 }
 
+namespace {
+// A hybrid cycle's segments (empty for a smooth cycle): each with its contacts' modes and duration.
+nlohmann::json segments_json(const CyclePoint& p) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const CycleSegment& s : p.segments) {
+    nlohmann::json modes = nlohmann::json::array();
+    for (ContactMode m : s.modes) modes.push_back(std::string(mode_name(m)));
+    a.push_back({{"modes", modes}, {"duration", s.duration}});
+  }
+  return a;
+}
+}  // namespace
+
 nlohmann::json cycles_json(const CycleRun& r, std::string_view param, const CycleOptions& cyc) {
   const CycleBranch& br = r.branch;
   nlohmann::json special = nlohmann::json::array();
@@ -112,6 +125,8 @@ nlohmann::json cycles_json(const CycleRun& r, std::string_view param, const Cycl
                        {"amplitude_error", cycle_amplitude_error(sp.point)},
                        {"min_vr_error", sp.point.grazing_error},
                        {"stable", sp.point.stable},
+                       {"segments", segments_json(sp.point)},
+                       {"zero_multipliers", sp.point.zero_multipliers},
                        {"refined", sp.refined}});
   nlohmann::json s;
   s["param"] = std::string(param);
@@ -144,6 +159,8 @@ nlohmann::json cycles_json(const CycleRun& r, std::string_view param, const Cycl
                        {"min_vr", l.grazing_value},
                        {"min_vr_error", l.grazing_error},
                        {"crossings", l.crossings},
+                       {"segments", segments_json(l)},
+                       {"zero_multipliers", l.zero_multipliers},
                        {"stable", l.stable}};
   }
   s["counters"] = {{"steps", br.steps},

@@ -67,6 +67,7 @@
 #include "stickslip/bifurcation/floquet.hpp"
 #include "stickslip/bifurcation/lyapunov.hpp"
 #include "stickslip/core/autodiff.hpp"
+#include "stickslip/integrate/contact_mode.hpp"
 #include "stickslip/linear/spectrum.hpp"
 #include "stickslip/model/concept.hpp"
 
@@ -79,10 +80,14 @@ enum class CycleStatus {
   step_too_small,  ///< Newton failed with ds below ds_min
   period_limit,    ///< the period exceeded period_max (approach to a homoclinic orbit?)
   start_failed,    ///< no first cycle converged
+  grazing_stop,    ///< (smooth branch of a model with sticking contacts) the cycle touched v_r = 0
+  sequence_change, ///< (hybrid cycles, hybrid_cycles.hpp) the segment sequence changed there
 };
 const char* to_string(CycleStatus s);
 
-enum class CycleEvent { fold, period_doubling, torus, grazing };
+/// grazing_sliding: a stick segment is born or vanishes where the orbit touches v_r = 0 (hybrid
+/// cycles); sequence_change: another change of the segment sequence (hybrid_cycles.hpp).
+enum class CycleEvent { fold, period_doubling, torus, grazing, grazing_sliding, sequence_change };
 const char* to_string(CycleEvent e);
 
 /// A periodic orbit on its collocation mesh (original, unscaled units).
@@ -105,6 +110,12 @@ struct HopfStart {
 };
 
 struct CyclePoint;
+
+/// One segment of a hybrid cycle (hybrid_cycles.hpp): the contacts' modes and its duration.
+struct CycleSegment {
+  std::vector<ContactMode> modes;
+  double duration = 0;  ///< [s]
+};
 
 struct CycleOptions {
   int ntst = 100;                 ///< mesh intervals N (2 .. 20000)
@@ -165,6 +176,9 @@ struct CycleOptions {
   /// [0, 1]); else the point is re-solved on a mesh anchored on them (the segment sequence
   /// changed during the step), at most kink_passes times.
   double kink_tol = 1e-9;
+  /// End the branch at its first grazing (status grazing_stop, the located grazing orbit its last
+  /// point and CycleBranch::last): a model whose contacts stick there goes on as a hybrid cycle.
+  bool stop_at_grazing = false;
   int kink_passes = 6;
   /// Per point, the orbit re-solved on the halved mesh (every other point, the crossings kept):
   /// the differences are the point's error estimates (CyclePoint::period_error, ...).
@@ -194,6 +208,11 @@ struct CyclePoint {
   double period_error = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd max_error, min_error;  ///< of max and min, per component (empty: none)
   double grazing_error = std::numeric_limits<double>::quiet_NaN();
+  /// Hybrid cycles (set-valued contacts that stick): the segments from the first event, and the
+  /// number of multipliers that are exactly zero (a stick phase removes that many directions;
+  /// they are listed as 0). Empty and 0 for a smooth cycle.
+  std::vector<CycleSegment> segments;
+  int zero_multipliers = 0;
   int crossings = 0;          ///< crossings of the switching surfaces on the orbit
   double kink_offset = 0;     ///< the largest distance of a crossing from its segment end (t in [0, 1])
 };

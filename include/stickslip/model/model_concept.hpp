@@ -13,11 +13,13 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <utility>
 #include <variant>
 #include <string>
 #include <vector>
 
+#include "stickslip/model/contact_field.hpp"
 #include "stickslip/model/field.hpp"
 #include "stickslip/model/parameters.hpp"
 
@@ -69,6 +71,10 @@ class ModelConcept {
                                     double t_end, const IntegrateOptions& o,
                                     const AttractorOptions& a) const = 0;
   virtual double spectral_radius(const Parameters& p, const Eigen::VectorXd& w) const = 0;
+
+  /// The fields of the contact modes at p (contact_field.hpp), for the hybrid cycles; null for a
+  /// model without set-valued contacts.
+  virtual std::unique_ptr<ContactField> contact_field(const Parameters& p) const = 0;
 };
 
 /// f(field) for the field of model m (a Field<2>, Field<3> or Field<Eigen::Dynamic>): the call of

@@ -173,6 +173,57 @@ class FieldImpl final : public Field<field_size<M::dim>> {
   const M& model_;
 };
 
+/// ContactField (model/contact_field.hpp) on the integrator's modes of M.
+template <class M>
+class ContactFieldImpl final : public ContactField {
+ public:
+  using Modes = integration::ContactModes<M>;
+  ContactFieldImpl(const M& model, std::vector<double> p) : model_(model) { set_parameters(p); }
+  int size() const override { return model_.size(); }
+  int contacts() const override { return modes_->count(); }
+  void set_parameters(const std::vector<double>& p) override {
+    p_ = p;
+    std::vector<ContactMode> keep;
+    if (modes_) keep = modes_->modes();
+    modes_ = std::make_unique<Modes>(model_, p_.data(), state_scales(model_, p_.data()));
+    if (!keep.empty()) modes_->set_modes(keep);
+  }
+  void set_modes(const std::vector<ContactMode>& m) override { modes_->set_modes(m); }
+  void field(const double* w, double* f) const override { modes_->field_t(w, f); }
+  void jacobian(const double* w, double* f, double* jac) const override {
+    // Forward-mode passes of ad_chunk seeds through the mode's field (its stuck set's solve too).
+    using D = Dual<double, ad_chunk>;
+    const int n = model_.size();
+    std::vector<D> wd(static_cast<std::size_t>(n)), fd(static_cast<std::size_t>(n));
+    for (int c0 = 0; c0 < n; c0 += ad_chunk) {
+      for (int i = 0; i < n; ++i) {
+        wd[std::size_t(i)] = D(w[i]);
+        if (i >= c0 && i < c0 + ad_chunk) wd[std::size_t(i)].der[std::size_t(i - c0)] = 1.0;
+      }
+      modes_->field_t(wd.data(), fd.data());
+      for (int i = 0; i < n; ++i) {
+        if (c0 == 0) f[i] = fd[std::size_t(i)].val;
+        for (int j = 0; j < ad_chunk && c0 + j < n; ++j)
+          jac[std::size_t(c0 + j) * std::size_t(n) + std::size_t(i)] = fd[std::size_t(i)].der[std::size_t(j)];
+      }
+    }
+  }
+  double relative_velocity(const double* w, int c) const override {
+    return model_.relative_velocity(p_.data(), w, c);
+  }
+  void forces(const double* w, double* out) const override {
+    StateVec<double, M::dim> x(model_.size());
+    for (int i = 0; i < model_.size(); ++i) x[i] = w[i];
+    modes_->forces(x, out);
+  }
+  double bound(int c) const override { return modes_->bound(c); }
+
+ private:
+  const M& model_;
+  std::vector<double> p_;
+  std::unique_ptr<Modes> modes_;
+};
+
 template <class M>
 class ModelImpl final : public ModelConcept {
  public:
@@ -295,6 +346,15 @@ class ModelImpl final : public ModelConcept {
   double spectral_radius(const Parameters& p, const Eigen::VectorXd& w) const override {
     check(p, w);
     return spectral_radius_of<M::dim>(state_jacobian(model_, p.data(), w.data()));
+  }
+  std::unique_ptr<ContactField> contact_field(const Parameters& p) const override {
+    if constexpr (detail::HasSetValuedContacts<M>) {
+      check(p, Eigen::VectorXd(model_.size()));
+      return std::make_unique<ContactFieldImpl<M>>(model_, p.values());
+    } else {
+      (void)p;
+      return nullptr;
+    }
   }
 
  private:

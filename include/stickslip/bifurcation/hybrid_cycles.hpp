@@ -1,0 +1,135 @@
+// Hybrid periodic orbits of models with set-valued (sticking) contacts: a stick-slip cycle as a
+// sequence of segments, each with its contact modes and its own smooth field (model/
+// contact_field.hpp), solved by collocation on every segment and continued in one parameter
+// (docs/periodic.md, "Hybrid cycles").
+//
+// The multi-segment boundary value problem of COCO's hybrid-periodic-orbit toolbox (Dankowicz &
+// Schilder, "Recipes for Continuation", SIAM 2013, ch. 4) and TC-HAT (Thota & Dankowicz, SIAM J.
+// Appl. Dyn. Syst. 7 (2008) 1283-1322). Segment k (k = 0 .. S-1) has the modes m_k (each contact
+// slipping with s = +-1 or stuck), duration T_k (an unknown) and its state u_k(tau), tau in [0, 1]
+// (time t = T_k tau from the segment's start):
+//     u_k'(tau) = T_k f_(m_k)(u_k(tau), mu)                      (collocation, each segment)
+//     u_k(1) = u_(k+1)(0),  u_(S-1)(1) = u_0(0)                   (continuity, periodicity)
+//     g_k(u_k(1), mu) = 0                                         (the event that ends segment k)
+// where the one contact c whose mode changes from m_k to m_(k+1) gives the event:
+//     slip -> stuck, or slip -> slip the other way:  g = v_r,c(u)             (v_r reaches 0)
+//     stuck -> slip:  g = (F_S,c - |F_c(u)|) / F_S,c, F_c the required force in m_k (it reaches
+//                     the static bound)
+// The events fix the orbit's time shift, so there is no phase condition; the unknowns (the node
+// values, the S durations, mu) and the equations balance with one more, the arclength condition
+// of the continuation (or mu fixed). Each segment is collocated at the Gauss points on its own
+// mesh (degree m, collocation.hpp); a stick segment of the belt block (x' = v_b, v' = 0) is a
+// polynomial of degree 1, which the collocation represents exactly, so stick segments are
+// collocated like the others (docs/decisions.md, "Hybrid cycles"). Newton's method on the whole
+// system, sparse (Eigen's SparseLU: the segments couple only through their ends), with the
+// Jacobian of each mode's field by automatic differentiation and the events' gradients and the
+// parameter column by central differences.
+//
+// Floquet multipliers: the monodromy matrix M = S_(S-1) P_(S-1) ... S_0 P_0, P_k the segment's
+// propagator from the linearised collocation (AUTO's condensation, interval by interval) and S_k
+// the saltation matrix at the end of segment k (Leine & Nijmeijer, "Dynamics and Bifurcations of
+// Non-Smooth Mechanical Systems", Springer 2004, Sec. 3.5; di Bernardo et al., "Piecewise-smooth
+// Dynamical Systems", Springer 2008, Sec. 2.5):
+//     S = I + (f_+ - f_-) grad g^T / (grad g . f_-)
+// Entering stick, grad v_r . f_+ = 0 (the stuck field keeps v_r), so grad v_r^T S = 0: S is
+// singular and a direction is removed; those multipliers are exactly zero, counted from the
+// singular values of M (below 1e-10 of the largest) and reported as 0 with their number
+// (CyclePoint::zero_multipliers), not as the rounding of the product.
+//
+// Sequence changes. After each accepted point the sequence is checked: every duration > 0, every
+// slipping contact's s v_r > 0 inside its segments, every stuck contact's |F| < F_S inside its
+// stick segments. Where a check fails between two points, the parameter where it is zero is
+// located (secant on mu with the hybrid system solved at fixed mu; to 1e-12 relative) and the
+// branch ends there with status sequence_change; the caller goes on with the new sequence (a
+// stick segment that vanishes: the pure-slip cycle of the smooth collocation; otherwise the cycle
+// a simulation just past the change reaches). The change is a special point: grazing_sliding
+// where a stick segment is born or vanishes at a tangency with v_r = 0 (Kuznetsov, Rinaldi &
+// Gragnani, Int. J. Bifurcation Chaos 13 (2003) 2157), else sequence_change with what changed.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "stickslip/bifurcation/periodic.hpp"
+#include "stickslip/integrate/contact_mode.hpp"
+#include "stickslip/model/contact_field.hpp"
+#include "stickslip/model/parameters.hpp"
+
+namespace stickslip {
+
+/// One segment of a hybrid orbit.
+struct HybridSegment {
+  std::vector<ContactMode> modes;  ///< one per contact
+  double duration = 0;             ///< [s]
+  std::vector<double> mesh;        ///< its mesh on [0, 1]
+  Eigen::MatrixXd nodes;           ///< n x (ntst ncol + 1) node values (unscaled)
+  int ntst() const { return int(mesh.size()) - 1; }
+};
+
+/// A hybrid periodic orbit: its segments in order (segment 0 starts at an event).
+struct HybridOrbit {
+  std::vector<HybridSegment> segments;
+  int ncol = 4;
+  double param = 0;
+  double period() const;
+  /// The orbit on one mesh over [0, 1] of the period (the segments' meshes joined), for output
+  /// and for the smooth collocation when a stick segment has vanished.
+  PeriodicOrbit joined() const;
+};
+
+/// The contact whose mode changes from segment a to segment b; -1 if none or several do.
+int changed_contact(const HybridSegment& a, const HybridSegment& b);
+
+/// What the hybrid solver needs of a model at one parameter set.
+struct HybridSetup {
+  ContactField* field = nullptr;
+  std::vector<double> base;   ///< every parameter's value
+  std::size_t which = 0;      ///< the continuation parameter
+  Eigen::VectorXd state_scale;  ///< the states' continuation scales
+  double vr_scale = 1;        ///< a relative velocity's scale [m/s] (sequence checks)
+};
+
+/// The hybrid orbit solved at fixed parameter `param` from `guess` (same segments and meshes);
+/// converged orbit and its measured point.
+struct HybridSolve {
+  bool converged = false;
+  HybridOrbit orbit;
+  CyclePoint point;
+  std::string message;
+};
+/// `adapt_passes`: the meshes adapted to the solution and solved again this many times.
+HybridSolve solve_hybrid_at(const HybridSetup& s, const HybridOrbit& guess, double param,
+                            const CycleOptions& opt, int adapt_passes = 2);
+
+/// The sequence check of an orbit (file comment): its smallest value (negative: the sequence does
+/// not hold) and what it measures.
+struct SequenceCheck {
+  double value = 0;
+  std::string what;   ///< "duration of segment k", ...
+  bool stick_born_or_vanished = false;  ///< a stick segment's duration, or a slip touching v_r = 0
+};
+SequenceCheck check_sequence(const HybridSetup& s, const HybridOrbit& o);
+
+/// The branch of hybrid orbits from `start` (converged or nearly so) in the direction of
+/// opt.param_end, recorded as CyclePoints with their segments. Ends: reached_end, parameter_bound,
+/// max_steps, step_too_small, period_limit, or sequence_change with the located orbit in
+/// `last_orbit` (and as the branch's last point and special point).
+struct HybridBranch {
+  CycleBranch branch;
+  HybridOrbit last_orbit;
+};
+/// `direction` (+1, -1) is the parameter's direction of the first step; 0: towards opt.param_end.
+HybridBranch continue_hybrid(const HybridSetup& s, const HybridOrbit& start, const CycleOptions& opt,
+                             double direction = 0);
+
+/// A hybrid orbit from one period of a simulation that sticks: from the state `w0` (at t = 0), the
+/// transitions of the contacts' modes in [0, 2.2 period] give the segments of one period from
+/// the first transition; each is sampled on a uniform mesh of its share of `ntst` intervals (at
+/// least 4) from the integrator's dense output. Empty segments and `why` set when the simulation
+/// has no mode changes or several contacts change at one instant.
+HybridOrbit hybrid_orbit_from_simulation(const Parameters& p, const Eigen::VectorXd& w0,
+                                         double period, int ntst, int ncol, double rtol,
+                                         std::string& why);
+
+}  // namespace stickslip

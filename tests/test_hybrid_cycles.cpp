@@ -1,0 +1,217 @@
+// Hybrid cycles (bifurcation/hybrid_cycles.hpp): stick-slip cycles of set-valued Coulomb friction
+// as segment sequences (stick, slip), checked against independent results:
+// - the closed-form stick-slip cycle of the Coulomb block with a constant kinetic level (vs = 0),
+//   undamped and viscously damped, derived below, along branches in v_b started from a simulation;
+// - the event-located simulation of the Stribeck belt (friction=coulomb) at sigma2 = 50 (the
+//   integrator's own mode events at rtol 1e-12, an independent method);
+// - the multipliers: 1 and an exact 0 for the belt block (a stick phase maps every nearby state
+//   onto the same breakaway point);
+// - the branch from the Hopf point through the grazing-sliding point: the pure-slip branch's
+//   grazing (min v_r = 0) and the hybrid branch's approach to it meet in the parameter.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_run.hpp"
+#include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/integrate/attractor.hpp"
+#include "stickslip/model/registry.hpp"
+
+namespace stickslip {
+namespace {
+
+Model belt_coulomb() { return make_model("belt", {{"friction", "coulomb"}}); }
+
+// Slip of the block from the breakaway point x_s = Fs / k, y = v_b, with the constant kinetic force
+// Fc + c (v_b - y) (v_r = v_b - y > 0): m x'' + c x' + k x = Fc + c v_b, i.e. xi = x - x*,
+// x* = (Fc + c v_b) / k, xi'' + 2 zeta w xi' + w^2 xi = 0, xi(0) = x_s - x*, xi'(0) = v_b. The slip
+// ends at the first t > 0 where y = xi' returns to v_b; the block then sticks (y = v_b) until
+// k x = Fs again: T = t_slip + (x_s - x_e) / v_b. Undamped: t_slip = (pi + 2 atan2(v_b / w,
+// x_s - x*)) / w and x_e = 2 x* - x_s in closed form; damped: t_slip by bisection on the closed-
+// form xi'(t) (to rounding).
+double coulomb_block_period(double m, double k, double c, double fc, double fs, double vb) {
+  const double w = std::sqrt(k / m), zeta = c / (2 * std::sqrt(k * m));
+  const double xs = fs / k, xstar = (fc + c * vb) / k, xi0 = xs - xstar;
+  if (c == 0) {
+    const double t_slip = (std::numbers::pi + 2 * std::atan2(vb / w, xi0)) / w;
+    return t_slip + 2 * xi0 / vb;
+  }
+  const double wd = w * std::sqrt(1 - zeta * zeta);
+  const double b = (vb + zeta * w * xi0) / wd;
+  auto xi = [&](double t) { return std::exp(-zeta * w * t) * (xi0 * std::cos(wd * t) + b * std::sin(wd * t)); };
+  auto dxi = [&](double t) {
+    return std::exp(-zeta * w * t) *
+           ((-zeta * w * xi0 + b * wd) * std::cos(wd * t) + (-zeta * w * b - xi0 * wd) * std::sin(wd * t));
+  };
+  // y - v_b < 0 right after the start (the block falls behind the belt); the first return to 0.
+  double lo = 0, hi = 0;
+  const double span = 2 * std::numbers::pi / wd;
+  for (int i = 1; i <= 100000; ++i) {
+    const double t = span * i / 100000.0;
+    if (dxi(t) - vb >= 0) {
+      lo = span * (i - 1) / 100000.0;
+      hi = t;
+      break;
+    }
+  }
+  EXPECT_GT(hi, 0.0);
+  for (int it = 0; it < 200 && hi - lo > 0; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid == lo || mid == hi) break;
+    (dxi(mid) - vb < 0 ? lo : hi) = mid;
+  }
+  const double t_slip = 0.5 * (lo + hi);
+  const double xe = xstar + xi(t_slip);
+  return t_slip + (xs - xe) / vb;
+}
+
+CycleOptions options(double to) {
+  CycleOptions o;
+  o.ntst = 200;
+  o.param_end = to;
+  return o;
+}
+
+SimulationStart start_at(double x0) {
+  SimulationStart st;
+  st.initial = Eigen::Vector2d(x0, 0.0);
+  st.t_end = 400;
+  return st;
+}
+
+void expect_closed_form_branch(double sigma2) {
+  const Parameters p = belt_coulomb().defaults().with("vs", 0.0).with("sigma2", sigma2).with("vb", 0.01);
+  const CycleRun run = cycles_from_simulation(p, "vb", start_at(0.02), options(0.03));
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  ASSERT_GE(run.branch.points.size(), 3u);
+  EXPECT_DOUBLE_EQ(run.branch.points.back().param, 0.03);
+  for (const CyclePoint& pt : run.branch.points) {
+    const double exact = coulomb_block_period(p["m"], p["k"], sigma2, p["Fc"], p["Fs"], pt.param);
+    EXPECT_NEAR(pt.period, exact, 1e-10) << "vb = " << pt.param;
+    ASSERT_EQ(pt.segments.size(), 2u);
+    // One segment stuck, one slipping forwards (v_r = v_b - y > 0).
+    const bool first_stuck = pt.segments[0].modes[0] == ContactMode::stick;
+    EXPECT_EQ(pt.segments[first_stuck ? 1 : 0].modes[0], ContactMode::slip_positive);
+    EXPECT_NEAR(pt.segments[0].duration + pt.segments[1].duration, pt.period, 1e-14);
+    // The stick segment's duration: (x_s - x_e) / v_b (undamped: 2 (Fs - Fc) / (k v_b)).
+    if (sigma2 == 0)
+      EXPECT_NEAR(pt.segments[first_stuck ? 0 : 1].duration, 2 * (p["Fs"] - p["Fc"]) / (p["k"] * pt.param), 1e-10);
+    // Multipliers: the trivial 1 and the stick phase's exact 0.
+    EXPECT_EQ(pt.zero_multipliers, 1);
+    ASSERT_EQ(pt.multipliers.size(), 2u);
+    EXPECT_NEAR(std::abs(pt.multipliers[0] - 1.0), 0.0, 1e-8);
+    EXPECT_EQ(pt.multipliers[1], std::complex<double>(0.0, 0.0));
+    EXPECT_TRUE(pt.stable);
+  }
+}
+
+TEST(HybridCycles, TheUndampedCoulombBlockMatchesItsClosedFormAlongABranchInVb) {
+  expect_closed_form_branch(0.0);
+}
+
+TEST(HybridCycles, TheViscouslyDampedCoulombBlockMatchesItsClosedFormAlongABranchInVb) {
+  expect_closed_form_branch(2.0);
+}
+
+TEST(HybridCycles, TheStribeckBeltFromItsHopfPointReachesTheSimulatedStickSlipCycle) {
+  // The paper's Stribeck parameters with friction=coulomb (docs/models.md): the Hopf point at
+  // sigma2 = (Fs - Fc) / vs exp(-vb / vs) = 500 exp(-1.75) = 86.887, subcritical; the unstable
+  // pure-slip cycles graze v_r = 0 at sigma2 = 87.465 and go on as stick-slip cycles down to 50.
+  const Parameters p = belt_coulomb().defaults();
+  const CycleRun run = cycles(p, "sigma2", 86.9, options(50.0));
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  EXPECT_NEAR(run.hopf.value, 500 * std::exp(-1.75), 1e-9);
+  const CyclePoint& last = run.branch.points.back();
+  EXPECT_DOUBLE_EQ(last.param, 50.0);
+  // The event-located simulation (the integrator's modes, rtol 1e-12): its period.
+  IntegrateOptions io;
+  io.rtol = 1e-12;
+  AttractorOptions ao;
+  ao.stop_when_converged = true;
+  const SimulationResult sim =
+      simulate(p.with("sigma2", 50.0), Eigen::Vector2d(0.02, 0.0), 0.0, 400.0, io, ao);
+  ASSERT_EQ(sim.attractor, AttractorKind::cycle);
+  EXPECT_NEAR(last.period, sim.cycle.period, 1e-10);
+  EXPECT_NEAR(cycle_amplitude(last), sim.cycle.amplitude, 1e-9);
+  EXPECT_EQ(last.segments.size(), 2u);
+  EXPECT_EQ(last.zero_multipliers, 1);
+  EXPECT_TRUE(last.stable);
+  // One grazing-sliding point; the pure-slip points before it, the stick-slip points after it.
+  std::size_t grazing = 0, after = 0;
+  double at = 0;
+  for (const CycleSpecialPoint& sp : run.branch.special)
+    if (sp.type == CycleEvent::grazing_sliding) {
+      ++grazing;
+      at = sp.point.param;
+      after = sp.after;
+    }
+  ASSERT_EQ(grazing, 1u);
+  EXPECT_NEAR(at, 87.465013078, 1e-8);  // where min v_r of the pure-slip cycles reaches 0
+  ASSERT_LT(after + 1, run.branch.points.size());
+  for (std::size_t i = 0; i < run.branch.points.size(); ++i)
+    EXPECT_EQ(run.branch.points[i].segments.empty(), i <= after + 1) << i;
+  // The stick-slip branch's first point lies within 1e-10 of the grazing point in sigma2: the
+  // hybrid branch climbs the canard towards it from below (docs/periodic.md, "Hybrid cycles").
+  const CyclePoint& first_hybrid = run.branch.points[after + 2];
+  EXPECT_NEAR(first_hybrid.param, at, 1e-10);
+  auto stick_time = [](const CyclePoint& q) {
+    double s = 0;
+    for (const CycleSegment& g : q.segments)
+      if (g.modes[0] == ContactMode::stick) s += g.duration;
+    return s;
+  };
+  // The stick phase grows from the grazing point on (it is born there).
+  EXPECT_LT(stick_time(first_hybrid), 0.5 * stick_time(last));
+}
+
+TEST(HybridCycles, AStuckCycleFromASimulationBecomesAHybridBranch) {
+  // The default belt with friction=coulomb (sigma2 = 0.4): a stick-slip cycle with a stick phase,
+  // continued in sigma2 from the simulation; the period equals the event-located simulation's.
+  const Parameters p = belt_coulomb().defaults();
+  const CycleRun run = cycles_from_simulation(p, "sigma2", start_at(0.02), options(0.3));
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  EXPECT_NEAR(run.branch.points.front().period, run.simulated_period, 1e-7);
+  for (const CyclePoint& pt : run.branch.points) {
+    ASSERT_EQ(pt.segments.size(), 2u);
+    EXPECT_EQ(pt.zero_multipliers, 1);
+  }
+}
+
+TEST(HybridCyclesCli, WritesTheSegmentsAndTheZeroMultipliers) {
+  const auto r = testing_cli::run(
+      "cycles --model-option friction=coulomb --from-simulation --x0 0.02 --param sigma2 --to 0.3 --json --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "reached_end");
+  const nlohmann::json& l = j["last_point"];
+  ASSERT_EQ(l["segments"].size(), 2u);
+  EXPECT_EQ(l["zero_multipliers"], 1);
+  const double d0 = l["segments"][0]["duration"], d1 = l["segments"][1]["duration"];
+  EXPECT_NEAR(d0 + d1, l["period"].get<double>(), 1e-12);
+  const std::string m0 = l["segments"][0]["modes"][0], m1 = l["segments"][1]["modes"][0];
+  EXPECT_TRUE((m0 == "stick" && m1 == "slip+") || (m0 == "slip+" && m1 == "stick")) << m0 << " " << m1;
+}
+
+}  // namespace
+}  // namespace stickslip
+namespace stickslip {
+namespace {
+TEST(HybridCycles, ANonIsolatedStickSlipCycleIsAStartFailureThatSaysSo) {
+  // Two blocks on the belt (friction=coulomb, defaults): each slips while the other sticks, and
+  // the simulations from x_2 = 0, 0.01, -0.01 reach cycles of the same period whose two slips
+  // are shifted against each other by different times (3.39, 4.47, 4.45 s): a family of cycles,
+  // whose hybrid system is singular. The branch says so instead of failing silently.
+  const Parameters p = make_model("belt_chain", {{"blocks", "2"}, {"friction", "coulomb"}}).defaults();
+  SimulationStart st;
+  st.initial = Eigen::Vector4d(0.02, 0.0, 0.0, 0.0);
+  st.t_end = 400;
+  const CycleRun run = cycles_from_simulation(p, "sigma2", st, options(0.2));
+  EXPECT_EQ(run.branch.status, CycleStatus::start_failed);
+  EXPECT_NE(run.branch.message.find("not isolated"), std::string::npos) << run.branch.message;
+}
+}  // namespace
+}  // namespace stickslip
