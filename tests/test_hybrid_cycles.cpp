@@ -98,8 +98,9 @@ void expect_closed_form_branch(double sigma2) {
     EXPECT_EQ(pt.segments[first_stuck ? 1 : 0].modes[0], ContactMode::slip_positive);
     EXPECT_NEAR(pt.segments[0].duration + pt.segments[1].duration, pt.period, 1e-14);
     // The stick segment's duration: (x_s - x_e) / v_b (undamped: 2 (Fs - Fc) / (k v_b)).
-    if (sigma2 == 0)
+    if (sigma2 == 0) {
       EXPECT_NEAR(pt.segments[first_stuck ? 0 : 1].duration, 2 * (p["Fs"] - p["Fc"]) / (p["k"] * pt.param), 1e-10);
+    }
     // Multipliers: the trivial 1 and the stick phase's exact 0.
     EXPECT_EQ(pt.zero_multipliers, 1);
     ASSERT_EQ(pt.multipliers.size(), 2u);
@@ -166,6 +167,22 @@ TEST(HybridCycles, TheStribeckBeltFromItsHopfPointReachesTheSimulatedStickSlipCy
   };
   // The stick phase grows from the grazing point on (it is born there).
   EXPECT_LT(stick_time(first_hybrid), 0.5 * stick_time(last));
+}
+
+TEST(HybridCycles, AModelFileWithACoulombContactGivesTheBuiltInBranch) {
+  // configs/models/belt_coulomb.toml: the same block written as a file with one contact table;
+  // the interpreter's arithmetic is another implementation of the same equations.
+  const Parameters f = make_model(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/belt_coulomb.toml").defaults();
+  const Parameters b = belt_coulomb().defaults();
+  const CycleRun rf = cycles(f, "sigma2", 86.9, options(50.0));
+  const CycleRun rb = cycles(b, "sigma2", 86.9, options(50.0));
+  ASSERT_EQ(rf.branch.status, CycleStatus::reached_end) << rf.branch.message;
+  EXPECT_NEAR(rf.hopf.value, rb.hopf.value, 1e-9);
+  EXPECT_NEAR(rf.branch.points.back().period, rb.branch.points.back().period, 1e-10);
+  EXPECT_EQ(rf.branch.points.back().zero_multipliers, 1);
+  ASSERT_FALSE(rf.branch.special.empty());
+  EXPECT_EQ(rf.branch.special.front().type, CycleEvent::grazing_sliding);
+  EXPECT_NEAR(rf.branch.special.front().point.param, rb.branch.special.front().point.param, 1e-9);
 }
 
 TEST(HybridCycles, AStuckCycleFromASimulationBecomesAHybridBranch) {

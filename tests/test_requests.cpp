@@ -52,6 +52,7 @@ const std::set<std::string> not_on_requests = {"models", "reproduce"};
 const std::map<std::string, std::set<std::string>> cli_only = {
     {"basin", {"initial_states_file", "checkpoint", "resume", "plane", "no_figures"}},
     {"map", {"checkpoint", "resume", "no_figures"}},
+    {"cycles", {"no_figures"}},
 };
 const std::map<std::string, std::set<std::string>> python_only = {{"basin", {"initial_states"}}};
 

@@ -163,7 +163,10 @@ void setup(CLI::App& app) {
       text += fmt::format("{}: {} = {}, T = {} s, amplitude = {} m{}\n", to_string(sp.type),
                           a->param, sp.point.param, sp.point.period, cycle_amplitude(sp.point),
                           sp.refined ? "" : " (not refined)");
-    out.commit(*opt, summary, text);
+    const bool figures = !a->no_figures && !opt->out.empty(), quiet = opt->quiet;
+    out.commit(*opt, summary, text, [&](const std::filesystem::path& staging) {
+      if (figures) draw_figures("cycles", staging, {"cycle_branch"}, quiet);
+    });
   });
 }
 

@@ -87,7 +87,7 @@ void setup(py::module_& m) {
           py::list segs;
           for (const CycleSegment& s : pt.segments) {
             py::list modes;
-            for (ContactMode m : s.modes) modes.append(std::string(mode_name(m)));
+            for (ContactMode mode : s.modes) modes.append(std::string(mode_name(mode)));
             py::dict d;
             d["modes"] = modes;
             d["duration"] = s.duration;

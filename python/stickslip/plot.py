@@ -18,7 +18,7 @@ the CSV files) draws the same picture with the same code:
 * :func:`attractor_map` and :func:`map_folder` - the attractor of each cell of a two-parameter
   grid with the linear stability boundary over it (``stickslip map``).
 
-Run as a script: ``/usr/bin/python3 plot.py reproduce|basin|map DIR``. This file imports nothing from the
+Run as a script: ``/usr/bin/python3 plot.py reproduce|basin|map|cycles DIR``. This file imports nothing from the
 compiled module, so it works with matplotlib and numpy alone.
 """
 from __future__ import annotations
@@ -463,10 +463,49 @@ def map_folder(folder):
         save(fig, os.path.join(folder, "attractor_map"))
 
 
+def cycles_folder(folder):
+    """The figure of a folder written by ``stickslip cycles``: amplitude and period along the branch
+    (stable solid, unstable dashed; stick-slip cycles, those with a stick segment, in their own
+    colour) with the special points by type."""
+    with open(os.path.join(folder, "summary.json")) as f:
+        summary = json.load(f)
+    header, cols = read_csv(os.path.join(folder, "cycles.csv"))
+    names = [h.split(" [")[0] for h in header]
+    x = cols[0]
+    amp, period = cols[names.index("amplitude")], cols[names.index("period")]
+    stable = cols[names.index("stable")] > 0.5
+    stick = cols[names.index("stick_time")] > 0 if "stick_time" in names else np.zeros(len(x), bool)
+    markers = {"fold": "o", "period_doubling": "s", "torus": "^", "grazing": "D",
+               "grazing_sliding": "D", "sequence_change": "X"}
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
+        for ax, y, label in ((axes[0], amp, "amplitude of x (half peak-to-peak)"), (axes[1], period, "period")):
+            for part, colour, what in ((~stick, "C0", "pure slip"), (stick, "C3", "stick-slip")):
+                if not part.any():
+                    continue
+                for mask, ls, st in ((stable, "-", "stable"), (~stable, "--", "unstable")):
+                    # one line per stretch: a point outside the part breaks it (NaN)
+                    seg = np.where(part & mask, y, np.nan)
+                    if np.isfinite(seg).any():
+                        ax.plot(x, seg, ls, color=colour, lw=1.4, label=f"{what}, {st}")
+            for sp in summary.get("special_points", []):
+                v = sp["period"] if y is period else sp["amplitude"]
+                ax.plot([sp["value"]], [v], markers.get(sp["type"], "D"), color="C4", ms=7)
+                ax.annotate(sp["type"].replace("_", "-"), (sp["value"], v), textcoords="offset points",
+                            xytext=(5, 5), fontsize=8)
+            ax.set_xlabel(header[0])
+            ax.set_ylabel(label + (" [" + header[names.index("amplitude" if y is amp else "period")].split(" [")[1]
+                                   if " [" in header[names.index("amplitude" if y is amp else "period")] else ""))
+            ax.legend(loc="best")
+        fig.suptitle("Cycle branch in %s (%d points, %s)" % (summary["param"], len(x), summary["status"]))
+        fig.tight_layout()
+        save(fig, os.path.join(folder, "cycle_branch"))
+
+
 def main(argv):
-    kinds = {"reproduce": reproduce, "basin": basin, "map": map_folder}
+    kinds = {"reproduce": reproduce, "basin": basin, "map": map_folder, "cycles": cycles_folder}
     if len(argv) != 3 or argv[1] not in kinds:
-        print("usage: plot.py reproduce|basin|map DIR", file=sys.stderr)
+        print("usage: plot.py reproduce|basin|map|cycles DIR", file=sys.stderr)
         return 2
     kinds[argv[1]](argv[2])
     return 0

@@ -30,6 +30,7 @@ ONE_FRONT_END = {
     "basin": {"cli": {"initial_states_file", "checkpoint", "resume", "plane", "no_figures"},
               "python": {"initial_states"}},
     "map": {"cli": {"checkpoint", "resume", "no_figures"}, "python": set()},
+    "cycles": {"cli": {"no_figures"}, "python": set()},
 }
 
 

@@ -21,6 +21,7 @@
 #include "stickslip/bifurcation/palc.hpp"
 #include "stickslip/core/error.hpp"
 #include "stickslip/integrate/integrator.hpp"
+#include "stickslip/model/model_concept.hpp"
 
 namespace stickslip {
 
@@ -747,7 +748,7 @@ HybridOrbit hybrid_orbit_from_simulation(const Parameters& p, const Eigen::Vecto
     why = "the simulation's mode changes do not repeat with the cycle's period";
     return o;
   }
-  const double t_start = tr[i0].t, t_stop = tr[i1].t;
+  const double t_stop = tr[i1].t;
   // The modes before the first transition: each contact's `from` at its first change, else the
   // sign of its relative velocity at w0.
   const auto cf = p.model().impl().contact_field(p);

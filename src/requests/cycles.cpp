@@ -50,6 +50,7 @@ const FieldTable<CyclesRequest>& CyclesRequest::fields() {
                             .cli = "--no-error-estimate{false}", .keyword_only = true}},
       {&R::min_cos, {.name = "min_cos", .meaning = "Smallest cosine between successive tangents",
                      .allowed = "-1 < min_cos < 1"}},
+      {&R::no_figures, {.name = "no_figures", .meaning = "Write data only (no matplotlib)", .fronts = FrontEnds::cli}},
   };
   return t;
 }

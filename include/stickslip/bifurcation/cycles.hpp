@@ -53,7 +53,10 @@ struct SimulationStart {
 
 /// The Hopf point of `param` nearest `near` (searched on [near/2, 3 near/2], or [-1, 1] for 0,
 /// within the parameter's valid range), then the branch from it up to opt.param_end. Fills the
-/// scales of opt if empty and sets opt.grazing to min v_r. @throws InputError if no Hopf point is
+/// scales of opt if empty and sets opt.grazing to min v_r. A model with contacts that stick
+/// (set-valued friction) stops the pure-slip branch at its grazing and goes on with the hybrid
+/// stick-slip cycles from there (hybrid_cycles.hpp; docs/periodic.md, "Hybrid cycles"): the
+/// grazing point is then a grazing_sliding special point. @throws InputError if no Hopf point is
 /// found or for bad options.
 CycleRun cycles(const Parameters& base, const std::string& param, double near, CycleOptions opt);
 
@@ -61,9 +64,11 @@ CycleRun cycles(const Parameters& base, const std::string& param, double near, C
 /// the return map decides as a cycle): one period from its last section return, sampled on a fine
 /// uniform mesh, solved at base's value of `param` on an adapted mesh of opt.ntst intervals with
 /// its crossings as segment ends, then continued towards opt.param_end (periodic.hpp). For models
-/// and parameters where no Hopf point is at hand. @throws InputError when the simulation ends in
-/// an equilibrium, undecided, or a cycle with stuck contacts (set-valued friction: a hybrid
-/// orbit, which the collocation of one field does not represent), or for bad options.
+/// and parameters where no Hopf point is at hand. A cycle with stuck contacts (set-valued
+/// friction) is a hybrid orbit: its segments from the simulation's mode changes, continued by
+/// hybrid_cycles.hpp (and on as pure-slip cycles where its stick segments vanish). @throws
+/// InputError when the simulation ends in an equilibrium or undecided, when a hybrid orbit cannot
+/// be formed (several contacts change at one instant), or for bad options.
 CycleRun cycles_from_simulation(const Parameters& base, const std::string& param,
                                 const SimulationStart& start, CycleOptions opt);
 

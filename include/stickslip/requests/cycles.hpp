@@ -33,6 +33,7 @@ struct CyclesRequest {
   int adapt_every = 3;              ///< 0: never
   bool error_estimate = true;       ///< each point re-solved on the halved mesh
   double min_cos = 0.95;            ///< -1 < min_cos < 1
+  bool no_figures = false;          ///< CLI only: no cycle_branch figure
 
   static const FieldTable<CyclesRequest>& fields();
   /// The continuation's options (param_end = to). @throws RequestError naming the field.
