@@ -19,6 +19,8 @@
 #include "cli_run.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/integrate/attractor.hpp"
+#include "stickslip/integrate/integrator.hpp"
+#include "stickslip/model/model_concept.hpp"
 #include "stickslip/model/registry.hpp"
 
 namespace stickslip {
@@ -217,6 +219,36 @@ TEST(HybridCyclesCli, WritesTheSegmentsAndTheZeroMultipliers) {
 }  // namespace stickslip
 namespace stickslip {
 namespace {
+TEST(HybridCycles, ATwoBlockChainCycleOfEightSegmentsHasTheSimulatedPeriod) {
+  // Two blocks coupled by kc = 200 N/m (friction=coulomb): one slips, then both, then the other
+  // stops, both stick; then the same with the blocks' roles exchanged: eight segments per period.
+  // The period from the simulation's mode changes at rtol 1e-12 (eight transitions apart, after
+  // 3000 s; the nontrivial multiplier 0.008 has long converged it), an independent method.
+  const Parameters p = make_model("belt_chain", {{"blocks", "2"}, {"friction", "coulomb"}}).defaults().with("kc", 200.0);
+  // The model's initial state with x_1 = 0.02 (`--initial x_1=0.02`); from x = (0.02, 0, 0, 0) the
+  // blocks reach a cycle of the non-isolated kind of the next test instead.
+  Eigen::VectorXd w0 = p.model().impl().initial_state(p);
+  w0[0] = 0.02;
+  IntegrateOptions io;
+  io.rtol = 1e-12;
+  const IntegrationResult r = integrate(p, w0, 0.0, 3000.0, io, StepObserver{});
+  ASSERT_GE(r.transitions.size(), 9u);
+  const double simulated = r.transitions.back().t - r.transitions[r.transitions.size() - 9].t;
+  SimulationStart st;
+  st.initial = w0;
+  st.t_end = 400;
+  CycleOptions o = options(0.399);
+  o.ntst = 400;  // short violent slips: 2.4e-8 at ntst 200, 8e-11 at 400 (docs/periodic.md)
+  const CycleRun run = cycles_from_simulation(p, "sigma2", st, o);
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  const CyclePoint& first = run.branch.points.front();
+  EXPECT_NEAR(first.period, simulated, 1e-9);
+  EXPECT_EQ(first.segments.size(), 8u);
+  EXPECT_EQ(first.zero_multipliers, 2);  // two stick entries per period remove two directions
+  EXPECT_TRUE(first.stable);
+  EXPECT_LT(std::abs(first.multipliers[1]), 0.05);
+}
+
 TEST(HybridCycles, ANonIsolatedStickSlipCycleIsAStartFailureThatSaysSo) {
   // Two blocks on the belt (friction=coulomb, defaults): each slips while the other sticks, and
   // the simulations from x_2 = 0, 0.01, -0.01 reach cycles of the same period whose two slips
