@@ -153,12 +153,21 @@ TEST(HybridCycles, TheStribeckBeltFromItsHopfPointReachesTheSimulatedStickSlipCy
       after = sp.after;
     }
   ASSERT_EQ(grazing, 1u);
-  EXPECT_NEAR(at, 87.465013078, 1e-8);  // where min v_r of the pure-slip cycles reaches 0
-  ASSERT_LT(after + 1, run.branch.points.size());
+  ASSERT_LT(after + 2, run.branch.points.size());
   for (std::size_t i = 0; i < run.branch.points.size(); ++i)
     EXPECT_EQ(run.branch.points[i].segments.empty(), i <= after + 1) << i;
-  // The stick-slip branch's first point lies within 1e-10 of the grazing point in sigma2: the
-  // hybrid branch climbs the canard towards it from below (docs/periodic.md, "Hybrid cycles").
+  // Two locations of the grazing-sliding point: the pure-slip branch's last point, where min v_r
+  // reaches 0 (the smooth collocation), and the special point, where the hybrid branch's stick
+  // segment's duration reaches 0 (the hybrid collocation, coming back up the canard): the same
+  // parameter to 1e-10 and the same orbit's period to 1e-8.
+  const CyclePoint& smooth_grazing = run.branch.points[after + 1];
+  EXPECT_NEAR(smooth_grazing.grazing_value, 0.0, 1e-12);
+  EXPECT_NEAR(at, smooth_grazing.param, 1e-10);
+  EXPECT_NEAR(at, 87.465013078708, 1e-10);
+  double onset_period = 0;
+  for (const CycleSpecialPoint& sp : run.branch.special)
+    if (sp.type == CycleEvent::grazing_sliding) onset_period = sp.point.period;
+  EXPECT_NEAR(onset_period, smooth_grazing.period, 1e-8);
   const CyclePoint& first_hybrid = run.branch.points[after + 2];
   EXPECT_NEAR(first_hybrid.param, at, 1e-10);
   auto stick_time = [](const CyclePoint& q) {
@@ -169,6 +178,25 @@ TEST(HybridCycles, TheStribeckBeltFromItsHopfPointReachesTheSimulatedStickSlipCy
   };
   // The stick phase grows from the grazing point on (it is born there).
   EXPECT_LT(stick_time(first_hybrid), 0.5 * stick_time(last));
+}
+
+TEST(HybridCycles, TheBranchUpFromStickSlipLocatesTheGrazingSlidingPointFromTheHybridSide) {
+  // The other direction: from the simulated stick-slip cycle at sigma2 = 50 upwards, the stick
+  // phase shrinks to 0 at the grazing-sliding point, located along the march's chord (the branch
+  // is vertical in sigma2 there: a canard), where the pure-slip branch from the Hopf point found
+  // min v_r = 0 (the previous test): 87.465013078708 to 1e-10.
+  const Parameters p = belt_coulomb().defaults().with("sigma2", 50.0);
+  const CycleRun run = cycles_from_simulation(p, "sigma2", start_at(0.02), options(88.0));
+  EXPECT_EQ(run.branch.status, CycleStatus::sequence_change) << run.branch.message;
+  ASSERT_EQ(run.branch.special.size(), 1u);
+  const CycleSpecialPoint& sp = run.branch.special.front();
+  EXPECT_EQ(sp.type, CycleEvent::grazing_sliding);
+  EXPECT_NEAR(sp.point.param, 87.465013078708, 1e-10);
+  ASSERT_EQ(sp.point.segments.size(), 2u);
+  const double stick = sp.point.segments[0].modes[0] == ContactMode::stick ? sp.point.segments[0].duration
+                                                                            : sp.point.segments[1].duration;
+  EXPECT_LT(std::abs(stick), 1e-9 * sp.point.period);
+  EXPECT_NE(run.branch.message.find("the duration of segment"), std::string::npos) << run.branch.message;
 }
 
 TEST(HybridCycles, AModelFileWithACoulombContactGivesTheBuiltInBranch) {

@@ -133,13 +133,27 @@ CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const Hybri
     return std::find(s.modes.begin(), s.modes.end(), ContactMode::stick) != s.modes.end();
   });
   if (o.segments.empty() || sticks) return br;
-  // Only slip left: the smooth collocation takes over, until it grazes again.
+  // Only slip left: the smooth collocation takes over, until it grazes again. The pure-slip cycles
+  // lie on the side the hybrid branch came from where the branch folds at the grazing point (the
+  // paper's values), else beyond it: the side whose first step keeps the orbit off v_r = 0.
   CycleOptions smooth = opt;
   smooth.stop_at_grazing = true;
   const PeriodicOrbit po = o.joined();
-  const CycleBranch sm = with_field(base.model(), [&](const auto& f) {
-    return generic::cycles_from_orbit(f, base, which, po, smooth);
-  });
+  const std::size_t np = br.points.size();
+  const double came = np >= 2 && br.points[np - 1].param < br.points[np - 2].param ? -1.0 : 1.0;
+  CycleBranch sm;
+  for (const double dir : {-came, came}) {
+    sm = with_field(base.model(), [&](const auto& f) {
+      return generic::cycles_from_orbit(f, base, which, po, smooth, dir);
+    });
+    if (sm.points.size() >= 3 && sm.status != CycleStatus::start_failed) break;
+  }
+  if (sm.points.empty()) {
+    // At the paper's values the grazing orbit sits on a canard (the pure-slip period changes by
+    // 3 s within 1e-10 in sigma2), where the smooth collocation does not start from it.
+    br.message += "; the pure-slip cycles from there did not start (" + sm.message + ")";
+    return br;
+  }
   append_branch(br, sm, true);
   return br;
 }
@@ -248,14 +262,15 @@ CycleRun cycles(const Parameters& base, const std::string& param, double near, C
     br.message = "the cycle touches v_r = 0 and sticks there; the hybrid branch could not start (" + pg.why + ")";
     return run;
   }
-  // The grazing point is the grazing-sliding point; located from the hybrid side when it could be.
+  // The grazing point is the grazing-sliding point, located from the hybrid side (the stick
+  // segment's duration 0) when it could be; the branch keeps the pure-slip side's grazing orbit
+  // (min v_r = 0) as its last smooth point: two locations of one point (docs/periodic.md).
   for (CycleSpecialPoint& sp : br.special)
     if (sp.type == CycleEvent::grazing) {
       sp.type = CycleEvent::grazing_sliding;
       if (pg.onset) {
         sp.point = pg.onset->point;
         sp.refined = true;
-        br.points.back() = pg.onset->point;
       }
     }
   // The stretch from the onset to the start (the march back, reversed), then on from the start.

@@ -7,5 +7,5 @@ namespace stickslip::generic {
 template CycleRun cycles<Field<3>>(const Field<3>&, const Parameters&, std::size_t, double,
                                     CycleOptions);
 template CycleBranch cycles_from_orbit<Field<3>>(const Field<3>&, const Parameters&, std::size_t,
-                                                const PeriodicOrbit&, CycleOptions);
+                                                const PeriodicOrbit&, CycleOptions, double);
 }  // namespace stickslip::generic

@@ -441,9 +441,13 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
   auto consider = [&](double v, std::string what, bool stick) {
     if (v < out.value) {
       out.value = v;
-      out.what = std::move(what);
+      out.what = what;
       out.stick_born_or_vanished = stick;
+      out.worst = out.values.size();
     }
+    out.values.push_back(v);
+    out.whats.push_back(std::move(what));
+    out.sticks.push_back(stick);
   };
   std::vector<double> p = su.base;
   p[su.which] = o.param;
@@ -621,34 +625,61 @@ class HybridPalc {
   End sequence_change(const Vec& x, const Vec& y, const SequenceCheck& cy) {
     const double ms = opt_.param_scale > 0 ? opt_.param_scale : 1.0;
     const HybridOrbit ox = sys_.unpack(x, ncol_);
+    // The measure that fails at y, followed along the step (the same sequence: the same list).
+    const std::size_t q = cy.worst;
+    auto value_of = [&](const SequenceCheck& c) {
+      return q < c.values.size() ? c.values[q] : std::numeric_limits<double>::quiet_NaN();
+    };
     const SequenceCheck cx = check_sequence(su_, ox);
-    double a = 0, b = 1, fa = cx.value, fb = cy.value;
+    double a = 0, b = 1, fa = value_of(cx), fb = cy.value;
     HybridOrbit best = ox;
     CyclePoint best_pt;
     bool have = false;
+    // Where the hybrid system turns singular at the change (a stick segment of duration 0 at a
+    // tangency with v_r = 0), the trials next to it may not converge: the point before the step
+    // is the change when its test is already at 1e-6.
+    if (std::abs(fa) < 1e-6) {
+      best_pt = measure(sys_, su_, ox);
+      have = true;
+    }
+    double best_value = have ? std::abs(fa) : std::numeric_limits<double>::infinity();
+    // The chord's direction in the march's inner product, and its length.
+    const double chord = norm(y - x);
+    const Vec extra = ((y - x).array() * sys_.weights().array()).matrix() / chord;
     int side = 0;
-    const double mu0 = x(sys_.imu()) * ms, mu1 = y(sys_.imu()) * ms;
+    const double mu1 = y(sys_.imu()) * ms;
     for (int it = 0; it < 60 && fa > 0 && fb < 0; ++it) {
       double c = b - fb * (b - a) / (fb - fa);
       if (!(c > a && c < b)) c = 0.5 * (a + b);
-      const double mu = mu0 + c * (mu1 - mu0);
-      const HybridSolve s = solve_hybrid_at(su_, sys_.unpack(x + c * (y - x), ncol_), mu, opt_, 0);
-      if (!s.converged) break;
-      const SequenceCheck cc = check_sequence(su_, s.orbit);
-      best = s.orbit;
-      best_pt = s.point;
-      have = true;
-      if (std::abs(cc.value) < 1e-13 || std::abs(b - a) * std::abs(mu1 - mu0) < 1e-13 * std::max(std::abs(mu), ms))
-        break;
+      // The trial: the point at arclength c L along the chord from x, corrected under that
+      // arclength condition (a fixed-parameter solve would be singular where the branch is
+      // vertical in mu, as on the canard next to the paper's grazing point).
+      Vec z = x + c * (y - x);
+      int its = 0;
+      if (!sys_.newton(z, extra, x, c * chord, its, nullptr)) break;
+      const HybridOrbit oz = sys_.unpack(z, ncol_);
+      const SequenceCheck cc = check_sequence(su_, oz);
+      const double fc = value_of(cc);
+      if (!std::isfinite(fc)) break;
+      if (std::abs(fc) < best_value) {
+        best_value = std::abs(fc);
+        best = oz;
+        best_pt = measure(sys_, su_, oz);
+        best_pt.newton_iterations = its;
+        have = true;
+      }
+      // Converged in the test, or in the position along the step (not in mu alone: on a canard the
+      // parameter hardly moves while the orbit, and the test, change by O(1)).
+      if (std::abs(fc) < 1e-12 || std::abs(b - a) < 1e-12) break;
       // Illinois: halve the kept end's value when the same end is replaced twice running.
-      if (cc.value > 0) {
+      if (fc > 0) {
         a = c;
-        fa = cc.value;
+        fa = fc;
         if (side == 1) fb *= 0.5;
         side = 1;
       } else {
         b = c;
-        fb = cc.value;
+        fb = fc;
         if (side == -1) fa *= 0.5;
         side = -1;
       }

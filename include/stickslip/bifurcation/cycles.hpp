@@ -184,10 +184,11 @@ void prepare_cycle_options(const M& model, const Parameters& base, std::size_t w
 }
 
 /// The branch from an orbit near a cycle at guess.param (cycles_from_simulation): solved there on
-/// an adapted mesh of opt.ntst intervals (solve_cycle_at), then continued towards opt.param_end.
+/// an adapted mesh of opt.ntst intervals (solve_cycle_at), then continued towards opt.param_end,
+/// or with the parameter's first step in `direction` (+1, -1; 0: towards opt.param_end).
 template <class M>
 CycleBranch cycles_from_orbit(const M& model, const Parameters& base, std::size_t which,
-                              const PeriodicOrbit& guess, CycleOptions opt) {
+                              const PeriodicOrbit& guess, CycleOptions opt, double direction = 0) {
   prepare_cycle_options(model, base, which, guess.param, opt);
   const ParamField<M> field{&model, promote<double>(model, base.data()), which};
   const CycleSolve first = solve_cycle_at<M::dim>(field, guess, guess.param, opt);
@@ -197,7 +198,7 @@ CycleBranch cycles_from_orbit(const M& model, const Parameters& base, std::size_
     br.message = "the simulated cycle did not converge as a collocation orbit at its parameter";
     return br;
   }
-  const double direction = opt.param_end >= guess.param ? 1.0 : -1.0;
+  if (direction == 0) direction = opt.param_end >= guess.param ? 1.0 : -1.0;
   CycleBranch br = continue_cycles<M::dim>(field, first.orbit, direction, opt);
   // The branch's first point is the solved start (continue_cycles records the points after it).
   br.points.insert(br.points.begin(), first.point);
@@ -247,13 +248,13 @@ extern template CycleRun cycles<Field<Eigen::Dynamic>>(const Field<Eigen::Dynami
                                                        CycleOptions);
 extern template CycleBranch cycles_from_orbit<Field<2>>(const Field<2>&, const Parameters&,
                                                         std::size_t, const PeriodicOrbit&,
-                                                        CycleOptions);
+                                                        CycleOptions, double);
 extern template CycleBranch cycles_from_orbit<Field<3>>(const Field<3>&, const Parameters&,
                                                         std::size_t, const PeriodicOrbit&,
-                                                        CycleOptions);
+                                                        CycleOptions, double);
 extern template CycleBranch cycles_from_orbit<Field<Eigen::Dynamic>>(
     const Field<Eigen::Dynamic>&, const Parameters&, std::size_t, const PeriodicOrbit&,
-    CycleOptions);
+    CycleOptions, double);
 
 }  // namespace generic
 }  // namespace stickslip

@@ -108,6 +108,12 @@ struct SequenceCheck {
   double value = 0;
   std::string what;   ///< "duration of segment k", ...
   bool stick_born_or_vanished = false;  ///< a stick segment's duration, or a slip touching v_r = 0
+  /// Every measure checked, in a fixed order for one segment sequence (value of each), so that
+  /// the one that fails can be followed from point to point.
+  std::vector<double> values;
+  std::vector<std::string> whats;
+  std::vector<char> sticks;
+  std::size_t worst = 0;  ///< the index of the smallest
 };
 SequenceCheck check_sequence(const HybridSetup& s, const HybridOrbit& o);
 
