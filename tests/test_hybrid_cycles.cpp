@@ -277,6 +277,26 @@ TEST(HybridCycles, ATwoBlockChainCycleOfEightSegmentsHasTheSimulatedPeriod) {
   EXPECT_LT(std::abs(first.multipliers[1]), 0.05);
 }
 
+TEST(HybridCycles, ASequenceChangeInAChainEndsTheBranchThereWithWhatHappened) {
+  // The chain of the previous test continued in kc downwards: the blocks' slips draw together
+  // (the segments where one slips alone shrink) and the branch turns at a fold near kc = 143.33;
+  // past it a slipping contact's v_r falls below 0 inside a segment. The change is located, the
+  // cycle a simulation just past it reaches has the same segment sequence, and the branch ends
+  // with status sequence_change and a message that says both.
+  const Parameters p = make_model("belt_chain", {{"blocks", "2"}, {"friction", "coulomb"}}).defaults().with("kc", 200.0);
+  SimulationStart st;
+  st.initial = p.model().impl().initial_state(p);
+  st.initial[0] = 0.02;
+  st.t_end = 400;
+  const CycleRun run = cycles_from_simulation(p, "kc", st, options(50.0));
+  EXPECT_EQ(run.branch.status, CycleStatus::sequence_change) << run.branch.message;
+  EXPECT_NE(run.branch.message.find("relative velocity inside segment"), std::string::npos) << run.branch.message;
+  EXPECT_NE(run.branch.message.find("the branch does not go on"), std::string::npos) << run.branch.message;
+  ASSERT_FALSE(run.branch.special.empty());
+  EXPECT_NEAR(run.branch.points.back().param, 143.33, 0.05);
+  for (const CyclePoint& pt : run.branch.points) EXPECT_EQ(pt.segments.size(), 8u);
+}
+
 TEST(HybridCycles, ANonIsolatedStickSlipCycleIsAStartFailureThatSaysSo) {
   // Two blocks on the belt (friction=coulomb, defaults): each slips while the other sticks, and
   // the simulations from x_2 = 0, 0.01, -0.01 reach cycles of the same period whose two slips

@@ -74,12 +74,7 @@ class CycleProblem {
   }
   std::array<double, 4> noise() const { return {opt_.fold_noise, 0, 0, 0}; }  // by CycleEvent
   bool detect() const { return opt_.detect; }
-  LocatorParams locator(double h) const {
-    LocatorParams lp;
-    lp.max_iterations = opt_.refine_max_iter;
-    lp.width_tol = opt_.refine_tol * h;
-    return lp;
-  }
+  LocatorParams locator(double h) const { return step_locator(opt_.refine_max_iter, opt_.refine_tol, h); }
 
   // The new orbit's crossings of the switching surfaces. Are they its anchors (the segments of
   // the previous point, carried through the step)? If not (a grazing was passed: crossings

@@ -123,38 +123,78 @@ CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const Hybri
   const HybridSetup su = hybrid_setup(base, which, *cf, opt);
   HybridBranch hb = continue_hybrid(su, guess, opt, direction);
   CycleBranch br = std::move(hb.branch);
-  if (br.status != CycleStatus::sequence_change || br.special.empty() ||
-      br.special.back().type != CycleEvent::grazing_sliding)
-    return br;
-  HybridOrbit o = hb.last_orbit;
-  const double period = o.period();
-  std::erase_if(o.segments, [&](const HybridSegment& s) { return s.duration <= 1e-7 * period; });
-  const bool sticks = std::any_of(o.segments.begin(), o.segments.end(), [](const HybridSegment& s) {
-    return std::find(s.modes.begin(), s.modes.end(), ContactMode::stick) != s.modes.end();
-  });
-  if (o.segments.empty() || sticks) return br;
-  // Only slip left: the smooth collocation takes over, until it grazes again. The pure-slip cycles
-  // lie on the side the hybrid branch came from where the branch folds at the grazing point (the
-  // paper's values), else beyond it: the side whose first step keeps the orbit off v_r = 0.
-  CycleOptions smooth = opt;
-  smooth.stop_at_grazing = true;
-  const PeriodicOrbit po = o.joined();
-  const std::size_t np = br.points.size();
-  const double came = np >= 2 && br.points[np - 1].param < br.points[np - 2].param ? -1.0 : 1.0;
-  CycleBranch sm;
-  for (const double dir : {-came, came}) {
-    sm = with_field(base.model(), [&](const auto& f) {
-      return generic::cycles_from_orbit(f, base, which, po, smooth, dir);
+  for (int change = 0; change < 8 && br.status == CycleStatus::sequence_change && !br.points.empty(); ++change) {
+    HybridOrbit o = hb.last_orbit;
+    const double period = o.period();
+    std::erase_if(o.segments, [&](const HybridSegment& s) { return s.duration <= 1e-7 * period; });
+    const bool sticks = std::any_of(o.segments.begin(), o.segments.end(), [](const HybridSegment& s) {
+      return std::find(s.modes.begin(), s.modes.end(), ContactMode::stick) != s.modes.end();
     });
-    if (sm.points.size() >= 3 && sm.status != CycleStatus::start_failed) break;
+    const std::size_t np = br.points.size();
+    const double came = np >= 2 && br.points[np - 1].param < br.points[np - 2].param ? -1.0 : 1.0;
+    if (!o.segments.empty() && !sticks) {
+      // Only slip left: the smooth collocation takes over, until it grazes again. The pure-slip
+      // cycles lie on the side the hybrid branch came from where the branch folds at the grazing
+      // point (the paper's values), else beyond it.
+      CycleOptions smooth = opt;
+      smooth.stop_at_grazing = true;
+      const PeriodicOrbit po = o.joined();
+      CycleBranch sm;
+      for (const double dir : {-came, came}) {
+        sm = with_field(base.model(), [&](const auto& f) {
+          return generic::cycles_from_orbit(f, base, which, po, smooth, dir);
+        });
+        if (sm.points.size() >= 3 && sm.status != CycleStatus::start_failed) break;
+      }
+      if (sm.points.empty()) {
+        // At the paper's values the grazing orbit sits on a canard (the pure-slip period changes
+        // by 3 s within 1e-10 in sigma2), where the smooth collocation does not start from it.
+        br.message += "; the pure-slip cycles from there did not start (" + sm.message + ")";
+        return br;
+      }
+      append_branch(br, sm, true);
+      return br;
+    }
+    // Another sequence: the cycle that a simulation a little past the change reaches (a stable
+    // cycle), continued on with its own segments.
+    const double mu_c = hb.last_orbit.param;
+    const double mu_1 = mu_c + came * 1e-3 * std::max(std::abs(mu_c), opt.param_scale);
+    if (!std::isnan(opt.param_end) && (opt.param_end - mu_1) * came <= 0) return br;
+    const ParameterInfo& pi = base.set().info(which);
+    if (mu_1 < pi.min || mu_1 > pi.max) return br;
+    const Parameters p1 = base.with(which, mu_1);
+    IntegrateOptions io;
+    io.rtol = 1e-11;
+    AttractorOptions ao;
+    ao.stop_when_converged = true;
+    const SimulationResult sim =
+        simulate(p1, hb.last_orbit.segments.front().nodes.col(0), 0.0, 500.0 * period, io, ao);
+    std::string why = "a simulation just past it reaches no cycle";
+    HybridOrbit next;
+    if (sim.attractor == AttractorKind::cycle)
+      next = hybrid_orbit_from_simulation(p1, sim.cycle.section_state, sim.cycle.period, opt.ntst,
+                                          opt.ncol, 1e-12, why);
+    // The same sequence again: the change is not crossed by the simulation (it reached the same
+    // kind of cycle on the other side), so the branch ends there.
+    auto sequence = [](const HybridOrbit& h) {
+      std::vector<std::vector<ContactMode>> q;
+      for (const HybridSegment& g : h.segments) q.push_back(g.modes);
+      return q;
+    };
+    if (!next.segments.empty() && sequence(next) == sequence(hb.last_orbit))
+      why = "a simulation just past it reaches a cycle of the same segment sequence";
+    if (next.segments.empty() || sequence(next) == sequence(hb.last_orbit)) {
+      br.message += "; the branch does not go on (" + why + ")";
+      return br;
+    }
+    next.param = mu_1;
+    hb = continue_hybrid(su, next, opt, came);
+    if (hb.branch.points.empty()) {
+      br.message += "; the cycle past it did not converge (" + hb.branch.message + ")";
+      return br;
+    }
+    append_branch(br, hb.branch, false);
   }
-  if (sm.points.empty()) {
-    // At the paper's values the grazing orbit sits on a canard (the pure-slip period changes by
-    // 3 s within 1e-10 in sigma2), where the smooth collocation does not start from it.
-    br.message += "; the pure-slip cycles from there did not start (" + sm.message + ")";
-    return br;
-  }
-  append_branch(br, sm, true);
   return br;
 }
 

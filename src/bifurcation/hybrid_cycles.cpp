@@ -459,11 +459,25 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
     const HybridSegment& s = o.segments[k];
     bool any_stuck = false;
     for (ContactMode m : s.modes) any_stuck = any_stuck || m == ContactMode::stick;
-    consider(s.duration / period, fmt::format("the duration of segment {}", k), any_stuck);
+    // A segment whose duration reaches 0 is a grazing-sliding point where it is one contact's
+    // stick phase inside the same motion of the others (the modes before and after it equal:
+    // slip, stick, slip); otherwise two events merge (two contacts change at one instant).
+    const std::size_t nk = o.segments.size();
+    const bool inserted = nk >= 2 && o.segments[(k + nk - 1) % nk].modes == o.segments[(k + 1) % nk].modes;
+    consider(s.duration / period,
+             inserted ? fmt::format("the duration of segment {}", k)
+                      : fmt::format("the duration of segment {} (the events at its ends merge)", k),
+             any_stuck && inserted);
     su.field->set_modes(s.modes);
-    // Inside the segment (its end nodes are on the events): slips keep their sign, stuck
-    // contacts their force below the bound.
-    for (Eigen::Index g = 1; g + 1 < s.nodes.cols(); ++g) {
+    // Inside the segment: slips keep their sign, stuck contacts their force below the bound. The
+    // first and last mesh intervals are left out: a slip that starts at a breakaway where the
+    // kinetic curve is continuous starts tangentially (v_r ~ t^2), and its first nodes' v_r is
+    // at rounding level; a new touching of v_r = 0 happens inside.
+    // A segment about to vanish (below 1e-3 of the period) is watched by its duration alone: its
+    // interior then shrinks onto its tangential start.
+    const Eigen::Index mc = o.ncol;
+    const Eigen::Index last = s.duration > 1e-3 * period ? s.nodes.cols() : 0;
+    for (Eigen::Index g = mc + 1; g + mc + 1 < last; ++g) {
       const double* w = s.nodes.col(g).data();
       bool forces_done = false;
       for (int c = 0; c < nc; ++c) {
@@ -550,12 +564,7 @@ class HybridPalc {
   std::array<double, 1> tests(const CyclePoint& p) const { return {p.param_rate}; }
   std::array<double, 1> noise() const { return {opt_.fold_noise}; }
   bool detect() const { return opt_.detect; }
-  LocatorParams locator(double h) const {
-    LocatorParams lp;
-    lp.max_iterations = opt_.refine_max_iter;
-    lp.width_tol = opt_.refine_tol * h;
-    return lp;
-  }
+  LocatorParams locator(double h) const { return step_locator(opt_.refine_max_iter, opt_.refine_tol, h); }
   bool watch_before_finalise(const Vec&) const { return false; }
   void finalise(Vec&, Vec&, Vec&, Vec&) {}
   CyclePoint measured(const Vec& y, const Vec& ty, double h, int its) { return point(y, ty, h, its); }
@@ -757,59 +766,70 @@ HybridOrbit hybrid_orbit_from_simulation(const Parameters& p, const Eigen::Vecto
   o.ncol = ncol;
   IntegrateOptions io;
   io.rtol = rtol;
-  const IntegrationResult r = integrate(p, w0, 0.0, 2.2 * period, io, StepObserver{});
+  // Up to four periods: the return map's period may be a part of the mode changes' own (the
+  // blocks of a chain exchanging their roles from one return to the next).
+  const IntegrationResult r = integrate(p, w0, 0.0, 4.2 * period, io, StepObserver{});
   const auto& tr = r.transitions;
   if (tr.empty()) {
     why = "the simulated cycle has no change of a contact's mode";
     return o;
   }
-  // One period from the first transition: up to the same transition one period later.
-  std::size_t i0 = 0;
-  std::size_t i1 = tr.size();
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = i0 + 1; i < tr.size(); ++i)
-    if (tr[i].contact == tr[i0].contact && tr[i].from == tr[i0].from && tr[i].to == tr[i0].to) {
-      const double d = std::abs(tr[i].t - tr[i0].t - period);
-      if (d < best) {
-        best = d;
-        i1 = i;
-      }
-    }
-  if (i1 == tr.size() || best > 1e-3 * period) {
-    why = "the simulation's mode changes do not repeat with the cycle's period";
-    return o;
-  }
-  const double t_stop = tr[i1].t;
   // The modes before the first transition: each contact's `from` at its first change, else the
   // sign of its relative velocity at w0.
   const auto cf = p.model().impl().contact_field(p);
   const int nc = cf->contacts();
-  std::vector<ContactMode> modes(static_cast<std::size_t>(nc), ContactMode::slip_positive);
+  std::vector<ContactMode> before(static_cast<std::size_t>(nc), ContactMode::slip_positive);
   for (int c = 0; c < nc; ++c) {
     auto it = std::find_if(tr.begin(), tr.end(), [&](const ModeTransition& m) { return m.contact == c; });
     if (it != tr.end())
-      modes[std::size_t(c)] = it->from;
+      before[std::size_t(c)] = it->from;
     else {
       const double v = cf->relative_velocity(w0.data(), c);
-      modes[std::size_t(c)] = v > 0 ? ContactMode::slip_positive : v < 0 ? ContactMode::slip_negative : ContactMode::stick;
+      before[std::size_t(c)] = v > 0 ? ContactMode::slip_positive : v < 0 ? ContactMode::slip_negative : ContactMode::stick;
     }
   }
-  modes[std::size_t(tr[i0].contact)] = tr[i0].to;
+  // One period from the first transition: up to the same transition k periods later (k = 1 .. 4,
+  // the first whose segments close: the modes before it are those before the first).
+  const std::size_t i0 = 0;
   std::vector<double> starts;
-  for (std::size_t i = i0; i < i1; ++i) {
-    if (i > i0) {
-      if (tr[i].t - tr[i - 1].t <= 1e-12 * period) {
-        why = "several contacts change their modes at one instant (not supported by the hybrid cycles)";
-        return HybridOrbit{};
+  for (int k = 1; k <= 4 && o.segments.empty(); ++k) {
+    std::size_t i1 = tr.size();
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = i0 + 1; i < tr.size(); ++i)
+      if (tr[i].contact == tr[i0].contact && tr[i].from == tr[i0].from && tr[i].to == tr[i0].to) {
+        const double d = std::abs(tr[i].t - tr[i0].t - k * period);
+        if (d < best) {
+          best = d;
+          i1 = i;
+        }
       }
-      modes[std::size_t(tr[i].contact)] = tr[i].to;
+    if (i1 == tr.size() || best > 1e-3 * period) continue;
+    std::vector<ContactMode> modes = before;
+    modes[std::size_t(tr[i0].contact)] = tr[i0].to;
+    std::vector<HybridSegment> segs;
+    starts.clear();
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (i > i0) {
+        if (tr[i].t - tr[i - 1].t <= 1e-12 * period) {
+          why = "several contacts change their modes at one instant (not supported by the hybrid cycles)";
+          return HybridOrbit{};
+        }
+        modes[std::size_t(tr[i].contact)] = tr[i].to;
+      }
+      HybridSegment sg;
+      sg.modes = modes;
+      sg.duration = (i + 1 < i1 ? tr[i + 1].t : tr[i1].t) - tr[i].t;
+      segs.push_back(std::move(sg));
+      starts.push_back(tr[i].t);
     }
-    HybridSegment s;
-    s.modes = modes;
-    s.duration = (i + 1 < i1 ? tr[i + 1].t : t_stop) - tr[i].t;
-    o.segments.push_back(std::move(s));
-    starts.push_back(tr[i].t);
+    if (segs.size() >= 2 && changed_contact(segs.back(), segs.front()) == tr[i0].contact)
+      o.segments = std::move(segs);
   }
+  if (o.segments.empty()) {
+    why = "the simulation's mode changes do not repeat within four periods of the cycle";
+    return o;
+  }
+  const double t_stop = starts.front() + o.period();
   // Intervals: a segment where every contact sticks is a rigid motion with the belts (for the
   // belt block a polynomial of degree 1): a twentieth of ntst; the others share the rest in
   // proportion to their durations (the mesh adaptation then moves them within each segment).

@@ -152,6 +152,16 @@ class PalcMarch {
   std::vector<std::vector<double>> point_tests_;  // the test values of each recorded point
 };
 
+/// The locator's settings of a PALC problem's events for a step of length h: at most
+/// `max_iterations` trials, down to a bracket of width_fraction h (the cycle branches:
+/// CycleOptions::refine_max_iter and refine_tol).
+inline LocatorParams step_locator(int max_iterations, double width_fraction, double h) {
+  LocatorParams lp;
+  lp.max_iterations = max_iterations;
+  lp.width_tol = width_fraction * h;
+  return lp;
+}
+
 /// PALC of `problem` from the point x along the tangent t (any length) under params: the march's
 /// end (Problem::End). Counts accepted and rejected steps into stats.
 template <class Problem, class Vector>
