@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 
@@ -241,6 +243,28 @@ TEST(HybridCyclesCli, WritesTheSegmentsAndTheZeroMultipliers) {
   EXPECT_NEAR(d0 + d1, l["period"].get<double>(), 1e-12);
   const std::string m0 = l["segments"][0]["modes"][0], m1 = l["segments"][1]["modes"][0];
   EXPECT_TRUE((m0 == "stick" && m1 == "slip+") || (m0 == "slip+" && m1 == "stick")) << m0 << " " << m1;
+}
+
+TEST(HybridCyclesCli, TheFolderListsTheGrazingSlidingPointAndDrawsTheBranch) {
+  // The branch from the Hopf point with --out: special_points.csv has the grazing-sliding point
+  // (type code 4) at the JSON's value, segments.csv the segments, and the figure is drawn.
+  const std::filesystem::path d = testing_cli::fresh_dir("hybrid_folder");
+  const auto r = testing_cli::run("cycles --model-option friction=coulomb --from-hopf 86.9 --to 80 --json --quiet --out " +
+                                  d.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["special_points"].size(), 1u);
+  EXPECT_EQ(j["special_points"][0]["type"], "grazing_sliding");
+  std::ifstream sp(d / "special_points.csv");
+  std::string header, row;
+  std::getline(sp, header);
+  std::getline(sp, row);
+  EXPECT_EQ(header.rfind("type,sigma2 [N*s/m],period [s]", 0), 0u) << header;
+  EXPECT_EQ(row.substr(0, 2), "4,") << row;
+  EXPECT_NEAR(std::stod(row.substr(2)), j["special_points"][0]["value"].get<double>(), 1e-12);
+  EXPECT_TRUE(std::filesystem::exists(d / "segments.csv"));
+  EXPECT_TRUE(std::filesystem::exists(d / "cycle_branch.png"));
+  std::filesystem::remove_all(d);
 }
 
 }  // namespace

@@ -132,6 +132,29 @@ void setup(CLI::App& app) {
     Outputs out;
     out.add_csv("cycles.csv", t);
     if (hybrid) out.add_csv("segments.csv", st);
+    // special_points.csv: one row per special point (type as the CycleEvent code: 0 fold, 1
+    // period_doubling, 2 torus, 3 grazing, 4 grazing_sliding, 5 sequence_change; docs/cli.md).
+    if (!br.special.empty()) {
+      CsvTable sp;
+      std::vector<double> type, value, sp_period, sp_amp, sp_minvr, sp_stable, refined;
+      for (const auto& s : br.special) {
+        type.push_back(double(static_cast<int>(s.type)));
+        value.push_back(s.point.param);
+        sp_period.push_back(s.point.period);
+        sp_amp.push_back(cycle_amplitude(s.point));
+        sp_minvr.push_back(s.point.grazing_value);
+        sp_stable.push_back(s.point.stable ? 1.0 : 0.0);
+        refined.push_back(s.refined ? 1.0 : 0.0);
+      }
+      sp.add_column("type", "", type);
+      sp.add_column(p.name(which), unit, value);
+      sp.add_column("period", "s", sp_period);
+      sp.add_column("amplitude", "m", sp_amp);
+      sp.add_column("min_vr", "m/s", sp_minvr);
+      sp.add_column("stable", "", sp_stable);
+      sp.add_column("refined", "", refined);
+      out.add_csv("special_points.csv", sp);
+    }
 
     std::string text =
         r.start == CycleStart::hopf
