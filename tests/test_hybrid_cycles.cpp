@@ -187,11 +187,19 @@ TEST(HybridCycles, TheBranchUpFromStickSlipLocatesTheGrazingSlidingPointFromTheH
   // phase shrinks to 0 at the grazing-sliding point, located along the march's chord (the branch
   // is vertical in sigma2 there: a canard), where the pure-slip branch from the Hopf point found
   // min v_r = 0 (the previous test): 87.465013078708 to 1e-10.
+  // Past it the pure-slip cycles: the branch from the Hopf point, reversed, down to its start.
   const Parameters p = belt_coulomb().defaults().with("sigma2", 50.0);
   const CycleRun run = cycles_from_simulation(p, "sigma2", start_at(0.02), options(88.0));
-  EXPECT_EQ(run.branch.status, CycleStatus::sequence_change) << run.branch.message;
-  ASSERT_EQ(run.branch.special.size(), 1u);
+  EXPECT_EQ(run.branch.status, CycleStatus::hopf_point) << run.branch.message;
+  EXPECT_NE(run.branch.message.find("down to the Hopf point at sigma2 = 86.88697"), std::string::npos)
+      << run.branch.message;
+  ASSERT_GE(run.branch.special.size(), 1u);
   const CycleSpecialPoint& sp = run.branch.special.front();
+  // Hybrid points up to the change, pure-slip points after it, ending with the smallest cycles.
+  const CyclePoint& last = run.branch.points.back();
+  EXPECT_TRUE(last.segments.empty());
+  EXPECT_LT(cycle_amplitude(last), 2e-4);
+  EXPECT_FALSE(run.branch.points[sp.after].segments.empty());
   EXPECT_EQ(sp.type, CycleEvent::grazing_sliding);
   EXPECT_NEAR(sp.point.param, 87.465013078708, 1e-10);
   ASSERT_EQ(sp.point.segments.size(), 2u);

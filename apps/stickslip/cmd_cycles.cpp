@@ -133,7 +133,8 @@ void setup(CLI::App& app) {
     out.add_csv("cycles.csv", t);
     if (hybrid) out.add_csv("segments.csv", st);
     // special_points.csv: one row per special point (type as the CycleEvent code: 0 fold, 1
-    // period_doubling, 2 torus, 3 grazing, 4 grazing_sliding, 5 sequence_change; docs/cli.md).
+    // period_doubling, 2 torus, 3 grazing, 4 grazing_sliding, 5 sequence_change, 6
+    // crossing_sliding; docs/cli.md).
     if (!br.special.empty()) {
       CsvTable sp;
       std::vector<double> type, value, sp_period, sp_amp, sp_minvr, sp_stable, refined;

@@ -476,7 +476,7 @@ def cycles_folder(folder):
     stable = cols[names.index("stable")] > 0.5
     stick = cols[names.index("stick_time")] > 0 if "stick_time" in names else np.zeros(len(x), bool)
     markers = {"fold": "o", "period_doubling": "s", "torus": "^", "grazing": "D",
-               "grazing_sliding": "D", "sequence_change": "X"}
+               "grazing_sliding": "D", "sequence_change": "X", "crossing_sliding": "P"}
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
         for ax, y, label in ((axes[0], amp, "amplitude of x (half peak-to-peak)"), (axes[1], period, "period")):

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -115,6 +116,56 @@ void append_branch(CycleBranch& a, const CycleBranch& b, bool skip_first) {
   a.seconds += b.seconds;
 }
 
+// The pure-slip branch from the Hopf point nearest the grazing orbit g's parameter (searched as
+// cycles does), up to its grazing: appended to br in reverse (from g down to the Hopf point) when
+// it ends at g (the parameter to 1e-8 of its scale, the period to 1e-6), br's status then
+// hopf_point. False (br unchanged) otherwise.
+bool append_pure_slip_from_hopf(const Parameters& base, std::size_t which, const HybridOrbit& g,
+                                const CycleOptions& opt, CycleBranch& br) {
+  CycleOptions up = opt;
+  up.stop_at_grazing = true;
+  up.param_end = std::numeric_limits<double>::quiet_NaN();
+  up.on_point = nullptr;
+  CycleRun run;
+  try {
+    run = with_field(base.model(), [&](const auto& f) { return generic::cycles(f, base, which, g.param, up); });
+  } catch (const InputError&) {
+    return false;  // no Hopf point near
+  }
+  const CycleBranch& h = run.branch;
+  if (h.status != CycleStatus::grazing_stop || h.points.size() < 2) return false;
+  const CyclePoint& end = h.points.back();
+  const double scale = std::max(std::abs(g.param), opt.param_scale);
+  if (std::abs(end.param - g.param) > 1e-8 * scale || std::abs(end.period - g.period()) > 1e-6 * g.period())
+    return false;
+  // h's points but its last (g itself), from g's side down to the Hopf point.
+  const std::size_t n = h.points.size() - 1;
+  CycleBranch rev;
+  for (std::size_t i = n; i-- > 0;) {
+    rev.points.push_back(h.points[i]);
+    rev.points.back().param_rate = -rev.points.back().param_rate;
+    if (opt.keep_orbits && i < h.orbits.size()) rev.orbits.push_back(h.orbits[i]);
+  }
+  for (const CycleSpecialPoint& sp : h.special) {
+    if (sp.type == CycleEvent::grazing || sp.after + 1 >= n) continue;
+    CycleSpecialPoint r = sp;
+    r.after = n - 2 - sp.after;
+    rev.special.push_back(r);
+  }
+  rev.status = CycleStatus::hopf_point;
+  rev.message = br.message + fmt::format("; on as the pure-slip cycles down to the Hopf point at {} = {} "
+                                         "(its branch, reversed)",
+                                         base.name(which), format_double(run.hopf.value));
+  rev.last = br.last;
+  rev.steps = h.steps;
+  rev.rejected = h.rejected;
+  rev.newton_iterations = h.newton_iterations;
+  rev.factorizations = h.factorizations;
+  rev.seconds = h.seconds;
+  append_branch(br, rev, false);
+  return true;
+}
+
 // The hybrid branch from `guess` (a stick-slip cycle), and, where its stick segments vanish at a
 // grazing-sliding point, on as the pure-slip cycles of the smooth collocation.
 CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const HybridOrbit& guess,
@@ -148,7 +199,10 @@ CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const Hybri
       }
       if (sm.points.empty()) {
         // At the paper's values the grazing orbit sits on a canard (the pure-slip period changes
-        // by 3 s within 1e-10 in sigma2), where the smooth collocation does not start from it.
+        // by 3 s within 1e-10 in sigma2), where the smooth collocation does not start from it;
+        // the pure-slip cycles that end there are those born at a Hopf point: that branch,
+        // reversed, when it ends at this grazing orbit.
+        if (append_pure_slip_from_hopf(base, which, hb.last_orbit, opt, br)) return br;
         br.message += "; the pure-slip cycles from there did not start (" + sm.message + ")";
         return br;
       }

@@ -438,17 +438,18 @@ CyclePoint measure(HybridSystem& sys, const HybridSetup& su, const HybridOrbit& 
 SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
   SequenceCheck out;
   out.value = std::numeric_limits<double>::infinity();
-  auto consider = [&](double v, std::string what, bool stick) {
+  auto consider = [&](double v, std::string what, CycleEvent kind) {
     if (v < out.value) {
       out.value = v;
       out.what = what;
-      out.stick_born_or_vanished = stick;
+      out.kind = kind;
       out.worst = out.values.size();
     }
     out.values.push_back(v);
     out.whats.push_back(std::move(what));
-    out.sticks.push_back(stick);
+    out.kinds.push_back(kind);
   };
+  constexpr CycleEvent grazing = CycleEvent::grazing_sliding, other = CycleEvent::sequence_change;
   std::vector<double> p = su.base;
   p[su.which] = o.param;
   su.field->set_parameters(p);
@@ -467,7 +468,7 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
     consider(s.duration / period,
              inserted ? fmt::format("the duration of segment {}", k)
                       : fmt::format("the duration of segment {} (the events at its ends merge)", k),
-             any_stuck && inserted);
+             any_stuck && inserted ? grazing : other);
     su.field->set_modes(s.modes);
     // Inside the segment: slips keep their sign, stuck contacts their force below the bound. The
     // first and last mesh intervals are left out: a slip that starts at a breakaway where the
@@ -484,16 +485,30 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
         const ContactMode m = s.modes[std::size_t(c)];
         if (m != ContactMode::stick) {
           consider(double(int(m)) * su.field->relative_velocity(w, c) / su.vr_scale,
-                   fmt::format("contact {}'s relative velocity inside segment {}", c, k), true);
+                   fmt::format("contact {}'s relative velocity inside segment {}", c, k), grazing);
         } else {
           if (!forces_done) su.field->forces(w, force.data());
           forces_done = true;
           const double b = su.field->bound(c);
           consider((b - std::abs(force[std::size_t(c)])) / b,
                    fmt::format("contact {}'s force against its static bound inside segment {}", c, k),
-                   false);
+                   other);
         }
       }
+    }
+    // A reversal at the end of the segment (contact c from slip s to slip -s at v_r = 0) is a
+    // crossing only while the force that would hold c there exceeds its bound.
+    const HybridSegment& next = o.segments[(k + 1) % nk];
+    const int c = changed_contact(s, next);
+    if (c >= 0 && s.modes[std::size_t(c)] != ContactMode::stick && next.modes[std::size_t(c)] != ContactMode::stick) {
+      std::vector<ContactMode> held = s.modes;
+      held[std::size_t(c)] = ContactMode::stick;
+      su.field->set_modes(held);
+      su.field->forces(s.nodes.col(s.nodes.cols() - 1).data(), force.data());
+      const double b = su.field->bound(c);
+      consider((std::abs(force[std::size_t(c)]) - b) / b,
+               fmt::format("contact {}'s required force at its reversal after segment {} against its static bound", c, k),
+               CycleEvent::crossing_sliding);
     }
   }
   return out;
@@ -699,9 +714,7 @@ class HybridPalc {
       if (opt_.on_point) opt_.on_point(best_pt);
       if (opt_.keep_orbits) out_.branch.orbits.push_back(best.joined());
       out_.last_orbit = best;
-      out_.branch.special.push_back({cy.stick_born_or_vanished ? CycleEvent::grazing_sliding
-                                                              : CycleEvent::sequence_change,
-                                     best_pt, out_.branch.points.size() - 1, true});
+      out_.branch.special.push_back({cy.kind, best_pt, out_.branch.points.size() - 1, true});
     }
     return finish(CycleStatus::sequence_change,
                   fmt::format("the segment sequence changes near param {} ({} reaches 0)",

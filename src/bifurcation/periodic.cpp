@@ -17,6 +17,7 @@ const char* to_string(CycleStatus s) {
     case CycleStatus::start_failed: return "start_failed";
     case CycleStatus::grazing_stop: return "grazing_stop";
     case CycleStatus::sequence_change: return "sequence_change";
+    case CycleStatus::hopf_point: return "hopf_point";
   }
   return "unknown";
 }
@@ -29,6 +30,7 @@ const char* to_string(CycleEvent e) {
     case CycleEvent::grazing: return "grazing";
     case CycleEvent::grazing_sliding: return "grazing_sliding";
     case CycleEvent::sequence_change: return "sequence_change";
+    case CycleEvent::crossing_sliding: return "crossing_sliding";
   }
   return "unknown";
 }

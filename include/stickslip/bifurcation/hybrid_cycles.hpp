@@ -38,13 +38,15 @@
 //
 // Sequence changes. After each accepted point the sequence is checked: every duration > 0, every
 // slipping contact's s v_r > 0 inside its segments, every stuck contact's |F| < F_S inside its
-// stick segments. Where a check fails between two points, the parameter where it is zero is
+// stick segments, and at every slip reversal the required force beyond F_S (else the contact
+// would stick there). Where a check fails between two points, the parameter where it is zero is
 // located (secant on mu with the hybrid system solved at fixed mu; to 1e-12 relative) and the
 // branch ends there with status sequence_change; the caller goes on with the new sequence (a
 // stick segment that vanishes: the pure-slip cycle of the smooth collocation; otherwise the cycle
 // a simulation just past the change reaches). The change is a special point: grazing_sliding
 // where a stick segment is born or vanishes at a tangency with v_r = 0 (Kuznetsov, Rinaldi &
-// Gragnani, Int. J. Bifurcation Chaos 13 (2003) 2157), else sequence_change with what changed.
+// Gragnani, Int. J. Bifurcation Chaos 13 (2003) 2157), crossing_sliding where a reversal's required
+// force reaches F_S (the crossing becomes a stick phase), else sequence_change with what changed.
 #pragma once
 
 #include <Eigen/Core>
@@ -107,12 +109,15 @@ HybridSolve solve_hybrid_at(const HybridSetup& s, const HybridOrbit& guess, doub
 struct SequenceCheck {
   double value = 0;
   std::string what;   ///< "duration of segment k", ...
-  bool stick_born_or_vanished = false;  ///< a stick segment's duration, or a slip touching v_r = 0
+  /// What its zero is: grazing_sliding (a stick segment's duration, a slip touching v_r = 0
+  /// inside), crossing_sliding (a reversal's required force at the static bound), else
+  /// sequence_change.
+  CycleEvent kind = CycleEvent::sequence_change;
   /// Every measure checked, in a fixed order for one segment sequence (value of each), so that
   /// the one that fails can be followed from point to point.
   std::vector<double> values;
   std::vector<std::string> whats;
-  std::vector<char> sticks;
+  std::vector<CycleEvent> kinds;
   std::size_t worst = 0;  ///< the index of the smallest
 };
 SequenceCheck check_sequence(const HybridSetup& s, const HybridOrbit& o);

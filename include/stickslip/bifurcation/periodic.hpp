@@ -82,12 +82,15 @@ enum class CycleStatus {
   start_failed,    ///< no first cycle converged
   grazing_stop,    ///< (smooth branch of a model with sticking contacts) the cycle touched v_r = 0
   sequence_change, ///< (hybrid cycles, hybrid_cycles.hpp) the segment sequence changed there
+  hopf_point,      ///< (hybrid cycles) on as pure-slip cycles down to the Hopf point they are born at
 };
 const char* to_string(CycleStatus s);
 
-/// grazing_sliding: a stick segment is born or vanishes where the orbit touches v_r = 0 (hybrid
-/// cycles); sequence_change: another change of the segment sequence (hybrid_cycles.hpp).
-enum class CycleEvent { fold, period_doubling, torus, grazing, grazing_sliding, sequence_change };
+/// Hybrid cycles (hybrid_cycles.hpp): grazing_sliding, a stick segment is born or vanishes where
+/// the orbit touches v_r = 0; crossing_sliding, a crossing of v_r = 0 (a slip reversal) becomes a
+/// stick phase (the required force there reaches the static bound); sequence_change, another
+/// change of the segment sequence.
+enum class CycleEvent { fold, period_doubling, torus, grazing, grazing_sliding, sequence_change, crossing_sliding };
 const char* to_string(CycleEvent e);
 
 /// A periodic orbit on its collocation mesh (original, unscaled units).
