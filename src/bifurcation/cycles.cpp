@@ -116,6 +116,27 @@ void append_branch(CycleBranch& a, const CycleBranch& b, bool skip_first) {
   a.seconds += b.seconds;
 }
 
+// The stick-slip cycle that a simulation at p1 from w0 reaches (at most 500 periods of the
+// cycle it left, event-located at rtol 1e-11), as a hybrid orbit at p1's parameter `which`;
+// empty segments and `why` when it reaches no cycle or one without mode changes.
+HybridOrbit stuck_cycle_at(const Parameters& p1, std::size_t which, const Eigen::VectorXd& w0,
+                           double period, const CycleOptions& opt, std::string& why) {
+  IntegrateOptions io;
+  io.rtol = 1e-11;
+  AttractorOptions ao;
+  ao.stop_when_converged = true;
+  const SimulationResult sim = simulate(p1, w0, 0.0, 500.0 * period, io, ao);
+  HybridOrbit o;
+  if (sim.attractor != AttractorKind::cycle) {
+    why = "a simulation just past it reaches no cycle";
+    return o;
+  }
+  o = hybrid_orbit_from_simulation(p1, sim.cycle.section_state, sim.cycle.period, opt.ntst, opt.ncol,
+                                   1e-12, why);
+  o.param = p1.values()[which];
+  return o;
+}
+
 // The pure-slip branch from the Hopf point nearest the grazing orbit g's parameter (searched as
 // cycles does), up to its grazing: appended to br in reverse (from g down to the Hopf point) when
 // it ends at g (the parameter to 1e-8 of its scale, the period to 1e-6), br's status then
@@ -216,18 +237,9 @@ CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const Hybri
     if (!std::isnan(opt.param_end) && (opt.param_end - mu_1) * came <= 0) return br;
     const ParameterInfo& pi = base.set().info(which);
     if (mu_1 < pi.min || mu_1 > pi.max) return br;
-    const Parameters p1 = base.with(which, mu_1);
-    IntegrateOptions io;
-    io.rtol = 1e-11;
-    AttractorOptions ao;
-    ao.stop_when_converged = true;
-    const SimulationResult sim =
-        simulate(p1, hb.last_orbit.segments.front().nodes.col(0), 0.0, 500.0 * period, io, ao);
-    std::string why = "a simulation just past it reaches no cycle";
-    HybridOrbit next;
-    if (sim.attractor == AttractorKind::cycle)
-      next = hybrid_orbit_from_simulation(p1, sim.cycle.section_state, sim.cycle.period, opt.ntst,
-                                          opt.ncol, 1e-12, why);
+    std::string why;
+    HybridOrbit next = stuck_cycle_at(base.with(which, mu_1), which,
+                                      hb.last_orbit.segments.front().nodes.col(0), period, opt, why);
     // The same sequence again: the change is not crossed by the simulation (it reached the same
     // kind of cycle on the other side), so the branch ends there.
     auto sequence = [](const HybridOrbit& h) {
@@ -269,24 +281,11 @@ PastGrazing past_grazing(const Parameters& base, std::size_t which, const Period
   PastGrazing out;
   const double mu_g = g.param;
   const double delta = 1e-3 * std::max(std::abs(mu_g), opt.param_scale);
-  IntegrateOptions io;
-  io.rtol = 1e-11;
-  AttractorOptions ao;
-  ao.stop_when_converged = true;
-  const Eigen::VectorXd w0 = g.nodes.col(0);
   // The stick-slip cycles lie on one side of the grazing point: on the branch's way on, or back
   // (a nonsmooth fold, where an unstable pure-slip cycle meets the stick-slip one).
   for (const double side : {direction, -direction}) {
-    const Parameters p1 = base.with(which, mu_g + side * delta);
-    const SimulationResult sim = simulate(p1, w0, 0.0, 500.0 * g.period, io, ao);
-    if (sim.attractor != AttractorKind::cycle) {
-      out.why = "a simulation just past the grazing point reaches no cycle";
-      continue;
-    }
-    out.start = hybrid_orbit_from_simulation(p1, sim.cycle.section_state, sim.cycle.period,
-                                             opt.ntst, opt.ncol, 1e-12, out.why);
+    out.start = stuck_cycle_at(base.with(which, mu_g + side * delta), which, g.nodes.col(0), g.period, opt, out.why);
     if (out.start.segments.empty()) continue;
-    out.start.param = mu_g + side * delta;
     out.side = side;
     out.ok = true;
     break;
@@ -338,19 +337,11 @@ CycleRun cycles(const Parameters& base, const std::string& param, double near, C
   CycleBranch& br = run.branch;
   const double direction =
       br.points.back().param >= br.points[br.points.size() - 2].param ? 1.0 : -1.0;
-  if (opt.state_scale.empty()) {
-    const Eigen::VectorXd sc = base.model().impl().continuation_scales(base);
-    opt.state_scale.assign(sc.data(), sc.data() + sc.size());
-  }
-  if (opt.param_scale == 1.0 && run.hopf.value != 0)
-    opt.param_scale = 0.1 * std::max(std::abs(run.hopf.value), 1e-3 * parameter_scale(base, which, run.hopf.value));
-  {
-    const ParameterInfo& pi = base.set().info(which);
-    opt.param_min = pi.min;
-    opt.param_max = pi.max;
-    opt.param_min_open = pi.min_open;
-    opt.param_max_open = pi.max_open;
-  }
+  // The scales and bounds the smooth branch had (generic::cycles prepared its own copy).
+  with_field(base.model(), [&](const auto& f) {
+    generic::prepare_cycle_options(f, base, which, run.hopf.value, opt);
+    return 0;
+  });
   const PastGrazing pg = past_grazing(base, which, br.last, direction, opt);
   if (!pg.ok) {
     br.message = "the cycle touches v_r = 0 and sticks there; the hybrid branch could not start (" + pg.why + ")";

@@ -177,6 +177,20 @@ class HybridSystem {
     return (b - std::abs(f[std::size_t(c)])) / b;
   }
 
+  /// The gradient of segment k's end event in the unscaled state at u (central differences, step
+  /// 1e-7 of the state's scale or of |u_a| where that is larger; the field's modes: segment k's).
+  Vec event_gradient(int k, const Vec& u) const {
+    Vec grad(n_);
+    for (int a = 0; a < n_; ++a) {
+      const double d = 1e-7 * std::max(scale_[a], std::abs(u[a]));
+      Vec up = u, um = u;
+      up[a] += d;
+      um[a] -= d;
+      grad[a] = (event_value(k, up.data()) - event_value(k, um.data())) / (2 * d);
+    }
+    return grad;
+  }
+
   /// The nv - 1 equations at x (mu = x's): values into r, the Jacobian's entries (all columns but
   /// the parameter's) into trip when given.
   void equations(const Vec& x, Vec& r, std::vector<Triplet>* trip) {
@@ -235,14 +249,9 @@ class HybridSystem {
       u = x.segment(last, n_).cwiseProduct(scale_);
       r(row) = event_value(k, u.data());
       if (trip) {
-        for (int a = 0; a < n_; ++a) {
-          const double d = 1e-7 * std::max(1.0, std::abs(x(last + a)));
-          Vec up = u, um = u;
-          up[a] += d * scale_[a];
-          um[a] -= d * scale_[a];
-          const double gp = event_value(k, up.data()), gm = event_value(k, um.data());
-          trip->emplace_back(row, last + a, (gp - gm) / (2 * d));
-        }
+        // d g / d v_a = s_a d g / d u_a (v = u / s).
+        const Vec grad = event_gradient(k, u);
+        for (int a = 0; a < n_; ++a) trip->emplace_back(row, last + a, grad[a] * scale_[a]);
       }
       ++row;
     }
@@ -319,14 +328,7 @@ class HybridSystem {
       su_.field->set_modes(o.segments[std::size_t((k + 1) % S_)].modes);
       su_.field->field(ue.data(), fp.data());
       su_.field->set_modes(s.modes);
-      Vec grad(n_);
-      for (int a = 0; a < n_; ++a) {
-        const double d = 1e-7 * scale_[a];
-        Vec up = ue, um = ue;
-        up[a] += d;
-        um[a] -= d;
-        grad[a] = (event_value(k, up.data()) - event_value(k, um.data())) / (2 * d);
-      }
+      const Vec grad = event_gradient(k, ue);
       const double denom = grad.dot(fm);
       Mat salt = Mat::Identity(n_, n_);
       if (denom != 0.0) salt += (fp - fm) * grad.transpose() / denom;
