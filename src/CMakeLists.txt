@@ -9,6 +9,7 @@ set(STICKSLIP_SOURCES
   bifurcation/chart_dyn.cpp
   bifurcation/collocation.cpp
   bifurcation/continuation.cpp
+  bifurcation/cycle_curve.cpp
   bifurcation/cycles.cpp
   bifurcation/hybrid_cycles.cpp
   bifurcation/cycles_2.cpp

@@ -447,4 +447,47 @@ CycleSolve solve_cycle_at_kernel(const CollocationKernel<N>& field, const Period
   return out;
 }
 
+template <int N>
+CycleSectionSolve solve_cycle_section_kernel(const CollocationKernel<N>& field, const PeriodicOrbit& base,
+                                             const PeriodicOrbit& direction, double s,
+                                             const CycleOptions& opt, int adapt_passes) {
+  using Vec = Eigen::VectorXd;
+  const int n = static_cast<int>(base.nodes.rows());
+  validate(opt, n);
+  CycleOptions o = opt;
+  o.ncol = base.ncol;
+  o.switching = nullptr;  // one smooth segment (periodic.hpp, solve_cycle_section)
+  const Eigen::Matrix<double, N, 1> scale = detail::scale_array<N>(opt, n);
+  detail::CollocationProblem<N> prob(field, o, scale,
+                                     opt.period_scale > 0 ? opt.period_scale : base.period,
+                                     base.ntst());
+  prob.set_mesh(base.mesh);
+  CycleSectionSolve out;
+  if (direction.nodes.rows() != n || direction.ncol != base.ncol) return out;
+  Vec x0 = prob.pack(base.nodes, base.period, base.param);
+  const Eigen::MatrixXd dn = direction.mesh == base.mesh
+                                 ? direction.nodes
+                                 : interpolate_piecewise(direction.mesh, direction.nodes, direction.ncol, base.mesh);
+  Vec d = prob.pack(dn, direction.period, direction.param);
+  const double norm = prob.norm(d);
+  if (!(norm > 0) || !std::isfinite(norm)) return out;
+  d /= norm;
+  Vec x = x0 + s * d, t = d;
+  int total = 0;
+  for (int pass = 0; pass <= adapt_passes; ++pass) {
+    if (pass > 0) prob.adapt(x, {&x0, &d, &t});
+    const Vec a = prob.weighted(d);
+    int its = 0;
+    out.converged = prob.newton(x, prob.phase_row(x0), a, a.dot(x0) + s, its, &t);
+    total += its;
+    if (!out.converged) return out;
+  }
+  out.orbit = prob.orbit(x);
+  out.point = prob.measure(x, true);
+  out.point.param_rate = t(prob.imu());
+  out.point.newton_iterations = total;
+  out.tangent = prob.orbit(t);
+  return out;
+}
+
 }  // namespace stickslip

@@ -9,4 +9,7 @@ template CycleBranch continue_cycles_kernel<2>(const CollocationKernel<2>&, cons
                                                 double, const CycleOptions&);
 template CycleSolve solve_cycle_at_kernel<2>(const CollocationKernel<2>&, const PeriodicOrbit&,
                                               double, const CycleOptions&);
+template CycleSectionSolve solve_cycle_section_kernel<2>(const CollocationKernel<2>&,
+                                                            const PeriodicOrbit&, const PeriodicOrbit&,
+                                                            double, const CycleOptions&, int);
 }  // namespace stickslip

@@ -9,4 +9,7 @@ template CycleBranch continue_cycles_kernel<Eigen::Dynamic>(const CollocationKer
                                                 double, const CycleOptions&);
 template CycleSolve solve_cycle_at_kernel<Eigen::Dynamic>(const CollocationKernel<Eigen::Dynamic>&, const PeriodicOrbit&,
                                               double, const CycleOptions&);
+template CycleSectionSolve solve_cycle_section_kernel<Eigen::Dynamic>(const CollocationKernel<Eigen::Dynamic>&,
+                                                            const PeriodicOrbit&, const PeriodicOrbit&,
+                                                            double, const CycleOptions&, int);
 }  // namespace stickslip

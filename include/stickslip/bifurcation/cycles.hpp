@@ -147,7 +147,8 @@ double min_relative_velocity(const M& model, const double* base, std::size_t whi
 /// What every branch of a model takes from it, for a start at `value` of parameter `which`: the
 /// state scales (if not given), the parameter's scale (a tenth of |value|, but not below 1e-3 of
 /// the parameter's own scale), its valid set as the branch's bounds, min v_r as the grazing
-/// measure and the model's switching functions (mesh points on their crossings).
+/// measure and the model's switching functions (mesh points on their crossings). Bounds already in
+/// opt (param_min, param_max) are kept where they are inside the valid set.
 template <class M>
 void prepare_cycle_options(const M& model, const Parameters& base, std::size_t which, double value,
                            CycleOptions& opt) {
@@ -159,13 +160,18 @@ void prepare_cycle_options(const M& model, const Parameters& base, std::size_t w
   // (a Hopf point at sigma2 = 1.9e-14 would make every parameter step vanish).
   if (opt.param_scale == 1.0 && value != 0)
     opt.param_scale = 0.1 * std::max(std::abs(value), 1e-3 * parameter_scale(base, which, value));
-  // The parameter's valid set bounds the branch (CycleOptions::param_min).
+  // The parameter's valid set bounds the branch (CycleOptions::param_min), within bounds the
+  // caller gave (a window, cycle_curve.hpp).
   {
     const ParameterInfo& pi = base.set().info(which);
-    opt.param_min = pi.min;
-    opt.param_max = pi.max;
-    opt.param_min_open = pi.min_open;
-    opt.param_max_open = pi.max_open;
+    if (pi.min >= opt.param_min) {
+      opt.param_min = pi.min;
+      opt.param_min_open = pi.min_open;
+    }
+    if (pi.max <= opt.param_max) {
+      opt.param_max = pi.max;
+      opt.param_max_open = pi.max_open;
+    }
   }
   const M* mp = &model;
   const auto pbase = promote<double>(model, base.data());

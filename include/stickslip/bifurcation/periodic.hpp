@@ -246,6 +246,17 @@ struct CycleSolve {
   CyclePoint point;
 };
 
+/// A cycle of the branch through `base` (the other parameters fixed, mu free) on a hyperplane
+/// across it (solve_cycle_section): the orbit, its measured point (multipliers, grazing value, and
+/// param_rate = d mu / d s) and the branch's tangent there, d(nodes, period, mu) / d s, on the
+/// orbit's mesh.
+struct CycleSectionSolve {
+  bool converged = false;
+  PeriodicOrbit orbit;
+  CyclePoint point;
+  PeriodicOrbit tangent;
+};
+
 /// @throws InputError naming the option for values out of range.
 void validate(const CycleOptions& opt, int dim);
 
@@ -371,7 +382,14 @@ CycleBranch continue_cycles_kernel(const CollocationKernel<N>& field, const Peri
 template <int N>
 CycleSolve solve_cycle_at_kernel(const CollocationKernel<N>& field, const PeriodicOrbit& guess,
                                  double param, const CycleOptions& opt);
+template <int N>
+CycleSectionSolve solve_cycle_section_kernel(const CollocationKernel<N>& field, const PeriodicOrbit& base,
+                                             const PeriodicOrbit& direction, double s,
+                                             const CycleOptions& opt, int adapt_passes);
 #define STICKSLIP_PERIODIC_EXTERN(N)                                                             \
+  extern template CycleSectionSolve solve_cycle_section_kernel<N>(                                \
+      const CollocationKernel<N>&, const PeriodicOrbit&, const PeriodicOrbit&, double,            \
+      const CycleOptions&, int);                                                                  \
   extern template CycleBranch continue_cycles_kernel<N>(const CollocationKernel<N>&,              \
                                                         const HopfStart&, const CycleOptions&);   \
   extern template CycleBranch continue_cycles_kernel<N>(const CollocationKernel<N>&,              \
@@ -449,6 +467,30 @@ CycleSolve solve_cycle_at(const F& field, const PeriodicOrbit& guess, double par
     const AsDynamicField<N, F> dyn{field};
     const FieldKernel<Eigen::Dynamic, AsDynamicField<N, F>> kernel(dyn);
     return solve_cycle_at_kernel<Eigen::Dynamic>(kernel, guess, param, opt);
+  }
+}
+
+/// The cycle on the hyperplane <z - base, d>_w = s across the branch through `base` (z = (nodes,
+/// period, mu) in the collocation's scaled arclength norm, d = direction / |direction|_w, the
+/// direction on any mesh: resampled onto base's), the other parameters fixed: Newton from
+/// base + s d with base as the phase reference. A section of the branch instead of a fixed mu:
+/// well posed through a fold in mu, where the branch's points at fixed mu merge. Used to locate a
+/// special point of the branch as a zero of its test function in s (cycle_curve.hpp). The
+/// switching functions are not followed (no segments: the orbits of a fold, a period doubling
+/// or a torus point do not cross v_r = 0, a grazing orbit touches it). `adapt_passes`: the mesh
+/// adapted to the solution and solved again this many times. (No error estimates: they re-solve at
+/// fixed mu, which on a canard's plateau is ill-posed.)
+template <int N, class F>
+CycleSectionSolve solve_cycle_section(const F& field, const PeriodicOrbit& base,
+                                      const PeriodicOrbit& direction, double s,
+                                      const CycleOptions& opt, int adapt_passes = 0) {
+  if constexpr (detail::periodic_compiled<N>) {
+    const FieldKernel<N, F> kernel(field);
+    return solve_cycle_section_kernel<N>(kernel, base, direction, s, opt, adapt_passes);
+  } else {
+    const AsDynamicField<N, F> dyn{field};
+    const FieldKernel<Eigen::Dynamic, AsDynamicField<N, F>> kernel(dyn);
+    return solve_cycle_section_kernel<Eigen::Dynamic>(kernel, base, direction, s, opt, adapt_passes);
   }
 }
 

@@ -1,0 +1,629 @@
+// Curves of special points of cycles in two parameters (bifurcation/cycle_curve.hpp has the
+// method). The tracer is a template on the erased field Field<N> (model/field.hpp), instantiated
+// here once for each state size the analyses are compiled for.
+#include "stickslip/bifurcation/cycle_curve.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/core/error.hpp"
+#include "stickslip/model/model_concept.hpp"
+
+namespace stickslip {
+
+const char* to_string(CycleCurveType t) {
+  switch (t) {
+    case CycleCurveType::fold: return "fold";
+    case CycleCurveType::period_doubling: return "period_doubling";
+    case CycleCurveType::torus: return "torus";
+    case CycleCurveType::grazing: return "grazing";
+  }
+  return "?";
+}
+
+CycleEvent cycle_event_of(CycleCurveType t) {
+  switch (t) {
+    case CycleCurveType::fold: return CycleEvent::fold;
+    case CycleCurveType::period_doubling: return CycleEvent::period_doubling;
+    case CycleCurveType::torus: return CycleEvent::torus;
+    case CycleCurveType::grazing: return CycleEvent::grazing;
+  }
+  return CycleEvent::fold;
+}
+
+namespace {
+
+// a - b for two orbits (b resampled onto a's mesh): a direction along a branch.
+PeriodicOrbit difference(const PeriodicOrbit& a, const PeriodicOrbit& b) {
+  PeriodicOrbit d = a;
+  d.nodes -= a.mesh == b.mesh ? b.nodes : interpolate_piecewise(b.mesh, b.nodes, b.ncol, a.mesh);
+  d.period = a.period - b.period;
+  d.param = a.param - b.param;
+  return d;
+}
+
+// a + f (a - b) when a and b share a mesh (the secant predictor in y), else a.
+PeriodicOrbit extrapolated(const PeriodicOrbit& a, const PeriodicOrbit* b, double f) {
+  if (!b || b->mesh != a.mesh || !(std::abs(f) < 10)) return a;
+  PeriodicOrbit p = a;
+  p.nodes += f * (a.nodes - b->nodes);
+  p.period += f * (a.period - b->period);
+  p.param += f * (a.param - b->param);
+  return p;
+}
+
+// The angle of the nontrivial complex pair on or near the unit circle (torus points); NaN if none.
+double pair_angle(const CyclePoint& p) {
+  for (std::size_t i = 0; i < p.multipliers.size(); ++i) {
+    if (int(i) == p.trivial) continue;
+    const std::complex<double> m = p.multipliers[i];
+    if (m.imag() > 0) return std::arg(m);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+// Half the range of state 0 over the orbit's nodes (a cheap amplitude for directions).
+double node_amplitude(const PeriodicOrbit& o) {
+  return 0.5 * (o.nodes.row(0).maxCoeff() - o.nodes.row(0).minCoeff());
+}
+
+template <class M>
+class CurveTracer {
+ public:
+  CurveTracer(const M& model, const Parameters& base, std::size_t wx, std::size_t wy,
+              const CycleCurveOptions& opt)
+      : model_(model), base_(base), wx_(wx), wy_(wy), opt_(opt), k_(int(opt.type)) {}
+
+  // One point of the curve and what the next step needs of it. kind (folds): +1 a maximum of x
+  // along the branch at fixed y, -1 a minimum; the type of a fold is kept along a piece of the
+  // curve and flips at a cusp.
+  struct State {
+    double y = 0;
+    PeriodicOrbit orbit, tangent;
+    CycleCurvePoint point;
+    int kind = 0;
+  };
+
+  // The field and cycle options at y (the grazing measure is the model's at that y).
+  struct At {
+    double y;
+    CycleOptions o;
+    generic::ParamField<M> field;
+  };
+  At at(double y) const {
+    CycleOptions o = opt_.cycle;
+    const Parameters p = base_.with(wy_, y);
+    generic::prepare_cycle_options(model_, p, wx_, seed_x_, o);
+    return {y, std::move(o), generic::ParamField<M>{&model_, promote<double>(model_, p.data()), wx_}};
+  }
+
+  struct Eval {
+    CycleSectionSolve sol;
+    double tau = 0;
+    bool ok = false;
+  };
+  Eval eval(const At& c, const PeriodicOrbit& base, const PeriodicOrbit& dir, double s, int passes = 0) {
+    ++evaluations_;
+    Eval e;
+    e.sol = solve_cycle_section<M::dim>(c.field, base, dir, s, c.o, passes);
+    if (!e.sol.converged) return e;
+    e.tau = cycle_test_functions(e.sol.point, c.o.trivial_tol)[std::size_t(k_)];
+    e.ok = std::isfinite(e.tau);
+    return e;
+  }
+
+  // |tau| at or below this is a flat x (folds only; the file comment's canard): the change of x
+  // over flat_step in s below x_flat relative.
+  double flat_level(const Eval& e) const {
+    if (k_ != 0) return 0;
+    return opt_.x_flat * std::max(std::abs(e.sol.point.param), std::abs(seed_x_)) / opt_.flat_step;
+  }
+  // A departure of x from a fold's x that is not rounding: 1e3 times the flatness.
+  double departure(double x) const { return 1e3 * opt_.x_flat * std::max(std::abs(x), std::abs(seed_x_)); }
+
+  State state_of(const At& c, const Eval& e, int kind) const {
+    State st;
+    st.y = c.y;
+    st.orbit = e.sol.orbit;
+    st.tangent = e.sol.tangent;
+    st.kind = kind;
+    CycleCurvePoint& p = st.point;
+    const CyclePoint& q = e.sol.point;
+    p.x = q.param;
+    p.y = c.y;
+    p.period = q.period;
+    p.amplitude = cycle_amplitude(q);
+    p.min_vr = q.grazing_value;
+    p.test = e.tau;
+    p.stable = q.stable;
+    p.period_error = q.period_error;
+    p.multipliers = q.multipliers;
+    return st;
+  }
+
+  // The sign of s that goes along the branch towards smaller cycles (the Hopf side).
+  static double backward(const PeriodicOrbit& o, const PeriodicOrbit& t) {
+    PeriodicOrbit a = o, b = o;
+    const double h = 1e-3 / std::max(t.nodes.cwiseAbs().maxCoeff(), 1e-300) * std::max(node_amplitude(o), 1e-300);
+    a.nodes += h * t.nodes;
+    b.nodes -= h * t.nodes;
+    return node_amplitude(a) > node_amplitude(b) ? -1.0 : 1.0;
+  }
+
+  // Walk along the branch at st.y from st in the direction `sign` of s (steps growing from 0.02
+  // to 0.5), until x departs from st's x by more than departure(): +1 if it falls (st is a
+  // maximum seen from that side), -1 if it rises, 0 if neither before the cycles shrink to a
+  // fiftieth of st's or 24 steps. With `partner`, the walk goes on past the departure to the
+  // next zero of the fold test (the other fold of a cusp) and locates it there.
+  int walk(const State& st, double sign, std::optional<State>* partner = nullptr) {
+    const At c = at(st.y);
+    PeriodicOrbit z = st.orbit, t = st.tangent;
+    double l = 0.02;
+    int departed = 0;
+    Eval prev;
+    prev.ok = false;
+    for (int step = 0; step < 40; ++step) {
+      const Eval e = eval(c, z, t, sign * l);
+      if (!e.ok) {
+        l *= 0.5;
+        if (l < 1e-5) return departed;
+        continue;
+      }
+      const double dx = e.sol.point.param - st.point.x;
+      if (!departed && std::abs(dx) > departure(st.point.x)) {
+        departed = dx < 0 ? 1 : -1;
+        if (!partner) return departed;
+      }
+      if (node_amplitude(e.sol.orbit) < 0.02 * node_amplitude(st.orbit)) return departed;
+      if (departed && partner) {
+        // Past the departure: the fold test along the walk's orientation changes sign at the
+        // partner (tau is dx/ds with s along t, which the walk keeps: sign * tau > 0 while x
+        // moves away from st ... towards the partner's extremum).
+        const double level = flat_level(e);
+        const double toward = sign * e.tau * double(departed);  // < 0 while x still departs
+        if (std::abs(e.tau) <= level || toward > 0) {
+          if (std::abs(e.tau) <= level) {
+            *partner = state_of(c, e, -st.kind);
+            return departed;
+          }
+          // Bracket between the walk's last two points: the secant on the section through prev.
+          if (!prev.ok) return departed;
+          *partner = locate_from(c, prev, e, sign * l, -st.kind);
+          return departed;
+        }
+      }
+      prev = e;
+      z = e.sol.orbit;
+      t = e.sol.tangent;
+      l = std::min(2 * l, 0.5);
+    }
+    return departed;
+  }
+
+  // The fold between a (at s = 0 of the section through a's orbit) and b (at s = sb on it),
+  // whose tests have opposite signs: Illinois on s.
+  std::optional<State> locate_from(const At& c, const Eval& a, const Eval& b, double sb, int kind) {
+    (void)b;
+    return locate(c.y, a.sol.orbit, a.sol.tangent, sb, kind);
+  }
+
+  // The special point at y on the section through `base` along `dir` (the secant method on the
+  // test function in s from s = 0, Illinois once bracketed), solved again on an adapted mesh.
+  // Folds: of type `kind` (0: either, at the seed), checked to be a true extremum of x along the
+  // branch (a sign change of dx/ds above the flat level, or a flat point from which x falls (a
+  // maximum) or rises (a minimum) towards the smaller cycles).
+  std::optional<State> locate(double y, const PeriodicOrbit& base, const PeriodicOrbit& dir, double probe, int kind) {
+    const At c = at(y);
+    Eval e0 = eval(c, base, dir, 0);
+    if (!e0.ok) return std::nullopt;
+    double s0 = 0, f0 = e0.tau;
+    double s1 = probe;
+    std::optional<double> bs0, bf0, bs1, bf1;  // a bracket of signs above the flat level
+    std::optional<double> pos_s0, pos_s1;       // the last two points with tau > 0 (grazing)
+    double pos_f0 = 0, pos_f1 = 0;
+    auto strong = [&](const Eval& e) { return std::abs(e.tau) > flat_level(e); };
+    if (strong(e0)) {
+      bs0 = s0;
+      bf0 = f0;
+    }
+    if (k_ == 3 && f0 > 0) {
+      pos_s1 = s0;
+      pos_f1 = f0;
+    }
+    double best_s = 0;
+    bool flat = !strong(e0) || f0 == 0;
+    bool converged = flat;
+    for (int it = 0; !converged && it < 40; ++it) {
+      const Eval e = eval(c, base, dir, s1);
+      if (!e.ok) {
+        s1 = 0.5 * (s0 + s1);
+        if (std::abs(s1 - s0) < 1e-12) return std::nullopt;
+        continue;
+      }
+      const double f1 = e.tau;
+      best_s = s1;
+      if (!strong(e) || f1 == 0) {
+        flat = !bs1 ? true : flat;
+        converged = true;
+        break;
+      }
+      // The bracket: [bs0, bs1] with opposite signs, kept by Illinois once formed.
+      if (!bs1) {
+        if (bs0 && (f1 > 0) != (*bf0 > 0)) {
+          bs1 = s1;
+          bf1 = f1;
+        } else {
+          bs0 = s1;
+          bf0 = f1;
+        }
+      } else if ((f1 > 0) == (*bf1 > 0)) {
+        bs1 = s1;
+        bf1 = f1;
+        *bf0 *= 0.5;
+      } else {
+        bs0 = s1;
+        bf0 = f1;
+        *bf1 *= 0.5;
+      }
+      // Grazing: min v_r is smooth on the side where the cycle does not cross v_r = 0 and kinked
+      // at 0 (past it the cycle crosses, taken as one smooth segment), where Illinois converges
+      // only linearly: the secant through the last two points on the smooth side instead.
+      if (k_ == 3 && f1 > 0) {
+        pos_s0 = pos_s1;
+        pos_f0 = pos_f1;
+        pos_s1 = s1;
+        pos_f1 = f1;
+      }
+      double sn;
+      const bool smooth_secant = k_ == 3 && bs1 && pos_s0 && pos_f1 != pos_f0;
+      const double ss = smooth_secant ? *pos_s1 - pos_f1 * (*pos_s1 - *pos_s0) / (pos_f1 - pos_f0) : 0;
+      if (smooth_secant && (ss - *bs0) * (ss - *bs1) < 0) {
+        sn = ss;
+        if (std::abs(sn - s1) < 1e-12 * std::max(1.0, std::abs(s1))) {
+          converged = true;
+          break;
+        }
+      } else if (bs1) {
+        sn = (*bs0 * *bf1 - *bs1 * *bf0) / (*bf1 - *bf0);
+        if (std::abs(*bs1 - *bs0) < 1e-12 * std::max(1.0, std::abs(sn))) {
+          converged = true;
+          break;
+        }
+      } else {
+        const double step = f1 - f0 != 0 ? -f1 * (s1 - s0) / (f1 - f0) : (s1 - s0);
+        const double limit = 4 * std::abs(s1 - s0);
+        sn = s1 + std::clamp(step, -limit, limit);
+        if (std::abs(sn - s1) < 1e-12 * std::max(1.0, std::abs(s1))) {
+          converged = true;
+          break;
+        }
+      }
+      s0 = s1;
+      f0 = f1;
+      s1 = sn;
+      if (std::abs(s1) > 2.0) return std::nullopt;  // wandered off along the branch
+    }
+    if (!converged) return std::nullopt;
+    const Eval fin = eval(c, base, dir, best_s, 1);
+    if (!fin.ok) return std::nullopt;
+    State st = state_of(c, fin, kind);
+    if (k_ != 0) return st;
+    const bool bracketed = bool(bs1);
+    int found = 0;
+    if (bracketed) {
+      // x rises (dx/ds > 0) on the smaller-s side of a maximum.
+      const double lo = std::min(*bs0, *bs1) == *bs0 ? *bf0 : *bf1;
+      found = lo > 0 ? 1 : -1;
+    } else {
+      // A flat point: from which side does x depart, towards the smaller cycles?
+      // Falling towards the smaller cycles: a maximum (a canard's plateau, which rises from the
+      // Hopf side). Rising there is no proof of a minimum (x may go on falling past a plateau, on
+      // a branch without folds): a minimum counts only as a sign change of dx/ds.
+      found = walk(st, backward(st.orbit, st.tangent)) > 0 ? 1 : 0;
+    }
+    if (found == 0 || (kind != 0 && found != kind)) return std::nullopt;
+    st.kind = found;
+    last_probe_ = std::max(std::abs(best_s), 1e-4);
+    return st;
+  }
+
+  // The seed: the one-parameter branch in x at seed_y, its special point nearest seed_x.
+  State seed(double seed_x, double seed_y, CycleCurve& out) {
+    seed_x_ = seed_x;
+    CycleOptions o = opt_.cycle;
+    o.keep_orbits = true;
+    o.param_min = opt_.x_min;
+    o.param_max = opt_.x_max;
+    const Parameters p = base_.with(wy_, seed_y);
+    const CycleRun run = generic::cycles(model_, p, wx_, seed_x, o);
+    const CycleBranch& br = run.branch;
+    const CycleEvent want = cycle_event_of(opt_.type);
+    const CycleSpecialPoint* best = nullptr;
+    std::string found;
+    for (const CycleSpecialPoint& sp : br.special) {
+      found += fmt::format("{}{} at {}", found.empty() ? "" : ", ", to_string(sp.type), format_double(sp.point.param));
+      if (sp.type == want && sp.after + 1 < br.orbits.size() &&
+          (!best || std::abs(sp.point.param - seed_x) < std::abs(best->point.param - seed_x)))
+        best = &sp;
+    }
+    if (!best)
+      throw InputError(fmt::format(
+          "cycle-curve: the branch of cycles in {} from the Hopf point at {} ({} = {}) has no {} point "
+          "(its special points: {}; it ended: {})",
+          base_.name(wx_), format_double(run.hopf.value), base_.name(wy_), format_double(seed_y),
+          to_string(want), found.empty() ? "none" : found, to_string(br.status)));
+    out.seed = *best;
+    // A fold on a canard plateau (x flat along the branch) may be bracketed by cycles that cross
+    // v_r = 0, which the section solve takes as one smooth segment, and where the plateau's cycles
+    // barely change their amplitude: start from the plateau's first cycle, next to where x rises.
+    std::size_t j = best->after;
+    if (opt_.type == CycleCurveType::fold && br.points.size() == br.orbits.size()) {
+      const double xf = best->point.param;
+      while (j > 0 && std::abs(br.points[j - 1].param - xf) <= departure(xf)) --j;
+      while (j + 2 < br.points.size() && !(br.points[j].grazing_value > 0)) ++j;
+    }
+    const PeriodicOrbit& o0 = br.orbits[j];
+    const PeriodicOrbit& o1 = br.orbits[j + 1];
+    const PeriodicOrbit dir = difference(o1, o0);
+    const double span = std::abs(o1.param - o0.param) > 0
+                            ? std::clamp((best->point.param - o0.param) / (o1.param - o0.param), 0.1, 1.0)
+                            : 0.5;
+    std::optional<State> st;
+    for (double frac : {span, 0.5, 1.0}) {
+      st = locate(seed_y, o0, dir, section_length(seed_y, dir) * frac, 0);
+      if (st) break;
+    }
+    if (!st)
+      throw InputError(fmt::format("cycle-curve: the {} point of the branch at {} = {} near {} = {} could not be "
+                                   "solved on a section of the branch",
+                                   to_string(want), base_.name(wy_), format_double(seed_y), base_.name(wx_),
+                                   format_double(best->point.param)));
+    return *st;
+  }
+
+  // |dir|_w, the chord's length in the section's norm (periodic.hpp: the scaled nodes' mean
+  // square, the period's and the parameter's shares over their scales), for the first probe.
+  double section_length(double y, const PeriodicOrbit& dir) const {
+    const At c = at(y);
+    double sum = 0;
+    const Eigen::Index n = dir.nodes.rows(), g = dir.nodes.cols();
+    for (Eigen::Index q = 0; q < n; ++q) {
+      const double sc = std::size_t(q) < c.o.state_scale.size() ? c.o.state_scale[std::size_t(q)] : 1.0;
+      sum += dir.nodes.row(q).squaredNorm() / (sc * sc * double(g));
+    }
+    const double ms = c.o.param_scale > 0 ? c.o.param_scale : 1.0;
+    sum += dir.period * dir.period + (dir.param / ms) * (dir.param / ms);
+    return std::max(std::sqrt(sum), 1e-4);
+  }
+
+  // At a cusp (the march's step collapsed on a fold of type st.kind): the other fold of the pair,
+  // at the same y, towards the smaller cycles from a maximum, towards the larger from a minimum.
+  std::optional<State> partner(const State& st) {
+    if (k_ != 0 || st.kind == 0) return std::nullopt;
+    const double back = backward(st.orbit, st.tangent);
+    std::optional<State> other;
+    walk(st, st.kind > 0 ? back : -back, &other);
+    return other;
+  }
+
+  double seed_x_ = 0;
+  double last_probe_ = 1e-3;
+  int evaluations_ = 0;
+
+ private:
+  const M& model_;
+  const Parameters& base_;
+  std::size_t wx_, wy_;
+  const CycleCurveOptions& opt_;
+  int k_;
+};
+
+// The march in y from a curve point in one direction, as a problem of the engine's march.
+template <class M>
+class CurveMarch {
+ public:
+  using State = typename CurveTracer<M>::State;
+  CurveMarch(CurveTracer<M>& tracer, const State& start, double dir, const CycleCurveOptions& opt,
+             std::vector<State>& points)
+      : tr_(tracer), opt_(opt), dir_(dir), points_(points) {
+    points_.push_back(start);
+  }
+  bool trial(double h, int& iterations) {
+    iterations = 0;
+    const State& cur = points_.back();
+    const double height = opt_.y_max - opt_.y_min;
+    double y = cur.y + dir_ * h * height;
+    at_edge_ = false;
+    if (dir_ > 0 && y >= opt_.y_max) {
+      y = opt_.y_max;
+      at_edge_ = true;
+    }
+    if (dir_ < 0 && y <= opt_.y_min) {
+      y = opt_.y_min;
+      at_edge_ = true;
+    }
+    const State* prev = points_.size() >= 2 ? &points_[points_.size() - 2] : nullptr;
+    const PeriodicOrbit guess =
+        prev ? extrapolated(cur.orbit, &prev->orbit, (y - cur.y) / (cur.y - prev->y)) : cur.orbit;
+    trial_ = tr_.locate(y, guess, cur.tangent, tr_.last_probe_, cur.kind);
+    if (!trial_) return false;
+    // A point that jumped (to another branch of cycles): the step again, shorter.
+    const double da = std::abs(trial_->point.amplitude - cur.point.amplitude) /
+                      std::max(cur.point.amplitude, 1e-300);
+    const double dxw = std::abs(trial_->point.x - cur.point.x) / (opt_.x_max - opt_.x_min);
+    return da <= 0.25 && dxw <= 0.05;
+  }
+  double turn_cos() const { return std::numeric_limits<double>::infinity(); }
+  std::optional<std::string> accept(double, int) {
+    points_.push_back(std::move(*trial_));
+    if (opt_.on_point) opt_.on_point(points_.back().y);
+    const double x = points_.back().point.x;
+    if (at_edge_ || x <= opt_.x_min || x >= opt_.x_max) return std::string("edge");
+    return std::nullopt;
+  }
+  std::string collapsed() const { return "step size collapse"; }
+  std::string out_of_steps() const { return "max_points"; }
+
+ private:
+  CurveTracer<M>& tr_;
+  const CycleCurveOptions& opt_;
+  double dir_;
+  std::vector<State>& points_;
+  std::optional<State> trial_;
+  bool at_edge_ = false;
+};
+
+// Linear interpolation of the zero of v between points a and b of the curve.
+CycleCurveSpecial chord_zero(const std::string& type, const CycleCurvePoint& a, const CycleCurvePoint& b,
+                             double va, double vb, std::size_t after) {
+  const double f = va / (va - vb);
+  return {type, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), after};
+}
+
+// The codimension-two points along the curve (cycle_curve.hpp's file comment).
+void codimension_two(CycleCurve& c) {
+  const auto& pts = c.points;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const CycleCurvePoint &a = pts[i], &b = pts[i + 1];
+    if (c.type == CycleCurveType::fold && std::isfinite(a.min_vr) && std::isfinite(b.min_vr) &&
+        (a.min_vr > 0) != (b.min_vr > 0))
+      c.special.push_back(chord_zero("fold_grazing", a, b, a.min_vr, b.min_vr, i));
+    if (c.type == CycleCurveType::torus) {
+      CyclePoint pa, pb;
+      pa.multipliers = a.multipliers;
+      pb.multipliers = b.multipliers;
+      const double ta = pair_angle(pa), tb = pair_angle(pb);
+      if (!std::isfinite(ta) || !std::isfinite(tb)) continue;
+      for (int q = 1; q <= 4; ++q) {
+        const double r = 2 * std::numbers::pi / q;
+        const double va = std::cos(ta) - std::cos(r), vb = std::cos(tb) - std::cos(r);
+        if ((va > 0) != (vb > 0)) c.special.push_back(chord_zero(fmt::format("resonance_1_{}", q), a, b, va, vb, i));
+      }
+    }
+  }
+}
+
+template <class M>
+CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::size_t wy, double seed_x,
+                 double seed_y, const CycleCurveOptions& opt) {
+  const auto clock_start = std::chrono::steady_clock::now();
+  CycleCurve out;
+  out.type = opt.type;
+  CurveTracer<M> tracer(model, base, wx, wy, opt);
+  using State = typename CurveTracer<M>::State;
+  const State start = tracer.seed(seed_x, seed_y, out);
+  ContinuationParams cp;
+  cp.max_step = opt.max_step;
+  cp.min_step = opt.min_step;
+  cp.first_step = opt.first_step;
+  cp.growth = 1.5;
+  cp.max_steps = opt.max_points;
+  ContinuationStats stats;
+  double amax = start.point.amplitude;
+  // One side of the curve from the seed: marches in y, turning at each cusp onto the other fold
+  // of the pair (the march goes on in the other direction of y). Points in order along the curve,
+  // with the cusps' indices.
+  auto side = [&](double dir, std::string& end, std::vector<CycleCurveSpecial>& cusps) {
+    std::vector<State> all;
+    auto run = [&](const State& from, double d, std::string& why) {
+      std::vector<State> pts;
+      CurveMarch<M> m(tracer, from, d, opt, pts);
+      why = march(m, cp, stats);
+      for (const State& q : pts) amax = std::max(amax, q.point.amplitude);
+      return pts;
+    };
+    all = run(start, dir, end);
+    for (int piece = 0; piece < 8 && end == "step size collapse"; ++piece) {
+      const State last = all.back();
+      // A fold that shrinks to the equilibrium (Bautin) ends the curve; one that vanishes
+      // against another fold (a cusp of cycles) turns onto it. The two folds of a cusp part
+      // slowly in x, so the partner is looked for at the last point at least 1e-3 (3e-3, 1e-2) of the
+      // window's height back from the collapse, and its fold is followed from there both ways:
+      // to the cusp (the same collapse, from the partner's side) and on.
+      if (last.point.amplitude < 0.1 * amax) break;
+      std::optional<State> other;
+      for (double back : {1e-3, 3e-3, 1e-2}) {
+        std::size_t q = all.size() - 1;
+        while (q > 0 && std::abs(all[q].y - last.y) < back * (opt.y_max - opt.y_min)) --q;
+        other = tracer.partner(all[q]);
+        if (other) break;
+      }
+      if (!other) break;
+      std::string to_cusp;
+      const std::vector<State> a = run(*other, dir, to_cusp);  // towards the cusp
+      cusps.push_back({"cusp", 0.5 * (last.point.x + a.back().point.x), 0.5 * (last.y + a.back().y), all.size() - 1});
+      all.insert(all.end(), a.rbegin(), a.rend());  // from the cusp back to the partner
+      dir = -dir;
+      const std::vector<State> b = run(*other, dir, end);
+      all.insert(all.end(), b.begin() + 1, b.end());
+    }
+    return all;
+  };
+  std::vector<CycleCurveSpecial> cusps_back, cusps_fwd;
+  const std::vector<State> back = side(-1.0, out.end_backward, cusps_back);
+  const std::vector<State> fwd = side(1.0, out.end_forward, cusps_fwd);
+  for (auto it = back.rbegin(); it != back.rend(); ++it) out.points.push_back(it->point);
+  out.seed_index = out.points.size() - 1;
+  for (std::size_t i = 1; i < fwd.size(); ++i) out.points.push_back(fwd[i].point);
+  const std::size_t nb = back.size();
+  for (CycleCurveSpecial cp2 : cusps_back) {
+    cp2.after = nb - 2 - cp2.after;  // the cusp lies between the partners, reversed order
+    out.special.push_back(cp2);
+  }
+  for (CycleCurveSpecial cp2 : cusps_fwd) {
+    cp2.after = nb - 1 + cp2.after;
+    out.special.push_back(cp2);
+  }
+  // The Bautin end of a fold curve: its cycles shrink towards the equilibrium (the last amplitude
+  // below a tenth of the largest on the curve); extrapolated to A = 0 linearly in A^2.
+  auto bautin_end = [&](const std::vector<State>& pts, std::string& end, std::size_t after) {
+    if (opt.type != CycleCurveType::fold || end != "step size collapse" || pts.size() < 3) return;
+    const CycleCurvePoint &a = pts[pts.size() - 2].point, &b = pts.back().point;
+    if (!(b.amplitude < 0.1 * amax) || !(b.amplitude < a.amplitude)) return;
+    const double qa = a.amplitude * a.amplitude, qb = b.amplitude * b.amplitude;
+    const double f = qb / (qa - qb);  // from b on to A^2 = 0
+    end = "hopf";
+    out.special.push_back({"bautin", b.x + f * (b.x - a.x), b.y + f * (b.y - a.y), after});
+  };
+  bautin_end(back, out.end_backward, 0);
+  bautin_end(fwd, out.end_forward, out.points.size() - 1);
+  codimension_two(out);
+  out.evaluations = tracer.evaluations_;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  return out;
+}
+
+}  // namespace
+
+CycleCurve cycle_curve(const Parameters& base, const std::string& x, const std::string& y, double seed_x,
+                       double seed_y, const CycleCurveOptions& opt) {
+  const std::size_t wx = base.index(x), wy = base.index(y);
+  if (wx == wy) throw InputError("cycle-curve: --x and --y must be different parameters (both are " + x + ")");
+  if (!(opt.x_min < opt.x_max) || !(opt.y_min < opt.y_max))
+    throw InputError("cycle-curve: the window must have x_min < x_max and y_min < y_max");
+  if (!(seed_x >= opt.x_min && seed_x <= opt.x_max && seed_y >= opt.y_min && seed_y <= opt.y_max))
+    throw InputError(fmt::format("cycle-curve: the seed ({}, {}) must lie in the window [{}, {}] x [{}, {}]",
+                                 format_double(seed_x), format_double(seed_y), format_double(opt.x_min),
+                                 format_double(opt.x_max), format_double(opt.y_min), format_double(opt.y_max)));
+  // The window's corners inside the parameters' valid sets.
+  for (double xv : {opt.x_min, opt.x_max})
+    for (double yv : {opt.y_min, opt.y_max}) {
+      std::vector<double> v = base.values();
+      v[wx] = xv;
+      v[wy] = yv;
+      base.set().validate(v, "the cycle-curve window");
+    }
+  if (base.model().impl().contact_field(base))
+    throw InputError("cycle-curve: the model's contacts stick (friction=coulomb): its cycles are hybrid, and "
+                     "cycle-curve follows smooth cycles only (use a regularised law, e.g. friction=lugre)");
+  return with_field(base.model(), [&](const auto& f) { return trace(f, base, wx, wy, seed_x, seed_y, opt); });
+}
+
+}  // namespace stickslip
