@@ -75,6 +75,7 @@ set(STICKSLIP_SOURCES
   requests/analyze.cpp
   requests/basin.cpp
   requests/chart.cpp
+  requests/cycle_curve.cpp
   requests/cycles.cpp
   requests/eigen.cpp
   requests/field.cpp

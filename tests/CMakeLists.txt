@@ -19,6 +19,7 @@ set(STICKSLIP_TEST_SOURCES
   test_coulomb_limits.cpp
   test_coulomb_siconos.cpp
   test_cycle_accuracy.cpp
+  test_cycle_curve.cpp
   test_cycle_convergence.cpp
   test_cycle_segments.cpp
   test_cycles_from_simulation.cpp

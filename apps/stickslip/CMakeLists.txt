@@ -7,6 +7,7 @@ set(STICKSLIP_CLI_SOURCES
   cmd_analyze.cpp
   cmd_basin.cpp
   cmd_chart.cpp
+  cmd_cycle_curve.cpp
   cmd_cycles.cpp
   cmd_eigen.cpp
   cmd_hopf.cpp

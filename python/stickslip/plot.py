@@ -502,10 +502,38 @@ def cycles_folder(folder):
         save(fig, os.path.join(folder, "cycle_branch"))
 
 
+def cycle_curve_folder(folder):
+    """The figure of a folder written by ``stickslip cycle-curve``: the curve in the (x, y) plane
+    with its seed and its codimension-two points (Bautin ends, cusps of cycles, fold-grazing)."""
+    with open(os.path.join(folder, "summary.json")) as f:
+        summary = json.load(f)
+    curve = summary["curves"][0]
+    stem = curve["type"] + "_curve"
+    header, cols = read_csv(os.path.join(folder, stem + ".csv"))
+    x, y = cols[0], cols[1]
+    markers = {"bautin": "o", "cusp": "v", "fold_grazing": "D"}
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        ax.plot(x, y, "-", color="C1", lw=1.6, label=curve["type"].replace("_", " ") + " of cycles")
+        seed = curve["points"][curve["seed"]["curve_index"]]
+        ax.plot([seed["x"]], [seed["y"]], "x", color="k", ms=7, label="seed")
+        for sp in curve["special_points"]:
+            ax.plot([sp["x"]], [sp["y"]], markers.get(sp["type"], "s"), color="C3", ms=7)
+            ax.annotate(sp["type"].replace("_", " "), (sp["x"], sp["y"]), textcoords="offset points",
+                        xytext=(6, 4), fontsize=8)
+        ax.set_xlabel(header[0])
+        ax.set_ylabel(header[1])
+        ax.legend(loc="best")
+        ax.set_title("%s curve (%d points; ends: %s)" % (curve["type"].replace("_", " "), len(x), curve["end"]))
+        fig.tight_layout()
+        save(fig, os.path.join(folder, stem))
+
+
 def main(argv):
-    kinds = {"reproduce": reproduce, "basin": basin, "map": map_folder, "cycles": cycles_folder}
+    kinds = {"reproduce": reproduce, "basin": basin, "map": map_folder, "cycles": cycles_folder,
+             "cycle_curve": cycle_curve_folder}
     if len(argv) != 3 or argv[1] not in kinds:
-        print("usage: plot.py reproduce|basin|map|cycles DIR", file=sys.stderr)
+        print("usage: plot.py reproduce|basin|map|cycles|cycle_curve DIR", file=sys.stderr)
         return 2
     kinds[argv[1]](argv[2])
     return 0

@@ -4,6 +4,7 @@
 #include "stickslip/bifurcation/cycle_curve.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -432,8 +433,10 @@ class CurveMarch {
   using State = typename CurveTracer<M>::State;
   CurveMarch(CurveTracer<M>& tracer, const State& start, double dir, const CycleCurveOptions& opt,
              std::vector<State>& points)
-      : tr_(tracer), opt_(opt), dir_(dir), points_(points) {
+      : tr_(tracer), opt_(opt), dir_(dir), points_(points), marks_(opt.y_marks) {
     points_.push_back(start);
+    // Farthest first along the march, so that the nearest mark ahead is the last to cut the step.
+    std::sort(marks_.begin(), marks_.end(), [&](double a, double b) { return a * dir_ > b * dir_; });
   }
   bool trial(double h, int& iterations) {
     iterations = 0;
@@ -449,6 +452,12 @@ class CurveMarch {
       y = opt_.y_min;
       at_edge_ = true;
     }
+    // A mark between here and there: the step lands on it.
+    for (double mk : marks_)
+      if ((mk - cur.y) * dir_ > 0 && (mk - y) * dir_ <= 0) {  // the nearest mark wins
+        y = mk;
+        at_edge_ = mk == (dir_ > 0 ? opt_.y_max : opt_.y_min);
+      }
     const State* prev = points_.size() >= 2 ? &points_[points_.size() - 2] : nullptr;
     const PeriodicOrbit guess =
         prev ? extrapolated(cur.orbit, &prev->orbit, (y - cur.y) / (cur.y - prev->y)) : cur.orbit;
@@ -478,6 +487,7 @@ class CurveMarch {
   std::vector<State>& points_;
   std::optional<State> trial_;
   bool at_edge_ = false;
+  std::vector<double> marks_;
 };
 
 // Linear interpolation of the zero of v between points a and b of the curve.
@@ -558,7 +568,8 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
       if (!other) break;
       std::string to_cusp;
       const std::vector<State> a = run(*other, dir, to_cusp);  // towards the cusp
-      cusps.push_back({"cusp", 0.5 * (last.point.x + a.back().point.x), 0.5 * (last.y + a.back().y), all.size() - 1});
+      cusps.push_back({"cusp", 0.5 * (last.point.x + a.back().point.x), 0.5 * (last.y + a.back().y), all.size() - 1,
+                       std::abs(last.y - a.back().y)});
       all.insert(all.end(), a.rbegin(), a.rend());  // from the cusp back to the partner
       dir = -dir;
       const std::vector<State> b = run(*other, dir, end);
@@ -587,10 +598,16 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
     if (opt.type != CycleCurveType::fold || end != "step size collapse" || pts.size() < 3) return;
     const CycleCurvePoint &a = pts[pts.size() - 2].point, &b = pts.back().point;
     if (!(b.amplitude < 0.1 * amax) || !(b.amplitude < a.amplitude)) return;
-    const double qa = a.amplitude * a.amplitude, qb = b.amplitude * b.amplitude;
-    const double f = qb / (qa - qb);  // from b on to A^2 = 0
+    // Linear in A^2 through two points, extrapolated to A = 0.
+    auto at_zero = [](const CycleCurvePoint& p, const CycleCurvePoint& q) {
+      const double qp = p.amplitude * p.amplitude, qq = q.amplitude * q.amplitude;
+      const double f = qq / (qp - qq);  // from q on to A^2 = 0
+      return std::array<double, 2>{q.x + f * (q.x - p.x), q.y + f * (q.y - p.y)};
+    };
+    const std::array<double, 2> e = at_zero(a, b);
+    const std::array<double, 2> e2 = at_zero(pts[pts.size() - 3].point, a);
     end = "hopf";
-    out.special.push_back({"bautin", b.x + f * (b.x - a.x), b.y + f * (b.y - a.y), after});
+    out.special.push_back({"bautin", e[0], e[1], after, std::abs(e2[1] - e[1])});
   };
   bautin_end(back, out.end_backward, 0);
   bautin_end(fwd, out.end_forward, out.points.size() - 1);

@@ -244,4 +244,24 @@ nlohmann::json to_json(const HopfCurve& c, const std::string& x, const std::stri
           {"stats", to_json(c.stats)}};
 }
 
+nlohmann::json to_json(const CycleCurve& c, const std::string& x, const std::string& y) {
+  const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json pts = nlohmann::json::array(), special = nlohmann::json::array();
+  for (const CycleCurvePoint& p : c.points)
+    pts.push_back({{"x", p.x}, {"y", p.y}, {"period", p.period}, {"amplitude", p.amplitude},
+                   {"min_vr", num(p.min_vr)}, {"test", num(p.test)}, {"stable", p.stable}});
+  for (const CycleCurveSpecial& s : c.special)
+    special.push_back({{"type", s.type}, {"x", s.x}, {"y", s.y}, {"after", s.after}, {"spread", s.spread}});
+  const nlohmann::json seed = {{"type", to_string(c.seed.type)}, {"x", c.seed.point.param},
+                               {"period", c.seed.point.period}, {"refined", c.seed.refined},
+                               {"curve_index", c.seed_index}};
+  nlohmann::json curve = {{"type", to_string(c.type)},     {"x", x},
+                          {"y", y},                        {"points", pts},
+                          {"special_points", special},     {"end", c.end_backward + "/" + c.end_forward},
+                          {"end_backward", c.end_backward}, {"end_forward", c.end_forward},
+                          {"seed", seed},                  {"evaluations", c.evaluations},
+                          {"seconds", c.seconds}};
+  return {{"curves", nlohmann::json::array({curve})}};
+}
+
 }  // namespace stickslip

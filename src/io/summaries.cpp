@@ -7,6 +7,7 @@
 #include "stickslip/linear/eigen_track.hpp"
 #include "stickslip/requests/basin.hpp"
 #include "stickslip/requests/chart.hpp"
+#include "stickslip/requests/cycle_curve.hpp"
 #include "stickslip/requests/cycles.hpp"
 #include "stickslip/requests/hopf.hpp"
 #include "stickslip/requests/hopf_curve.hpp"
@@ -39,6 +40,11 @@ nlohmann::json hopf_summary(const Parameters& p, const HopfRequest& r, const Hop
   j["param"] = r.param;
   j["range"] = {{"from", r.from}, {"to", r.to}, {"n", r.n}, {"log", r.log}};
   return with_run(std::move(j), "hopf", p, argv);
+}
+
+nlohmann::json cycle_curve_summary(const Parameters& p, const CycleCurveRequest& r, const CycleCurve& c,
+                                   const Argv& argv) {
+  return with_run(to_json(c, r.x, r.y), "cycle-curve", p, argv);
 }
 
 nlohmann::json hopf_curve_summary(const Parameters& p, const HopfCurveRequest& r, const HopfCurve& c,

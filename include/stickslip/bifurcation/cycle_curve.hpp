@@ -75,6 +75,9 @@ struct CycleCurveOptions {
   /// Fold on a canard plateau (the file comment): x stationary to x_flat relative over flat_step.
   double x_flat = 1e-12;
   double flat_step = 1e-2;
+  /// Values of y where the curve gets a point (the march's step is cut to land on each): its
+  /// intersections with those lines.
+  std::vector<double> y_marks;
   /// Called with each accepted curve point (progress; the library prints nothing).
   std::function<void(double y)> on_point;
 };
@@ -94,6 +97,10 @@ struct CycleCurveSpecial {
   std::string type;   ///< "bautin", "fold_grazing", "resonance_1_q"
   double x = 0, y = 0;
   std::size_t after = 0;  ///< between points[after] and points[after + 1] (bautin: the last point)
+  /// How well it is located: a cusp, the distance in y between the last points of its two folds
+  /// (the midpoint is reported); a Bautin end, the change of its extrapolation from the last but
+  /// one pair of points.
+  double spread = 0;
 };
 
 struct CycleCurve {

@@ -8,6 +8,7 @@
 
 #include "stickslip/bifurcation/chart.hpp"
 #include "stickslip/bifurcation/hopf.hpp"
+#include "stickslip/bifurcation/cycle_curve.hpp"
 #include "stickslip/bifurcation/hopf_curve.hpp"
 #include "stickslip/linear/eigen_track.hpp"
 #include "stickslip/linear/analysis.hpp"
@@ -68,5 +69,9 @@ nlohmann::json to_json(const EigenTrack& t);
 /// first_lyapunov, criticality}] (null where not computable), special_points [{type: "bautin",
 /// x, y, omega}], stats.
 nlohmann::json to_json(const HopfCurve& c, const std::string& x, const std::string& y);
+/// {"curves": [{"type", "x", "y", "points": [{x, y, period, amplitude, min_vr, test, stable}],
+/// "special_points": [{type, x, y}], "end": "backward/forward", "seed": {...}, "evaluations"}]}
+/// (docs/json.md).
+nlohmann::json to_json(const CycleCurve& c, const std::string& x, const std::string& y);
 
 }  // namespace stickslip

@@ -20,6 +20,8 @@ struct HopfRequest;
 struct HopfScan;
 struct HopfCurveRequest;
 struct HopfCurve;
+struct CycleCurveRequest;
+struct CycleCurve;
 struct StabilityChart;
 struct EigenTrack;
 struct SimulateRequest;
@@ -43,6 +45,8 @@ using Argv = std::vector<std::string>;
 nlohmann::json analyze_summary(const Parameters& p, const LinearAnalysis& a, const Argv& argv);
 /// The scan with the request's "param" and "range" {from, to, n, log}.
 nlohmann::json hopf_summary(const Parameters& p, const HopfRequest& r, const HopfScan& scan, const Argv& argv);
+nlohmann::json cycle_curve_summary(const Parameters& p, const CycleCurveRequest& r, const CycleCurve& c,
+                                   const Argv& argv);
 nlohmann::json hopf_curve_summary(const Parameters& p, const HopfCurveRequest& r, const HopfCurve& c,
                                   const Argv& argv);
 nlohmann::json chart_summary(const Parameters& p, const StabilityChart& c, const Argv& argv);
