@@ -23,6 +23,7 @@ set(STICKSLIP_PY_SOURCES
   src/bind_cycles.cpp
   src/bind_eigen.cpp
   src/bind_hopf.cpp
+  src/bind_cycle_curve.cpp
   src/bind_hopf_curve.cpp
   src/bind_model.cpp
   src/bind_parameters.cpp

@@ -23,6 +23,7 @@ from ._core import (  # noqa: F401  (the public API)
     Chart,
     Condition,
     CycleBranch,
+    CycleCurve,
     CycleMeasures,
     EigenTrack,
     HopfCurve,
@@ -37,6 +38,7 @@ from ._core import (  # noqa: F401  (the public API)
     analyze,
     basin,
     chart,
+    cycle_curve,
     cycles,
     eigenvalues,
     hopf_curve,
@@ -52,10 +54,10 @@ from ._core import (  # noqa: F401  (the public API)
 )
 
 __all__ = [
-    "Analysis", "Boundary", "Chart", "Condition", "CycleBranch", "CycleMeasures", "EigenTrack",
+    "Analysis", "Boundary", "Chart", "Condition", "CycleBranch", "CycleCurve", "CycleMeasures", "EigenTrack",
     "HopfCurve", "HopfPoint", "HopfScan", "InputError", "Model", "NeutralInterval", "Parameters",
     "Simulation", "Sweep",
-    "analyze", "basin", "chart", "cycles", "eigenvalues", "hopf_curve", "hopf_points", "label_name",
+    "analyze", "basin", "chart", "cycle_curve", "cycles", "eigenvalues", "hopf_curve", "hopf_points", "label_name",
     "map", "models", "parameter_table", "region_map", "request_fields", "simulate", "sweep",
 ]
 
