@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "stickslip/bifurcation/cycle_curve.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/model/registry.hpp"
 #include "stickslip/models/belt.hpp"
@@ -80,6 +81,32 @@ void BM_CoulombCyclesHopfTo50(benchmark::State& state) {
   state.counters["period_error_vs_simulation"] = std::abs(br.points.back().period - 3.0183762794291624);
 }
 BENCHMARK(BM_CoulombCyclesHopfTo50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The fold curve of cycles of the paper's model in (sigma2, vb) from its fold at vb = 1.75e-3
+// (`stickslip cycle-curve`'s default): up to vb = 1.85e-3 and down through the cusp of cycles to
+// the Bautin end (docs/periodic.md, "Curves of cycles in two parameters"); its end against the
+// Hopf curve's Bautin point (100.6989058039006, 1.6006173065346678e-3; l1 = 0, hopf-curve).
+void BM_FoldCurveToBautin(benchmark::State& state) {
+  CycleCurveOptions o;
+  o.x_min = 50;
+  o.x_max = 150;
+  o.y_min = 1.5e-3;
+  o.y_max = 1.85e-3;
+  o.cycle.ntst = int(state.range(0));
+  CycleCurve c;
+  for (auto _ : state) {
+    c = cycle_curve(Parameters(), "sigma2", "vb", 86.905, 1.75e-3, o);
+    benchmark::DoNotOptimize(c.points.data());
+  }
+  state.counters["points"] = double(c.points.size());
+  state.counters["solves"] = double(c.evaluations);
+  for (const CycleCurveSpecial& sp : c.special)
+    if (sp.type == "bautin") {
+      state.counters["bautin_dx_rel"] = std::abs(sp.x - 100.6989058039006) / 100.6989058039006;
+      state.counters["bautin_dy_rel"] = std::abs(sp.y - 1.6006173065346678e-3) / 1.6006173065346678e-3;
+    }
+}
+BENCHMARK(BM_FoldCurveToBautin)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

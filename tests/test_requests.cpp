@@ -12,6 +12,7 @@
 #include "stickslip/requests/analyze.hpp"
 #include "stickslip/requests/basin.hpp"
 #include "stickslip/requests/chart.hpp"
+#include "stickslip/requests/cycle_curve.hpp"
 #include "stickslip/requests/cycles.hpp"
 #include "stickslip/requests/eigen.hpp"
 #include "stickslip/requests/hopf.hpp"
@@ -32,6 +33,7 @@ const std::map<std::string, std::vector<FieldInfo>>& request_tables() {
       {"eigen", field_infos<EigenRequest>()},       {"simulate", field_infos<SimulateRequest>()},
       {"sweep", field_infos<SweepRequest>()},       {"cycles", field_infos<CyclesRequest>()},
       {"basin", field_infos<BasinRequest>()},       {"map", field_infos<MapRequest>()},
+      {"cycle-curve", field_infos<CycleCurveRequest>()},
   };
   return t;
 }
@@ -53,6 +55,7 @@ const std::map<std::string, std::set<std::string>> cli_only = {
     {"basin", {"initial_states_file", "checkpoint", "resume", "plane", "no_figures"}},
     {"map", {"checkpoint", "resume", "no_figures"}},
     {"cycles", {"no_figures"}},
+    {"cycle-curve", {"no_figures"}},
 };
 const std::map<std::string, std::set<std::string>> python_only = {{"basin", {"initial_states"}}};
 

@@ -20,7 +20,7 @@ def python_names(table):
 
 def test_the_commands_on_requests():
     assert set(TABLES) == {"analyze", "hopf", "hopf-curve", "chart", "eigen", "simulate", "sweep",
-                           "cycles", "basin", "map"}
+                           "cycles", "cycle-curve", "basin", "map"}
 
 
 # The fields that one front end takes alone (requests/basin.hpp says why): the CLI's checkpoint,
@@ -31,6 +31,7 @@ ONE_FRONT_END = {
               "python": {"initial_states"}},
     "map": {"cli": {"checkpoint", "resume", "no_figures"}, "python": set()},
     "cycles": {"cli": {"no_figures"}, "python": set()},
+    "cycle-curve": {"cli": {"no_figures"}, "python": set()},
 }
 
 
