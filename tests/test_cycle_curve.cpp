@@ -164,5 +164,36 @@ TEST(CycleCurveCli, BadInputIsAOneLineErrorWithExitStatusTwo) {
   }
 }
 
+TEST(ChartCyclesCli, TheChartDrawsTheFoldAndGrazingCurvesBesideItsHopfBoundary) {
+  // chart --cycles in a window above the Bautin point: both curves cross it (edge to edge), seeded
+  // at the chart's own subcritical Hopf boundary, and lie on its stable side, within 0.3 of it.
+  const std::filesystem::path d = testing_cli::fresh_dir("chart_cycles");
+  const auto r = testing_cli::run("chart --cycles --x-range 80:95 --y-range 1.7e-3:1.8e-3 --nx 31 --ny 31 --json --quiet --out " +
+                                  d.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* c : {"fold", "grazing"}) {
+    const nlohmann::json& cv = j["cycle_curves"][c];
+    ASSERT_FALSE(cv.is_null()) << c << ": " << j["cycle_curves"]["note"];
+    EXPECT_EQ(cv["end"], "edge/edge") << c;
+    EXPECT_TRUE(std::filesystem::exists(d / (std::string(c) + "_curve.csv")));
+  }
+  // The fold at vb = 1.75e-3 (interpolated on the curve's points) is 0.148 past the Hopf point
+  // 86.7572 (docs/periodic.md's table: 86.90504).
+  const nlohmann::json& pts = j["cycle_curves"]["fold"]["points"];
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    const double y0 = pts[k]["y"], y1 = pts[k + 1]["y"];
+    if ((y0 - 1.75e-3) * (y1 - 1.75e-3) > 0) continue;
+    const double x = pts[k]["x"].get<double>() +
+                     (1.75e-3 - y0) / (y1 - y0) * (pts[k + 1]["x"].get<double>() - pts[k]["x"].get<double>());
+    EXPECT_NEAR(x, 86.905, 0.01);
+  }
+  EXPECT_TRUE(std::filesystem::exists(d / "stability_chart.png"));
+  std::filesystem::remove_all(d);
+  const auto bad = testing_cli::run("chart --map /nonexistent --quiet");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--map"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace stickslip

@@ -56,6 +56,7 @@ const std::map<std::string, std::set<std::string>> cli_only = {
     {"map", {"checkpoint", "resume", "no_figures"}},
     {"cycles", {"no_figures"}},
     {"cycle-curve", {"no_figures"}},
+    {"chart", {"cycles", "cycles_ntst", "map_dir"}},
 };
 const std::map<std::string, std::set<std::string>> python_only = {{"basin", {"initial_states"}}};
 

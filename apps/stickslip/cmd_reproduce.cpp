@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 // failure too.
 constexpr const char* figure_stems[] = {"fig2_delta1", "fig3_delta2", "fig4_chart",
                                         "fig5_phase_S1", "fig6_phase_S2", "fig7_phase_S3",
-                                        "fig8_real", "fig9_imag", "bifurcation_diagram"};
+                                        "fig8_real", "fig9_imag", "bifurcation_diagram",
+                                        "fig10_bistability"};
 
 // The study's data as the output's files (one CSV per figure) and summary.json.
 void add_study_files(const ReproduceStudy& s, Outputs& out) {
@@ -88,6 +89,47 @@ void add_study_files(const ReproduceStudy& s, Outputs& out) {
   t.add_column("min_vr", "m/s", minvr);
   t.add_column("stable", "", stable);
   out.add_csv("cycle_branch.csv", t);
+
+  // The Hopf curve (criticality -1 supercritical, +1 subcritical, 0 not computable) and the fold
+  // and grazing curves of cycles: fig10_bistability.
+  CsvTable hc;
+  std::vector<double> hx, hy, hcrit;
+  for (std::size_t k = 0; k < s.hopf_curve.points.size(); ++k) {
+    hx.push_back(s.hopf_curve.points[k][0]);
+    hy.push_back(s.hopf_curve.points[k][1]);
+    const double l1 = s.hopf_curve.first_lyapunov[k];
+    hcrit.push_back(!std::isfinite(l1) ? 0.0 : l1 > 0 ? 1.0 : -1.0);
+  }
+  hc.add_column("sigma2", "N*s/m", hx);
+  hc.add_column("vb", "m/s", hy);
+  hc.add_column("criticality", "", hcrit);
+  out.add_csv("hopf_curve.csv", hc);
+  CsvTable wt;
+  std::vector<double> wv, wh, wf, ww;
+  for (const auto& w : s.window) {
+    wv.push_back(w.vb);
+    wh.push_back(w.hopf);
+    wf.push_back(w.fold);
+    ww.push_back(w.fold - w.hopf);
+  }
+  wt.add_column("vb", "m/s", wv);
+  wt.add_column("hopf", "N*s/m", wh);
+  wt.add_column("fold", "N*s/m", wf);
+  wt.add_column("width", "N*s/m", ww);
+  out.add_csv("bistable_window.csv", wt);
+  for (const auto& [c, file] : {std::pair{&s.fold_curve, "fold_curve.csv"}, std::pair{&s.grazing_curve, "grazing_curve.csv"}}) {
+    CsvTable ct;
+    std::vector<double> cx, cy, camp;
+    for (const CycleCurvePoint& q : c->points) {
+      cx.push_back(q.x);
+      cy.push_back(q.y);
+      camp.push_back(q.amplitude);
+    }
+    ct.add_column("sigma2", "N*s/m", cx);
+    ct.add_column("vb", "m/s", cy);
+    ct.add_column("amplitude", "m", camp);
+    out.add_csv(file, ct);
+  }
 }
 
 nlohmann::json study_json(const ReproduceStudy& s) {
@@ -131,6 +173,13 @@ nlohmann::json study_json(const ReproduceStudy& s) {
                       {"steps", br.steps},
                       {"special_points", special},
                       {"hopf", to_json(s.cycles.hopf)}}},
+          {"cycle_curves", {{"fold", to_json(s.fold_curve, "sigma2", "vb")["curves"][0]},
+                            {"grazing", to_json(s.grazing_curve, "sigma2", "vb")["curves"][0]},
+                            {"note", s.curves_note},
+                            {"window_at_vb", std::isfinite(s.window_to)
+                                                 ? nlohmann::json{{"from", s.window_from}, {"to", s.window_to}}
+                                                 : nlohmann::json(nullptr)}}},
+          {"hopf_curve", to_json(s.hopf_curve, "sigma2", "vb")},
           {"coexistence", s.hysteresis ? nlohmann::json{{"from", s.coexist_from}, {"to", s.coexist_to}}
                                        : nlohmann::json(nullptr)},
           {"hopf", to_json(s.hopf)},

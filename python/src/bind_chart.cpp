@@ -144,7 +144,17 @@ void setup(py::module_& m) {
            const std::string& y, std::pair<double, double> y_range, std::size_t nx,
            std::size_t ny, bool log_x, bool log_y, std::size_t threads, const py::object& model) {
           const Parameters p = resolve_params(params, model);
-          const ChartRequest r{x, y, x_range, y_range, nx, ny, log_x, log_y, threads, false};
+          ChartRequest r;
+          r.x = x;
+          r.y = y;
+          r.x_range = x_range;
+          r.y_range = y_range;
+          r.nx = nx;
+          r.ny = ny;
+          r.log_x = log_x;
+          r.log_y = log_y;
+          r.threads = threads;
+          r.boundaries = false;
           std::vector<std::int8_t> labels;
           try {
             py::gil_scoped_release nogil;

@@ -335,6 +335,72 @@ def reproduce_bifurcation_diagram(folder, summary):
     save(fig, os.path.join(folder, "bifurcation_diagram"))
 
 
+def reproduce_fig10_bistability(folder, summary):
+    """Where stick-slip can start although the chart says stable: (a) the Hopf curve (solid where
+    subcritical, dashed where supercritical) with the fold and grazing curves of cycles, the
+    Bautin point and the cusp, and the bistable region between the Hopf and fold curves shaded;
+    (b) that window's width in sigma2 against v_b, with the sweeps' coexistence at the paper's
+    v_b."""
+    vb0, _, mark = _study(summary)
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.6))
+    hopf = os.path.join(folder, "hopf_curve.csv")
+    hx = hy = None
+    if os.path.exists(hopf):
+        _, (hx, hy, crit) = read_csv(hopf)
+        order = np.argsort(hy)
+        hx, hy, crit = hx[order], hy[order], crit[order]
+        for sel, ls, what in ((crit > 0, "-", "Hopf, subcritical"), (crit < 0, "--", "Hopf, supercritical")):
+            ax.plot(np.where(sel, hx, np.nan), hy, ls, color="C0", lw=1.6, label=what)
+    curves = summary.get("cycle_curves", {})
+    fold = None
+    for name, colour, ls in (("fold", "C3", "-"), ("grazing", "C2", ":")):
+        path = os.path.join(folder, name + "_curve.csv")
+        if not os.path.exists(path):
+            continue
+        _, cols = read_csv(path)
+        if len(cols[0]) == 0:
+            continue
+        ax.plot(cols[0], cols[1], ls, color=colour, lw=1.4 if name == "fold" else 2.0,
+                label=name + " of cycles")
+        if name == "fold":
+            fold = (cols[0], cols[1])
+        for sp in curves.get(name, {}).get("special_points", []):
+            ax.plot([sp["x"]], [sp["y"]], "o" if sp["type"] == "bautin" else "v", color="k", ms=6)
+            ax.annotate(sp["type"], (sp["x"], sp["y"]), textcoords="offset points", xytext=(6, -10), fontsize=8)
+    if fold is not None and hx is not None:
+        # The bistable region: for each v_b above the Bautin point, from the Hopf curve to the
+        # largest sigma2 of the fold curve at that v_b (the canard's fold).
+        fx, fy = fold
+        ys = np.linspace(max(fy.min(), hy.min()), min(fy.max(), hy.max()), 200)
+        bautin = [sp["y"] for sp in curves.get("fold", {}).get("special_points", []) if sp["type"] == "bautin"]
+        if bautin:
+            ys = ys[ys >= bautin[0]]
+        top = np.argsort(fy)
+        h_at = np.interp(ys, hy, hx)
+        f_at = np.interp(ys, fy[top], fx[top])
+        ax.fill_betweenx(ys, h_at, np.maximum(f_at, h_at), color="C3", alpha=0.25,
+                         label="stable equilibrium and stick-slip cycle")
+    win = os.path.join(folder, "bistable_window.csv")
+    if os.path.exists(win):
+        _, (wv, wh, wf, ww) = read_csv(win)
+        if len(wv):
+            bx.semilogy(wv, ww, ".-", color="C3", label="fold - Hopf point (at the fold curve's points)")
+    co = summary.get("coexistence")
+    if co:
+        bx.plot([vb0, vb0], [co["to"] - co["from"], co["to"] - co["from"]], "s", color="k",
+                label="sweeps' coexistence at v_b = %g" % vb0)
+    ax.set_xlabel("sigma2 [N*s/m]")
+    ax.set_ylabel("vb [m/s]")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_title("Hopf, fold and grazing curves")
+    bx.set_xlabel("vb [m/s]")
+    bx.set_ylabel("width of the bistable window in sigma2 [N*s/m]")
+    bx.legend(loc="best", fontsize=8)
+    bx.set_title("Bistable window")
+    fig.tight_layout()
+    save(fig, os.path.join(folder, "fig10_bistability"))
+
+
 def reproduce(folder):
     """Draw every figure of ``stickslip reproduce`` from the data in ``folder`` (one function per
     figure above; each takes the folder and its summary.json)."""
@@ -342,7 +408,7 @@ def reproduce(folder):
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
     for draw in (reproduce_fig2_fig3, reproduce_fig4, reproduce_fig8_fig9, reproduce_fig5_fig7,
-                 reproduce_bifurcation_diagram):
+                 reproduce_bifurcation_diagram, reproduce_fig10_bistability):
         draw(folder, summary)
 
 
@@ -529,11 +595,76 @@ def cycle_curve_folder(folder):
         save(fig, os.path.join(folder, stem))
 
 
+def chart_folder(folder):
+    """The figure of a folder written by ``stickslip chart --cycles`` (or ``--map DIR``): the region
+    map with its Hopf boundaries (sub- and supercritical), the fold and grazing curves of cycles
+    with their Bautin point and cusp, the bistable region between the Hopf curve and the fold
+    curve shaded, and a map's cycle cells under it."""
+    with open(os.path.join(folder, "summary.json")) as f:
+        summary = json.load(f)
+    header, cols = read_csv(os.path.join(folder, "region_map.csv"))
+    xs, ys = np.unique(cols[0]), np.unique(cols[1])
+    labels = cols[2].reshape(len(ys), len(xs))
+    bh, bcols = read_csv(os.path.join(folder, "boundaries.csv"))
+    names = [h.split(" [")[0] for h in bh]
+    kind = bcols[names.index("kind")] if "kind" in names else np.zeros_like(bcols[0])
+    l1col = bcols[names.index("first_lyapunov")] if "first_lyapunov" in names else None
+    branches, hopf_x, hopf_y = [], [], []
+    for b in np.unique(bcols[0]):
+        sel = (bcols[0] == b) & (kind == 0)
+        if np.any(sel):
+            branches.append((bcols[-2][sel], bcols[-1][sel]) if l1col is None
+                            else (bcols[-2][sel], bcols[-1][sel], l1col[sel]))
+            hopf_x.append(bcols[-2][sel])
+            hopf_y.append(bcols[-1][sel])
+    bautin = [(f"Bautin point ({sp['x']:.4f}, {sp['y']:.4e})", sp["x"], sp["y"], "*")
+              for sp in summary.get("special_points", []) if sp.get("type") == "bautin"]
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(7.2, 5.4))
+        stability_chart(ax, xs, ys, labels, branches, xlabel=header[0], ylabel=header[1],
+                        title="Stability chart with the curves of cycles", bautin=bautin)
+        md = summary.get("map_dir")
+        if md and os.path.exists(os.path.join(md, "map.csv")):
+            mh, mc = read_csv(os.path.join(md, "map.csv"))
+            cyc = mc[2] == 1
+            ax.scatter(mc[0][cyc], mc[1][cyc], s=6, marker="s", color="C4", alpha=0.5, lw=0,
+                       label="map: a stick-slip cycle reached", zorder=1)
+        curves = summary.get("cycle_curves") or {}
+        fold = None
+        for name, colour, ls in (("fold", "C3", "-"), ("grazing", "C2", ":")):
+            path = os.path.join(folder, name + "_curve.csv")
+            if not os.path.exists(path):
+                continue
+            _, c = read_csv(path)
+            ax.plot(c[0], c[1], ls, color=colour, lw=1.5, label=name + " of cycles")
+            if name == "fold":
+                fold = c
+            for sp in (curves.get(name) or {}).get("special_points", []):
+                if sp["type"] == "cusp":
+                    ax.plot([sp["x"]], [sp["y"]], "v", color="k", ms=6, label="cusp of cycles")
+        if fold is not None and hopf_x:
+            hx, hy = np.concatenate(hopf_x), np.concatenate(hopf_y)
+            order = np.argsort(hy)
+            lo = max(fold[1].min(), hy.min())
+            bt = [sp["y"] for sp in (curves.get("fold") or {}).get("special_points", []) if sp["type"] == "bautin"]
+            if bt:
+                lo = max(lo, bt[0])
+            yy = np.linspace(lo, min(fold[1].max(), hy.max()), 300)
+            top = np.argsort(fold[1])
+            h_at = np.interp(yy, hy[order], hx[order])
+            f_at = np.interp(yy, fold[1][top], fold[0][top])
+            ax.fill_betweenx(yy, h_at, np.maximum(h_at, f_at), color="C3", alpha=0.35, lw=0,
+                             label="stable equilibrium beside a stable stick-slip cycle")
+        ax.legend(loc="best", fontsize=7)
+        fig.tight_layout()
+        save(fig, os.path.join(folder, "stability_chart"))
+
+
 def main(argv):
     kinds = {"reproduce": reproduce, "basin": basin, "map": map_folder, "cycles": cycles_folder,
-             "cycle_curve": cycle_curve_folder}
+             "cycle_curve": cycle_curve_folder, "chart": chart_folder}
     if len(argv) != 3 or argv[1] not in kinds:
-        print("usage: plot.py reproduce|basin|map|cycles|cycle_curve DIR", file=sys.stderr)
+        print("usage: plot.py reproduce|basin|map|cycles|cycle_curve|chart DIR", file=sys.stderr)
         return 2
     kinds[argv[1]](argv[2])
     return 0

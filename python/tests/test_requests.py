@@ -32,6 +32,7 @@ ONE_FRONT_END = {
     "map": {"cli": {"checkpoint", "resume", "no_figures"}, "python": set()},
     "cycles": {"cli": {"no_figures"}, "python": set()},
     "cycle-curve": {"cli": {"no_figures"}, "python": set()},
+    "chart": {"cli": {"cycles", "cycles_ntst", "map_dir"}, "python": set()},
 }
 
 

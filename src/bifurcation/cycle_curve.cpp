@@ -367,8 +367,11 @@ class CurveTracer {
     std::size_t j = best->after;
     if (opt_.type == CycleCurveType::fold && br.points.size() == br.orbits.size()) {
       const double xf = best->point.param;
-      while (j > 0 && std::abs(br.points[j - 1].param - xf) <= departure(xf)) --j;
-      while (j + 2 < br.points.size() && !(br.points[j].grazing_value > 0)) ++j;
+      auto on_plateau = [&](std::size_t q) { return std::abs(br.points[q].param - xf) <= departure(xf); };
+      while (j > 0 && on_plateau(j - 1)) --j;
+      std::size_t k = j;
+      while (k + 2 < br.points.size() && on_plateau(k) && !(br.points[k].grazing_value > 0)) ++k;
+      j = on_plateau(k) && br.points[k].grazing_value > 0 ? k : best->after;
     }
     const PeriodicOrbit& o0 = br.orbits[j];
     const PeriodicOrbit& o1 = br.orbits[j + 1];
@@ -383,7 +386,8 @@ class CurveTracer {
     }
     if (!st)
       throw InputError(fmt::format("cycle-curve: the {} point of the branch at {} = {} near {} = {} could not be "
-                                   "solved on a section of the branch",
+                                   "solved on a section of the branch (a fold on a canard needs a mesh that "
+                                   "resolves it: --ntst 200 or more)",
                                    to_string(want), base_.name(wy_), format_double(seed_y), base_.name(wx_),
                                    format_double(best->point.param)));
     return *st;
@@ -559,10 +563,16 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
       // to the cusp (the same collapse, from the partner's side) and on.
       if (last.point.amplitude < 0.1 * amax) break;
       std::optional<State> other;
+      const double height = opt.y_max - opt.y_min;
       for (double back : {1e-3, 3e-3, 1e-2}) {
         std::size_t q = all.size() - 1;
-        while (q > 0 && std::abs(all[q].y - last.y) < back * (opt.y_max - opt.y_min)) --q;
-        other = tracer.partner(all[q]);
+        while (q > 0 && std::abs(all[q].y - last.y) < back * height) --q;
+        // The march's points may be far apart there (a long step, then the halvings to the
+        // collapse): a fold point at that distance from the collapse, located afresh.
+        std::optional<State> from = all[q];
+        if (std::abs(all[q].y - last.y) > 2 * back * height)
+          from = tracer.locate(last.y - dir * back * height, last.orbit, last.tangent, tracer.last_probe_, last.kind);
+        if (from) other = tracer.partner(*from);
         if (other) break;
       }
       if (!other) break;
@@ -596,8 +606,21 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
   // below a tenth of the largest on the curve); extrapolated to A = 0 linearly in A^2.
   auto bautin_end = [&](const std::vector<State>& pts, std::string& end, std::size_t after) {
     if (opt.type != CycleCurveType::fold || end != "step size collapse" || pts.size() < 3) return;
-    const CycleCurvePoint &a = pts[pts.size() - 2].point, &b = pts.back().point;
-    if (!(b.amplitude < 0.1 * amax) || !(b.amplitude < a.amplitude)) return;
+
+    // The pairs: the last point and the last one with A^2 at least twice its own (two points of
+    // nearly one amplitude, as the march's last halved steps leave, would extrapolate noise); the
+    // spread from the next such pair back.
+    const CycleCurvePoint& b = pts.back().point;
+    if (!(b.amplitude < 0.1 * amax)) return;
+    auto back_from = [&](std::size_t from, double amp) {
+      std::size_t q = from;
+      while (q > 0 && !(pts[q].point.amplitude >= std::sqrt(2.0) * amp)) --q;
+      return q;
+    };
+    const std::size_t ia = back_from(pts.size() - 1, b.amplitude);
+    const std::size_t ic = back_from(ia, pts[ia].point.amplitude);
+    const CycleCurvePoint& a = pts[ia].point;
+    if (!(a.amplitude >= std::sqrt(2.0) * b.amplitude)) return;  // no pair: not a Bautin end
     // Linear in A^2 through two points, extrapolated to A = 0.
     auto at_zero = [](const CycleCurvePoint& p, const CycleCurvePoint& q) {
       const double qp = p.amplitude * p.amplitude, qq = q.amplitude * q.amplitude;
@@ -605,9 +628,10 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
       return std::array<double, 2>{q.x + f * (q.x - p.x), q.y + f * (q.y - p.y)};
     };
     const std::array<double, 2> e = at_zero(a, b);
-    const std::array<double, 2> e2 = at_zero(pts[pts.size() - 3].point, a);
+    const bool second = pts[ic].point.amplitude >= std::sqrt(2.0) * a.amplitude;
+    const std::array<double, 2> e2 = second ? at_zero(pts[ic].point, a) : e;
     end = "hopf";
-    out.special.push_back({"bautin", e[0], e[1], after, std::abs(e2[1] - e[1])});
+    out.special.push_back({"bautin", e[0], e[1], after, second ? std::abs(e2[1] - e[1]) : NAN});
   };
   bautin_end(back, out.end_backward, 0);
   bautin_end(fwd, out.end_forward, out.points.size() - 1);

@@ -1,5 +1,7 @@
 #include "stickslip/requests/chart.hpp"
 
+#include <array>
+#include <cmath>
 #include <fmt/format.h>
 
 namespace stickslip {
@@ -19,6 +21,16 @@ const FieldTable<ChartRequest>& ChartRequest::fields() {
       {&R::threads, {.name = "threads", .meaning = "Threads for the region map (0: all cores)", .min = 0,
                      .max = 256}},
       {&R::boundaries, {.name = "boundaries", .meaning = "Region map only", .cli = "--no-boundaries"}},
+      {&R::cycles, {.name = "cycles",
+                    .meaning = "Also the fold and grazing curves of cycles from the subcritical Hopf boundary and "
+                               "the bistable region (stable equilibrium beside a stable stick-slip cycle), with "
+                               "the figure stability_chart (Python: stickslip.cycle_curve)",
+                    .fronts = FrontEnds::cli}},
+      {&R::cycles_ntst, {.name = "cycles_ntst", .meaning = "Mesh intervals of the curves' cycles (`cycles`)",
+                         .min = 10, .max = 20'000, .fronts = FrontEnds::cli}},
+      {&R::map_dir, {.name = "map_dir", .meaning = "A `stickslip map` output folder whose attractors are drawn under "
+                                                   "the chart (figure stability_chart)",
+                     .allowed = "a folder with map.csv", .cli = "--map", .fronts = FrontEnds::cli}},
   };
   return t;
 }
@@ -40,6 +52,44 @@ StabilityChart ChartRequest::run(const Parameters& p) const {
   co.threads = threads;
   co.trace_boundaries = boundaries;
   return as_fields<R>([&] { return stability_chart(p, ranges.first, ranges.second, co); });
+}
+
+ChartRequest::Cycles ChartRequest::run_cycles(const Parameters& p, const StabilityChart& chart,
+                                              const std::function<void(double)>& progress) const {
+  Cycles out;
+  // The seed: the subcritical Hopf point of the boundaries nearest the window's middle in y.
+  const double ymid = 0.5 * (y_range.first + y_range.second);
+  const std::array<double, 2>* seed = nullptr;
+  for (const BoundaryBranch& b : chart.boundaries)
+    for (std::size_t k = 0; k < b.points.size() && k < b.criticality.size(); ++k)
+      if (b.kind == BoundaryKind::hopf && b.criticality[k] == Criticality::subcritical &&
+          (!seed || std::abs(b.points[k][1] - ymid) < std::abs((*seed)[1] - ymid)))
+        seed = &b.points[k];
+  if (!seed) {
+    out.note = "no subcritical Hopf point on the chart's boundaries: no fold of cycles is born on them";
+    return out;
+  }
+  CycleCurveOptions o;
+  o.x_min = x_range.first;
+  o.x_max = x_range.second;
+  o.y_min = y_range.first;
+  o.y_max = y_range.second;
+  o.cycle.ntst = int(cycles_ntst);
+  o.max_step = 0.05;
+  double done = 0;
+  o.on_point = [&](double) {
+    done += 1;
+    if (progress) progress(std::min(0.99, done / 200.0));
+  };
+  for (auto [type, curve] : {std::pair{CycleCurveType::fold, &out.fold}, std::pair{CycleCurveType::grazing, &out.grazing}}) {
+    o.type = type;
+    try {
+      *curve = cycle_curve(p, x, y, (*seed)[0], (*seed)[1], o);
+    } catch (const InputError& e) {
+      out.note += std::string(e.what()) + "; ";
+    }
+  }
+  return out;
 }
 
 std::vector<std::int8_t> ChartRequest::run_region_map(const Parameters& p) const {

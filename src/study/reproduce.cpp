@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <tuple>
 
+#include "stickslip/bifurcation/cycle_curve.hpp"
 #include "stickslip/core/error.hpp"
 #include "stickslip/io/output.hpp"
 #include "stickslip/linear/analysis.hpp"
@@ -312,6 +313,85 @@ ReproduceStudy reproduce_study(const Parameters& p, const std::function<void(dou
                    br.steps, to_string(br.status), fold_text),
        !first_unstable_right});
   report(0.95);
+
+  // Where stick-slip can start inside the region the paper's chart calls stable: the Hopf curve
+  // with its sub- and supercritical parts and the fold and grazing curves of cycles around the
+  // paper's belt speed (docs/periodic.md, "Curves of cycles in two parameters"). Between the
+  // Hopf curve and the fold curve the equilibrium is stable and a stable stick-slip cycle
+  // coexists with it; at v_b that window is checked against the sweeps' coexistence.
+  {
+    const ParamRange xr{"sigma2", 50, 150, 2, Spacing::linear}, yr{"vb", 1.5e-3, 1.85e-3, 2, Spacing::linear};
+    if (std::isfinite(s.s2_hopf) && s.s2_hopf > xr.from && s.s2_hopf < xr.to)
+      s.hopf_curve = hopf_curve(at_vb, xr, yr, {s.s2_hopf, pp.vb}, {});
+    CycleCurveOptions fo;
+    fo.x_min = xr.from;
+    fo.x_max = xr.to;
+    fo.y_min = yr.from;
+    fo.y_max = yr.to;
+    fo.max_step = 0.05;
+    fo.y_marks = {pp.vb};
+    fo.cycle.ntst = 200;  // the canard's plateau needs it (ntst 100 does not resolve the fold's cycles)
+    auto trace = [&](CycleCurveType type, CycleEvent event, CycleCurve& out) {
+      const CycleSpecialPoint* sp = nullptr;
+      for (const auto& q : br.special)
+        if (!sp && q.type == event) sp = &q;
+      if (!sp) {
+        s.curves_note += fmt::format("no {} point on the cycle branch; ", to_string(event));
+        return;
+      }
+      fo.type = type;
+      try {
+        out = cycle_curve(at_vb, "sigma2", "vb", sp->point.param, pp.vb, fo);
+      } catch (const InputError& e) {
+        s.curves_note += std::string(e.what()) + "; ";
+      }
+    };
+    trace(CycleCurveType::fold, CycleEvent::fold, s.fold_curve);
+    trace(CycleCurveType::grazing, CycleEvent::grazing, s.grazing_curve);
+    for (const CycleCurvePoint& q : s.fold_curve.points)
+      if (q.y == pp.vb) s.window_to = q.x;
+    // The window's width along the fold curve: the Hopf point at each point's v_b by a scan of
+    // sigma2 just below the fold (the window is at most a few tenths wide here).
+    double bautin_y = INFINITY;
+    for (const CycleCurveSpecial& c : s.fold_curve.special)
+      if (c.type == "bautin") bautin_y = c.y;
+    for (const CycleCurvePoint& q : s.fold_curve.points) {
+      if (!(q.y >= bautin_y)) continue;
+      const HopfScan h = hopf_points(at_vb.with("vb", q.y), {"sigma2", q.x - 1.0, q.x, 201, Spacing::linear});
+      double best = NAN;
+      for (const HopfPoint& hp : h.points)
+        if (!(std::abs(hp.value - q.x) >= std::abs(best - q.x))) best = hp.value;
+      if (std::isfinite(best)) s.window.push_back({q.y, best, q.x});
+    }
+    std::sort(s.window.begin(), s.window.end(), [](const auto& a, const auto& b) { return a.vb < b.vb; });
+    s.window_from = s.s2_hopf;
+    // The fine sweep's grid step; the sweeps' coexistence must lie inside the curves' window and
+    // reach its upper edge (the fold) to a step. Its lower edge stays above the Hopf point: there
+    // the equilibrium decays too slowly for a 400 s run to decide it (the decay rate is 0 at the
+    // Hopf point).
+    double step = INFINITY;
+    for (const BruteForceSweep& sw : s.sweeps) step = std::min(step, (sw.to - sw.from) / double(sw.n - 1));
+    const bool have = std::isfinite(s.window_to);
+    const bool agree = have && s.hysteresis && s.coexist_from >= s.window_from - step &&
+                       s.coexist_to <= s.window_to + step && s.window_to - s.coexist_to <= step;
+    checks.push_back(
+        {"(beyond the paper)",
+         "where the chart says stable, stick-slip can start: the bistable window at v_b = 1.75e-3, from the "
+         "Hopf point to the fold of cycles (fold curve), against the sweeps' coexistence",
+         "(not in the paper)",
+         have ? fmt::format("sigma2 in ({:.6f}, {:.6f}) from the curves; the sweeps up and down coexist on [{:.4f}, "
+                            "{:.4f}] (grid {:.3g}){}",
+                            s.window_from, s.window_to, s.coexist_from, s.coexist_to, step,
+                            s.fold_curve.special.empty() ? "" : "; fold curve: " + [&] {
+                              std::string t;
+                              for (const CycleCurveSpecial& c : s.fold_curve.special)
+                                t += fmt::format("{} at ({:.4f}, {:.6g}) ", c.type, c.x, c.y);
+                              return t;
+                            }())
+              : "no fold curve: " + s.curves_note,
+         agree});
+  }
+  report(0.99);
   return s;
 }
 
@@ -327,7 +407,7 @@ std::string reproduce_report(const ReproduceStudy& s) {
     data += fmt::format("{}, ", f);
   for (const auto& ph : s.phase) data += ph.file + ", ";
   for (const auto& sw : s.sweeps) data += sw.file + ", ";
-  data += "cycle_branch.csv; summary.json";
+  data += "cycle_branch.csv, hopf_curve.csv, fold_curve.csv, grazing_curve.csv, bistable_window.csv; summary.json";
   return fmt::format(
       "# stickslip reproduction of the paper's linear analysis\n\n"
       "Generated by `stickslip reproduce` (stickslip {}); parameters: {} (see summary.json "
@@ -343,6 +423,7 @@ std::string reproduce_report(const ReproduceStudy& s) {
       "![Fig. 5](fig5_phase_S1.png)\n\n![Fig. 6](fig6_phase_S2.png)\n\n"
       "![Fig. 7](fig7_phase_S3.png)\n\n"
       "![Fig. 8](fig8_real.png)\n\n![Fig. 9](fig9_imag.png)\n\n"
+      "![Where stick-slip can start: the Hopf, fold and grazing curves](fig10_bistability.png)\n\n"
       "![Bifurcation diagram](bifurcation_diagram.png)\n\n"
       "Data: {}.\n",
       stickslip::version, s.note.line,

@@ -3,10 +3,13 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include "stickslip/bifurcation/chart.hpp"
+#include "stickslip/bifurcation/cycle_curve.hpp"
 #include "stickslip/requests/field.hpp"
 
 namespace stickslip {
@@ -18,6 +21,11 @@ struct ChartRequest {
   bool log_x = false, log_y = false;
   std::size_t threads = 0;         ///< of the region map, 0: all cores
   bool boundaries = true;          ///< trace the boundaries (false: region map only)
+  /// The fold and grazing curves of cycles from the chart's subcritical Hopf boundary
+  /// (cycle_curve.hpp), and the bistable region between them and the Hopf curve (run_cycles).
+  bool cycles = false;
+  std::optional<std::string> map_dir;  ///< CLI only: a `map` output folder drawn under the chart
+  std::size_t cycles_ntst = 200;       ///< mesh intervals of the curves' cycles
 
   static const FieldTable<ChartRequest>& fields();
   /// The two axes. @throws RequestError for a grid out of range.
@@ -25,6 +33,14 @@ struct ChartRequest {
   /// The ranges are checked by stability_chart (its errors about --x-range, --y-range are
   /// RequestErrors about those fields).
   StabilityChart run(const Parameters& p) const;
+  /// The fold and grazing curves in the chart's window, seeded at the subcritical point of its
+  /// Hopf boundaries nearest the window's middle in y; none (and `note` says why) without one.
+  struct Cycles {
+    CycleCurve fold, grazing;
+    std::string note;
+  };
+  Cycles run_cycles(const Parameters& p, const StabilityChart& chart,
+                    const std::function<void(double)>& progress = {}) const;
   /// The region map only (Python's region_map).
   std::vector<std::int8_t> run_region_map(const Parameters& p) const;
 };

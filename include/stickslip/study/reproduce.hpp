@@ -23,6 +23,8 @@
 #include <vector>
 
 #include "stickslip/bifurcation/chart.hpp"
+#include "stickslip/bifurcation/cycle_curve.hpp"
+#include "stickslip/bifurcation/hopf_curve.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/bifurcation/hopf.hpp"
 #include "stickslip/integrate/attractor.hpp"
@@ -94,6 +96,20 @@ struct ReproduceStudy {
   bool hysteresis = false;          ///< equilibrium and cycle coexist on a sweep grid
   double coexist_from = 0, coexist_to = 0;  ///< where (grid points)
   CycleRun cycles;                  ///< the branch from the Hopf point to sigma2 = 50
+  /// Where stick-slip can start in the stable region: the Hopf curve and the fold and grazing
+  /// curves of cycles in sigma2 in [50, 150], v_b in [1.5e-3, 1.85e-3] (cycle_curve.hpp), with a
+  /// point of each curve at the paper's v_b; a curve that could not be traced (a model without
+  /// that special point on its branch) is empty, with the reason in curves_note.
+  HopfCurve hopf_curve;
+  CycleCurve fold_curve, grazing_curve;
+  std::string curves_note;
+  double window_from = NAN, window_to = NAN;  ///< the bistable window at the paper's v_b (curves)
+  /// The window along the fold curve above its Bautin end: at each of its points' v_b the Hopf
+  /// point in sigma2 (a Hopf scan there) and the fold's sigma2.
+  struct WindowRow {
+    double vb, hopf, fold;
+  };
+  std::vector<WindowRow> window;
   std::vector<StudyCheck> checks;   ///< in the report's order
 };
 
