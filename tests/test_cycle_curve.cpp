@@ -5,7 +5,7 @@
 //   d sigma2 / ds), to 1e-8 relative (the number; measured: 1e-12);
 // - its end at the Hopf curve's Bautin point (hopf_curve.hpp: the zero of the first Lyapunov
 //   coefficient l1 along the Hopf curve, a computation on the equilibrium only), to 1e-5
-//   relative (measured: 2e-7);
+//   relative (measured: 5e-8);
 // - its cusp of cycles between vb = 1.595e-3, where the one-parameter branch has no fold, and
 //   vb = 1.6e-3, where it has two (the small fold born at the Bautin point and the canard's);
 // - the grazing curve against the one-parameter branches' grazing points (min v_r = 0).
@@ -114,6 +114,23 @@ TEST(CycleCurve, TheGrazingCurveCrossesTheOneParameterGrazingPoints) {
     EXPECT_LT(std::abs(p->min_vr), 1e-14);
     const double g = nearest(branch_points(vb, p->x, CycleEvent::grazing), p->x);
     EXPECT_NEAR(p->x, g, 1e-8 * g) << "vb = " << vb;
+  }
+}
+
+TEST(CycleCurve, AModelFileAndAChainInPhaseGiveTheBuiltInGrazingCurve) {
+  // The paper's model as a model file (configs/models/belt_lugre.toml, the interpreter) and the
+  // two-block chain (six states: the run-time-sized field), whose in-phase cycle leaves the
+  // coupling spring unstretched and so is the single block's: the same grazing point at the mark.
+  CycleCurveOptions o = window(CycleCurveType::grazing, 1.745e-3, 1.755e-3);
+  o.max_step = 0.2;
+  o.y_marks = {1.75e-3};
+  const double builtin = at_y(cycle_curve(paper(), "sigma2", "vb", 86.905, 1.75e-3, o), 1.75e-3)->x;
+  const Parameters file = make_model(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/belt_lugre.toml").defaults();
+  const Parameters chain = make_model("belt_chain", {{"blocks", "2"}}).defaults();
+  for (const Parameters& p : {file, chain}) {
+    const CycleCurve c = cycle_curve(p, "sigma2", "vb", 86.905, 1.75e-3, o);
+    ASSERT_NE(at_y(c, 1.75e-3), nullptr);
+    EXPECT_NEAR(at_y(c, 1.75e-3)->x, builtin, 1e-9 * builtin) << p.model().info().name;
   }
 }
 

@@ -132,6 +132,18 @@ void add_study_files(const ReproduceStudy& s, Outputs& out) {
   }
 }
 
+// A curve of cycles as the summary keeps it: the points' (x, y), the special points and the ends.
+// Not the per-point test, stability, period and amplitude of cycle-curve's JSON: on the canard's
+// plateau the fold point is any of its cycles (docs/periodic.md), so those are rounding-sensitive;
+// its x is not (1e-12). The full curve is `stickslip cycle-curve`'s.
+nlohmann::json curve_json(const CycleCurve& c) {
+  nlohmann::json pts = nlohmann::json::array(), special = nlohmann::json::array();
+  for (const CycleCurvePoint& q : c.points) pts.push_back({{"x", q.x}, {"y", q.y}});
+  for (const CycleCurveSpecial& sp : c.special) special.push_back({{"type", sp.type}, {"x", sp.x}, {"y", sp.y}});
+  return {{"type", to_string(c.type)}, {"points", pts}, {"special_points", special},
+          {"end", c.end_backward + "/" + c.end_forward}};
+}
+
 nlohmann::json study_json(const ReproduceStudy& s) {
   nlohmann::json checks = nlohmann::json::array();
   for (const auto& c : s.checks)
@@ -173,8 +185,8 @@ nlohmann::json study_json(const ReproduceStudy& s) {
                       {"steps", br.steps},
                       {"special_points", special},
                       {"hopf", to_json(s.cycles.hopf)}}},
-          {"cycle_curves", {{"fold", to_json(s.fold_curve, "sigma2", "vb")["curves"][0]},
-                            {"grazing", to_json(s.grazing_curve, "sigma2", "vb")["curves"][0]},
+          {"cycle_curves", {{"fold", curve_json(s.fold_curve)},
+                            {"grazing", curve_json(s.grazing_curve)},
                             {"note", s.curves_note},
                             {"window_at_vb", std::isfinite(s.window_to)
                                                  ? nlohmann::json{{"from", s.window_from}, {"to", s.window_to}}

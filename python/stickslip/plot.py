@@ -335,6 +335,42 @@ def reproduce_bifurcation_diagram(folder, summary):
     save(fig, os.path.join(folder, "bifurcation_diagram"))
 
 
+def cycle_curves_overlay(ax, folder, curves, hopf_x, hopf_y):
+    """The fold and grazing curves of cycles of a folder (fold_curve.csv, grazing_curve.csv; their
+    summaries ``curves``), their Bautin point and cusp, and the bistable region between the Hopf
+    curve (hopf_x, hopf_y) and the fold curve shaded (above the Bautin point: from the Hopf curve
+    to the canard's fold). Returns the fold curve's (x, y) or None."""
+    fold = None
+    for name, colour, ls in (("fold", "C3", "-"), ("grazing", "C2", ":")):
+        path = os.path.join(folder, name + "_curve.csv")
+        if not os.path.exists(path):
+            continue
+        _, c = read_csv(path)
+        if len(c[0]) == 0:
+            continue
+        ax.plot(c[0], c[1], ls, color=colour, lw=1.5, label=name + " of cycles")
+        if name == "fold":
+            fold = (c[0], c[1])
+        for sp in (curves.get(name) or {}).get("special_points", []):
+            ax.plot([sp["x"]], [sp["y"]], "o" if sp["type"] == "bautin" else "v", color="k", ms=6)
+            ax.annotate(sp["type"], (sp["x"], sp["y"]), textcoords="offset points", xytext=(6, -10), fontsize=8)
+    if fold is not None and len(hopf_x):
+        fx, fy = fold
+        order = np.argsort(hopf_y)
+        hx, hy = np.asarray(hopf_x)[order], np.asarray(hopf_y)[order]
+        lo = max(fy.min(), hy.min())
+        bautin = [sp["y"] for sp in (curves.get("fold") or {}).get("special_points", []) if sp["type"] == "bautin"]
+        if bautin:
+            lo = max(lo, bautin[0])
+        ys = np.linspace(lo, min(fy.max(), hy.max()), 300)
+        top = np.argsort(fy)
+        h_at = np.interp(ys, hy, hx)
+        f_at = np.interp(ys, fy[top], fx[top])
+        ax.fill_betweenx(ys, h_at, np.maximum(f_at, h_at), color="C3", alpha=0.35, lw=0,
+                         label="stable equilibrium beside a stable stick-slip cycle")
+    return fold
+
+
 def reproduce_fig10_bistability(folder, summary):
     """Where stick-slip can start although the chart says stable: (a) the Hopf curve (solid where
     subcritical, dashed where supercritical) with the fold and grazing curves of cycles, the
@@ -351,35 +387,8 @@ def reproduce_fig10_bistability(folder, summary):
         hx, hy, crit = hx[order], hy[order], crit[order]
         for sel, ls, what in ((crit > 0, "-", "Hopf, subcritical"), (crit < 0, "--", "Hopf, supercritical")):
             ax.plot(np.where(sel, hx, np.nan), hy, ls, color="C0", lw=1.6, label=what)
-    curves = summary.get("cycle_curves", {})
-    fold = None
-    for name, colour, ls in (("fold", "C3", "-"), ("grazing", "C2", ":")):
-        path = os.path.join(folder, name + "_curve.csv")
-        if not os.path.exists(path):
-            continue
-        _, cols = read_csv(path)
-        if len(cols[0]) == 0:
-            continue
-        ax.plot(cols[0], cols[1], ls, color=colour, lw=1.4 if name == "fold" else 2.0,
-                label=name + " of cycles")
-        if name == "fold":
-            fold = (cols[0], cols[1])
-        for sp in curves.get(name, {}).get("special_points", []):
-            ax.plot([sp["x"]], [sp["y"]], "o" if sp["type"] == "bautin" else "v", color="k", ms=6)
-            ax.annotate(sp["type"], (sp["x"], sp["y"]), textcoords="offset points", xytext=(6, -10), fontsize=8)
-    if fold is not None and hx is not None:
-        # The bistable region: for each v_b above the Bautin point, from the Hopf curve to the
-        # largest sigma2 of the fold curve at that v_b (the canard's fold).
-        fx, fy = fold
-        ys = np.linspace(max(fy.min(), hy.min()), min(fy.max(), hy.max()), 200)
-        bautin = [sp["y"] for sp in curves.get("fold", {}).get("special_points", []) if sp["type"] == "bautin"]
-        if bautin:
-            ys = ys[ys >= bautin[0]]
-        top = np.argsort(fy)
-        h_at = np.interp(ys, hy, hx)
-        f_at = np.interp(ys, fy[top], fx[top])
-        ax.fill_betweenx(ys, h_at, np.maximum(f_at, h_at), color="C3", alpha=0.25,
-                         label="stable equilibrium and stick-slip cycle")
+    cycle_curves_overlay(ax, folder, summary.get("cycle_curves", {}),
+                         hx if hx is not None else [], hy if hy is not None else [])
     win = os.path.join(folder, "bistable_window.csv")
     if os.path.exists(win):
         _, (wv, wh, wf, ww) = read_csv(win)
@@ -629,32 +638,9 @@ def chart_folder(folder):
             cyc = mc[2] == 1
             ax.scatter(mc[0][cyc], mc[1][cyc], s=6, marker="s", color="C4", alpha=0.5, lw=0,
                        label="map: a stick-slip cycle reached", zorder=1)
-        curves = summary.get("cycle_curves") or {}
-        fold = None
-        for name, colour, ls in (("fold", "C3", "-"), ("grazing", "C2", ":")):
-            path = os.path.join(folder, name + "_curve.csv")
-            if not os.path.exists(path):
-                continue
-            _, c = read_csv(path)
-            ax.plot(c[0], c[1], ls, color=colour, lw=1.5, label=name + " of cycles")
-            if name == "fold":
-                fold = c
-            for sp in (curves.get(name) or {}).get("special_points", []):
-                if sp["type"] == "cusp":
-                    ax.plot([sp["x"]], [sp["y"]], "v", color="k", ms=6, label="cusp of cycles")
-        if fold is not None and hopf_x:
-            hx, hy = np.concatenate(hopf_x), np.concatenate(hopf_y)
-            order = np.argsort(hy)
-            lo = max(fold[1].min(), hy.min())
-            bt = [sp["y"] for sp in (curves.get("fold") or {}).get("special_points", []) if sp["type"] == "bautin"]
-            if bt:
-                lo = max(lo, bt[0])
-            yy = np.linspace(lo, min(fold[1].max(), hy.max()), 300)
-            top = np.argsort(fold[1])
-            h_at = np.interp(yy, hy[order], hx[order])
-            f_at = np.interp(yy, fold[1][top], fold[0][top])
-            ax.fill_betweenx(yy, h_at, np.maximum(h_at, f_at), color="C3", alpha=0.35, lw=0,
-                             label="stable equilibrium beside a stable stick-slip cycle")
+        hx = np.concatenate(hopf_x) if hopf_x else np.array([])
+        hy = np.concatenate(hopf_y) if hopf_y else np.array([])
+        cycle_curves_overlay(ax, folder, summary.get("cycle_curves") or {}, hx, hy)
         ax.legend(loc="best", fontsize=7)
         fig.tight_layout()
         save(fig, os.path.join(folder, "stability_chart"))

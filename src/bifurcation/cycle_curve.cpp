@@ -110,10 +110,11 @@ class CurveTracer {
     double tau = 0;
     bool ok = false;
   };
-  Eval eval(const At& c, const PeriodicOrbit& base, const PeriodicOrbit& dir, double s, int passes = 0) {
+  Eval eval(const At& c, const PeriodicOrbit& base, const PeriodicOrbit& dir, double s, int passes = 0,
+            const PeriodicOrbit* warm = nullptr) {
     ++evaluations_;
     Eval e;
-    e.sol = solve_cycle_section<M::dim>(c.field, base, dir, s, c.o, passes);
+    e.sol = solve_cycle_section<M::dim>(c.field, base, dir, s, c.o, passes, warm);
     if (!e.sol.converged) return e;
     e.tau = cycle_test_functions(e.sol.point, c.o.trivial_tol)[std::size_t(k_)];
     e.ok = std::isfinite(e.tau);
@@ -241,8 +242,11 @@ class CurveTracer {
     double best_s = 0;
     bool flat = !strong(e0) || f0 == 0;
     bool converged = flat;
+    // Each trial starts Newton from the last converged cycle on the section (a warm start: two or
+    // three iterations instead of eight from base + s d).
+    PeriodicOrbit warm = e0.sol.orbit;
     for (int it = 0; !converged && it < 40; ++it) {
-      const Eval e = eval(c, base, dir, s1);
+      const Eval e = eval(c, base, dir, s1, 0, &warm);
       if (!e.ok) {
         s1 = 0.5 * (s0 + s1);
         if (std::abs(s1 - s0) < 1e-12) return std::nullopt;
@@ -250,6 +254,7 @@ class CurveTracer {
       }
       const double f1 = e.tau;
       best_s = s1;
+      warm = e.sol.orbit;
       if (!strong(e) || f1 == 0) {
         flat = !bs1 ? true : flat;
         converged = true;
@@ -312,9 +317,18 @@ class CurveTracer {
       if (std::abs(s1) > 2.0) return std::nullopt;  // wandered off along the branch
     }
     if (!converged) return std::nullopt;
-    const Eval fin = eval(c, base, dir, best_s, 1);
+    const Eval fin = eval(c, base, dir, best_s, 1, &warm);
     if (!fin.ok) return std::nullopt;
+    // A fold of cycles this small (amplitude below 5e-4 of state 0's scale, next to a Bautin
+    // point) is below what the fold test resolves: the orbit's shape is good to the Newton
+    // tolerance (1e-10 scaled) only, and dx/ds is noise (measured: 1e-6 .. 7e-6 at amplitudes of
+    // 1.2e-6 .. 2.8e-6 m on the paper's model, against 1e-9 on the plateau); the curve ends here
+    // and its Bautin end is extrapolated from the points before.
+    if (k_ == 0 && !c.o.state_scale.empty() && node_amplitude(fin.sol.orbit) < 5e-4 * c.o.state_scale[0])
+      return std::nullopt;
     State st = state_of(c, fin, kind);
+    // The next point's first probe: about where this one was found on its section.
+    last_probe_ = std::clamp(2 * std::abs(best_s), 1e-6, 1e-2);
     if (k_ != 0) return st;
     const bool bracketed = bool(bs1);
     int found = 0;
@@ -331,7 +345,6 @@ class CurveTracer {
     }
     if (found == 0 || (kind != 0 && found != kind)) return std::nullopt;
     st.kind = found;
-    last_probe_ = std::max(std::abs(best_s), 1e-4);
     return st;
   }
 
@@ -467,10 +480,12 @@ class CurveMarch {
         prev ? extrapolated(cur.orbit, &prev->orbit, (y - cur.y) / (cur.y - prev->y)) : cur.orbit;
     trial_ = tr_.locate(y, guess, cur.tangent, tr_.last_probe_, cur.kind);
     if (!trial_) return false;
-    // A point that jumped (to another branch of cycles): the step again, shorter.
+    // A point that jumped (to another branch of cycles) from the secant's prediction: the step
+    // again, shorter. The amplitude against the current point's (the prediction's orbit is an
+    // extrapolation), x against the predicted x in units of the window.
     const double da = std::abs(trial_->point.amplitude - cur.point.amplitude) /
                       std::max(cur.point.amplitude, 1e-300);
-    const double dxw = std::abs(trial_->point.x - cur.point.x) / (opt_.x_max - opt_.x_min);
+    const double dxw = std::abs(trial_->point.x - guess.param) / (opt_.x_max - opt_.x_min);
     return da <= 0.25 && dxw <= 0.05;
   }
   double turn_cos() const { return std::numeric_limits<double>::infinity(); }
@@ -546,10 +561,12 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
   // with the cusps' indices.
   auto side = [&](double dir, std::string& end, std::vector<CycleCurveSpecial>& cusps) {
     std::vector<State> all;
-    auto run = [&](const State& from, double d, std::string& why) {
+    auto run = [&](const State& from, double d, std::string& why, std::size_t max_steps = 0) {
       std::vector<State> pts;
       CurveMarch<M> m(tracer, from, d, opt, pts);
-      why = march(m, cp, stats);
+      ContinuationParams limits = cp;
+      if (max_steps > 0) limits.max_steps = std::min(limits.max_steps, max_steps);
+      why = march(m, limits, stats);
       for (const State& q : pts) amax = std::max(amax, q.point.amplitude);
       return pts;
     };
@@ -577,7 +594,9 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
       }
       if (!other) break;
       std::string to_cusp;
-      const std::vector<State> a = run(*other, dir, to_cusp);  // towards the cusp
+      // Towards the cusp: a short stretch (the partner is 1e-3 .. 1e-2 of the window back), where
+      // the folds' cycles change like sqrt(y - y_c) and the steps shrink to the collapse.
+      const std::vector<State> a = run(*other, dir, to_cusp, 40);
       cusps.push_back({"cusp", 0.5 * (last.point.x + a.back().point.x), 0.5 * (last.y + a.back().y), all.size() - 1,
                        std::abs(last.y - a.back().y)});
       all.insert(all.end(), a.rbegin(), a.rend());  // from the cusp back to the partner
@@ -621,17 +640,25 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
     const std::size_t ic = back_from(ia, pts[ia].point.amplitude);
     const CycleCurvePoint& a = pts[ia].point;
     if (!(a.amplitude >= std::sqrt(2.0) * b.amplitude)) return;  // no pair: not a Bautin end
-    // Linear in A^2 through two points, extrapolated to A = 0.
-    auto at_zero = [](const CycleCurvePoint& p, const CycleCurvePoint& q) {
-      const double qp = p.amplitude * p.amplitude, qq = q.amplitude * q.amplitude;
-      const double f = qq / (qp - qq);  // from q on to A^2 = 0
-      return std::array<double, 2>{q.x + f * (q.x - p.x), q.y + f * (q.y - p.y)};
+    // x and y are smooth in q = A^2 there: the quadratic through the three points b, a, c
+    // (q_c >= 2 q_a >= 4 q_b), extrapolated to q = 0; the spread is its distance from the line
+    // through b and a.
+    auto q_of = [](const CycleCurvePoint& p) { return p.amplitude * p.amplitude; };
+    const CycleCurvePoint& c3 = pts[ic].point;
+    const bool three = c3.amplitude >= std::sqrt(2.0) * a.amplitude;
+    auto at_zero = [&](double yb, double ya, double yc) {
+      const double qb = q_of(b), qa = q_of(a), qc = q_of(c3);
+      const double line = yb - qb * (ya - yb) / (qa - qb);
+      if (!three) return std::array<double, 2>{line, line};
+      // Lagrange through (q_b, y_b), (q_a, y_a), (q_c, y_c) at q = 0.
+      const double quad = yb * qa * qc / ((qb - qa) * (qb - qc)) + ya * qb * qc / ((qa - qb) * (qa - qc)) +
+                          yc * qb * qa / ((qc - qb) * (qc - qa));
+      return std::array<double, 2>{quad, line};
     };
-    const std::array<double, 2> e = at_zero(a, b);
-    const bool second = pts[ic].point.amplitude >= std::sqrt(2.0) * a.amplitude;
-    const std::array<double, 2> e2 = second ? at_zero(pts[ic].point, a) : e;
+    const std::array<double, 2> ex = at_zero(b.x, a.x, c3.x), ey = at_zero(b.y, a.y, c3.y);
+    const std::array<double, 2> e{ex[0], ey[0]};
     end = "hopf";
-    out.special.push_back({"bautin", e[0], e[1], after, second ? std::abs(e2[1] - e[1]) : NAN});
+    out.special.push_back({"bautin", e[0], e[1], after, three ? std::abs(ey[1] - ey[0]) : NAN});
   };
   bautin_end(back, out.end_backward, 0);
   bautin_end(fwd, out.end_forward, out.points.size() - 1);

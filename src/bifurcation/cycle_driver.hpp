@@ -450,7 +450,8 @@ CycleSolve solve_cycle_at_kernel(const CollocationKernel<N>& field, const Period
 template <int N>
 CycleSectionSolve solve_cycle_section_kernel(const CollocationKernel<N>& field, const PeriodicOrbit& base,
                                              const PeriodicOrbit& direction, double s,
-                                             const CycleOptions& opt, int adapt_passes) {
+                                             const CycleOptions& opt, int adapt_passes,
+                                             const PeriodicOrbit* guess) {
   using Vec = Eigen::VectorXd;
   const int n = static_cast<int>(base.nodes.rows());
   validate(opt, n);
@@ -473,6 +474,10 @@ CycleSectionSolve solve_cycle_section_kernel(const CollocationKernel<N>& field, 
   if (!(norm > 0) || !std::isfinite(norm)) return out;
   d /= norm;
   Vec x = x0 + s * d, t = d;
+  if (guess && guess->nodes.rows() == n && guess->ncol == base.ncol)
+    x = prob.pack(guess->mesh == base.mesh ? guess->nodes
+                                           : interpolate_piecewise(guess->mesh, guess->nodes, guess->ncol, base.mesh),
+                  guess->period, guess->param);
   int total = 0;
   for (int pass = 0; pass <= adapt_passes; ++pass) {
     if (pass > 0) prob.adapt(x, {&x0, &d, &t});

@@ -11,5 +11,6 @@ template CycleSolve solve_cycle_at_kernel<3>(const CollocationKernel<3>&, const 
                                               double, const CycleOptions&);
 template CycleSectionSolve solve_cycle_section_kernel<3>(const CollocationKernel<3>&,
                                                             const PeriodicOrbit&, const PeriodicOrbit&,
-                                                            double, const CycleOptions&, int);
+                                                            double, const CycleOptions&, int,
+                                                            const PeriodicOrbit*);
 }  // namespace stickslip

@@ -11,5 +11,6 @@ template CycleSolve solve_cycle_at_kernel<Eigen::Dynamic>(const CollocationKerne
                                               double, const CycleOptions&);
 template CycleSectionSolve solve_cycle_section_kernel<Eigen::Dynamic>(const CollocationKernel<Eigen::Dynamic>&,
                                                             const PeriodicOrbit&, const PeriodicOrbit&,
-                                                            double, const CycleOptions&, int);
+                                                            double, const CycleOptions&, int,
+                                                            const PeriodicOrbit*);
 }  // namespace stickslip

@@ -328,7 +328,7 @@ ReproduceStudy reproduce_study(const Parameters& p, const std::function<void(dou
     fo.x_max = xr.to;
     fo.y_min = yr.from;
     fo.y_max = yr.to;
-    fo.max_step = 0.05;
+    fo.max_step = 0.1;
     fo.y_marks = {pp.vb};
     fo.cycle.ntst = 200;  // the canard's plateau needs it (ntst 100 does not resolve the fold's cycles)
     auto trace = [&](CycleCurveType type, CycleEvent event, CycleCurve& out) {

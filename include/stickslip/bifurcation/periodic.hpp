@@ -385,11 +385,12 @@ CycleSolve solve_cycle_at_kernel(const CollocationKernel<N>& field, const Period
 template <int N>
 CycleSectionSolve solve_cycle_section_kernel(const CollocationKernel<N>& field, const PeriodicOrbit& base,
                                              const PeriodicOrbit& direction, double s,
-                                             const CycleOptions& opt, int adapt_passes);
+                                             const CycleOptions& opt, int adapt_passes,
+                                             const PeriodicOrbit* guess);
 #define STICKSLIP_PERIODIC_EXTERN(N)                                                             \
   extern template CycleSectionSolve solve_cycle_section_kernel<N>(                                \
       const CollocationKernel<N>&, const PeriodicOrbit&, const PeriodicOrbit&, double,            \
-      const CycleOptions&, int);                                                                  \
+      const CycleOptions&, int, const PeriodicOrbit*);                                            \
   extern template CycleBranch continue_cycles_kernel<N>(const CollocationKernel<N>&,              \
                                                         const HopfStart&, const CycleOptions&);   \
   extern template CycleBranch continue_cycles_kernel<N>(const CollocationKernel<N>&,              \
@@ -479,18 +480,20 @@ CycleSolve solve_cycle_at(const F& field, const PeriodicOrbit& guess, double par
 /// switching functions are not followed (no segments: the orbits of a fold, a period doubling
 /// or a torus point do not cross v_r = 0, a grazing orbit touches it). `adapt_passes`: the mesh
 /// adapted to the solution and solved again this many times. (No error estimates: they re-solve at
-/// fixed mu, which on a canard's plateau is ill-posed.)
+/// fixed mu, which on a canard's plateau is ill-posed.) `guess`: Newton's first iterate (a solution
+/// on the same section at a nearby s: a warm start), else base + s d.
 template <int N, class F>
 CycleSectionSolve solve_cycle_section(const F& field, const PeriodicOrbit& base,
                                       const PeriodicOrbit& direction, double s,
-                                      const CycleOptions& opt, int adapt_passes = 0) {
+                                      const CycleOptions& opt, int adapt_passes = 0,
+                                      const PeriodicOrbit* guess = nullptr) {
   if constexpr (detail::periodic_compiled<N>) {
     const FieldKernel<N, F> kernel(field);
-    return solve_cycle_section_kernel<N>(kernel, base, direction, s, opt, adapt_passes);
+    return solve_cycle_section_kernel<N>(kernel, base, direction, s, opt, adapt_passes, guess);
   } else {
     const AsDynamicField<N, F> dyn{field};
     const FieldKernel<Eigen::Dynamic, AsDynamicField<N, F>> kernel(dyn);
-    return solve_cycle_section_kernel<Eigen::Dynamic>(kernel, base, direction, s, opt, adapt_passes);
+    return solve_cycle_section_kernel<Eigen::Dynamic>(kernel, base, direction, s, opt, adapt_passes, guess);
   }
 }
 
