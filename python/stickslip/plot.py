@@ -245,23 +245,30 @@ def reproduce_fig2_fig3(folder, summary):
         save(fig, os.path.join(folder, stem))
 
 
-def reproduce_fig4(folder, summary):
-    """Fig. 4: the stability chart with its Hopf boundary, S1-S3 and the Bautin point."""
-    vb, points, _ = _study(summary)
-    header, cols = read_csv(os.path.join(folder, "fig4_region_map.csv"))
+def read_chart(region_csv, boundary_csv):
+    """A chart's region map and its Hopf branches from its CSV files: the axes, the labels (shape
+    (len(y), len(x))), and per Hopf branch (xs, ys) or (xs, ys, l1) for stability_chart."""
+    header, cols = read_csv(region_csv)
     xs, ys = np.unique(cols[0]), np.unique(cols[1])
     labels = cols[2].reshape(len(ys), len(xs))
-    header, bcols = read_csv(os.path.join(folder, "fig4_boundary.csv"))
-    names = [h.split(" [")[0] for h in header]
+    bh, bcols = read_csv(boundary_csv)
+    names = [h.split(" [")[0] for h in bh]
     kind = bcols[names.index("kind")] if "kind" in names else np.zeros_like(bcols[0])
-    xcol, ycol = bcols[-2], bcols[-1]
     l1col = bcols[names.index("first_lyapunov")] if "first_lyapunov" in names else None
     branches = []
     for b in np.unique(bcols[0]):
         sel = (bcols[0] == b) & (kind == 0)  # Hopf branches only: the stability boundary
         if np.any(sel):
-            branches.append((xcol[sel], ycol[sel]) if l1col is None
-                            else (xcol[sel], ycol[sel], l1col[sel]))
+            branches.append((bcols[-2][sel], bcols[-1][sel]) if l1col is None
+                            else (bcols[-2][sel], bcols[-1][sel], l1col[sel]))
+    return header, xs, ys, labels, branches
+
+
+def reproduce_fig4(folder, summary):
+    """Fig. 4: the stability chart with its Hopf boundary, S1-S3 and the Bautin point."""
+    vb, points, _ = _study(summary)
+    _, xs, ys, labels, branches = read_chart(os.path.join(folder, "fig4_region_map.csv"),
+                                             os.path.join(folder, "fig4_boundary.csv"))
     bautin = [(f"Bautin point ({sp['x']:.4f}, {sp['y']:.4e})", sp["x"], sp["y"], "*")
               for sp in summary.get("chart", {}).get("special_points", []) if sp.get("type") == "bautin"]
     fig, ax = plt.subplots()
@@ -611,21 +618,10 @@ def chart_folder(folder):
     curve shaded, and a map's cycle cells under it."""
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
-    header, cols = read_csv(os.path.join(folder, "region_map.csv"))
-    xs, ys = np.unique(cols[0]), np.unique(cols[1])
-    labels = cols[2].reshape(len(ys), len(xs))
-    bh, bcols = read_csv(os.path.join(folder, "boundaries.csv"))
-    names = [h.split(" [")[0] for h in bh]
-    kind = bcols[names.index("kind")] if "kind" in names else np.zeros_like(bcols[0])
-    l1col = bcols[names.index("first_lyapunov")] if "first_lyapunov" in names else None
-    branches, hopf_x, hopf_y = [], [], []
-    for b in np.unique(bcols[0]):
-        sel = (bcols[0] == b) & (kind == 0)
-        if np.any(sel):
-            branches.append((bcols[-2][sel], bcols[-1][sel]) if l1col is None
-                            else (bcols[-2][sel], bcols[-1][sel], l1col[sel]))
-            hopf_x.append(bcols[-2][sel])
-            hopf_y.append(bcols[-1][sel])
+    header, xs, ys, labels, branches = read_chart(os.path.join(folder, "region_map.csv"),
+                                                  os.path.join(folder, "boundaries.csv"))
+    hopf_x = [b[0] for b in branches]
+    hopf_y = [b[1] for b in branches]
     bautin = [(f"Bautin point ({sp['x']:.4f}, {sp['y']:.4e})", sp["x"], sp["y"], "*")
               for sp in summary.get("special_points", []) if sp.get("type") == "bautin"]
     with plt.rc_context(STYLE):
