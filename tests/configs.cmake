@@ -54,8 +54,10 @@ if(TARGET stickslip_cli)
       if(cmd_name STREQUAL "reproduce")
         set_tests_properties(config_${cfg_name}_${cmd_name} PROPERTIES COST 100)
       endif()
-      # One reproduce (Table 1) is enough in the sanitized build, where each takes a minute.
-      if(cmd_name STREQUAL "reproduce" AND NOT cfg_name STREQUAL "table1")
+      # No reproduce in the sanitized build: with the curves of cycles each takes five minutes there
+      # (296 s for Table 1 on 9543350); the study's parts (chart, sweeps, cycle branch, curves) run
+      # there through their own tests.
+      if(cmd_name STREQUAL "reproduce")
         set_tests_properties(config_${cfg_name}_${cmd_name} PROPERTIES LABELS reproduce)
         if(STICKSLIP_ANSWER_TESTS)
           set_tests_properties(answers_${cfg_name}_${cmd_name} PROPERTIES LABELS "answers;reproduce")

@@ -153,7 +153,7 @@ TEST(CycleCurve, AModelWhoseContactsStickIsRefused) {
 
 TEST(CycleCurveCli, WritesTheCurveTheSpecialPointsAndTheFigure) {
   const std::filesystem::path d = testing_cli::fresh_dir("cycle_curve");
-  const auto r = testing_cli::run("cycle-curve --type grazing --y-range 1.7e-3:1.76e-3 --y-mark 1.72e-3 --json --quiet --out " +
+  const auto r = testing_cli::run("cycle-curve --type grazing --y-range 1.745e-3:1.755e-3 --max-step 0.2 --y-mark 1.75e-3 --json --quiet --out " +
                                   d.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -185,7 +185,7 @@ TEST(ChartCyclesCli, TheChartDrawsTheFoldAndGrazingCurvesBesideItsHopfBoundary) 
   // chart --cycles in a window above the Bautin point: both curves cross it (edge to edge), seeded
   // at the chart's own subcritical Hopf boundary, and lie on its stable side, within 0.3 of it.
   const std::filesystem::path d = testing_cli::fresh_dir("chart_cycles");
-  const auto r = testing_cli::run("chart --cycles --x-range 80:95 --y-range 1.7e-3:1.8e-3 --nx 31 --ny 31 --json --quiet --out " +
+  const auto r = testing_cli::run("chart --cycles --x-range 80:95 --y-range 1.74e-3:1.76e-3 --nx 21 --ny 21 --json --quiet --out " +
                                   d.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);

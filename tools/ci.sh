@@ -58,15 +58,16 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 # that produce them still run here).
 # Label "compiled": the compiled backend of model files compiles C++ at run time (20-40 s each,
 # minutes with the sanitizers); its generator and loader run in the normal build's tests.
-# The fold curve to the Bautin point (CycleCurve.TheFoldCurve...: 12 s here, minutes with the
-# sanitizers) runs in the normal build; the fold curve's march, plateau test and section solves
-# run here through ChartCyclesCli and the grazing and model-file curves.
+# The curves of cycles against their one-parameter references (CycleCurve.TheFoldCurve...,
+# .TheGrazingCurve..., .AModelFileAndAChain...: 12, 5 and 10 s in the normal build, two to five
+# minutes each with the sanitizers) run in the normal build; the curves' march, plateau test and
+# section solves run here through CycleCurveCli and ChartCyclesCli.
 # Also without the installed package's consumer build (consumer_*: the normal tests build and run
 # it against the same sources).
 # -g0: no debug info (16% of the build's time); a report still names the functions, rebuild with
 # -gline-tables-only for line numbers.
 ctest --test-dir "$asan" --output-on-failure -j2 -LE "reproduce|heavy|compiled|answers" \
-  -E "^(CycleCurve\.TheFoldCurveCrossesTheOneParameterFoldsAndEndsAtTheBautinPoint|Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles|ModelFile\.PaperModelMatchesTheBuiltInFoldOfCycles|consumer_.*)$"
+  -E "^(CycleCurve\.(TheFoldCurveCrossesTheOneParameterFoldsAndEndsAtTheBautinPoint|TheGrazingCurveCrossesTheOneParameterGrazingPoints|AModelFileAndAChainInPhaseGiveTheBuiltInGrazingCurve)|Golden\.FoldOfCyclesAndGrazing|CliCycles\.BranchFromS2AgreesWithLibrary|BeltChain\.OneBlockIsTheBeltInChartsCurvesTracksAndCycles|ModelFile\.PaperModelMatchesTheBuiltInFoldOfCycles|consumer_.*)$"
 stage "sanitized tests"
 
 seconds="${STICKSLIP_FUZZ_SECONDS:-20}"

@@ -197,7 +197,7 @@ class CurveTracer {
           }
           // Bracket between the walk's last two points: the secant on the section through prev.
           if (!prev.ok) return departed;
-          *partner = locate_from(c, prev, e, sign * l, -st.kind);
+          *partner = locate(c.y, prev.sol.orbit, prev.sol.tangent, sign * l, -st.kind);
           return departed;
         }
       }
@@ -207,13 +207,6 @@ class CurveTracer {
       l = std::min(2 * l, 0.5);
     }
     return departed;
-  }
-
-  // The fold between a (at s = 0 of the section through a's orbit) and b (at s = sb on it),
-  // whose tests have opposite signs: Illinois on s.
-  std::optional<State> locate_from(const At& c, const Eval& a, const Eval& b, double sb, int kind) {
-    (void)b;
-    return locate(c.y, a.sol.orbit, a.sol.tangent, sb, kind);
   }
 
   // The special point at y on the section through `base` along `dir` (the secant method on the

@@ -75,7 +75,7 @@ ChartRequest::Cycles ChartRequest::run_cycles(const Parameters& p, const Stabili
   o.y_min = y_range.first;
   o.y_max = y_range.second;
   o.cycle.ntst = int(cycles_ntst);
-  o.max_step = 0.05;
+  o.max_step = 0.1;  // ten steps across the window: the figure's curves are nearly straight there
   double done = 0;
   o.on_point = [&](double) {
     done += 1;
