@@ -38,6 +38,7 @@ set(STICKSLIP_SOURCES
   bifurcation/scan.cpp
   core/input_text.cpp
   integrate/attractor.cpp
+  integrate/forced.cpp
   integrate/attractor_map.cpp
   integrate/basin.cpp
   integrate/basin_records.cpp

@@ -39,6 +39,7 @@ set(STICKSLIP_TEST_SOURCES
   test_model_cache.cpp
   test_model_compiled.cpp
   test_model_file.cpp
+  test_forced_responses.cpp
   test_model_file_contacts.cpp
   test_model_file_limits.cpp
   test_models.cpp

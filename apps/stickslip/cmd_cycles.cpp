@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "request_options.hpp"
 #include "stickslip/requests/cycles.hpp"
+#include "stickslip/integrate/forced.hpp"
 #include "stickslip/io/integrate_json.hpp"
 #include "stickslip/io/results_json.hpp"
 #include "stickslip/io/summaries.hpp"
@@ -47,7 +48,8 @@ void setup(CLI::App& app) {
 
     CsvTable t;
     const std::string unit = p.set().info(which).unit;
-    const std::size_t nm = std::size_t(p.model().dim());
+    // One multiplier per state; a forced model's time adds none (docs/periodic.md "Forced responses").
+    const std::size_t nm = std::size_t(p.model().dim() - (p.model().info().forced() ? 1 : 0));
     std::vector<double> mu, period, amp, minvr, stable, triv, iters, ntst;
     std::vector<double> period_err, amp_err, minvr_err, crossings, kink_offset;
     std::vector<double> nseg, stick_time, zeros;
@@ -161,6 +163,11 @@ void setup(CLI::App& app) {
         r.start == CycleStart::hopf
             ? fmt::format("Hopf point: {} = {} (omega = {} rad/s, T = {} s)\n", a->param,
                           r.hopf.value, r.hopf.omega, 2 * M_PI / r.hopf.omega)
+        : p.model().info().forced()
+            ? fmt::format("simulated periodic response: {} = {}, T = {} s ({} forcing period{}; the "
+                          "strobe time t = {} s)\n", a->param, p.values()[which], r.simulated_period,
+                          r.branch.points.empty() ? 0 : std::lround(r.simulated_period / forcing_period(p)),
+                          std::lround(r.simulated_period / forcing_period(p)) == 1 ? "" : "s", r.section_time)
             : fmt::format("simulated cycle: {} = {}, T = {} s (the return at t = {} s)\n", a->param,
                           p.values()[which], r.simulated_period, r.section_time);
     text += fmt::format("branch: {} points, status {} ({}), {} steps, {:.3f} s\n", br.points.size(),

@@ -71,7 +71,21 @@ inline CyclePoint CollocationProblem<N>::measure(const Vec& x, bool multipliers)
   if (multipliers) {
     double ld = 0, sg = 1;
     const Eigen::MatrixXd mono = monodromy(x, &ld, &sg);
-    classify_multipliers(mono, p, ld, sg);
+    if (forced()) {
+      // The time's row and column are e_t (dt/dt = 1 depends on nothing): the other states' block
+      // has the multipliers, and det M is its determinant.
+      const int ts = opt_.time_state, k = nn() - 1;
+      Eigen::MatrixXd mx(k, k);
+      for (int r = 0, rr = 0; r < nn(); ++r) {
+        if (r == ts) continue;
+        for (int c = 0, cc = 0; c < nn(); ++c)
+          if (c != ts) mx(rr, cc++) = mono(r, c);
+        ++rr;
+      }
+      classify_forced_multipliers(mx, p, ld, sg);
+    } else {
+      classify_multipliers(mono, p, ld, sg);
+    }
   }
   if (opt_.grazing) p.grazing_value = opt_.grazing(o, p);
   return p;

@@ -162,8 +162,14 @@ class CollocationProblem {
   int estimate_iterations() const { return estimate_iterations_; }
 
   /// Phase row: integral <v, v_ref'> as a linear form on X (exact: Gauss quadrature of a degree
-  /// 2m - 1 polynomial).
+  /// 2m - 1 polynomial). A forced field: the gradient of T - k T_f(mu) at ref's mu (the row that
+  /// replaces it; linearize takes it at the iterate).
   Vec phase_row(const Vec& ref) const;
+  /// A forced field (CycleOptions::time_state): its time component, the period's residual
+  /// T - k T_f(mu) and its gradient row.
+  bool forced() const { return opt_.time_state >= 0; }
+  double period_residual(const Vec& x) const;
+  Vec forced_row(const Vec& x) const;
 
   /// The weighted form a with a.y = <y, t>_w for the arclength constraint.
   Vec weighted(const Vec& t) const;

@@ -25,7 +25,23 @@ inline bool CollocationProblem<N>::resolve_at(Vec& x, double mu, int& its) {
 }
 
 template <int N>
+inline double CollocationProblem<N>::period_residual(const Vec& x) const {
+  return x(it()) - opt_.period_multiple * opt_.forced_period(x(imu()), nullptr);
+}
+
+template <int N>
+inline typename CollocationProblem<N>::Vec CollocationProblem<N>::forced_row(const Vec& x) const {
+  Vec p = Vec::Zero(nv());
+  double dperiod = 0;
+  opt_.forced_period(x(imu()), &dperiod);
+  p(it()) = 1;
+  p(imu()) = -opt_.period_multiple * dperiod;
+  return p;
+}
+
+template <int N>
 inline typename CollocationProblem<N>::Vec CollocationProblem<N>::phase_row(const Vec& ref) const {
+  if (forced()) return forced_row(ref);
   Vec p = Vec::Zero(nv());
   const auto vr = nodes_of(ref);
   for (int j = 0; j < ntst(); ++j) {
@@ -51,9 +67,11 @@ inline typename CollocationProblem<N>::Vec CollocationProblem<N>::weighted(const
 }
 
 template <int N>
-inline bool CollocationProblem<N>::linearize(const Vec& x, const Vec& phase, const Vec& a, double b, Vec& res,
+inline bool CollocationProblem<N>::linearize(const Vec& x, const Vec& phase_in, const Vec& a, double b, Vec& res,
                                              Eigen::MatrixXd* /*unused*/) {
   if (!sync(x)) return false;
+  // A forced field's period row is T - k T_f(mu): its gradient at this iterate.
+  const Vec phase = forced() ? forced_row(x) : phase_in;
   const int n = nv(), nt = ntst();
   const int ni = (m_ - 1) * nn(), no = 2 * nn() + 2;
   res.resize(n);
@@ -128,6 +146,8 @@ inline bool CollocationProblem<N>::linearize(const Vec& x, const Vec& phase, con
   typename Solver::Block closing = Solver::Block::Zero(nn(), 2 * nn() + 2);
   closing.template leftCols<N>(nn()).setIdentity();
   closing.template middleCols<N>(nn(), nn()) = -MatN::Identity(nn(), nn());
+  // A forced field's time: t(0) = 0 in place of its periodicity (boundary_rows).
+  if (forced()) closing(opt_.time_state, nn() + opt_.time_state) = 0;
   typename Solver::Border border(2, red);
   border.row(0) = rphase.transpose();
   border.row(1) = rarc.transpose();
@@ -211,6 +231,11 @@ inline void CollocationProblem<N>::boundary_rows(const Vec& x, const Vec& phase,
   const int bc = ntst() * m_ * nn();
   for (int c = 0; c < nn(); ++c) res(bc + c) = x(c) - x((nodes() - 1) * nn() + c);
   res(bc + nn()) = phase.dot(x);
+  if (forced()) {
+    // t(0) = 0 (the time's collocation makes t(1) = T), and the period fixed by the forcing.
+    res(bc + opt_.time_state) = x(opt_.time_state);
+    res(bc + nn()) = period_residual(x);
+  }
   res(bc + nn() + 1) = a.dot(x) - b;
 }
 

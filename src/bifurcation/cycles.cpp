@@ -325,6 +325,10 @@ PastGrazing past_grazing(const Parameters& base, std::size_t which, const Period
 }  // namespace
 
 CycleRun cycles(const Parameters& base, const std::string& param, double near, CycleOptions opt) {
+  if (base.model().info().forced())
+    throw InputError(fmt::format("--from-hopf: {}; a forced model has no Hopf point to start from "
+                                 "(use --from-simulation)",
+                                 forced_equilibrium_obstacle(base.model().info())));
   check_branch_end(base, param, opt);
   const std::size_t which = base.index(param);
   const auto cf = base.model().impl().contact_field(base);
@@ -389,6 +393,35 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
         "cycle to start the branch from{}",
         sim.attractor == AttractorKind::equilibrium ? "an equilibrium" : "no decided attractor",
         format_double(sim.integration.t), sim.message.empty() ? "" : " (" + sim.message + ")"));
+  const ModelInfo& info = base.model().info();
+  if (info.forced()) {
+    // A forced response: its period is k forcing periods (the stroboscopic map's), fixed, and the
+    // time its last state; the orbit from the last strobe time, a multiple of T after t = 0, so
+    // that the time of the collocation (from 0) sees the forcing in the same phase.
+    if (std::any_of(sim.integration.transitions.begin(), sim.integration.transitions.end(),
+                    [&](const ModeTransition& m) {
+                      return m.to == ContactMode::stick && m.t >= sim.cycle.section_time - sim.cycle.period;
+                    }))
+      throw InputError("--from-simulation: the forced response has stick phases (a stuck set-valued "
+                       "contact); periodic responses with stick segments are not continued yet (the "
+                       "hybrid collocation is autonomous): simulate it, or use a smooth friction law");
+    opt.period_multiple = sim.cycle.multiplicity;
+    CycleRun out;
+    out.start = CycleStart::simulation;
+    out.initial_state = start.initial;
+    out.simulated_period = sim.cycle.period;
+    out.section_state = sim.cycle.section_state;
+    out.section_time = sim.cycle.section_time;
+    const int fine = std::min(4 * opt.ntst, 20'000);
+    Eigen::VectorXd w = sim.cycle.section_state;
+    w[info.forcing->time_state] = 0.0;
+    PeriodicOrbit guess = sampled_orbit(base, w, sim.cycle.period, fine, opt.ncol, io);
+    guess.param = base.values()[which];
+    out.branch = with_field(base.model(), [&](const auto& f) {
+      return generic::cycles_from_orbit(f, base, which, guess, opt);
+    });
+    return out;
+  }
   // A contact that sticks during the last period (set-valued friction): a hybrid orbit. A
   // crossing of v_r = 0 from one slip to the other is a segment end of the one field, allowed.
   const double last_period_from = sim.cycle.section_time - 1.000001 * sim.cycle.period;

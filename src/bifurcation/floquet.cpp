@@ -54,6 +54,36 @@ void classify_multipliers(const Eigen::MatrixXd& monodromy, CyclePoint& p, doubl
     if (int(i) != p.trivial && std::abs(p.multipliers[i]) >= 1.0) p.stable = false;
 }
 
+void classify_forced_multipliers(const Eigen::MatrixXd& monodromy, CyclePoint& p, double log_det,
+                                 double det_sign) {
+  p.multipliers.clear();
+  p.trivial = -1;
+  p.trivial_error = 0;
+  if (!monodromy.allFinite()) {
+    p.stable = false;
+    return;
+  }
+  const Eigen::Index n = monodromy.rows();
+  if (n == 2) {
+    const double det = std::isfinite(log_det) ? det_sign * std::exp(log_det) : monodromy.determinant();
+    const double b = monodromy.trace();
+    const std::complex<double> disc = std::sqrt(std::complex<double>(b * b - 4 * det));
+    const std::complex<double> big = 0.5 * (b + (b >= 0 ? disc : -disc));
+    p.multipliers.push_back(big);
+    p.multipliers.push_back(disc.imag() != 0 ? std::conj(big)
+                            : std::abs(big) > 0 ? std::complex<double>(det) / big
+                                                : std::complex<double>(0.0));
+  } else {
+    Eigen::EigenSolver<Eigen::MatrixXd> es(monodromy, /*computeEigenvectors=*/false);
+    for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) p.multipliers.push_back(es.eigenvalues()(i));
+  }
+  std::sort(p.multipliers.begin(), p.multipliers.end(),
+            [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  p.stable = true;
+  for (const auto& m : p.multipliers)
+    if (std::abs(m) >= 1.0) p.stable = false;
+}
+
 Eigen::MatrixXd saltation_matrix(const Eigen::VectorXd& f_minus, const Eigen::VectorXd& f_plus,
                                  const Eigen::VectorXd& grad_g) {
   const Eigen::Index n = f_minus.size();

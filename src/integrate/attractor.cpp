@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "stickslip/integrate/forced.hpp"
 #include "stickslip/model/model_concept.hpp"
 
 namespace stickslip {
@@ -34,6 +35,8 @@ void validate(const AttractorOptions& a) {
 
 SimulationResult simulate(const Parameters& p, const Eigen::VectorXd& w0, double t0, double t_end,
                           const IntegrateOptions& options, const AttractorOptions& a) {
+  // A forced model: its response on the stroboscopic map (integrate/forced.hpp).
+  if (p.model().info().forced()) return simulate_forced(p, w0, t0, t_end, options, a);
   return p.model().impl().simulate(p, w0, t0, t_end, options, a);
 }
 

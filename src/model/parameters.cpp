@@ -88,6 +88,12 @@ int ModelInfo::state_index(std::string_view wanted) const {
   throw InputError(fmt::format("model {} has no state '{}' (its states: {})", name, wanted, names));
 }
 
+std::string forced_equilibrium_obstacle(const ModelInfo& info) {
+  return fmt::format("model {} is forced (its field depends on the time t, with period {}): it has no "
+                     "equilibrium; its periodic responses are cycles of that period (stickslip cycles "
+                     "--from-simulation)", info.name, info.forcing ? info.forcing->period_text : "?");
+}
+
 Model::Model() : impl_(default_model().handle()) {}
 
 Model::Model(std::shared_ptr<const ModelConcept> impl) : impl_(std::move(impl)) {}

@@ -155,6 +155,7 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
     for (auto& e : *v)
       if (e) parse(*e);
   if (fc.stick_speed) parse(*fc.stick_speed);
+  if (fc.forcing_period) parse(*fc.forcing_period);
   // Names, definitions, what depends on the state.
   Checker ck{fc};
   // The friction forces may enter the definitions and the equations only; s, the kinetic forces.
@@ -187,6 +188,11 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
     ++ti;
   }
   if (fc.stick_speed) ck.check(*fc.stick_speed, fc.stick_speed->root, -1, true, "[model] stick_speed");
+  if (fc.forcing_period)
+    ck.check(*fc.forcing_period, fc.forcing_period->root, -1, true, "[model.forcing] period");
+  if (fc.forcing_period && fc.exact_equilibrium)
+    fail(*fc.exact_equilibrium, "exact_equilibrium = true, but the model is forced ([model.forcing]): a "
+                                "field that depends on time has no equilibrium");
 
   auto progs = std::make_shared<FilePrograms>();
   // The field, and the kinks it has.
@@ -246,6 +252,13 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
     c.output(c.compile(*fc.stick_speed, fc.stick_speed->root));
     progs->stick_speed = c.finish();
     progs->has_stick_speed = true;
+  }
+  if (fc.forcing_period) {
+    Compiler c(fc);
+    c.output(c.compile(*fc.forcing_period, fc.forcing_period->root));
+    progs->period = c.finish();
+    progs->forced = true;
+    progs->time_state = fc.time_state;
   }
   // Set-valued contacts: the field with the friction forces as inputs, the kinetic forces with s
   // as input, the static bounds.
@@ -308,6 +321,13 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
   }
 
   if (nc > 0) check_contacts(fc, *progs, p, w);
+  if (progs->forced) {
+    const double period = run(progs->period, p.data(), nullptr)[0];
+    if (!(std::isfinite(period) && period > 0))
+      fail(fc.forcing_period->origin,
+           fmt::format("[model.forcing] period = \"{}\" is {} at the default parameters (allowed: a "
+                       "finite number > 0)", excerpt(fc.forcing_period->text), period));
+  }
 
   // exact_equilibrium: the guess must be an equilibrium at the defaults, by Newton's acceptance
   // test (model/concept.hpp: max |f_i| / scale_i below 1e-8).
@@ -348,6 +368,28 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
   }
   info->parameters = std::make_shared<const ParameterSet>(fc.params);
   info->switching = sw_info;
+  if (progs->forced) {
+    ForcingInfo f;
+    f.time_state = progs->time_state;
+    f.period_text = fc.forcing_period->text;
+    // T(p) by the program, dT/dp_which by running it in dual numbers (its derivative, exact).
+    f.period = [programs = std::shared_ptr<const FilePrograms>(progs)](const double* pv, std::size_t which,
+                                                                       double* derivative) {
+      const FileProgram& prog = programs->period;
+      if (!derivative || which >= static_cast<std::size_t>(prog.num_params))
+        return eval_file_program_at(prog, pv)[0];
+      using D = Dual<double, 1>;
+      thread_local std::vector<D> slots;
+      std::vector<D> pd(static_cast<std::size_t>(prog.num_params));
+      for (std::size_t i = 0; i < pd.size(); ++i) pd[i] = D(pv[i]);
+      pd[which].der[0] = 1.0;
+      D out;
+      eval_file_program(prog, pd.data(), static_cast<const D*>(nullptr), &out, slots);
+      *derivative = out.der[0];
+      return out.val;
+    };
+    info->forcing = std::move(f);
+  }
   if (backend == FileBackend::compiled)
     return compile_file_model(std::move(info), std::move(progs), report);
   return make_file_model(std::move(info), std::move(progs));

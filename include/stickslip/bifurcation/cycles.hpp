@@ -175,6 +175,16 @@ void prepare_cycle_options(const M& model, const Parameters& base, std::size_t w
   }
   const M* mp = &model;
   const auto pbase = promote<double>(model, base.data());
+  if (const auto& forcing = model.info().forcing; forcing && opt.time_state < 0) {
+    // A forced field: the time is a state and the period is the forcing's (CycleOptions::
+    // time_state); T_f(mu) and dT_f/dmu from the model's period at base with parameter which = mu.
+    opt.time_state = forcing->time_state;
+    opt.forced_period = [period = forcing->period, pbase, which](double mu, double* dperiod) {
+      auto q = pbase;
+      q[which] = mu;
+      return period(q.data(), which, dperiod);
+    };
+  }
   opt.grazing = [mp, pbase, which](const PeriodicOrbit& o, const CyclePoint& pt) {
     return min_relative_velocity(*mp, pbase.data(), which, o, pt);
   };

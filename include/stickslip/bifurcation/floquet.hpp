@@ -31,6 +31,15 @@ void classify_multipliers(const Eigen::MatrixXd& monodromy, CyclePoint& point,
                           double log_det = std::numeric_limits<double>::quiet_NaN(),
                           double det_sign = 1.0);
 
+/// The same for a forced response (CycleOptions::time_state): M is the monodromy of the states
+/// other than the time (the full one's block without the time's row and column, which are e_t),
+/// so every eigenvalue counts: trivial = -1, trivial_error = 0. For dim 2 the pair from trace and
+/// det M (det from log_det / det_sign), the smaller root from the product: accurate when one is
+/// tiny (strong damping, exp(-c T)).
+void classify_forced_multipliers(const Eigen::MatrixXd& monodromy, CyclePoint& point,
+                                 double log_det = std::numeric_limits<double>::quiet_NaN(),
+                                 double det_sign = 1.0);
+
 /// The saltation matrix of a transversal crossing of a switching surface g(w) = 0 (Leine &
 /// Nijmeijer, Dynamics and Bifurcations of Non-Smooth Mechanical Systems, Springer 2004, Sec. 3.5;
 /// Mueller, J. Sound Vib. 182 (1995)): a perturbation d- of the state just before the crossing is

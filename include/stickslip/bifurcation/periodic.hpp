@@ -183,6 +183,15 @@ struct CycleOptions {
   /// point and CycleBranch::last): a model whose contacts stick there goes on as a hybrid cycle.
   bool stop_at_grazing = false;
   int kink_passes = 6;
+  /// A forced field (ForcingInfo, model/parameters.hpp): the state time_state (the last one) is
+  /// the time, dt/dt = 1, and the period is fixed by the forcing, T = period_multiple *
+  /// forced_period(mu) (forced_period also gives dT/dmu into its second argument). The rows of
+  /// the system change (docs/periodic.md "Forced responses"): t(0) = 0 replaces the time's
+  /// periodicity (its collocation gives t(1) = T exactly), T = k T_f(mu) the phase condition; the
+  /// multipliers are those of the other states (no trivial one). time_state < 0: autonomous.
+  int time_state = -1;
+  int period_multiple = 1;
+  std::function<double(double mu, double* dperiod)> forced_period;
   /// Per point, the orbit re-solved on the halved mesh (every other point, the crossings kept):
   /// the differences are the point's error estimates (CyclePoint::period_error, ...).
   bool error_estimate = true;
@@ -196,7 +205,8 @@ struct CyclePoint {
   /// Gauss step from the mesh point before each (order 2m, like the period).
   Eigen::VectorXd max, min;
   std::vector<std::complex<double>> multipliers;  ///< all dim multipliers, decreasing modulus
-  int trivial = -1;            ///< index of the trivial multiplier (the one closest to 1)
+  int trivial = -1;            ///< index of the trivial multiplier (the one closest to 1; -1:
+                               ///< none, a forced response)
   double trivial_error = 0;    ///< |trivial multiplier - 1| (accuracy indicator)
   bool stable = false;         ///< all nontrivial multipliers inside the unit circle
   double param_rate = 0;       ///< d mu / ds (tangent); sign change = fold

@@ -131,6 +131,7 @@ class FieldImpl final : public Field<field_size<M::dim>> {
     model_.switching_scales(p, s);
   }
   std::string equilibrium_obstacle(const double* p) const override {
+    if (model_.info().forced()) return forced_equilibrium_obstacle(model_.info());
     if constexpr (closed_form_equilibrium<M>) {
       return model_.equilibrium_obstacle(p);
     } else {
@@ -155,6 +156,7 @@ class FieldImpl final : public Field<field_size<M::dim>> {
     table[slot](model_, p, w, f);
   }
   bool equilibrium_slot(std::size_t slot, const void* p, void* w) const override {
+    if (model_.info().forced()) return false;  // equilibrium_obstacle says why
     static constexpr auto table =
         detail::equilibrium_table<M>(typename FieldScalars<N>::Equilibrium{});
     return table[slot](model_, p, w);
@@ -317,6 +319,11 @@ class ModelImpl final : public ModelConcept {
   bool equilibrium(const Parameters& p, Eigen::VectorXd& w, std::string& why) const override {
     StateVec<double, M::dim> we(model_.size());
     we.setConstant(std::numeric_limits<double>::quiet_NaN());  // NaN where no equilibrium is found
+    if (model_.info().forced()) {
+      w = we;
+      why = forced_equilibrium_obstacle(model_.info());
+      return false;
+    }
     EquilibriumSolve r;
     const bool ok = equilibrium_of(model_, p.data(), we.data(), nullptr, &r);
     w = we;
@@ -334,14 +341,14 @@ class ModelImpl final : public ModelConcept {
     auto call = [&](const integration::StepViewT<M::dim>& v) {
       return integration::call_public_observer<M::dim>(observer, v);
     };
-    return generic::integrate(model_, p.data(), w0, t0, t_end, o,
+    return generic::integrate(model_, p.data(), timed(w0, t0), t0, t_end, o,
                               observer ? integration::ObserverRef<M::dim>::of(call)
                                        : integration::ObserverRef<M::dim>{});
   }
   SimulationResult simulate(const Parameters& p, const Eigen::VectorXd& w0, double t0,
                             double t_end, const IntegrateOptions& o,
                             const AttractorOptions& a) const override {
-    return generic::simulate(model_, p.data(), w0, t0, t_end, o, a);
+    return generic::simulate(model_, p.data(), timed(w0, t0), t0, t_end, o, a);
   }
   double spectral_radius(const Parameters& p, const Eigen::VectorXd& w) const override {
     check(p, w);
@@ -358,6 +365,13 @@ class ModelImpl final : public ModelConcept {
   }
 
  private:
+  /// w0 with a forced model's time state set to the start time t0 (the state is the time).
+  Eigen::VectorXd timed(const Eigen::VectorXd& w0, double t0) const {
+    Eigen::VectorXd w = w0;
+    const auto& f = model_.info().forcing;
+    if (f && f->time_state >= 0 && f->time_state < w.size()) w[f->time_state] = t0;
+    return w;
+  }
   void check(const Parameters& p, const Eigen::VectorXd& w) const {
     if (p.size() != model_.info().parameters->size())
       throw InputError(fmt::format("parameters of another model ({} values, {} has {})", p.size(),

@@ -117,6 +117,18 @@ struct ModelOption {
   std::vector<std::string> choices;  ///< empty: any value the model accepts (e.g. an integer)
 };
 
+/// The forcing of a non-autonomous model (a forced oscillator, docs/model_files.md "Time"): its
+/// field depends on the time t with a period T(p), and it is integrated as the autonomous field of
+/// (w, t) with dt/dt = 1, the time the state `time_state` (the last one). The analyses of periodic
+/// responses (the cycles of a forced model, periodic.md "Forced responses") fix the period to T
+/// and drop that state from the Floquet spectrum.
+struct ForcingInfo {
+  int time_state = -1;      ///< the state that is the time t
+  std::string period_text;  ///< how T is written (e.g. "2*pi/eta"), for messages and metadata
+  /// T(p); with `which` < the parameter count, also dT/dp_which into *derivative.
+  std::function<double(const double* p, std::size_t which, double* derivative)> period;
+};
+
 /// Everything a model says about itself.
 struct ModelInfo {
   std::string name;                 ///< registry name, e.g. "belt_chain"
@@ -126,10 +138,17 @@ struct ModelInfo {
   std::vector<StateInfo> states;
   std::shared_ptr<const ParameterSet> parameters;
   std::vector<SwitchingInfo> switching;
+  /// Set for a forced model (ForcingInfo); empty for an autonomous one.
+  std::optional<ForcingInfo> forcing;
   int dim() const { return static_cast<int>(states.size()); }
+  bool forced() const { return forcing.has_value(); }
   /// The state index of a name. @throws InputError listing the state names.
   int state_index(std::string_view name) const;
 };
+
+/// Why a forced model has no equilibrium (one line naming its period): the message of every
+/// command that needs one.
+std::string forced_equilibrium_obstacle(const ModelInfo& info);
 
 class ModelConcept;  // the analyses of a model, type-erased (model/model_concept.hpp)
 class Parameters;

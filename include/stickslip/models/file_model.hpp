@@ -15,6 +15,9 @@
 //   [model.initial]    state = "expression"      the default initial state (parameters only)
 //   [model.scales]     state = "expression"      physical scale of each state (tolerances)
 //   [model.continuation_scales] state = "..."    scale of each collocation unknown
+//   [model.forcing]    period = "expression"     a forced model: the expressions may use the time
+//                                                t, the field's period in t (parameters only);
+//                                                t is the model's last state (dt/dt = 1)
 //
 // Expressions (parsed with Boost.Spirit X3, src/models/model_file.cpp): numbers, + - * / ^, unary
 // minus, parentheses, pi, and abs, sign, exp, log, sqrt, pow, sin, cos, tan, tanh, atan, min,
@@ -79,6 +82,10 @@ struct FilePrograms {
   /// pointwise field, each force its kinetic one at s = sgn(v_r).
   bool set_valued = false;
   FileProgram field_forces, kinetic, static_bounds;
+  /// [model.forcing]: the forcing period (parameters only; one output) and the time's state.
+  bool forced = false;
+  int time_state = -1;
+  FileProgram period;
 };
 
 /// FNV-1a, 64 bits (Fowler, Noll, Vo: offset basis 14695981039346656037, prime 1099511628211):

@@ -63,6 +63,11 @@ struct Checker {
     if (n.name == "pi") return false;
     const auto s = fc.symbols.find(n.name);
     if (s == fc.symbols.end()) {
+      if (n.name == "t")
+        fail(e.at_offset(n.offset),
+             fmt::format("{} uses the time 't', but the model is not forced: a field that depends on "
+                         "time needs [model.forcing] period = \"...\" (the forcing period, e.g. "
+                         "\"2*pi/eta\"; docs/model_files.md)", where));
       const std::vector<std::string> valid = valid_names();
       const std::string near = nearest(n.name, valid);
       fail(e.at_offset(n.offset),
@@ -72,8 +77,11 @@ struct Checker {
     const Symbol& sym = s->second;
     if (sym.kind == SymbolKind::state) {
       if (params_only)
-        fail(e.at_offset(n.offset), fmt::format("{} may use parameters only, not the state '{}'",
-                                                where, n.name));
+        fail(e.at_offset(n.offset),
+             sym.index == fc.time_state
+                 ? fmt::format("{} may use parameters only, not the time 't' (it is evaluated "
+                               "without a time)", where)
+                 : fmt::format("{} may use parameters only, not the state '{}'", where, n.name));
       return true;
     }
     if (sym.kind == SymbolKind::force) {
@@ -112,7 +120,8 @@ struct Checker {
     }
     if (params_only && d.uses_state)
       fail(e.at_offset(n.offset), fmt::format("{} may use parameters only, and '{}' depends on the "
-                                              "state", where, n.name));
+                                              "state{}", where, n.name,
+                                              fc.time_state >= 0 ? " or the time" : ""));
     return d.uses_state;
   }
   /// A shortest chain of definitions from `from` to `target`, each using the next (breadth first

@@ -66,6 +66,11 @@ struct FileContents {
   std::optional<Origin> contacts_at;  ///< where [model.contacts] is written
   std::optional<Expression> stick_speed;
   std::optional<Origin> exact_equilibrium;  ///< where `exact_equilibrium = true` is written
+  /// [model.forcing]: the forcing period (parameters only) and where the table is written; the
+  /// time t is then the last state (equation 1, initial value 0, scale the period).
+  std::optional<Expression> forcing_period;
+  Origin forcing_at;
+  int time_state = -1;
   std::map<std::string, Symbol> symbols;
   Arena arena;
 };

@@ -225,6 +225,53 @@ void read_contacts(FileContents& fc, const toml::node& node) {
     declare(fc, fc.contacts[i].force, {SymbolKind::force, static_cast<int>(i), fc.contacts[i].force_at});
 }
 
+/// [model.forcing] period = "expression": the model is forced with that period, and the time t
+/// becomes its last state, with dt/dt = 1, t(0) = 0 and the period as its scale (expressions of
+/// the file's own text, parsed with the others).
+void read_forcing(FileContents& fc, const toml::node& node) {
+  const toml::table* t = node.as_table();
+  if (!t) fail(origin_of(fc.file, node), "[model] forcing must be a table ([model.forcing] period = \"...\")");
+  fc.forcing_at = origin_of(fc.file, node);
+  std::string time_unit = fc.units.empty() ? "" : "s";
+  for (const auto& [k, v] : in_file_order(*t)) {
+    const std::string key(k->str());
+    if (key == "period") {
+      fc.forcing_period = string_expression(fc, *v, "[model.forcing] period");
+    } else if (key == "time_unit") {
+      const auto* u = v->as_string();
+      if (!u) fail(origin_of(fc.file, *v), "[model.forcing] time_unit must be a string");
+      time_unit = u->get();
+      check_unit(origin_of(fc.file, *v), "[model.forcing] time_unit", time_unit);
+    } else {
+      fail(origin_of_key(fc.file, *k), fmt::format("[model.forcing] has no key '{}' (allowed: period, "
+                                                   "time_unit)", excerpt(key)));
+    }
+  }
+  if (!fc.forcing_period)
+    fail(fc.forcing_at, "[model.forcing] needs period = \"expression\" (the forcing period, from the "
+                        "parameters, e.g. \"2*pi/eta\")");
+  if (const auto it = fc.symbols.find("t"); it != fc.symbols.end())
+    fail(it->second.where, fmt::format("'t' is the time of a forced model ([model.forcing]); name the {} "
+                                       "otherwise", it->second.kind == SymbolKind::state ? "state" :
+                                       it->second.kind == SymbolKind::parameter ? "parameter" : "definition"));
+  const int n = static_cast<int>(fc.states.size());
+  fc.time_state = n;
+  declare(fc, "t", {SymbolKind::state, n, fc.forcing_at});
+  fc.states.push_back("t");
+  if (!fc.units.empty()) fc.units.push_back(time_unit);
+  auto synthetic = [&](std::string text) {
+    Expression e;
+    e.text = std::move(text);
+    e.origin = fc.forcing_period->origin;
+    return e;
+  };
+  fc.equations.push_back(synthetic("1"));
+  fc.guess.push_back(synthetic("0"));
+  fc.initial.push_back(synthetic("0"));
+  fc.scales.push_back(*fc.forcing_period);
+  fc.continuation_scales.push_back(*fc.forcing_period);
+}
+
 }  // namespace
 
 FileContents read_file(std::string_view text, const std::string& file) {
@@ -248,7 +295,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
                                              "parameters", "definitions", "equations", "switching",
                                              "equilibrium", "initial", "scales",
                                              "continuation_scales", "stick_speed",
-                                             "exact_equilibrium", "contacts"};
+                                             "exact_equilibrium", "contacts", "forcing"};
   for (const auto& [k, n] : *model)
     if (!keys.count(std::string(k.str()))) {
       std::vector<std::string> valid(keys.begin(), keys.end());
@@ -315,6 +362,7 @@ FileContents read_file(std::string_view text, const std::string& file) {
   per_state(fc, *model, "initial", fc.initial, false);
   per_state(fc, *model, "scales", fc.scales, false);
   per_state(fc, *model, "continuation_scales", fc.continuation_scales, false);
+  if (const toml::node* n = model->get("forcing")) read_forcing(fc, *n);
   if (const toml::node* n = model->get("switching")) {
     const toml::table* t = n->as_table();
     if (!t) fail(origin_of(file, *n), "[model] switching must be a table ([model.switching])");

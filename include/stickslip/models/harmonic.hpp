@@ -1,0 +1,150 @@
+// forcing=harmonic: a structure of the library (belt, belt_chain) driven by a harmonic force on
+// its first block, a forced friction oscillator (docs/models.md "Forcing"):
+//
+//   m dy_1/dt = (the structure's forces on block 1) + F0 cos(eta t)
+//
+// Parameters: the structure's, then F0 [N] (the force's amplitude, any finite value) and eta
+// [rad/s] > 0 (its frequency). The model is forced (ForcingInfo, model/parameters.hpp): its
+// field is periodic in t with period T = 2 pi / eta, and it is the autonomous field of (w, t),
+// the time its last state t [s] (dt/dt = 1, initial value the start time, scale T). It has no
+// equilibrium; v_b = 0 is a block on a fixed ground (with friction=coulomb, Den Hartog's forced
+// oscillator, Trans. ASME 53 (1931) APM-53-9). Everything else (the friction law, its contacts
+// that stick, the switching functions, the scales) is the structure's.
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "stickslip/model/concept.hpp"
+#include "stickslip/model/contacts.hpp"
+#include "stickslip/model/parameters.hpp"
+
+namespace stickslip::models {
+
+/// The ModelInfo of S with the forcing (file comment): F0 and eta after S's parameters, the time
+/// after its states, the option forcing = harmonic.
+std::shared_ptr<const ModelInfo> harmonic_info(const ModelInfo& structure, std::size_t i_eta);
+
+template <class S>
+class Harmonic {
+ public:
+  static constexpr int dim = S::dim == Eigen::Dynamic ? Eigen::Dynamic : S::dim + 1;
+  static constexpr int num_params = S::num_params + 2;
+  static constexpr int i_m = S::i_m, i_F0 = S::num_params, i_eta = S::num_params + 1;
+  static constexpr bool contact_directions_constant = stickslip::detail::contact_directions_constant<S>();
+
+  template <class... A>
+    requires std::is_constructible_v<S, A...>
+  explicit Harmonic(A&&... a)
+      : inner_(std::forward<A>(a)...), info_(harmonic_info(inner_.info(), std::size_t(i_eta))) {}
+
+  int size() const { return inner_.size() + 1; }
+  const ModelInfo& info() const { return *info_; }
+  const std::shared_ptr<const ModelInfo>& info_ptr() const { return info_; }
+
+  /// The structure's field, plus F0 cos(eta t) / m on block 1's velocity, and dt/dt = 1.
+  template <class P, class T>
+  void rhs(const P* p, const T* w, T* f) const {
+    inner_.rhs(p, w, f);
+    add_forcing(p, w, f);
+  }
+  template <class P, class T>
+  void contact(const P* p, const T* w, int c, T& vr, T& force) const
+    requires stickslip::detail::HasContact<S>
+  {
+    inner_.contact(p, w, c, vr, force);
+  }
+
+  // ---- set-valued contacts: the structure's, with the forcing in the field -------------------
+  int contact_count() const
+    requires stickslip::detail::HasSetValuedContacts<S>
+  {
+    return inner_.contact_count();
+  }
+  template <class P, class T>
+  T relative_velocity(const P* p, const T* w, int c) const
+    requires stickslip::detail::HasSetValuedContacts<S>
+  {
+    return inner_.relative_velocity(p, w, c);
+  }
+  template <class P>
+  P static_bound(const P* p, int c) const
+    requires stickslip::detail::HasSetValuedContacts<S>
+  {
+    return inner_.static_bound(p, c);
+  }
+  template <class P, class T>
+  T kinetic_force(const P* p, const T* w, int c, int s) const
+    requires stickslip::detail::HasSetValuedContacts<S>
+  {
+    return inner_.kinetic_force(p, w, c, s);
+  }
+  template <class P, class T>
+  void rhs_forces(const P* p, const T* w, const T* force, T* f) const
+    requires stickslip::detail::HasSetValuedContacts<S>
+  {
+    inner_.rhs_forces(p, w, force, f);
+    add_forcing(p, w, f);
+  }
+
+  int switching_count() const { return inner_.switching_count(); }
+  template <class P, class T>
+  void switching(const P* p, const T* w, T* g) const {
+    inner_.switching(p, w, g);
+  }
+  void switching_scales(const double* p, double* s) const { inner_.switching_scales(p, s); }
+
+  /// None: the field depends on time (ModelImpl reports ForcingInfo's reason).
+  template <class P>
+  bool equilibrium(const P*, P*) const {
+    return false;
+  }
+  std::string equilibrium_obstacle(const double*) const { return forced_equilibrium_obstacle(*info_); }
+
+  void scales(const double* p, double* s) const {
+    inner_.scales(p, s);
+    s[inner_.size()] = period(p);
+  }
+  void continuation_scales(const double* p, double* s) const {
+    if constexpr (stickslip::detail::HasContinuationScales<S>)
+      inner_.continuation_scales(p, s);
+    else
+      inner_.scales(p, s);
+    s[inner_.size()] = period(p);
+  }
+  void initial_state(const double* p, double* w) const {
+    inner_.initial_state(p, w);
+    w[inner_.size()] = 0.0;
+  }
+  double stick_speed(const double* p) const { return inner_.stick_speed(p); }
+
+  static double period(const double* p) { return 2 * std::numbers::pi / p[i_eta]; }
+
+ private:
+  template <class P, class T>
+  void add_forcing(const P* p, const T* w, T* f) const {
+    using std::cos;
+    const int n = inner_.size();
+    f[1] = f[1] + p[i_F0] * cos(p[i_eta] * w[n]) / p[i_m];  // block 1's velocity y_1 is state 1
+    f[n] = T(1.0);
+  }
+  S inner_;
+  std::shared_ptr<const ModelInfo> info_;
+};
+
+/// The forced structures of the registry's forcing=harmonic (src/CMakeLists.txt compiles one per
+/// friction law).
+template <class L>
+class Belt;
+template <class L>
+class BeltChain;
+template <class L>
+using HarmonicBelt = Harmonic<Belt<L>>;
+template <class L>
+using HarmonicChain = Harmonic<BeltChain<L>>;
+
+}  // namespace stickslip::models

@@ -1,0 +1,121 @@
+"""Forced oscillators: the frequency-response curve of the forced Duffing oscillator
+(configs/models/duffing_forced.toml) from `stickslip cycles --from-simulation`, its two folds (the
+jump frequencies) against an independent harmonic balance written here in numpy (15 harmonics,
+alternating frequency-time with 128 samples, the fold as the extended system R = 0, J v = 0,
+l.v = 1 solved by Newton with its analytic Jacobian; Krack & Gross, Harmonic Balance for
+Nonlinear Vibration Problems, Springer 2019, ch. 2 and 4), started from the one-term harmonic
+balance's estimate (Nayfeh & Mook, Nonlinear Oscillations, Sec. 4.1.4)."""
+import os
+
+import numpy as np
+
+from conftest import cli_json, cli_error
+
+DUFFING = os.path.join(os.environ.get("STICKSLIP_SOURCE_DIR", "../.."), "configs", "models",
+                       "duffing_forced.toml")
+
+
+def harmonic_balance_folds(c, k, beta, force, harmonics=15, samples=128):
+    """The folds (eta, amplitude) of x'' + c x' + k x + beta x^3 = F cos(eta t), period one."""
+    th = 2 * np.pi * np.arange(samples) / samples
+    h = np.arange(1, harmonics + 1)
+    n = 2 * harmonics + 1
+    # Coefficients X = (a0, a_1..a_H, b_1..b_H): samples E X, coefficients of samples P g.
+    E = np.hstack([np.ones((samples, 1)), np.cos(np.outer(th, h)), np.sin(np.outer(th, h))])
+    P = np.vstack([np.ones((1, samples)) / samples, 2 * np.cos(np.outer(h, th)) / samples,
+                   2 * np.sin(np.outer(h, th)) / samples])
+
+    def linear(eta, derivative=False):
+        M = np.zeros((n, n))
+        if not derivative:
+            M[0, 0] = k
+        for i, hh in enumerate(h):
+            a, b = 1 + i, 1 + harmonics + i
+            if derivative:
+                M[a, a] = M[b, b] = -2 * hh * hh * eta
+                M[a, b], M[b, a] = c * hh, -c * hh
+            else:
+                M[a, a] = M[b, b] = k - hh * hh * eta * eta
+                M[a, b], M[b, a] = c * hh * eta, -c * hh * eta
+        return M
+
+    f = np.zeros(n)
+    f[1] = force
+
+    def residual(X, eta):
+        return linear(eta) @ X + P @ (beta * (E @ X) ** 3) - f
+
+    def jacobian(X, eta):
+        return linear(eta) + P @ (3 * beta * (E @ X)[:, None] ** 2 * E)
+
+    # One-term estimates: (q - u)^2 + c^2 u = F^2 / A^2, q = k + 3 beta A^2 / 4, u = eta^2; the
+    # upper fold near the tip (the largest eta of the resonant root), the lower one at the
+    # smallest eta of the other root below the tip.
+    A = np.linspace(0.05, 20, 200000)
+    q = k + 0.75 * beta * A * A
+    disc = (2 * q - c * c) ** 2 - 4 * (q * q - force * force / (A * A))
+    ok = disc >= 0
+    root = np.sqrt(np.where(ok, disc, 0))
+    up, um = (2 * q - c * c + root) / 2, (2 * q - c * c - root) / 2
+    iu = np.argmax(np.where(ok & (um > 0), np.sqrt(np.abs(um)), -1))
+    below = ok & (A < 0.9 * A[ok].max()) & (A > 0.2)
+    il = np.argmin(np.where(below, np.sqrt(np.abs(up)), np.inf))
+    folds = []
+    for a_est, eta in [(A[iu], np.sqrt(um[iu])), (A[il], np.sqrt(up[il]))]:
+        phase = np.arctan2(c * eta, k + 0.75 * beta * a_est ** 2 - eta ** 2)
+        X = np.zeros(n)
+        X[1], X[1 + harmonics] = a_est * np.cos(phase), a_est * np.sin(phase)
+        v = np.linalg.svd(jacobian(X, eta))[2][-1]
+        l = v.copy()
+        Z = np.concatenate([X, v, [eta]])
+        for _ in range(50):
+            X, v, eta = Z[:n], Z[n:2 * n], Z[-1]
+            J = jacobian(X, eta)
+            G = np.concatenate([residual(X, eta), J @ v, [l @ v - 1]])
+            D = np.zeros((2 * n + 1, 2 * n + 1))
+            D[:n, :n], D[:n, -1] = J, linear(eta, True) @ X
+            D[n:2 * n, :n] = P @ (6 * beta * ((E @ X) * (E @ v))[:, None] * E)
+            D[n:2 * n, n:2 * n], D[n:2 * n, -1] = J, linear(eta, True) @ v
+            D[-1, n:2 * n] = l
+            dz = np.linalg.solve(D, G)
+            Z -= dz
+            if np.abs(dz).max() < 1e-14:
+                break
+        X, eta = Z[:n], Z[-1]
+        assert np.abs(residual(X, eta)).max() < 1e-12
+        t = np.linspace(0, 2 * np.pi, 400001)
+        x = X[0] + np.cos(np.outer(t, h)) @ X[1:harmonics + 1] + np.sin(np.outer(t, h)) @ X[harmonics + 1:]
+        folds.append((eta, 0.5 * (x.max() - x.min())))
+    return sorted(folds)
+
+
+def test_the_duffing_folds_are_the_harmonic_balance_folds(tmp_path):
+    hb = harmonic_balance_folds(0.1, 1.0, 0.1, 0.5)
+    r = cli_json("cycles", "--model", DUFFING, "--param", "eta", "--from-simulation", "--to", "2.5",
+                 "--out", str(tmp_path))
+    assert r["status"] == "reached_end"
+    folds = sorted((s["value"], s["amplitude"]) for s in r["special_points"] if s["type"] == "fold")
+    assert len(folds) == 2
+    for (eta, amp), (eta_hb, amp_hb) in zip(folds, hb):
+        assert abs(eta - eta_hb) < 1e-11 * eta_hb  # measured: 5e-14 (upper), 2e-14 (lower)
+        # The series' amplitude on a grid of 4e5 points over the period: 1e-10 resolution.
+        assert abs(amp - amp_hb) < 1e-9 * amp_hb
+    # Along the branch (from eta = 0.5 up the resonant branch, back along the middle one, on along
+    # the lower one): stable before the upper fold and after the lower one, unstable between.
+    with open(tmp_path / "cycles.csv") as f:
+        header = f.readline().strip().split(",")
+    table = np.loadtxt(tmp_path / "cycles.csv", delimiter=",", skiprows=1)
+    eta, stable = table[:, 0], table[:, header.index("stable")]
+    turns = np.nonzero(np.diff(np.sign(np.diff(eta))))[0] + 1  # where eta turns back
+    assert len(turns) == 2
+    i1, i2 = int(turns[0]), int(turns[1])
+    assert abs(eta[i1] - folds[1][0]) < 0.05 and abs(eta[i2] - folds[0][0]) < 0.05
+    assert stable[:i1].all() and stable[i2 + 1:].all()
+    assert not stable[i1 + 1:i2].any()
+    # No trivial multiplier for a forced response: two per point (the time adds none).
+    assert "multiplier2_abs" in header and "multiplier3_abs" not in header
+
+
+def test_a_forced_model_refuses_an_equilibrium_start():
+    msg = cli_error("cycles", "--model", DUFFING, "--param", "eta", "--from-hopf", "1.0", "--to", "2")
+    assert "is forced" in msg and "--from-simulation" in msg
