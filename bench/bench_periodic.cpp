@@ -11,6 +11,7 @@
 
 #include "stickslip/bifurcation/cycle_curve.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/integrate/attractor.hpp"
 #include "stickslip/model/registry.hpp"
 #include "stickslip/models/belt.hpp"
 #include "stickslip/models/lugre.hpp"
@@ -107,6 +108,68 @@ void BM_FoldCurveToBautin(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_FoldCurveToBautin)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The frequency-response curve of the forced belt block (belt, friction=lugre, forcing=harmonic:
+// vb = 0.1 m/s, F0 = 0.02 N, the sliding equilibrium stable with damping ratio 0.02) for eta in
+// [5, 15] rad/s, through the resonance at 10: collocation continuation from one simulated response
+// (cycles --from-simulation, ntst 60, steps bounded so that the curve has about 200 points), and
+// the brute-force alternative, a simulation to the decided response (stroboscopic map, cycle_tol
+// 1e-8, rtol 1e-10) at each of 200 frequencies (the curve's first 200), each from the last one's
+// state. Counters: the points, and (brute force) the largest relative amplitude difference from
+// the collocation's at the same frequencies.
+Parameters forced_belt() {
+  return make_model("belt", {{"forcing", "harmonic"}}).defaults().with("vb", 0.1).with("F0", 0.02).with("eta", 5.0);
+}
+CycleRun forced_curve() {
+  SimulationStart s;
+  s.t_end = 300;
+  s.initial = paper_initial_state(forced_belt());
+  CycleOptions o;
+  o.ntst = 60;
+  o.param_end = 15;
+  o.continuation.max_step = 0.1;
+  return cycles_from_simulation(forced_belt(), "eta", s, o);
+}
+
+void BM_ForcedFrequencyResponse(benchmark::State& state) {
+  CycleRun r;
+  for (auto _ : state) {
+    r = forced_curve();
+    benchmark::DoNotOptimize(r.branch.points.data());
+  }
+  state.counters["points"] = double(r.branch.points.size());
+  state.counters["reached_end"] = r.branch.status == CycleStatus::reached_end ? 1 : 0;
+}
+BENCHMARK(BM_ForcedFrequencyResponse)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_ForcedFrequencyResponseBySimulation(benchmark::State& state) {
+  // At the first 200 frequencies of the collocation curve (computed before the timing), so that
+  // the two are compared point by point.
+  const CycleRun r = forced_curve();
+  const auto& pts = r.branch.points;
+  const std::size_t n = std::min<std::size_t>(200, pts.size());
+  std::vector<double> amp(n);
+  for (auto _ : state) {
+    Eigen::VectorXd w = paper_initial_state(forced_belt());
+    IntegrateOptions io;
+    io.rtol = 1e-10;
+    AttractorOptions ao;
+    ao.cycle_tol = 1e-8;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Parameters p = forced_belt().with("eta", pts[i].param);
+      const SimulationResult sim = simulate(p, w, 0.0, 2000.0, io, ao);
+      amp[i] = sim.attractor == AttractorKind::cycle ? sim.cycle.amplitude : NAN;
+      w = sim.cycle.section_state.size() ? sim.cycle.section_state : sim.integration.w;
+    }
+    benchmark::DoNotOptimize(amp.data());
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    worst = std::max(worst, std::abs(amp[i] - cycle_amplitude(pts[i])) / cycle_amplitude(pts[i]));
+  state.counters["points"] = double(n);
+  state.counters["amplitude_rel_diff"] = worst;
+}
+BENCHMARK(BM_ForcedFrequencyResponseBySimulation)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

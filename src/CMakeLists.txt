@@ -102,7 +102,9 @@ set(STICKSLIP_FRICTION_LAWS
 # The structures: the name of their models' translation units, their header and class.
 set(STICKSLIP_STRUCTURES
   "belt belt.hpp Belt"
-  "chain belt_chain.hpp BeltChain")
+  "chain belt_chain.hpp BeltChain"
+  "belt_harmonic harmonic.hpp HarmonicBelt"
+  "chain_harmonic harmonic.hpp HarmonicChain")
 set(STICKSLIP_MODEL_SOURCES "")
 set(LAW_INCLUDES "")
 set(_law_classes "")

@@ -18,10 +18,12 @@
 #include <string>
 
 #include "input_error.hpp"
+#include "stickslip/bifurcation/cycle_curve.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/integrate/attractor.hpp"
 #include "stickslip/integrate/forced.hpp"
 #include "stickslip/model/model_concept.hpp"
+#include "stickslip/model/registry.hpp"
 #include "stickslip/models/file_model.hpp"
 
 namespace stickslip {
@@ -246,6 +248,210 @@ TEST(ForcedCycles, DenHartogsCoulombOscillatorHasHisExactNonStopAmplitude) {
     EXPECT_TRUE(pt.stable);
   }
   EXPECT_LT(worst, 1e-9);  // measured: 1.2e-14 at eta = 0.6
+}
+
+TEST(ForcedCycles, TheBuiltInHarmonicForcingOnAFixedGroundIsDenHartogsOscillator) {
+  // belt with friction=coulomb and forcing=harmonic at vb = 0: a constant kinetic level Fc = Fs
+  // (vs = 0), no viscous term, m = k = 1 as the file's.
+  const Model m = make_model("belt", {{"friction", "coulomb"}, {"forcing", "harmonic"}});
+  ASSERT_TRUE(m.info().forced());
+  const Parameters p = m.defaults()
+                           .with("k", 1.0)
+                           .with("vb", 0.0)
+                           .with("sigma2", 0.0)
+                           .with("Fc", 0.3)
+                           .with("Fs", 0.3)
+                           .with("vs", 0.0)
+                           .with("F0", 1.0)
+                           .with("eta", 0.6);
+  SimulationStart s;
+  s.initial = Eigen::Vector3d(0, 0, 0);
+  s.t_end = 3000;
+  CycleOptions o;
+  o.param_end = 0.7;
+  o.continuation.max_step = 0.1;
+  const CycleRun r = cycles_from_simulation(p, "eta", s, o);
+  ASSERT_EQ(r.branch.status, CycleStatus::reached_end) << r.branch.message;
+  for (const CyclePoint& pt : r.branch.points) {
+    const double exact = den_hartog_amplitude(1, 1, 0.3, 1, pt.param);
+    EXPECT_NEAR(cycle_amplitude(pt), exact, 1e-9 * exact) << "eta = " << pt.param;
+  }
+}
+
+TEST(ForcedCycles, TheBuiltInForcedLuGreBeltIsTheShippedModelFile) {
+  // The same oscillator two ways: belt with forcing=harmonic and configs/models/
+  // forced_belt_lugre.toml (vb = 0.1, F0 = 0.02, eta = 10): the same periodic response.
+  const Model file = models::load_model_file(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/forced_belt_lugre.toml");
+  const Model builtin = make_model("belt", {{"forcing", "harmonic"}});
+  const Parameters pb = builtin.defaults().with("vb", 0.1).with("F0", 0.02).with("eta", 10.0);
+  SimulationStart s;
+  s.t_end = 200;
+  CycleOptions o;
+  o.param_end = 10.5;
+  s.initial = file.impl().initial_state(file.defaults());
+  const CycleRun a = cycles_from_simulation(file.defaults(), "eta", s, o);
+  const CycleRun b = cycles_from_simulation(pb, "eta", s, o);
+  ASSERT_EQ(a.branch.status, CycleStatus::reached_end) << a.branch.message;
+  ASSERT_EQ(b.branch.status, CycleStatus::reached_end) << b.branch.message;
+  const CyclePoint &fa = a.branch.points.front(), &fb = b.branch.points.front();
+  EXPECT_EQ(fa.param, 10.0);
+  EXPECT_NEAR(cycle_amplitude(fa), cycle_amplitude(fb), 1e-10 * cycle_amplitude(fb));
+  EXPECT_NEAR(a.branch.points.back().max(0), b.branch.points.back().max(0), 1e-12);
+  EXPECT_TRUE(fb.stable);
+  // Near resonance with damping ratio 0.02: amplitude about F0 / (sigma2 eta) = 5e-3 m.
+  EXPECT_NEAR(cycle_amplitude(fb), 0.02 / (0.4 * 10.0), 2e-4);
+}
+
+// Hill's determinant of the damped Mathieu equation x'' + c x' + (delta + eps cos t) x = 0 over
+// the 4 pi-periodic functions x = sum_k a_k cos((k + 1/2) t) + b_k sin((k + 1/2) t), k < K: zero
+// where such a solution exists, the period-doubling boundary of the first tongue (Nayfeh & Mook,
+// Sec. 5.2.3; the damping couples each cosine with its sine).
+double hill_determinant(double delta, double eps, double c, int K = 30) {
+  const int n = 2 * K;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < K; ++k) {
+    const double w = k + 0.5;
+    const int a = k, b = K + k;
+    h(a, a) += delta - w * w;
+    h(a, b) += c * w;
+    h(b, b) += delta - w * w;
+    h(b, a) -= c * w;
+    // eps cos t cos(w t) = eps/2 [cos((w+1) t) + cos((w-1) t)], the same for sin; w - 1 = -1/2
+    // folds back onto 1/2 with sin(-t/2) = -sin(t/2).
+    for (const double wp : {w + 1, w - 1}) {
+      const int j = static_cast<int>(std::lround(std::abs(wp) - 0.5));
+      if (j >= K) continue;
+      h(j, a) += eps / 2;
+      h(K + j, b) += (wp > 0 ? 1.0 : -1.0) * eps / 2;
+    }
+  }
+  return h.determinant();
+}
+// The zero of the determinant in [lo, hi] by bisection (a sign change there).
+double hill_boundary(double eps, double c, double lo, double hi) {
+  const double flo = hill_determinant(lo, eps, c);
+  for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if ((hill_determinant(mid, eps, c) < 0) == (flo < 0))
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+Model mathieu() {
+  return models::load_model_file(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/damped_mathieu.toml");
+}
+
+TEST(ForcedCycles, TheMathieuTongueIsEnteredAndLeftByPeriodDoublingsAtHillsBoundaries) {
+  const Parameters p = mathieu().defaults().with("delta", 0.0);  // eps = 0.3, c = 0.05
+  SimulationStart s;
+  s.initial = Eigen::Vector3d(0, 0, 0);
+  CycleOptions o;
+  o.param_end = 0.6;
+  const CycleRun r = cycles_from_simulation(p, "delta", s, o);
+  ASSERT_EQ(r.branch.status, CycleStatus::reached_end) << r.branch.message;
+  std::vector<double> pd;
+  for (const CycleSpecialPoint& sp : r.branch.special)
+    if (sp.type == CycleEvent::period_doubling) pd.push_back(sp.point.param);
+  ASSERT_EQ(pd.size(), 2u);
+  // Hill's boundaries near the undamped 1/4 -+ eps/2 - eps^2/8 = 0.089, 0.389.
+  const double lo = hill_boundary(0.3, 0.05, 0.05, 0.15), hi = hill_boundary(0.3, 0.05, 0.33, 0.45);
+  EXPECT_NEAR(pd[0], lo, 1e-10 * lo);  // measured: 4e-15 relative
+  EXPECT_NEAR(pd[1], hi, 1e-10 * hi);  // measured: 2e-14
+  // Inside the tongue the response x = 0 is unstable, with a multiplier below -1.
+  for (const CyclePoint& pt : r.branch.points)
+    if (pt.param > lo + 1e-3 && pt.param < hi - 1e-3) {
+      EXPECT_FALSE(pt.stable);
+      EXPECT_LT(std::min(pt.multipliers.front().real(), pt.multipliers.back().real()), -1.0);
+    }
+}
+
+TEST(ForcedCycleCurve, ThePeriodDoublingCurveIsTheMathieuTonguesBoundary) {
+  // From the period doubling at (delta, eps) = (0.0917, 0.3) along the tongue's left boundary,
+  // against Hill's determinant at the marked eps.
+  CycleCurveOptions o;
+  o.type = CycleCurveType::period_doubling;
+  o.x_min = -0.2;
+  o.x_max = 0.3;
+  o.y_min = 0.15;
+  o.y_max = 0.5;
+  o.y_marks = {0.2, 0.3, 0.45};
+  const CycleCurve c = cycle_curve(mathieu().defaults(), "delta", "eps", 0.09, 0.3, o);
+  ASSERT_GE(c.points.size(), 5u);
+  int marked = 0;
+  for (const CycleCurvePoint& pt : c.points)
+    for (double y : o.y_marks)
+      if (pt.y == y) {
+        ++marked;
+        // Bracketed about the undamped boundary 1/4 - eps/2 - eps^2/8.
+        const double hill = hill_boundary(y, 0.05, 0.25 - 0.5 * y - 0.08, 0.25 - 0.5 * y + 0.04);
+        EXPECT_NEAR(pt.x, hill, 1e-9) << "eps = " << y;
+        EXPECT_NEAR(pt.amplitude, 0.0, 1e-12);  // the response x = 0
+      }
+  EXPECT_EQ(marked, 3);
+}
+
+// Hill's determinant of the undamped Mathieu equation over the solutions x = exp(i nu t) sum_n
+// c_n exp(i n t), |n| <= N, of Floquet exponent nu (multipliers exp(+-2 pi i nu)): (delta - (nu +
+// n)^2) c_n + eps/2 (c_(n-1) + c_(n+1)) = 0, a real symmetric determinant.
+double hill_exponent_determinant(double delta, double eps, double nu, int N = 40) {
+  const int n = 2 * N + 1;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < n; ++k) {
+    const double w = nu + (k - N);
+    h(k, k) = delta - w * w;
+    if (k + 1 < n) h(k, k + 1) = h(k + 1, k) = eps / 2;
+  }
+  return h.determinant();
+}
+double hill_exponent_delta(double eps, double nu, double lo, double hi) {
+  const double flo = hill_exponent_determinant(lo, eps, nu);
+  for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if ((hill_exponent_determinant(mid, eps, nu) < 0) == (flo < 0))
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+TEST(ForcedCycleCurve, TheTorusCurveOfTheMathieuResponseIsZeroDampingWithItsStrongResonances) {
+  // Outside the tongues the response x = 0 has a complex pair of multipliers, |m|^2 = det M =
+  // exp(-c T) (Liouville): they cross the unit circle exactly at c = 0, for every delta, a torus
+  // (Neimark-Sacker) curve c = 0 (in the tongue the real pair has m1 m2 = 1 there too, a neutral
+  // saddle: the same test function, the curve goes on). Along it the pair's angle 2 pi nu passes
+  // 2 pi / 3 and 2 pi / 4: the 1:3 and 1:4 resonances, where the undamped equation has a solution
+  // of Floquet exponent nu = 2/3 and 3/4 (Hill's determinant above).
+  CycleCurveOptions o;
+  o.type = CycleCurveType::torus;
+  o.x_min = -0.1;
+  o.x_max = 0.1;
+  o.y_min = 0.3;
+  o.y_max = 0.7;
+  const CycleCurve c = cycle_curve(mathieu().defaults().with("delta", 0.5), "c", "delta", 0.0, 0.5, o);
+  ASSERT_GE(c.points.size(), 20u);
+  for (const CycleCurvePoint& pt : c.points) EXPECT_NEAR(pt.x, 0.0, 1e-9) << "delta = " << pt.y;
+  EXPECT_LE(c.points.front().y, 0.3 + 1e-12);
+  EXPECT_GE(c.points.back().y, 0.7 - 1e-12);
+  const double third = hill_exponent_delta(0.3, 2.0 / 3.0, 0.45, 0.52);  // 0.491177
+  const double quarter = hill_exponent_delta(0.3, 0.75, 0.56, 0.62);     // 0.593930
+  int found = 0;
+  for (const CycleCurveSpecial& sp : c.special) {
+    // Located by the chord between two curve points (cycle_curve.cpp): to the curve's spacing
+    // squared (measured: 6.6e-8 and 1.1e-5).
+    if (sp.type == "resonance_1_3") {
+      EXPECT_NEAR(sp.y, third, 1e-4);
+      ++found;
+    }
+    if (sp.type == "resonance_1_4") {
+      EXPECT_NEAR(sp.y, quarter, 1e-4);
+      ++found;
+    }
+  }
+  EXPECT_EQ(found, 2);
 }
 
 TEST(ForcedCycles, AForcedModelHasNoHopfStart) {

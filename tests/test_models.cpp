@@ -74,7 +74,7 @@ TEST(Registry, ModelsOptionsAndErrors) {
   const std::string m = error_of([] { make_model("blok"); });
   EXPECT_NE(m.find("unknown model 'blok' (valid models: belt, belt_chain"), std::string::npos) << m;
   const std::string o = error_of([] { make_model("belt", {{"blocks", "2"}}); });
-  EXPECT_NE(o.find("model belt has no option 'blocks' (its options: friction)"), std::string::npos) << o;
+  EXPECT_NE(o.find("model belt has no option 'blocks' (its options: friction, forcing)"), std::string::npos) << o;
   const std::string f = error_of([] { make_model("belt", {{"friction", "stribeck"}}); });
   EXPECT_NE(f.find("friction = 'stribeck' is unknown (allowed: lugre, lugre_vd, dahl, elastoplastic, "
                    "coulomb)"),

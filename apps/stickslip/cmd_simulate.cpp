@@ -121,9 +121,16 @@ void setup(CLI::App& app) {
     out.add_csv("timeseries.csv", series);
     out.add_csv("events.csv", events);
     if (modal) out.add_csv("transitions.csv", transitions);
-    std::string text = fmt::format("status: {} at t = {} s\nattractor: {} ({})\n", status_name(ir.status),
-                                   ir.t, attractor_name(r.attractor), r.message);
-    if (r.attractor == AttractorKind::cycle)
+    std::string text = fmt::format("status: {} at t = {} s\nattractor: {}{}\n", status_name(ir.status), ir.t,
+                                   attractor_name(r.attractor), r.message.empty() ? "" : " (" + r.message + ")");
+    if (r.attractor == AttractorKind::cycle && model.forced())
+      // A forced model's response on the stroboscopic map (docs/integration.md, "Forced models").
+      text += fmt::format("periodic response of {} forcing period{} (k = {}{}): period {} s, amplitude {}, "
+                          "min v_r {}, stick fraction {}\n",
+                          r.cycle.multiplicity, r.cycle.multiplicity == 1 ? "" : "s", r.cycle.multiplicity,
+                          r.cycle.multiplicity == 1 ? "" : ", a subharmonic", r.cycle.period, r.cycle.amplitude,
+                          r.cycle.min_vr, r.cycle.stick_fraction);
+    else if (r.attractor == AttractorKind::cycle)
       text += fmt::format("cycle: period {} s, amplitude {} m, min v_r {} m/s, stick fraction {}\n",
                           r.cycle.period, r.cycle.amplitude, r.cycle.min_vr, r.cycle.stick_fraction);
     text += "final state: " + state_text(ir.w, model) + "\n";

@@ -149,7 +149,8 @@ void setup(py::module_& m) {
         c.params = p;
         c.param = r.param;
         c.request = r;
-        c.dim = p.model().dim();
+        // A forced model's time (its last state) has no multiplier and no extremes of interest.
+        c.dim = p.model().dim() - (p.model().info().forced() ? 1 : 0);
         c.options = r.validate();
         {
           py::gil_scoped_release nogil;

@@ -116,6 +116,44 @@ def test_the_duffing_folds_are_the_harmonic_balance_folds(tmp_path):
     assert "multiplier2_abs" in header and "multiplier3_abs" not in header
 
 
+def test_the_duffing_fold_curve_is_the_harmonic_balance_folds_at_other_forcings(tmp_path):
+    # The lower fold (the jump up) continued in the forcing amplitude F, down to the window's edge:
+    # at the marked F it is the harmonic balance's lower fold there. (Upwards from the seed the
+    # march stops at once: docs/periodic.md, "Curves of cycles", not done.)
+    r = cli_json("cycle-curve", "--model", DUFFING, "--type", "fold", "--x", "eta", "--y", "F",
+                 "--seed-x", "1.2", "--seed-y", "0.5", "--x-range", "0.5:2.5", "--y-range", "0.3:0.7",
+                 "--y-mark", "0.35", "--y-mark", "0.4", "--out", str(tmp_path))
+    curve = r["curves"][0]
+    assert curve["end"].startswith("edge")
+    assert not curve["special_points"]  # no cusp between F = 0.3 and 0.5
+    for F in (0.35, 0.4):
+        at = [p for p in curve["points"] if p["y"] == F]
+        assert len(at) == 1, (F, [p["y"] for p in curve["points"]])
+        eta_hb, amp_hb = harmonic_balance_folds(0.1, 1.0, 0.1, F)[0]  # the lower fold
+        assert abs(at[0]["x"] - eta_hb) < 1e-9 * eta_hb, (F, at[0]["x"], eta_hb)
+        assert abs(at[0]["amplitude"] - amp_hb) < 1e-8 * amp_hb, (F, at[0]["amplitude"], amp_hb)
+
+
+def test_basin_stability_between_the_folds_finds_the_two_stable_responses(tmp_path):
+    # At eta = 1.3 (between the folds) the low and the resonant response are both stable: sampled
+    # initial states settle on one or the other (the stroboscopic map, integrate/forced.hpp), with
+    # the amplitudes of the collocation's responses there: the resonant one where the branch from
+    # eta = 0.5 first reaches 1.3, the low one from eta = 2.5 down.
+    b = cli_json("basin", "--model", DUFFING, "--set", "eta=1.3", "--box", "x:-4:4", "--box", "v:-4:4",
+                 "--samples", "100", "--t-end", "2000", "--no-figures", "--out", str(tmp_path / "b"))
+    attractors = sorted(b["points"][0]["attractors"], key=lambda a: a["amplitude"])
+    assert [a["kind"] for a in attractors] == ["cycle", "cycle"]
+    assert all(abs(a["period"] - 2 * np.pi / 1.3) < 1e-12 for a in attractors)
+    assert b["points"][0]["undecided"] == 0 and min(a["fraction"] for a in attractors) > 0.2
+    up = cli_json("cycles", "--model", DUFFING, "--param", "eta", "--from-simulation", "--to", "1.3")
+    down = cli_json("cycles", "--model", DUFFING, "--set", "eta=2.5", "--param", "eta",
+                    "--from-simulation", "--to", "1.3")
+    low, high = down["last_point"], up["last_point"]
+    assert low["value"] == 1.3 and high["value"] == 1.3 and low["stable"] and high["stable"]
+    for a, c in zip(attractors, (low, high)):
+        assert abs(a["amplitude"] - c["amplitude"]) < 1e-5 * c["amplitude"], (a, c)
+
+
 def test_a_forced_model_refuses_an_equilibrium_start():
     msg = cli_error("cycles", "--model", DUFFING, "--param", "eta", "--from-hopf", "1.0", "--to", "2")
     assert "is forced" in msg and "--from-simulation" in msg

@@ -33,7 +33,7 @@ def test_models_lists_every_model_and_friction_law():
     assert [s["name"] for s in belt["states"]] == ["x", "y", "z"]
     assert [p["name"] for p in belt["parameters"]] == list(ss.Parameters.names)
     chain = m["models"][1]
-    assert {o["name"] for o in chain["options"]} == {"blocks", "friction"}
+    assert {o["name"] for o in chain["options"]} == {"blocks", "friction", "forcing"}
     assert "kc" in [p["name"] for p in chain["parameters"]]
     # The same dict as `stickslip models --json` (one C++ function for both).
     code, out, err = run_cli("models", "--json")
@@ -53,7 +53,7 @@ def test_model_attributes():
     assert "kc" in m.parameter_names and m.description
     info = {p["name"]: p for p in m.parameter_info}
     assert info["kc"]["unit"] == "N/m" and info["kc"]["range"] == "kc >= 0 N/m"
-    assert [o["name"] for o in m.option_info] == ["blocks", "friction"]
+    assert [o["name"] for o in m.option_info] == ["blocks", "friction", "forcing"]
     # The model's block of every --json summary.
     assert m.to_json()["options"] == {"blocks": "5", "friction": "lugre"}
     # The default model is the paper's.

@@ -15,6 +15,7 @@
 
 #include "stickslip/bifurcation/cycles.hpp"
 #include "stickslip/core/error.hpp"
+#include "stickslip/integrate/attractor.hpp"
 #include "stickslip/model/model_concept.hpp"
 
 namespace stickslip {
@@ -349,7 +350,19 @@ class CurveTracer {
     o.param_min = opt_.x_min;
     o.param_max = opt_.x_max;
     const Parameters p = base_.with(wy_, seed_y);
-    const CycleRun run = generic::cycles(model_, p, wx_, seed_x, o);
+    // A forced model has no Hopf point: its branch starts from the response a simulation reaches
+    // at the window's low end (from the model's initial state) and runs across the window.
+    const bool forced = base_.model().info().forced();
+    CycleRun run;
+    if (forced) {
+      SimulationStart start;
+      const Parameters p0 = p.with(wx_, opt_.x_min);
+      start.initial = paper_initial_state(p0);
+      o.param_end = opt_.x_max;
+      run = cycles_from_simulation(p0, base_.name(wx_), start, o);
+    } else {
+      run = generic::cycles(model_, p, wx_, seed_x, o);
+    }
     const CycleBranch& br = run.branch;
     const CycleEvent want = cycle_event_of(opt_.type);
     const CycleSpecialPoint* best = nullptr;
@@ -362,10 +375,13 @@ class CurveTracer {
     }
     if (!best)
       throw InputError(fmt::format(
-          "cycle-curve: the branch of cycles in {} from the Hopf point at {} ({} = {}) has no {} point "
+          "cycle-curve: the branch of cycles in {} from {} ({} = {}) has no {} point "
           "(its special points: {}; it ended: {})",
-          base_.name(wx_), format_double(run.hopf.value), base_.name(wy_), format_double(seed_y),
-          to_string(want), found.empty() ? "none" : found, to_string(br.status)));
+          base_.name(wx_),
+          forced ? "the simulated response at " + format_double(opt_.x_min)
+                 : "the Hopf point at " + format_double(run.hopf.value),
+          base_.name(wy_), format_double(seed_y), to_string(want), found.empty() ? "none" : found,
+          to_string(br.status)));
     out.seed = *best;
     // A fold on a canard plateau (x flat along the branch) may be bracketed by cycles that cross
     // v_r = 0, which the section solve takes as one smooth segment, and where the plateau's cycles
@@ -590,6 +606,10 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
       // Towards the cusp: a short stretch (the partner is 1e-3 .. 1e-2 of the window back), where
       // the folds' cycles change like sqrt(y - y_c) and the steps shrink to the collapse.
       const std::vector<State> a = run(*other, dir, to_cusp, 40);
+      // A cusp is where the two folds meet: the partner's march towards it collapses as well. One
+      // that reaches the window's edge instead met no fold (the first march stopped for another
+      // reason): no cusp, and the curve ends at the first collapse.
+      if (to_cusp != "step size collapse") break;
       cusps.push_back({"cusp", 0.5 * (last.point.x + a.back().point.x), 0.5 * (last.y + a.back().y), all.size() - 1,
                        std::abs(last.y - a.back().y)});
       all.insert(all.end(), a.rbegin(), a.rend());  // from the cusp back to the partner
@@ -653,8 +673,11 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
     end = "hopf";
     out.special.push_back({"bautin", e[0], e[1], after, three ? std::abs(ey[1] - ey[0]) : NAN});
   };
-  bautin_end(back, out.end_backward, 0);
-  bautin_end(fwd, out.end_forward, out.points.size() - 1);
+  // A forced model has no Hopf curve: an amplitude that shrinks along its curve ends nowhere special.
+  if (!base.model().info().forced()) {
+    bautin_end(back, out.end_backward, 0);
+    bautin_end(fwd, out.end_forward, out.points.size() - 1);
+  }
   codimension_two(out);
   out.evaluations = tracer.evaluations_;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();

@@ -71,9 +71,9 @@ SimulationResult simulate_forced(const Parameters& p, const Eigen::VectorXd& w0,
       if (i != ts) d = std::max(d, std::abs(u[i] - v[i]) / scale[i]);
     return d;
   };
-  // Decide on the newest strobe: the smallest k whose last two gaps and extrapolated drift are
-  // below cycle_tol (file comment).
-  auto decide = [&]() {
+  // The smallest k whose last two gaps and extrapolated drift are below cycle_tol on the newest
+  // strobe (file comment); 0: none.
+  auto passing = [&](double& d_out) {
     const int have = static_cast<int>(strobes.size());
     for (int k = 1; k <= kmax; ++k) {
       if (have < k + 2 || static_cast<int>(periods.size()) < k) break;
@@ -82,10 +82,36 @@ SimulationResult simulate_forced(const Parameters& p, const Eigen::VectorXd& w0,
       if (!(d1 < a.cycle_tol && d0 < a.cycle_tol)) continue;
       const double r = d0 > 0 ? d1 / d0 : 0.0;
       if (r < 1 && d1 * r / (1 - r) < a.cycle_tol) {
-        found_k = k;
-        gap = d1;
-        return true;
+        d_out = d1;
+        return k;
       }
+    }
+    return 0;
+  };
+  // A period-1 response approached along a spiral of the stroboscopic map (multipliers near -1)
+  // passes the test at k = 2 before k = 1 (S_j - S_(j-2) is the smaller gap): a k > 1 is kept
+  // pending for 8 k more strobes, and a smaller k that passes meanwhile wins (measured: 8 of 200
+  // basin samples of the Duffing oscillator between its folds were period 2 without it).
+  int pending_k = 0;
+  long pending_from = 0;
+  double pending_gap = 0.0;
+  auto decide = [&]() {
+    double d = 0.0;
+    const int k = passing(d);
+    if (k == 1 || (k > 0 && pending_k > 0 && k < pending_k && pending_k % k == 0)) {
+      found_k = k;
+      gap = d;
+      return true;
+    }
+    if (k > 0 && pending_k == 0) {
+      pending_k = k;
+      pending_from = j;
+      pending_gap = d;
+    }
+    if (pending_k > 0 && j - pending_from >= 8L * pending_k) {
+      found_k = pending_k;
+      gap = pending_gap;
+      return true;
     }
     return false;
   };

@@ -11,6 +11,7 @@
 #include "stickslip/models/belt.hpp"
 #include "stickslip/models/belt_chain.hpp"
 #include "stickslip/models/file_model.hpp"
+#include "stickslip/models/harmonic.hpp"
 
 namespace stickslip {
 
@@ -56,13 +57,24 @@ std::string option_value(const ModelOptions& options, const std::string& key) {
   return {};
 }
 
-Model belt_of(const std::string& friction) {
-  if (std::optional<Model> m = LibraryLaws::make<models::Belt>(friction, 1)) return *m;
+/// forcing = none | harmonic (models/harmonic.hpp). @throws InputError naming the valid values.
+bool harmonic_forcing(const std::string& forcing) {
+  if (forcing.empty() || forcing == "none") return false;
+  if (forcing == "harmonic") return true;
+  throw InputError(fmt::format("model option forcing = '{}' is unknown (allowed: none, harmonic)", forcing));
+}
+
+Model belt_of(const std::string& friction, const std::string& forcing) {
+  if (harmonic_forcing(forcing)) {
+    if (std::optional<Model> m = LibraryLaws::make<models::HarmonicBelt>(friction, 1)) return *m;
+  } else if (std::optional<Model> m = LibraryLaws::make<models::Belt>(friction, 1)) {
+    return *m;
+  }
   throw InputError(fmt::format("model option friction = '{}' is unknown (allowed: {})", friction,
                                law_names()));
 }
 
-Model chain_of(const std::string& friction, const std::string& blocks_text) {
+Model chain_of(const std::string& friction, const std::string& blocks_text, const std::string& forcing) {
   int blocks = 0;
   const char* b = blocks_text.data();
   const char* e = b + blocks_text.size();
@@ -70,7 +82,11 @@ Model chain_of(const std::string& friction, const std::string& blocks_text) {
   if (r.ec != std::errc() || r.ptr != e || blocks < 1 || blocks > models::max_chain_blocks)
     throw InputError(fmt::format("model option blocks = '{}' is out of range (allowed: an integer "
                                  "1 .. {})", blocks_text, models::max_chain_blocks));
-  if (std::optional<Model> m = LibraryLaws::make<models::BeltChain>(friction, blocks)) return *m;
+  if (harmonic_forcing(forcing)) {
+    if (std::optional<Model> m = LibraryLaws::make<models::HarmonicChain>(friction, blocks)) return *m;
+  } else if (std::optional<Model> m = LibraryLaws::make<models::BeltChain>(friction, blocks)) {
+    return *m;
+  }
   throw InputError(fmt::format("model option friction = '{}' is unknown (allowed: {})", friction,
                                law_names()));
 }
@@ -85,12 +101,15 @@ std::vector<ModelEntry>& registry() {
     std::vector<ModelEntry> v;
     v.push_back({"belt", "the paper's block on a moving belt (friction=lugre: the default model)",
                  models::belt_options(),
-                 [](const ModelOptions& o) { return belt_of(option_value(o, "friction")); }});
+                 [](const ModelOptions& o) {
+                   return belt_of(option_value(o, "friction"), option_value(o, "forcing"));
+                 }});
     v.push_back({"belt_chain",
                  "N identical blocks on the belt, neighbours coupled by springs kc, free ends",
                  models::belt_chain_options(),
                  [](const ModelOptions& o) {
-                   return chain_of(option_value(o, "friction"), option_value(o, "blocks"));
+                   return chain_of(option_value(o, "friction"), option_value(o, "blocks"),
+                                  option_value(o, "forcing"));
                  }});
     return v;
   }();
@@ -100,10 +119,14 @@ std::vector<ModelEntry>& registry() {
 }  // namespace
 
 namespace models {
-std::vector<ModelOption> belt_options() { return {friction_option()}; }
+ModelOption forcing_option() {
+  return {"forcing", "a harmonic force F0 cos(eta t) on the (first) block: none or harmonic (docs/models.md)",
+          "none", {"none", "harmonic"}};
+}
+std::vector<ModelOption> belt_options() { return {friction_option(), forcing_option()}; }
 std::vector<ModelOption> belt_chain_options() {
   return {{"blocks", fmt::format("the number of blocks N (1 .. {})", max_chain_blocks), "2", {}},
-          friction_option()};
+          friction_option(), forcing_option()};
 }
 }  // namespace models
 

@@ -1,6 +1,7 @@
 // The parameter tables of the library's friction laws and structures (docs/models.md).
 #include <fmt/format.h>
 #include <limits>
+#include <numbers>
 
 #include "stickslip/models/belt.hpp"
 #include "stickslip/models/belt_chain.hpp"
@@ -8,6 +9,7 @@
 #include "stickslip/models/dahl.hpp"
 #include "stickslip/models/elastoplastic.hpp"
 #include "stickslip/models/friction_law.hpp"
+#include "stickslip/models/harmonic.hpp"
 
 namespace stickslip::models {
 
@@ -127,6 +129,31 @@ std::vector<ParameterConstraint> ElastoPlastic::constraints(std::size_t main, st
            [=](std::span<const double> v) {
              return fmt::format("zba < Fc / sigma0 = {} m", format_double(v[fc] / v[sigma0]));
            }}};
+}
+
+std::shared_ptr<const ModelInfo> harmonic_info(const ModelInfo& structure, std::size_t i_eta) {
+  auto info = std::make_shared<ModelInfo>(structure);
+  info->description += ", forced by F0 cos(eta t) on block 1";
+  info->options.emplace_back("forcing", "harmonic");
+  std::vector<ParameterInfo> params = structure.parameters->infos();
+  params.push_back(ParameterInfo{"F0", "N", "amplitude of the harmonic force on block 1", 0.1,
+                                 -std::numeric_limits<double>::infinity(),
+                                 std::numeric_limits<double>::infinity(), false, false, {"force_amplitude"}});
+  // The default frequency: the block's natural frequency sqrt(k / m) at the defaults (10 rad/s).
+  params.push_back(positive("eta", "rad/s", "forcing frequency", 10.0, {"forcing_frequency"}));
+  info->parameters = std::make_shared<const ParameterSet>(std::move(params), structure.parameters->constraints());
+  const int n = structure.dim();
+  info->states.push_back({"t", "s", -1});
+  ForcingInfo forcing;
+  forcing.time_state = n;
+  forcing.period_text = "2*pi/eta";
+  forcing.period = [i_eta](const double* p, std::size_t which, double* derivative) {
+    const double period = 2 * std::numbers::pi / p[i_eta];
+    if (derivative) *derivative = which == i_eta ? -period / p[i_eta] : 0.0;
+    return period;
+  };
+  info->forcing = std::move(forcing);
+  return info;
 }
 
 }  // namespace stickslip::models

@@ -216,8 +216,10 @@ CycleBranch cycles_from_orbit(const M& model, const Parameters& base, std::size_
   }
   if (direction == 0) direction = opt.param_end >= guess.param ? 1.0 : -1.0;
   CycleBranch br = continue_cycles<M::dim>(field, first.orbit, direction, opt);
-  // The branch's first point is the solved start (continue_cycles records the points after it).
+  // The branch's first point is the solved start (continue_cycles records the points after it),
+  // which moves every special point's index of the point before it by one.
   br.points.insert(br.points.begin(), first.point);
+  for (CycleSpecialPoint& sp : br.special) ++sp.after;
   if (opt.keep_orbits) br.orbits.insert(br.orbits.begin(), first.orbit);
   return br;
 }

@@ -22,6 +22,8 @@
 #include "stickslip/model/concept.hpp"
 #include "stickslip/model/contacts.hpp"
 #include "stickslip/model/parameters.hpp"
+#include "stickslip/models/belt.hpp"
+#include "stickslip/models/belt_chain.hpp"
 
 namespace stickslip::models {
 
@@ -138,10 +140,6 @@ class Harmonic {
 
 /// The forced structures of the registry's forcing=harmonic (src/CMakeLists.txt compiles one per
 /// friction law).
-template <class L>
-class Belt;
-template <class L>
-class BeltChain;
 template <class L>
 using HarmonicBelt = Harmonic<Belt<L>>;
 template <class L>
