@@ -327,17 +327,22 @@ double hill_determinant(double delta, double eps, double c, int K = 30) {
   }
   return h.determinant();
 }
-// The zero of the determinant in [lo, hi] by bisection (a sign change there).
-double hill_boundary(double eps, double c, double lo, double hi) {
-  const double flo = hill_determinant(lo, eps, c);
+// The zero of f in [lo, hi] by bisection (a sign change there).
+template <class F>
+double bisect(F&& f, double lo, double hi) {
+  const double flo = f(lo);
   for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if ((hill_determinant(mid, eps, c) < 0) == (flo < 0))
+    if ((f(mid) < 0) == (flo < 0))
       lo = mid;
     else
       hi = mid;
   }
   return 0.5 * (lo + hi);
+}
+// The delta in [lo, hi] where Hill's determinant vanishes.
+double hill_boundary(double eps, double c, double lo, double hi) {
+  return bisect([&](double d) { return hill_determinant(d, eps, c); }, lo, hi);
 }
 
 Model mathieu() {
@@ -407,15 +412,7 @@ double hill_exponent_determinant(double delta, double eps, double nu, int N = 40
   return h.determinant();
 }
 double hill_exponent_delta(double eps, double nu, double lo, double hi) {
-  const double flo = hill_exponent_determinant(lo, eps, nu);
-  for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if ((hill_exponent_determinant(mid, eps, nu) < 0) == (flo < 0))
-      lo = mid;
-    else
-      hi = mid;
-  }
-  return 0.5 * (lo + hi);
+  return bisect([&](double d) { return hill_exponent_determinant(d, eps, nu); }, lo, hi);
 }
 
 TEST(ForcedCycleCurve, TheTorusCurveOfTheMathieuResponseIsZeroDampingWithItsStrongResonances) {

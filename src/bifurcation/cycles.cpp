@@ -393,6 +393,12 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
         "cycle to start the branch from{}",
         sim.attractor == AttractorKind::equilibrium ? "an equilibrium" : "no decided attractor",
         format_double(sim.integration.t), sim.message.empty() ? "" : " (" + sim.message + ")"));
+  CycleRun out;
+  out.start = CycleStart::simulation;
+  out.initial_state = start.initial;
+  out.simulated_period = sim.cycle.period;
+  out.section_state = sim.cycle.section_state;
+  out.section_time = sim.cycle.section_time;
   const ModelInfo& info = base.model().info();
   if (info.forced()) {
     // A forced response: its period is k forcing periods (the stroboscopic map's), fixed, and the
@@ -406,12 +412,6 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
                        "contact); periodic responses with stick segments are not continued yet (the "
                        "hybrid collocation is autonomous): simulate it, or use a smooth friction law");
     opt.period_multiple = sim.cycle.multiplicity;
-    CycleRun out;
-    out.start = CycleStart::simulation;
-    out.initial_state = start.initial;
-    out.simulated_period = sim.cycle.period;
-    out.section_state = sim.cycle.section_state;
-    out.section_time = sim.cycle.section_time;
     const int fine = std::min(4 * opt.ntst, 20'000);
     Eigen::VectorXd w = sim.cycle.section_state;
     w[info.forcing->time_state] = 0.0;
@@ -429,12 +429,6 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
                                   [&](const ModeTransition& m) {
                                     return m.to == ContactMode::stick && m.t >= last_period_from;
                                   });
-  CycleRun out;
-  out.start = CycleStart::simulation;
-  out.initial_state = start.initial;
-  out.simulated_period = sim.cycle.period;
-  out.section_state = sim.cycle.section_state;
-  out.section_time = sim.cycle.section_time;
   if (sticks) {
     // A hybrid orbit: its segments from the simulation's mode changes (hybrid_cycles.hpp).
     std::string why;
