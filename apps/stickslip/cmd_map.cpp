@@ -86,7 +86,8 @@ void setup(CLI::App& app) {
     // The chart's traced boundaries on the same ranges, for the figure.
     CsvTable bt;
     std::vector<double> bx, by, bb;
-    const StabilityChart ch = stability_chart(p, xr, yr);  // the grid was checked as the chart's (MapPlan)
+    // A forced model has no equilibrium, hence no chart: no boundaries.
+    const StabilityChart ch = model.forced() ? StabilityChart{} : stability_chart(p, xr, yr);  // grid checked (MapPlan)
     for (std::size_t b = 0; b < ch.boundaries.size(); ++b)
       for (const auto& pt : ch.boundaries[b].points) {
         bx.push_back(pt[0]);

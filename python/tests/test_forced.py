@@ -154,6 +154,20 @@ def test_basin_stability_between_the_folds_finds_the_two_stable_responses(tmp_pa
         assert abs(a["amplitude"] - c["amplitude"]) < 1e-5 * c["amplitude"], (a, c)
 
 
+def test_an_attractor_map_of_a_forced_model_reads_the_stroboscopic_map(tmp_path):
+    # Each cell's response of one forcing period, with no linear label (no equilibrium: -1).
+    cli_json("map", "--model", DUFFING, "--x", "eta", "--x-range", "1.0:1.5", "--y", "F",
+             "--y-range", "0.3:0.6", "--nx", "3", "--ny", "2", "--t-end", "1000", "--no-figures",
+             "--out", str(tmp_path / "m"))
+    with open(tmp_path / "m" / "map.csv") as f:
+        header = f.readline().strip().split(",")
+    table = np.loadtxt(tmp_path / "m" / "map.csv", delimiter=",", skiprows=1)
+    assert len(table) == 6
+    col = {name.split(" ")[0]: i for i, name in enumerate(header)}
+    assert (table[:, col["kind"]] == 1).all() and (table[:, col["linear_label"]] == -1).all()
+    assert np.allclose(table[:, col["period"]], 2 * np.pi / table[:, col["eta"]], rtol=1e-14)
+
+
 def test_a_forced_model_refuses_an_equilibrium_start():
     msg = cli_error("cycles", "--model", DUFFING, "--param", "eta", "--from-hopf", "1.0", "--to", "2")
     assert "is forced" in msg and "--from-simulation" in msg

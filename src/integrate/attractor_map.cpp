@@ -40,8 +40,11 @@ MapPlan::MapPlan(const Parameters& base, const MapOptions& options) : base_(base
                                  o_.x.n, o_.y.n, max_plane_cells));
   // Each range (finite, A < B, positive ends when logarithmic, valid parameters and an
   // equilibrium at its ends: validate_range, as the region map checks it), then the corners.
-  ix_ = validate_range(o_.x, base, "--x-range", true);
-  iy_ = validate_range(o_.y, base, "--y-range", true);
+  // A forced model has no equilibrium: its cells are classified on the stroboscopic map
+  // (integrate/forced.hpp) and have no linear label.
+  const bool needs_equilibrium = !base.model().info().forced();
+  ix_ = validate_range(o_.x, base, "--x-range", needs_equilibrium);
+  iy_ = validate_range(o_.y, base, "--y-range", needs_equilibrium);
   if (ix_ == iy_) throw InputError(fmt::format("--x and --y name the same parameter ({})", base.name(ix_)));
   o_.x.param = base.name(ix_);
   o_.y.param = base.name(iy_);
@@ -111,8 +114,11 @@ MapResult MapPlan::assemble(const std::vector<std::string>& chunks) const {
   MapResult r;
   r.nx = o_.x.n;
   r.ny = o_.y.n;
-  // The linear stability of each cell: the chart's region map on the same grid.
-  const std::vector<std::int8_t> labels = region_map(base_, o_.x, o_.y, 1);
+  // The linear stability of each cell: the chart's region map on the same grid (a forced model:
+  // -1 everywhere, the label of "no equilibrium").
+  const std::vector<std::int8_t> labels = base_.model().info().forced()
+                                              ? std::vector<std::int8_t>(r.nx * r.ny, std::int8_t(-1))
+                                              : region_map(base_, o_.x, o_.y, 1);
   for (std::size_t j = 0; j < r.ny; ++j) {
     std::vector<BasinSample> row;
     try {
