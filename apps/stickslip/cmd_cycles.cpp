@@ -159,17 +159,19 @@ void setup(CLI::App& app) {
       out.add_csv("special_points.csv", sp);
     }
 
-    std::string text =
-        r.start == CycleStart::hopf
-            ? fmt::format("Hopf point: {} = {} (omega = {} rad/s, T = {} s)\n", a->param,
-                          r.hopf.value, r.hopf.omega, 2 * M_PI / r.hopf.omega)
-        : p.model().info().forced()
-            ? fmt::format("simulated periodic response: {} = {}, T = {} s ({} forcing period{}; the "
-                          "strobe time t = {} s)\n", a->param, p.values()[which], r.simulated_period,
-                          r.branch.points.empty() ? 0 : std::lround(r.simulated_period / forcing_period(p)),
-                          std::lround(r.simulated_period / forcing_period(p)) == 1 ? "" : "s", r.section_time)
-            : fmt::format("simulated cycle: {} = {}, T = {} s (the return at t = {} s)\n", a->param,
-                          p.values()[which], r.simulated_period, r.section_time);
+    std::string text;
+    if (r.start == CycleStart::hopf) {
+      text = fmt::format("Hopf point: {} = {} (omega = {} rad/s, T = {} s)\n", a->param, r.hopf.value,
+                         r.hopf.omega, 2 * M_PI / r.hopf.omega);
+    } else if (p.model().info().forced()) {
+      const long k = std::lround(r.simulated_period / forcing_period(p));
+      text = fmt::format("simulated periodic response: {} = {}, T = {} s ({} forcing period{}; the strobe "
+                         "time t = {} s)\n", a->param, p.values()[which], r.simulated_period, k,
+                         k == 1 ? "" : "s", r.section_time);
+    } else {
+      text = fmt::format("simulated cycle: {} = {}, T = {} s (the return at t = {} s)\n", a->param,
+                         p.values()[which], r.simulated_period, r.section_time);
+    }
     text += fmt::format("branch: {} points, status {} ({}), {} steps, {:.3f} s\n", br.points.size(),
                         to_string(br.status), br.message, br.steps, br.seconds);
     if (!br.points.empty()) {

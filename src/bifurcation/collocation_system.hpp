@@ -71,7 +71,8 @@ inline bool CollocationProblem<N>::linearize(const Vec& x, const Vec& phase_in, 
                                              Eigen::MatrixXd* /*unused*/) {
   if (!sync(x)) return false;
   // A forced field's period row is T - k T_f(mu): its gradient at this iterate.
-  const Vec phase = forced() ? forced_row(x) : phase_in;
+  const Vec forced_phase = forced() ? forced_row(x) : Vec();
+  const Vec& phase = forced() ? forced_phase : phase_in;
   const int n = nv(), nt = ntst();
   const int ni = (m_ - 1) * nn(), no = 2 * nn() + 2;
   res.resize(n);

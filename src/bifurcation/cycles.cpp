@@ -399,29 +399,6 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
   out.simulated_period = sim.cycle.period;
   out.section_state = sim.cycle.section_state;
   out.section_time = sim.cycle.section_time;
-  const ModelInfo& info = base.model().info();
-  if (info.forced()) {
-    // A forced response: its period is k forcing periods (the stroboscopic map's), fixed, and the
-    // time its last state; the orbit from the last strobe time, a multiple of T after t = 0, so
-    // that the time of the collocation (from 0) sees the forcing in the same phase.
-    if (std::any_of(sim.integration.transitions.begin(), sim.integration.transitions.end(),
-                    [&](const ModeTransition& m) {
-                      return m.to == ContactMode::stick && m.t >= sim.cycle.section_time - sim.cycle.period;
-                    }))
-      throw InputError("--from-simulation: the forced response has stick phases (a stuck set-valued "
-                       "contact); periodic responses with stick segments are not continued yet (the "
-                       "hybrid collocation is autonomous): simulate it, or use a smooth friction law");
-    opt.period_multiple = sim.cycle.multiplicity;
-    const int fine = std::min(4 * opt.ntst, 20'000);
-    Eigen::VectorXd w = sim.cycle.section_state;
-    w[info.forcing->time_state] = 0.0;
-    PeriodicOrbit guess = sampled_orbit(base, w, sim.cycle.period, fine, opt.ncol, io);
-    guess.param = base.values()[which];
-    out.branch = with_field(base.model(), [&](const auto& f) {
-      return generic::cycles_from_orbit(f, base, which, guess, opt);
-    });
-    return out;
-  }
   // A contact that sticks during the last period (set-valued friction): a hybrid orbit. A
   // crossing of v_r = 0 from one slip to the other is a segment end of the one field, allowed.
   const double last_period_from = sim.cycle.section_time - 1.000001 * sim.cycle.period;
@@ -429,6 +406,11 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
                                   [&](const ModeTransition& m) {
                                     return m.to == ContactMode::stick && m.t >= last_period_from;
                                   });
+  const ModelInfo& info = base.model().info();
+  if (sticks && info.forced())
+    throw InputError("--from-simulation: the forced response has stick phases (a stuck set-valued "
+                     "contact); periodic responses with stick segments are not continued yet (the "
+                     "hybrid collocation is autonomous): simulate it, or use a smooth friction law");
   if (sticks) {
     // A hybrid orbit: its segments from the simulation's mode changes (hybrid_cycles.hpp).
     std::string why;
@@ -443,11 +425,18 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
     out.branch = hybrid_branch(base, which, guess, opt, 0.0);
     return out;
   }
+  Eigen::VectorXd w = sim.cycle.section_state;
+  if (info.forced()) {
+    // A forced response: its period is k forcing periods (the stroboscopic map's), fixed, and the
+    // time its last state; the orbit from the last strobe time, a multiple of T after t = 0, so
+    // that the time of the collocation (from 0) sees the forcing in the same phase.
+    opt.period_multiple = sim.cycle.multiplicity;
+    w[info.forcing->time_state] = 0.0;
+  }
   // Sampled on four times the branch's mesh, so that solve_cycle_at adapts its ntst intervals to
   // the orbit (a stick-slip cycle's fast slip needs them bunched) rather than to a coarse guess.
   const int fine = std::min(4 * opt.ntst, 20'000);
-  PeriodicOrbit guess =
-      sampled_orbit(base, sim.cycle.section_state, sim.cycle.period, fine, opt.ncol, io);
+  PeriodicOrbit guess = sampled_orbit(base, w, sim.cycle.period, fine, opt.ncol, io);
   guess.param = base.values()[which];
   out.branch = with_field(base.model(), [&](const auto& f) {
     return generic::cycles_from_orbit(f, base, which, guess, opt);

@@ -148,9 +148,7 @@ std::shared_ptr<const ModelInfo> harmonic_info(const ModelInfo& structure, std::
   forcing.time_state = n;
   forcing.period_text = "2*pi/eta";
   forcing.period = [i_eta](const double* p, std::size_t which, double* derivative) {
-    const double period = 2 * std::numbers::pi / p[i_eta];
-    if (derivative) *derivative = which == i_eta ? -period / p[i_eta] : 0.0;
-    return period;
+    return harmonic_period(p, i_eta, which, derivative);
   };
   info->forcing = std::move(forcing);
   return info;

@@ -257,7 +257,6 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
     Compiler c(fc);
     c.output(c.compile(*fc.forcing_period, fc.forcing_period->root));
     progs->period = c.finish();
-    progs->forced = true;
     progs->time_state = fc.time_state;
   }
   // Set-valued contacts: the field with the friction forces as inputs, the kinetic forces with s
@@ -321,7 +320,7 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
   }
 
   if (nc > 0) check_contacts(fc, *progs, p, w);
-  if (progs->forced) {
+  if (progs->forced()) {
     const double period = run(progs->period, p.data(), nullptr)[0];
     if (!(std::isfinite(period) && period > 0))
       fail(fc.forcing_period->origin,
@@ -368,7 +367,7 @@ Model build(std::string_view text, const std::string& file, FileBackend backend,
   }
   info->parameters = std::make_shared<const ParameterSet>(fc.params);
   info->switching = sw_info;
-  if (progs->forced) {
+  if (progs->forced()) {
     ForcingInfo f;
     f.time_state = progs->time_state;
     f.period_text = fc.forcing_period->text;

@@ -82,10 +82,11 @@ struct FilePrograms {
   /// pointwise field, each force its kinetic one at s = sgn(v_r).
   bool set_valued = false;
   FileProgram field_forces, kinetic, static_bounds;
-  /// [model.forcing]: the forcing period (parameters only; one output) and the time's state.
-  bool forced = false;
+  /// [model.forcing]: the forcing period (parameters only; one output) and the time's state (-1:
+  /// not forced).
   int time_state = -1;
   FileProgram period;
+  bool forced() const { return time_state >= 0; }
 };
 
 /// FNV-1a, 64 bits (Fowler, Noll, Vo: offset basis 14695981039346656037, prime 1099511628211):

@@ -27,6 +27,15 @@
 
 namespace stickslip::models {
 
+/// T = 2 pi / eta, p[i_eta] = eta; with which == i_eta also dT/deta = -T / eta into *derivative
+/// (0 for another which).
+inline double harmonic_period(const double* p, std::size_t i_eta, std::size_t which = std::size_t(-1),
+                              double* derivative = nullptr) {
+  const double period = 2 * std::numbers::pi / p[i_eta];
+  if (derivative) *derivative = which == i_eta ? -period / p[i_eta] : 0.0;
+  return period;
+}
+
 /// The ModelInfo of S with the forcing (file comment): F0 and eta after S's parameters, the time
 /// after its states, the option forcing = harmonic.
 std::shared_ptr<const ModelInfo> harmonic_info(const ModelInfo& structure, std::size_t i_eta);
@@ -124,7 +133,7 @@ class Harmonic {
   }
   double stick_speed(const double* p) const { return inner_.stick_speed(p); }
 
-  static double period(const double* p) { return 2 * std::numbers::pi / p[i_eta]; }
+  static double period(const double* p) { return harmonic_period(p, std::size_t(i_eta)); }
 
  private:
   template <class P, class T>
