@@ -437,14 +437,15 @@ TEST(ForcedCycleCurve, TheTorusCurveOfTheMathieuResponseIsZeroDampingWithItsStro
   const double quarter = hill_exponent_delta(0.3, 0.75, 0.56, 0.62);     // 0.593930
   int found = 0;
   for (const CycleCurveSpecial& sp : c.special) {
-    // Located by the chord between two curve points (cycle_curve.cpp): to the curve's spacing
-    // squared (measured: 6.6e-8 and 1.1e-5).
+    // Located by the Illinois method in y on the pair's angle, each iterate a point of the curve
+    // (cycle_curve.cpp; measured: 3.4e-12 and 1.7e-11; the chord between two curve points, as
+    // before, gave 6.6e-8 and 1.1e-5).
     if (sp.type == "resonance_1_3") {
-      EXPECT_NEAR(sp.y, third, 1e-4);
+      EXPECT_NEAR(sp.y, third, 1e-9);
       ++found;
     }
     if (sp.type == "resonance_1_4") {
-      EXPECT_NEAR(sp.y, quarter, 1e-4);
+      EXPECT_NEAR(sp.y, quarter, 1e-9);
       ++found;
     }
   }

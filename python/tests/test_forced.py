@@ -15,8 +15,9 @@ DUFFING = os.path.join(os.environ.get("STICKSLIP_SOURCE_DIR", "../.."), "configs
                        "duffing_forced.toml")
 
 
-def harmonic_balance_folds(c, k, beta, force, harmonics=15, samples=128):
-    """The folds (eta, amplitude) of x'' + c x' + k x + beta x^3 = F cos(eta t), period one."""
+def harmonic_balance_folds(c, k, beta, force, harmonics=15, samples=128, offset=0.0, vmax=False):
+    """The folds (eta, amplitude) of x'' + c x' + k x + beta x^3 = offset + F cos(eta t), period
+    one; with vmax, (eta, amplitude, the largest velocity dx/dt over the period)."""
     th = 2 * np.pi * np.arange(samples) / samples
     h = np.arange(1, harmonics + 1)
     n = 2 * harmonics + 1
@@ -40,7 +41,7 @@ def harmonic_balance_folds(c, k, beta, force, harmonics=15, samples=128):
         return M
 
     f = np.zeros(n)
-    f[1] = force
+    f[0], f[1] = offset, force
 
     def residual(X, eta):
         return linear(eta) @ X + P @ (beta * (E @ X) ** 3) - f
@@ -85,7 +86,19 @@ def harmonic_balance_folds(c, k, beta, force, harmonics=15, samples=128):
         assert np.abs(residual(X, eta)).max() < 1e-12
         t = np.linspace(0, 2 * np.pi, 400001)
         x = X[0] + np.cos(np.outer(t, h)) @ X[1:harmonics + 1] + np.sin(np.outer(t, h)) @ X[harmonics + 1:]
-        folds.append((eta, 0.5 * (x.max() - x.min())))
+        if not vmax:
+            folds.append((eta, 0.5 * (x.max() - x.min())))
+            continue
+        # dx/dt = eta dx/dtheta at theta = eta t: its maximum on the grid, polished by Newton on
+        # d^2x/dtheta^2 = 0 (the series' derivatives).
+        a, b = X[1:harmonics + 1], X[harmonics + 1:]
+        d1 = lambda th: (-np.sin(h * th) * h) @ a + (np.cos(h * th) * h) @ b
+        d2 = lambda th: (-np.cos(h * th) * h * h) @ a + (-np.sin(h * th) * h * h) @ b
+        d3 = lambda th: (np.sin(h * th) * h ** 3) @ a + (-np.cos(h * th) * h ** 3) @ b
+        th = t[np.argmax((-np.sin(np.outer(t, h)) * h) @ a + (np.cos(np.outer(t, h)) * h) @ b)]
+        for _ in range(20):
+            th -= d2(th) / d3(th)
+        folds.append((eta, 0.5 * (x.max() - x.min()), eta * d1(th)))
     return sorted(folds)
 
 
@@ -117,21 +130,91 @@ def test_the_duffing_folds_are_the_harmonic_balance_folds(tmp_path):
 
 
 def test_the_duffing_fold_curve_is_the_harmonic_balance_folds_at_other_forcings(tmp_path):
-    # The lower fold (the jump up) continued in the forcing amplitude F, down to the window's edge:
-    # at the marked F it is the harmonic balance's lower fold there. (Upwards from the seed the
-    # march stops at once: docs/periodic.md, "Curves of cycles", not done.)
+    # The lower fold (the jump up) continued in the forcing amplitude F from the seed at F = 0.5 to
+    # both edges of the window: at the marked F it is the harmonic balance's lower fold there.
     r = cli_json("cycle-curve", "--model", DUFFING, "--type", "fold", "--x", "eta", "--y", "F",
                  "--seed-x", "1.2", "--seed-y", "0.5", "--x-range", "0.5:2.5", "--y-range", "0.3:0.7",
-                 "--y-mark", "0.35", "--y-mark", "0.4", "--out", str(tmp_path))
+                 "--y-mark", "0.35", "--y-mark", "0.4", "--y-mark", "0.6", "--out", str(tmp_path))
     curve = r["curves"][0]
-    assert curve["end"].startswith("edge")
-    assert not curve["special_points"]  # no cusp between F = 0.3 and 0.5
-    for F in (0.35, 0.4):
+    assert curve["end"] == "edge/edge"
+    assert not curve["special_points"]  # no cusp between F = 0.3 and 0.7, and no contact
+    for F in (0.35, 0.4, 0.6):
         at = [p for p in curve["points"] if p["y"] == F]
         assert len(at) == 1, (F, [p["y"] for p in curve["points"]])
         eta_hb, amp_hb = harmonic_balance_folds(0.1, 1.0, 0.1, F)[0]  # the lower fold
         assert abs(at[0]["x"] - eta_hb) < 1e-9 * eta_hb, (F, at[0]["x"], eta_hb)
         assert abs(at[0]["amplitude"] - amp_hb) < 1e-8 * amp_hb, (F, at[0]["amplitude"], amp_hb)
+
+
+# The forced Duffing oscillator on a belt moving at vb, with viscous friction c (vb - v): the
+# Duffing equation with the static force c vb, and a contact v_r = vb - v. Along the lower fold
+# curve in F the fold's cycle grows until its largest velocity reaches vb: there the fold curve
+# meets the grazing curve (fold_grazing).
+DUFFING_ON_A_BELT = """
+[model]
+name = "duffing_belt"
+description = "the forced Duffing oscillator on a belt, viscous friction (dimensionless)"
+states = ["x", "v"]
+
+[model.parameters]
+c = {value = 0.1, min = 0.0}
+k = 1.0
+beta = 0.1
+F = 0.5
+eta = {value = 0.5, min = 0.0, min_open = true}
+vb = 1.7
+
+[model.definitions]
+vr = "vb - v"
+
+[model.equations]
+x = "v"
+v = "F*cos(eta*t) + c*vr - k*x - beta*x^3"
+
+[model.switching]
+v_r = "vr"
+
+[model.forcing]
+period = "2*pi/eta"
+
+[model.scales]
+x = "1"
+v = "1"
+"""
+
+
+def test_the_fold_curve_meets_the_grazing_curve_where_the_fold_cycle_reaches_the_belt_speed(tmp_path):
+    model = tmp_path / "duffing_belt.toml"
+    model.write_text(DUFFING_ON_A_BELT)
+    r = cli_json("cycle-curve", "--model", str(model), "--type", "fold", "--x", "eta", "--y", "F",
+                 "--seed-x", "1.2", "--seed-y", "0.5", "--x-range", "0.5:2.5", "--y-range", "0.3:0.7",
+                 "--out", str(tmp_path / "out"))
+    curve = r["curves"][0]
+    assert curve["end"] == "edge/edge"
+    points = [(p["y"], p["min_vr"]) for p in curve["points"]]
+    special = curve["special_points"]
+    assert [s["type"] for s in special] == ["fold_grazing"], special
+    # The oracle: the harmonic balance's lower fold at F, with its largest velocity v_max(F);
+    # the secant on v_max(F) = vb from F = 0.40, 0.41.
+    c, vb = 0.1, 1.7
+    def excess(F):
+        return harmonic_balance_folds(c, 1.0, 0.1, F, offset=c * vb, vmax=True)[0][2] - vb
+    f0, f1 = 0.40, 0.41
+    g0, g1 = excess(f0), excess(f1)
+    for _ in range(12):
+        if g1 == g0:
+            break
+        f0, f1, g0 = f1, f1 - g1 * (f1 - f0) / (g1 - g0), g1
+        g1 = excess(f1)
+    assert abs(g1) < 1e-13
+    eta_hb = harmonic_balance_folds(c, 1.0, 0.1, f1, offset=c * vb, vmax=True)[0][0]
+    # measured: y 0.40849433383065 against 0.40849433383065 (the harmonic balance)
+    assert abs(special[0]["y"] - f1) < 1e-9 * f1, (special[0], f1)
+    assert abs(special[0]["x"] - eta_hb) < 1e-9 * eta_hb, (special[0], eta_hb)
+    # min v_r changes sign once along the curve, at the special point.
+    ys = sorted(points)
+    assert ys[0][1] > 0 and ys[-1][1] < 0
+    assert all((y < special[0]["y"]) == (m > 0) for y, m in ys)
 
 
 def test_basin_stability_between_the_folds_finds_the_two_stable_responses(tmp_path):

@@ -125,7 +125,7 @@ class CurveTracer {
   // |tau| at or below this is a flat x (folds only; the file comment's canard): the change of x
   // over flat_step in s below x_flat relative.
   double flat_level(const Eval& e) const {
-    if (k_ != 0) return 0;
+    if (k_ != 0 || sharp_) return 0;
     return opt_.x_flat * std::max(std::abs(e.sol.point.param), std::abs(seed_x_)) / opt_.flat_step;
   }
   // A departure of x from a fold's x that is not rounding: 1e3 times the flatness.
@@ -334,8 +334,14 @@ class CurveTracer {
       // A flat point: from which side does x depart, towards the smaller cycles?
       // Falling towards the smaller cycles: a maximum (a canard's plateau, which rises from the
       // Hopf side). Rising there is no proof of a minimum (x may go on falling past a plateau, on
-      // a branch without folds): a minimum counts only as a sign change of dx/ds.
-      found = walk(st, backward(st.orbit, st.tangent)) > 0 ? 1 : 0;
+      // a branch without folds): a minimum counts as a sign change of dx/ds, or, on a curve of
+      // minima (kind -1, found so by a sign change at the curve's earlier points), as a flat
+      // point from which x rises both ways along the branch (a march's first step can land so
+      // near the last fold that the secant's first probe is flat: the forced Duffing
+      // oscillator's lower fold, docs/periodic.md).
+      const double back = backward(st.orbit, st.tangent);
+      const int side = walk(st, back);
+      found = side > 0 ? 1 : (side < 0 && kind == -1 && walk(st, -back) < 0) ? -1 : 0;
     }
     if (found == 0 || (kind != 0 && found != kind)) return std::nullopt;
     st.kind = found;
@@ -442,6 +448,10 @@ class CurveTracer {
 
   double seed_x_ = 0;
   double last_probe_ = 1e-3;
+  // Folds located without the flat level: dx/ds to its zero (the secant's bracket to 1e-12 in
+  // s), for measures that change along the branch at the fold (min v_r, fold_grazing): a flat
+  // point's s is good to flat_level / x'' only, its min v_r to that times d(min v_r)/ds.
+  bool sharp_ = false;
   int evaluations_ = 0;
 
  private:
@@ -518,34 +528,26 @@ class CurveMarch {
   std::vector<double> marks_;
 };
 
-// Linear interpolation of the zero of v between points a and b of the curve.
-CycleCurveSpecial chord_zero(const std::string& type, const CycleCurvePoint& a, const CycleCurvePoint& b,
-                             double va, double vb, std::size_t after) {
-  const double f = va / (va - vb);
-  return {type, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), after};
-}
-
-// The codimension-two points along the curve (cycle_curve.hpp's file comment).
-void codimension_two(CycleCurve& c) {
-  const auto& pts = c.points;
-  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-    const CycleCurvePoint &a = pts[i], &b = pts[i + 1];
-    if (c.type == CycleCurveType::fold && std::isfinite(a.min_vr) && std::isfinite(b.min_vr) &&
-        (a.min_vr > 0) != (b.min_vr > 0))
-      c.special.push_back(chord_zero("fold_grazing", a, b, a.min_vr, b.min_vr, i));
-    if (c.type == CycleCurveType::torus) {
-      CyclePoint pa, pb;
-      pa.multipliers = a.multipliers;
-      pb.multipliers = b.multipliers;
-      const double ta = pair_angle(pa), tb = pair_angle(pb);
-      if (!std::isfinite(ta) || !std::isfinite(tb)) continue;
-      for (int q = 1; q <= 4; ++q) {
-        const double r = 2 * std::numbers::pi / q;
-        const double va = std::cos(ta) - std::cos(r), vb = std::cos(tb) - std::cos(r);
-        if ((va > 0) != (vb > 0)) c.special.push_back(chord_zero(fmt::format("resonance_1_{}", q), a, b, va, vb, i));
-      }
-    }
-  }
+// The codimension-two points's test functions on a curve point (cycle_curve.hpp's file comment):
+// on a fold curve min v_r (fold_grazing); on a torus curve cos(theta) - cos(2 pi / q) for the
+// strong resonances q = 1 .. 4 (resonance_1_q); NaN where a point has none.
+struct CodimTwoTest {
+  std::string type;
+  std::function<double(const CycleCurvePoint&)> value;
+};
+std::vector<CodimTwoTest> codimension_two_tests(CycleCurveType type) {
+  std::vector<CodimTwoTest> tests;
+  if (type == CycleCurveType::fold)
+    tests.push_back({"fold_grazing", [](const CycleCurvePoint& p) { return p.min_vr; }});
+  if (type == CycleCurveType::torus)
+    for (int q = 1; q <= 4; ++q)
+      tests.push_back({fmt::format("resonance_1_{}", q), [q](const CycleCurvePoint& p) {
+                         CyclePoint c;
+                         c.multipliers = p.multipliers;
+                         const double th = pair_angle(c);
+                         return std::isfinite(th) ? std::cos(th) - std::cos(2 * std::numbers::pi / q) : NAN;
+                       }});
+  return tests;
 }
 
 template <class M>
@@ -678,7 +680,61 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
     bautin_end(back, out.end_backward, 0);
     bautin_end(fwd, out.end_forward, out.points.size() - 1);
   }
-  codimension_two(out);
+  // The codimension-two points between consecutive points of each side: the Illinois method in y
+  // on the test function, each iterate a point of the curve located afresh at its y from the
+  // nearer end of the bracket (as a march's step), to 1e-12 of the window's height. The chord
+  // between the two points when a located point does not converge.
+  auto between = [&](const std::vector<State>& pts, bool reversed) {
+    tracer.sharp_ = true;
+    for (const CodimTwoTest& t : codimension_two_tests(opt.type))
+      for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+        const double fa0 = t.value(pts[i].point), fb0 = t.value(pts[i + 1].point);
+        if (!std::isfinite(fa0) || !std::isfinite(fb0) || (fa0 > 0) == (fb0 > 0)) continue;
+        const std::size_t after = reversed ? nb - 2 - i : nb - 1 + i;
+        State a = pts[i], b = pts[i + 1];
+        double fa = fa0, fb = fb0;
+        const double tol = 1e-12 * (opt.y_max - opt.y_min);
+        // Illinois: the end kept twice in a row has its value halved. Ends when the bracket or
+        // the last step is below tol, or a point does not solve (the iterate before it, inside
+        // the bracket, is then the point); spread: the last step, or the bracket's width.
+        int kept = 0;
+        double step = INFINITY, y_last = NAN;
+        std::optional<CycleCurvePoint> last;
+        for (int it = 0; it < 60 && std::abs(b.y - a.y) > tol && step > tol; ++it) {
+          const double y = (a.y * fb - b.y * fa) / (fb - fa);
+          const State& from = std::abs(y - a.y) < std::abs(y - b.y) ? a : b;
+          const std::optional<State> m = tracer.locate(y, from.orbit, from.tangent, tracer.last_probe_, from.kind);
+          const double fm = m ? t.value(m->point) : NAN;
+          if (!std::isfinite(fm)) break;
+          step = std::isfinite(y_last) ? std::abs(y - y_last) : std::abs(b.y - a.y);
+          y_last = y;
+          last = m->point;
+          if (fm == 0) {
+            step = 0;
+            break;
+          }
+          if ((fm > 0) == (fa > 0)) {
+            a = *m;
+            fa = fm;
+            if (kept == -1) fb *= 0.5;
+            kept = -1;
+          } else {
+            b = *m;
+            fb = fm;
+            if (kept == 1) fa *= 0.5;
+            kept = 1;
+          }
+        }
+        // No point solved: the chord between the two curve points.
+        const double f = fa0 / (fa0 - fb0);
+        const double x = last ? last->x : pts[i].point.x + f * (pts[i + 1].point.x - pts[i].point.x);
+        const double y = last ? last->y : pts[i].y + f * (pts[i + 1].y - pts[i].y);
+        out.special.push_back({t.type, x, y, after, last ? std::min(step, std::abs(b.y - a.y)) : std::abs(pts[i + 1].y - pts[i].y)});
+      }
+  };
+  between(back, true);
+  between(fwd, false);
+  tracer.sharp_ = false;
   out.evaluations = tracer.evaluations_;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   return out;

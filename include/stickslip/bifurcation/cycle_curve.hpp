@@ -42,8 +42,11 @@
 // Codimension-two points on a curve: the Bautin end (above); where the fold's cycle touches
 // v_r = 0 (its min v_r changes sign along the fold curve: the fold and grazing curves meet or
 // part, `fold_grazing`); on a torus curve the strong resonances 1:1 .. 1:4 (the complex pair's
-// angle theta through 2 pi / q, `resonance_1_q`). Each is located on the chord between two curve
-// points (linear interpolation of its test function in y).
+// angle theta through 2 pi / q, `resonance_1_q`). Each is located between the two curve points
+// where its test function changes sign by the Illinois method in y, each iterate a point of the
+// curve solved afresh at its y (folds to dx/ds = 0 without the flat level, since min v_r changes
+// along the branch at a fold), to 1e-12 of the window's height; `spread` is the last step (the
+// bracket's width where a point near a grazing contact does not solve).
 #pragma once
 
 #include <functional>

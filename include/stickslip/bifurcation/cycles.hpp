@@ -112,7 +112,10 @@ struct ParamField {
 
 /// min over the contacts of the smallest relative velocity on the orbit: for a contact whose
 /// switching function is v_b - w[c] (SwitchingInfo::velocity_state = c), its value at the
-/// cycle's maxima; otherwise the smallest value at the orbit's nodes.
+/// cycle's maxima; otherwise the smallest value of the switching function along the orbit's
+/// polynomials: the smallest at the nodes, then a golden-section search on the piecewise
+/// polynomial between the nodes either side of it (the minimum of the nodes alone is off by
+/// O(h^2) g'' and moved the fold_grazing point of a curve by 3e-7 relative).
 template <class M>
 double min_relative_velocity(const M& model, const double* base, std::size_t which,
                              const PeriodicOrbit& o, const CyclePoint& pt) {
@@ -121,25 +124,58 @@ double min_relative_velocity(const M& model, const double* base, std::size_t whi
   const ModelInfo& info = model.info();
   std::vector<double> g(std::size_t(model.switching_count()));
   double best = std::numeric_limits<double>::infinity();
-  bool sampled = false;
   model.switching(p.data(), pt.max.data(), g.data());
+  const Eigen::Index cols = o.nodes.cols();
+  std::vector<double> gk(g.size());
   for (std::size_t k = 0; k < info.switching.size(); ++k) {
     if (info.switching[k].kind != SwitchingKind::contact) continue;
     if (info.switching[k].velocity_state >= 0) {
       best = std::min(best, g[k]);
       continue;
     }
-    if (!sampled) {
-      sampled = true;
-      std::vector<double> gk(g.size());
-      for (Eigen::Index c = 0; c < o.nodes.cols(); ++c) {
-        const Eigen::VectorXd w = o.nodes.col(c);
-        model.switching(p.data(), w.data(), gk.data());
-        for (std::size_t q = 0; q < info.switching.size(); ++q)
-          if (info.switching[q].kind == SwitchingKind::contact && info.switching[q].velocity_state < 0)
-            best = std::min(best, gk[q]);
+    auto at = [&](double t) {
+      const Eigen::VectorXd w = o.at(t - std::floor(t));
+      model.switching(p.data(), w.data(), gk.data());
+      return gk[k];
+    };
+    // The node times: i / ncol of each mesh interval.
+    auto node_time = [&](Eigen::Index c) {
+      const Eigen::Index j = std::min<Eigen::Index>(c / o.ncol, o.ntst() - 1);
+      return o.mesh[std::size_t(j)] +
+             (o.mesh[std::size_t(j) + 1] - o.mesh[std::size_t(j)]) * double(c - j * o.ncol) / o.ncol;
+    };
+    Eigen::Index cmin = 0;
+    double gmin = std::numeric_limits<double>::infinity();
+    for (Eigen::Index c = 0; c + 1 < cols; ++c) {  // (the last node is the first again)
+      const Eigen::VectorXd w = o.nodes.col(c);
+      model.switching(p.data(), w.data(), gk.data());
+      if (gk[k] < gmin) {
+        gmin = gk[k];
+        cmin = c;
       }
     }
+    if (!std::isfinite(gmin)) continue;
+    double lo = cmin > 0 ? node_time(cmin - 1) : node_time(cols - 2) - 1.0;
+    double hi = node_time(cmin + 1);
+    constexpr double invphi = 0.6180339887498949;
+    double t1 = hi - invphi * (hi - lo), t2 = lo + invphi * (hi - lo);
+    double f1 = at(t1), f2 = at(t2);
+    for (int it = 0; it < 60; ++it) {
+      if (f1 < f2) {
+        hi = t2;
+        t2 = t1;
+        f2 = f1;
+        t1 = hi - invphi * (hi - lo);
+        f1 = at(t1);
+      } else {
+        lo = t1;
+        t1 = t2;
+        f1 = f2;
+        t2 = lo + invphi * (hi - lo);
+        f2 = at(t2);
+      }
+    }
+    best = std::min({best, gmin, f1, f2});
   }
   return best;
 }
