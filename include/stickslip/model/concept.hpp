@@ -83,6 +83,11 @@ using ParamStore = std::conditional_t<NP == Eigen::Dynamic, boost::container::sm
                                       std::array<S, std::size_t(NP > 0 ? NP : 1)>>;
 
 namespace detail {
+/// A model type that is forced at compile time (models/harmonic.hpp: `static constexpr bool
+/// forced = true`): it has no equilibrium, so its equilibrium solve, characteristic coefficients
+/// and staged region map are not compiled (a file model is forced or not at run time).
+template <class M>
+concept ForcedType = requires { requires M::forced; };
 template <class M>
 concept HasContinuationScales = requires(const M& m, const double* p, double* s) {
   m.continuation_scales(p, s);

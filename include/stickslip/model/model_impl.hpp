@@ -132,7 +132,10 @@ class FieldImpl final : public Field<field_size<M::dim>> {
   }
   std::string equilibrium_obstacle(const double* p) const override {
     if (model_.info().forced()) return forced_equilibrium_obstacle(model_.info());
-    if constexpr (closed_form_equilibrium<M>) {
+    if constexpr (detail::ForcedType<M>) {
+      (void)p;
+      return forced_equilibrium_obstacle(model_.info());
+    } else if constexpr (closed_form_equilibrium<M>) {
       return model_.equilibrium_obstacle(p);
     } else {
       StateVec<double, M::dim> w(model_.size());
@@ -157,20 +160,35 @@ class FieldImpl final : public Field<field_size<M::dim>> {
   }
   bool equilibrium_slot(std::size_t slot, const void* p, void* w) const override {
     if (model_.info().forced()) return false;  // equilibrium_obstacle says why
-    static constexpr auto table =
-        detail::equilibrium_table<M>(typename FieldScalars<N>::Equilibrium{});
-    return table[slot](model_, p, w);
+    if constexpr (!detail::ForcedType<M>) {
+      static constexpr auto table =
+          detail::equilibrium_table<M>(typename FieldScalars<N>::Equilibrium{});
+      return table[slot](model_, p, w);
+    }
+    return false;
   }
+  // A forced model's coefficients (of the Jacobian at an equilibrium it does not have) are asked
+  // for by no analysis: each refuses a forced model first (forced_equilibrium_obstacle).
   void coefficients_slot(std::size_t slot, const void* p, void* c) const override {
-    static constexpr auto table =
-        detail::coefficients_table<M>(typename FieldScalars<N>::Equilibrium{});
-    table[slot](model_, p, c);
+    if constexpr (detail::ForcedType<M>) {
+      (void)slot, (void)p, (void)c;
+      throw InputError(forced_equilibrium_obstacle(model_.info()));
+    } else {
+      static constexpr auto table =
+          detail::coefficients_table<M>(typename FieldScalars<N>::Equilibrium{});
+      table[slot](model_, p, c);
+    }
   }
   void coefficients_at_slot(std::size_t slot, const double* p, std::size_t which, const void* mu,
                             void* c) const override {
-    static constexpr auto table =
-        detail::coefficients_at_table<M>(typename FieldScalars<N>::OneParameter{});
-    table[slot](model_, p, which, mu, c);
+    if constexpr (detail::ForcedType<M>) {
+      (void)slot, (void)p, (void)which, (void)mu, (void)c;
+      throw InputError(forced_equilibrium_obstacle(model_.info()));
+    } else {
+      static constexpr auto table =
+          detail::coefficients_at_table<M>(typename FieldScalars<N>::OneParameter{});
+      table[slot](model_, p, which, mu, c);
+    }
   }
   const M& model_;
 };
@@ -319,21 +337,29 @@ class ModelImpl final : public ModelConcept {
   bool equilibrium(const Parameters& p, Eigen::VectorXd& w, std::string& why) const override {
     StateVec<double, M::dim> we(model_.size());
     we.setConstant(std::numeric_limits<double>::quiet_NaN());  // NaN where no equilibrium is found
-    if (model_.info().forced()) {
-      w = we;
-      why = forced_equilibrium_obstacle(model_.info());
-      return false;
+    if constexpr (!detail::ForcedType<M>) {
+      if (!model_.info().forced()) {
+        EquilibriumSolve r;
+        const bool ok = equilibrium_of(model_, p.data(), we.data(), nullptr, &r);
+        w = we;
+        why = r.message;
+        return ok;
+      }
     }
-    EquilibriumSolve r;
-    const bool ok = equilibrium_of(model_, p.data(), we.data(), nullptr, &r);
+    (void)p;
     w = we;
-    why = r.message;
-    return ok;
+    why = forced_equilibrium_obstacle(model_.info());
+    return false;
   }
   AnyField field() const override { return &field_; }
   std::vector<std::int8_t> region_map(const Parameters& p, const ParamRange& x, const ParamRange& y,
                                       std::size_t threads) const override {
-    return generic::region_map(model_, p, x, y, threads);
+    if constexpr (detail::ForcedType<M>) {
+      (void)p, (void)x, (void)y, (void)threads;
+      throw InputError(forced_equilibrium_obstacle(model_.info()));
+    } else {
+      return generic::region_map(model_, p, x, y, threads);
+    }
   }
   IntegrationResult integrate(const Parameters& p, const Eigen::VectorXd& w0, double t0,
                               double t_end, const IntegrateOptions& o,

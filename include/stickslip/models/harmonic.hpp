@@ -47,6 +47,7 @@ class Harmonic {
   static constexpr int num_params = S::num_params + 2;
   static constexpr int i_m = S::i_m, i_F0 = S::num_params, i_eta = S::num_params + 1;
   static constexpr bool contact_directions_constant = stickslip::detail::contact_directions_constant<S>();
+  static constexpr bool forced = true;  // model/concept.hpp, detail::ForcedType
 
   template <class... A>
     requires std::is_constructible_v<S, A...>
