@@ -19,10 +19,10 @@ option(STICKSLIP_BUILD_PYTHON "Build the Python package stickslip (pybind11, num
 option(STICKSLIP_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; tools/ci.sh)" OFF)
 # The sanitized CI build (tools/ci.sh) turns these on for its 30-minute budget: the run-time-size
 # model translation units (each instantiates every algorithm; 60 s each with the sanitizers at
-# -O1, 25 s at -O0) at -O0, the tests at -O0 (a third of that build's time; what they run is the
+# -O1, 25 s at -O0) and the forced belt's (few sanitized tests run them) at -O0, the tests at -O0 (a third of that build's time; what they run is the
 # library's code; the CLI commands stay at -O1: reproduce computes in cmd_reproduce.cpp and took
 # 163 s instead of 65 at -O0), and no binaries for the tests it does not run (label "heavy").
-option(STICKSLIP_QUICK_MODEL_TUS "Compile src/models/chain_*.cpp and file_model.cpp at -O0" OFF)
+option(STICKSLIP_QUICK_MODEL_TUS "Compile src/models/chain_*.cpp, belt_harmonic_*.cpp and the file models at -O0" OFF)
 option(STICKSLIP_QUICK_CALLERS "Compile the tests and the CLI commands at -O0 (their run time is in the library)" OFF)
 option(STICKSLIP_HEAVY_TESTS "Build the tests labelled heavy (tests/test_cycle_convergence.cpp)" ON)
 # The compiled backend's tests compile model files at run time (20-40 s each): the sanitized CI
