@@ -208,7 +208,7 @@ def test_the_fold_curve_meets_the_grazing_curve_where_the_fold_cycle_reaches_the
         g1 = excess(f1)
     assert abs(g1) < 1e-13
     eta_hb = harmonic_balance_folds(c, 1.0, 0.1, f1, offset=c * vb, vmax=True)[0][0]
-    # measured: y 0.40849433383065 against 0.40849433383065 (the harmonic balance)
+    # measured: 1.4e-12 (F) and 1.6e-13 (eta) relative
     assert abs(special[0]["y"] - f1) < 1e-9 * f1, (special[0], f1)
     assert abs(special[0]["x"] - eta_hb) < 1e-9 * eta_hb, (special[0], eta_hb)
     # min v_r changes sign once along the curve, at the special point.
@@ -254,3 +254,32 @@ def test_an_attractor_map_of_a_forced_model_reads_the_stroboscopic_map(tmp_path)
 def test_a_forced_model_refuses_an_equilibrium_start():
     msg = cli_error("cycles", "--model", DUFFING, "--param", "eta", "--from-hopf", "1.0", "--to", "2")
     assert "is forced" in msg and "--from-simulation" in msg
+
+
+def test_the_forced_lugre_belt_fold_curve_meets_the_grazing_curve_where_its_branch_has_both(tmp_path):
+    # The forced LuGre belt block (forcing=harmonic, vb = 0.1 m/s): its upper resonance fold
+    # continued in F0. Past the grazing the fold's min v_r stays within 1e-8 of 0 for a stretch
+    # (the bristles nearly hold the block at the belt's speed): the point is found by the secant on
+    # the smooth side. The one-parameter branch in eta at the point's F0 has its fold and its
+    # grazing point there (two other locators: the fold test and min v_r along the branch).
+    r = cli_json("cycle-curve", "--model", "belt", "--model-option", "forcing=harmonic",
+                 "--set", "vb=0.1", "--set", "F0=0.05", "--type", "fold", "--x", "eta", "--y", "F0",
+                 "--seed-x", "10.218", "--seed-y", "0.05", "--x-range", "5:15", "--y-range", "0.04:0.06",
+                 "--out", str(tmp_path / "curve"))
+    curve = r["curves"][0]
+    assert curve["end"] == "edge/edge"
+    special = [s for s in curve["special_points"] if s["type"] == "fold_grazing"]
+    assert len(special) == 1, curve["special_points"]
+    sp = special[0]
+    assert sp["spread"] < 1e-10  # measured: 1.3e-14 (F0 = 0.0524082, eta = 10.2310103)
+    b = cli_json("cycles", "--model", "belt", "--model-option", "forcing=harmonic", "--set", "vb=0.1",
+                 "--set", "F0=%.17g" % sp["y"], "--set", "eta=5", "--param", "eta", "--from-simulation",
+                 "--to", "15", "--out", str(tmp_path / "branch"))
+    near = lambda kind: min((s for s in b["special_points"] if s["type"] == kind),
+                            key=lambda s: abs(s["value"] - sp["x"]))
+    fold, grazing = near("fold"), near("grazing")
+    # measured: the curve's x 10.231010271063164, the fold 10.23101027105409, the grazing
+    # 10.231010271063152 (its min v_r 1.5e-8 at the fold)
+    assert abs(fold["value"] - sp["x"]) < 1e-9 * sp["x"], (fold, sp)
+    assert abs(grazing["value"] - sp["x"]) < 1e-9 * sp["x"], (grazing, sp)
+    assert abs(fold["min_vr"]) < 1e-6

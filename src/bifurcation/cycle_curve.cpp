@@ -694,24 +694,52 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
         State a = pts[i], b = pts[i + 1];
         double fa = fa0, fb = fb0;
         const double tol = 1e-12 * (opt.y_max - opt.y_min);
-        // Illinois: the end kept twice in a row has its value halved. Ends when the bracket or
-        // the last step is below tol, or a point does not solve (the iterate before it, inside
-        // the bracket, is then the point); spread: the last step, or the bracket's width.
+        // The zero by a safeguarded secant: through the last two points where f > 0 (min v_r is
+        // smooth on that side and kinked at 0, where the cycle starts to cross v_r = 0; past it, it
+        // can stay within 1e-8 of 0 for a stretch, a LuGre contact's near-stick), else Illinois
+        // (the end kept twice in a row has its value halved), and a bisection where the bracket
+        // has not halved in two iterates. Converged when the bracket or the step is below tol;
+        // the point is the last one solved, `spread` that step (or the bracket's width when a
+        // point does not solve or the iterates run out).
         int kept = 0;
-        double step = INFINITY, y_last = NAN;
+        double y_last = NAN, spread = NAN;
         std::optional<CycleCurvePoint> last;
-        for (int it = 0; it < 60 && std::abs(b.y - a.y) > tol && step > tol; ++it) {
-          const double y = (a.y * fb - b.y * fa) / (fb - fa);
+        std::vector<std::pair<double, double>> pos{fa0 > 0 ? std::pair{a.y, fa0} : std::pair{b.y, fb0}};
+        std::array<double, 2> widths{INFINITY, INFINITY};  // the bracket one and two iterates back
+        for (int it = 0; it < 80; ++it) {
+          const double width = std::abs(b.y - a.y);
+          if (width <= tol) {
+            spread = width;
+            break;
+          }
+          double y = (a.y * fb - b.y * fa) / (fb - fa);
+          bool secant = false;
+          if (pos.size() == 2 && pos[1].second != pos[0].second) {
+            const double sy = pos[1].first - pos[1].second * (pos[1].first - pos[0].first) / (pos[1].second - pos[0].second);
+            if ((sy - a.y) * (sy - b.y) < 0) {
+              y = sy;
+              secant = true;
+            }
+          }
+          if (!secant && width > 0.5 * widths[1]) y = 0.5 * (a.y + b.y);
+          widths = {width, widths[0]};
+          if (std::isfinite(y_last) && std::abs(y - y_last) <= tol) {
+            spread = std::abs(y - y_last);
+            break;
+          }
           const State& from = std::abs(y - a.y) < std::abs(y - b.y) ? a : b;
           const std::optional<State> m = tracer.locate(y, from.orbit, from.tangent, tracer.last_probe_, from.kind);
           const double fm = m ? t.value(m->point) : NAN;
           if (!std::isfinite(fm)) break;
-          step = std::isfinite(y_last) ? std::abs(y - y_last) : std::abs(b.y - a.y);
           y_last = y;
           last = m->point;
           if (fm == 0) {
-            step = 0;
+            spread = 0;
             break;
+          }
+          if (fm > 0) {
+            pos.push_back({y, fm});
+            if (pos.size() > 2) pos.erase(pos.begin());
           }
           if ((fm > 0) == (fa > 0)) {
             a = *m;
@@ -725,11 +753,12 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
             kept = 1;
           }
         }
+        if (!std::isfinite(spread)) spread = std::abs(b.y - a.y);
         // No point solved: the chord between the two curve points.
         const double f = fa0 / (fa0 - fb0);
         const double x = last ? last->x : pts[i].point.x + f * (pts[i + 1].point.x - pts[i].point.x);
         const double y = last ? last->y : pts[i].y + f * (pts[i + 1].y - pts[i].y);
-        out.special.push_back({t.type, x, y, after, last ? std::min(step, std::abs(b.y - a.y)) : std::abs(pts[i + 1].y - pts[i].y)});
+        out.special.push_back({t.type, x, y, after, spread});
       }
   };
   between(back, true);

@@ -43,10 +43,11 @@
 // v_r = 0 (its min v_r changes sign along the fold curve: the fold and grazing curves meet or
 // part, `fold_grazing`); on a torus curve the strong resonances 1:1 .. 1:4 (the complex pair's
 // angle theta through 2 pi / q, `resonance_1_q`). Each is located between the two curve points
-// where its test function changes sign by the Illinois method in y, each iterate a point of the
-// curve solved afresh at its y (folds to dx/ds = 0 without the flat level, since min v_r changes
-// along the branch at a fold), to 1e-12 of the window's height; `spread` is the last step (the
-// bracket's width where a point near a grazing contact does not solve).
+// where its test function changes sign by a safeguarded secant in y (the secant on the side where
+// the test is positive, min v_r being kinked at 0; Illinois; bisection), each iterate a point of
+// the curve solved afresh at its y (folds to dx/ds = 0 without the flat level, since min v_r
+// changes along the branch at a fold), to 1e-12 of the window's height; `spread` is the last step
+// (the bracket's width where a point does not solve).
 #pragma once
 
 #include <functional>
