@@ -336,9 +336,9 @@ class CurveTracer {
       // Hopf side). Rising there is no proof of a minimum (x may go on falling past a plateau, on
       // a branch without folds): a minimum counts as a sign change of dx/ds, or, on a curve of
       // minima (kind -1, found so by a sign change at the curve's earlier points), as a flat
-      // point from which x rises both ways along the branch (a march's first step can land so
-      // near the last fold that the secant's first probe is flat: the forced Duffing
-      // oscillator's lower fold, docs/periodic.md).
+      // point from which x rises both ways along the branch (a march's step can land so near the
+      // next fold that the secant's first probe is flat: the forced Duffing oscillator's lower
+      // fold, docs/periodic.md).
       const double back = backward(st.orbit, st.tangent);
       const int side = walk(st, back);
       found = side > 0 ? 1 : (side < 0 && kind == -1 && walk(st, -back) < 0) ? -1 : 0;
@@ -528,7 +528,7 @@ class CurveMarch {
   std::vector<double> marks_;
 };
 
-// The codimension-two points's test functions on a curve point (cycle_curve.hpp's file comment):
+// The codimension-two points' test functions on a curve point (cycle_curve.hpp's file comment):
 // on a fold curve min v_r (fold_grazing); on a torus curve cos(theta) - cos(2 pi / q) for the
 // strong resonances q = 1 .. 4 (resonance_1_q); NaN where a point has none.
 struct CodimTwoTest {
@@ -680,10 +680,10 @@ CycleCurve trace(const M& model, const Parameters& base, std::size_t wx, std::si
     bautin_end(back, out.end_backward, 0);
     bautin_end(fwd, out.end_forward, out.points.size() - 1);
   }
-  // The codimension-two points between consecutive points of each side: the Illinois method in y
-  // on the test function, each iterate a point of the curve located afresh at its y from the
-  // nearer end of the bracket (as a march's step), to 1e-12 of the window's height. The chord
-  // between the two points when a located point does not converge.
+  // The codimension-two points between consecutive points of each side: the zero in y of the test
+  // function (a safeguarded secant, below), each iterate a point of the curve located afresh at
+  // its y from the nearer end of the bracket (as a march's step), to 1e-12 of the window's
+  // height; the chord between the two curve points when no iterate solves.
   auto between = [&](const std::vector<State>& pts, bool reversed) {
     tracer.sharp_ = true;
     for (const CodimTwoTest& t : codimension_two_tests(opt.type))
