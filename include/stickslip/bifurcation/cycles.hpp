@@ -16,6 +16,7 @@
 #pragma once
 
 #include <algorithm>
+#include <boost/math/tools/minima.hpp>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -113,7 +114,7 @@ struct ParamField {
 /// min over the contacts of the smallest relative velocity on the orbit: for a contact whose
 /// switching function is v_b - w[c] (SwitchingInfo::velocity_state = c), its value at the
 /// cycle's maxima; otherwise the smallest value of the switching function along the orbit's
-/// polynomials: the smallest at the nodes, then a golden-section search on the piecewise
+/// polynomials: the smallest at the nodes, then Brent's minimisation on the piecewise
 /// polynomial between the nodes either side of it (the minimum of the nodes alone is off by
 /// O(h^2) g'' and moved the fold_grazing point of a curve by 3e-7 relative).
 template <class M>
@@ -157,25 +158,10 @@ double min_relative_velocity(const M& model, const double* base, std::size_t whi
     if (!std::isfinite(gmin)) continue;
     double lo = cmin > 0 ? node_time(cmin - 1) : node_time(cols - 2) - 1.0;
     double hi = node_time(cmin + 1);
-    constexpr double invphi = 0.6180339887498949;
-    double t1 = hi - invphi * (hi - lo), t2 = lo + invphi * (hi - lo);
-    double f1 = at(t1), f2 = at(t2);
-    for (int it = 0; it < 60; ++it) {
-      if (f1 < f2) {
-        hi = t2;
-        t2 = t1;
-        f2 = f1;
-        t1 = hi - invphi * (hi - lo);
-        f1 = at(t1);
-      } else {
-        lo = t1;
-        t1 = t2;
-        f1 = f2;
-        t2 = lo + invphi * (hi - lo);
-        f2 = at(t2);
-      }
-    }
-    best = std::min({best, gmin, f1, f2});
+    // Brent's minimiser (Boost.Math) to 40 bits of t: the value is then good to ~2^-80 g''.
+    const auto [tm, gm] = boost::math::tools::brent_find_minima(at, lo, hi, 40);
+    (void)tm;
+    best = std::min({best, gmin, gm});
   }
   return best;
 }
