@@ -68,6 +68,8 @@ set(STICKSLIP_SOURCES
   models/compiled/generator.cpp
   models/file_contact_model.cpp
   models/file_model.cpp
+  models/file_model_2.cpp
+  models/file_model_3.cpp
   models/friction_laws.cpp
   models/model_file.cpp
   models/model_file/grammar.cpp
@@ -132,7 +134,7 @@ configure_file(models/friction_law_list.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/frict
 add_library(stickslip ${STICKSLIP_SOURCES} ${STICKSLIP_MODEL_SOURCES})
 if(STICKSLIP_QUICK_MODEL_TUS)
   set(STICKSLIP_DYNAMIC_MODEL_SOURCES ${STICKSLIP_SOURCES} ${STICKSLIP_MODEL_SOURCES})
-  list(FILTER STICKSLIP_DYNAMIC_MODEL_SOURCES INCLUDE REGEX "(^|/)models/(chain_.*|belt_harmonic_.*|file_model|file_contact_model)\\.cpp$")
+  list(FILTER STICKSLIP_DYNAMIC_MODEL_SOURCES INCLUDE REGEX "(^|/)models/(chain_.*|belt_harmonic_.*|file_model|file_model_[23]|file_contact_model)\\.cpp$")
   # Without the library's precompiled header (built at the build's -O1): clang refuses a header
   # precompiled with another optimisation level (__OPTIMIZE__).
   set_source_files_properties(${STICKSLIP_DYNAMIC_MODEL_SOURCES} PROPERTIES COMPILE_OPTIONS -O0

@@ -287,12 +287,18 @@ TEST(ModelFile, PaperModelMatchesTheBuiltInFoldOfCycles) {
   };
   EXPECT_NEAR(fold_of(rb), 86.905, 1e-3);
   EXPECT_LT(rel(fold_of(rf), fold_of(rb)), 1e-10);
-  EXPECT_EQ(rf.branch.points.size(), rb.branch.points.size());
-  // Up to the top of the canard explosion the two branches take the same steps (periods equal to
-  // 1e-13 relative, measured); there the discrete problem is singular to rounding (docs/periodic.md,
-  // known limitations) and they part, to meet again at the end, 86.5, each on its own adapted mesh:
+  // Up to the top of the canard explosion the two branches take the same steps (parameters and
+  // periods equal to 1e-13 relative for the first 102 points, measured); there the discrete
+  // problem is singular to rounding (docs/periodic.md, known limitations) and they part (117
+  // against 118 points in all), to meet again at the end, 86.5, each on its own adapted mesh:
   // there the periods agree within the points' error estimates (measured: 1.1e-10 relative apart,
   // estimates 9e-8 s).
+  std::size_t same = 0;
+  while (same < std::min(rb.branch.points.size(), rf.branch.points.size()) &&
+         rel(rf.branch.points[same].param, rb.branch.points[same].param) < 1e-10 &&
+         rel(rf.branch.points[same].period, rb.branch.points[same].period) < 1e-10)
+    ++same;
+  EXPECT_GE(same, 100u);
   const CyclePoint& eb = rb.branch.points.back();
   const CyclePoint& ef = rf.branch.points.back();
   EXPECT_EQ(eb.param, 86.5);

@@ -88,6 +88,12 @@ double FileModel::stick_speed(const double* p) const {
 
 Model make_file_model(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs) {
   if (programs->set_valued) return make_file_contact_model(std::move(info), std::move(programs));
+  // Files of 2 or 3 states (forced: with the time) get fixed-size vectors and derivative lanes.
+  switch (programs->field.num_states) {
+    case 2: return make_file_model_2(std::move(info), std::move(programs));
+    case 3: return make_file_model_3(std::move(info), std::move(programs));
+    default: break;
+  }
   return make_model<FileModel>(std::move(info), std::move(programs));
 }
 

@@ -44,6 +44,7 @@
 #include <array>
 #include <boost/container/small_vector.hpp>
 #include <cmath>
+#include <concepts>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -103,6 +104,13 @@ concept HasStageForm = requires(const M& m, const double* p, const double* w) {
 template <class M>
 concept HasContact = requires(const M& m, const double* p, const double* w, double& a) {
   m.contact(p, w, 0, a, a);
+};
+/// A model that knows at run time whether its equilibrium guess is exact (a model file with
+/// exact_equilibrium = true, interpreted: models/file_model.hpp).
+template <class M>
+concept HasRuntimeExactEquilibrium = requires(const M& m, const double* p, double* w) {
+  { m.has_exact_equilibrium() } -> std::convertible_to<bool>;
+  { m.exact_equilibrium(p, w) } -> std::convertible_to<bool>;
 };
 template <class M>
 constexpr bool closed_form() {
@@ -292,6 +300,18 @@ bool equilibrium_of(const M& model, const S* p, S* w, const double* guess = null
     const std::size_t np = model.info().parameters->size();
     std::vector<double> pv(np);
     for (std::size_t i = 0; i < np; ++i) pv[i] = value_of(p[i]);
+    if constexpr (detail::HasRuntimeExactEquilibrium<M>) {
+      // The model's guess is its equilibrium in closed form: taken in S arithmetic, so the
+      // derivatives S carries are exact, without Newton (as a closed form above).
+      if (model.has_exact_equilibrium()) {
+        const bool ok = model.exact_equilibrium(p, w);
+        if (report) {
+          report->found = ok;
+          if (!ok) report->message = model.equilibrium_obstacle(pv.data());
+        }
+        return ok;
+      }
+    }
     StateVec<double, M::dim> w0(n);
     if (guess)
       for (int i = 0; i < n; ++i) w0[i] = guess[i];

@@ -32,6 +32,7 @@
 // for the integrator, Dual<...> for every derivative, the traced scalar of the region map.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -42,6 +43,7 @@
 
 #include <Eigen/Core>
 
+#include "stickslip/core/autodiff.hpp"
 #include "stickslip/model/parameters.hpp"
 
 namespace stickslip::models {
@@ -107,8 +109,8 @@ T select_sign(const T& x) {
 /// a^b with an exponent b that is not a constant of the file, as R: 0^b = 0 (no log(0)); an
 /// exponent that carries no derivative (plain double) through pow(a, b), a^1 = a exactly (as the
 /// built-in Stribeck curve takes |u|^1); one that does through exp(b log a), so that d/db enters.
-/// (The compiled backend, models/compiled_model.hpp; the interpreter holds every slot as T and
-/// takes exp(b log a).)
+/// (The compiled backend, models/compiled_model.hpp, where the exponent's type says whether it
+/// carries a derivative; the interpreter holds every slot as T and asks the value: pow_slot.)
 template <class R, class A, class B>
 R pow_by(const A& a, const B& b) {
   if (a == 0.0) return R(a * 0.0);
@@ -124,7 +126,29 @@ R pow_by(const A& a, const B& b) {
 }
 }  // namespace file_detail
 
-/// Run the program in T arithmetic: params as S, states as T. `out` receives the slots `want`.
+namespace file_detail {
+/// a^b for an exponent slot b (not a constant of the file): an exponent that carries no
+/// derivative (a parameter, in double or in a Dual that differentiates something else) as
+/// pow_by takes a plain one: a^1 = a, else pow(a, b), so that no exp and log are paid per
+/// evaluation (the paper's delta = 1); one that carries a derivative through exp(b log a), so
+/// that d/db enters. 0^b = 0 (b > 0), so that no log(0) enters.
+template <class T>
+T pow_slot(const T& a, const T& b) {
+  using std::exp;
+  using std::log;
+  using std::pow;
+  if (a == 0.0) return a * 0.0;
+  if (is_constant(b)) {
+    const double e = value_of(b);
+    return e == 1.0 ? a : T(pow(a, e));
+  }
+  return exp(b * log(a));
+}
+}  // namespace file_detail
+
+/// Run the program in T arithmetic: params as S, states as T; `slots` receives every slot.
+/// (One switch per operation: threaded code, a computed goto per operation, measured no faster,
+/// docs/decisions.md, "The interpreter's cost".)
 template <class S, class T>
 void run_file_program(const FileProgram& prog, const S* p, const T* w, std::vector<T>& slots) {
   using std::abs;
@@ -132,6 +156,7 @@ void run_file_program(const FileProgram& prog, const S* p, const T* w, std::vect
   using std::cos;
   using std::exp;
   using std::log;
+  using std::pow;
   using std::sin;
   using std::sqrt;
   using std::tan;
@@ -139,48 +164,43 @@ void run_file_program(const FileProgram& prog, const S* p, const T* w, std::vect
   const int np = prog.num_params, n = prog.num_states;
   const std::size_t total = static_cast<std::size_t>(prog.first_temp()) + prog.code.size();
   if (slots.size() < total) slots.resize(total, T(0.0));
-  for (int i = 0; i < np; ++i) slots[i] = T(p[i]);
-  for (int i = 0; i < n; ++i) slots[np + i] = w ? w[i] : T(0.0);  // null: parameter-only lists
+  T* const sl = slots.data();
+  for (int i = 0; i < np; ++i) sl[i] = T(p[i]);
+  for (int i = 0; i < n; ++i) sl[np + i] = w ? w[i] : T(0.0);  // null: parameter-only lists
   const int c0 = np + n;
-  for (std::size_t i = 0; i < prog.constants.size(); ++i) slots[c0 + i] = T(prog.constants[i]);
-  std::size_t o = static_cast<std::size_t>(prog.first_temp());
-  for (const FileInstr& in : prog.code) {
-    const T& a = slots[in.a];
-    T r(0.0);
-    switch (in.op) {
-      case FileOp::add: r = a + slots[in.b]; break;
-      case FileOp::sub: r = a - slots[in.b]; break;
-      case FileOp::mul: r = a * slots[in.b]; break;
-      case FileOp::div: r = a / slots[in.b]; break;
-      case FileOp::neg: r = -a; break;
-      case FileOp::pow: {
-        // a^b: an exponent that is a constant of the file goes to pow(a, double) (exact for
-        // integers); otherwise exp(b log a), with 0^b = 0 (b > 0) so that no log(0) enters.
-        if (in.b >= c0 && in.b < prog.first_temp()) {
-          using std::pow;
-          r = pow(a, prog.constants[static_cast<std::size_t>(in.b - c0)]);
-        } else if (a == 0.0) {
-          r = a * 0.0;
-        } else {
-          r = exp(slots[in.b] * log(a));
-        }
-        break;
-      }
-      case FileOp::exp: r = exp(a); break;
-      case FileOp::log: r = log(a); break;
-      case FileOp::sqrt: r = sqrt(a); break;
-      case FileOp::sin: r = sin(a); break;
-      case FileOp::cos: r = cos(a); break;
-      case FileOp::tan: r = tan(a); break;
-      case FileOp::tanh: r = tanh(a); break;
-      case FileOp::atan: r = atan(a); break;
-      case FileOp::abs: r = abs(a); break;
-      case FileOp::sign: r = file_detail::select_sign(a); break;
-      // min/max: the branch by value; at a tie the first argument (its derivative).
-      case FileOp::min: r = slots[in.b] < a ? slots[in.b] : a; break;
-      case FileOp::max: r = slots[in.b] > a ? slots[in.b] : a; break;
+  for (std::size_t i = 0; i < prog.constants.size(); ++i) sl[c0 + i] = T(prog.constants[i]);
+  const int first_temp = prog.first_temp();
+  const FileInstr* ip = prog.code.data();
+  const FileInstr* const end = ip + prog.code.size();
+  T* o = sl + first_temp;
+  // a^b: an exponent that is a constant of the file goes to pow(a, double) (exact for integers).
+  const auto pow_of = [&](const FileInstr& in) -> T {
+    if (in.b >= c0 && in.b < first_temp) return pow(sl[in.a], prog.constants[static_cast<std::size_t>(in.b - c0)]);
+    return file_detail::pow_slot(sl[in.a], sl[in.b]);
+  };
+  // min/max: the branch by value; at a tie the first argument (its derivative).
+  for (; ip != end; ++ip, ++o) {
+    const T& a = sl[ip->a];
+    switch (ip->op) {
+      case FileOp::add: *o = a + sl[ip->b]; break;
+      case FileOp::sub: *o = a - sl[ip->b]; break;
+      case FileOp::mul: *o = a * sl[ip->b]; break;
+      case FileOp::div: *o = a / sl[ip->b]; break;
+      case FileOp::neg: *o = -a; break;
+      case FileOp::pow: *o = pow_of(*ip); break;
+      case FileOp::exp: *o = exp(a); break;
+      case FileOp::log: *o = log(a); break;
+      case FileOp::sqrt: *o = sqrt(a); break;
+      case FileOp::sin: *o = sin(a); break;
+      case FileOp::cos: *o = cos(a); break;
+      case FileOp::tan: *o = tan(a); break;
+      case FileOp::tanh: *o = tanh(a); break;
+      case FileOp::atan: *o = atan(a); break;
+      case FileOp::abs: *o = abs(a); break;
+      case FileOp::sign: *o = file_detail::select_sign(a); break;
+      case FileOp::min: *o = sl[ip->b] < a ? sl[ip->b] : a; break;
+      case FileOp::max: *o = sl[ip->b] > a ? sl[ip->b] : a; break;
     }
-    slots[o++] = r;
   }
 }
 
@@ -230,7 +250,23 @@ class FileModel {
   bool equilibrium(const S*, S*) const {
     return false;  // never called: closed_form_equilibrium = false (Newton from the guess)
   }
+  /// [model] exact_equilibrium = true: the [model.equilibrium] expressions are the equilibrium
+  /// (checked at load), taken by equilibrium_of (model/concept.hpp) without Newton.
+  bool has_exact_equilibrium() const { return prog_->exact_equilibrium; }
+  /// Those expressions in S arithmetic (parameter derivatives exact); false where a value is
+  /// not finite.
+  template <class S>
+  bool exact_equilibrium(const S* p, S* w) const {
+    thread_local std::vector<S> slots;
+    eval_file_program(prog_->guess, p, static_cast<const S*>(nullptr), w, slots);
+    for (int i = 0; i < size(); ++i)
+      if (!std::isfinite(value_of(w[i]))) return false;
+    return true;
+  }
   std::string equilibrium_obstacle(const double*) const {
+    if (prog_->exact_equilibrium)
+      return "the model file's [model.equilibrium] (exact_equilibrium = true) is not finite at "
+             "these parameters";
     return "Newton found no equilibrium from the model file's [model.equilibrium] guess";
   }
   void scales(const double* p, double* s) const;
@@ -242,6 +278,18 @@ class FileModel {
  private:
   std::shared_ptr<const ModelInfo> info_;
   std::shared_ptr<const FilePrograms> prog_;
+};
+
+/// The file model with its state size fixed at compile time, for files of 2 or 3 states (the
+/// interpreted field is the same): the integrator's vectors and the derivative lanes of every
+/// Jacobian are then of the model's size (Dual<., 3> for 3 states, not chunks of ad_chunk), as
+/// for a built-in model. src/models/file_model_2.cpp, _3.cpp instantiate the algorithms.
+template <int N>
+class FixedSizeFileModel : public FileModel {
+ public:
+  using FileModel::FileModel;
+  static constexpr int dim = N;
+  int size() const { return N; }
 };
 
 /// A model file with [model.contacts]: the file model and the description of its set-valued
@@ -308,6 +356,9 @@ Model model_from_string(std::string_view text, std::string_view origin = "<strin
 Model make_file_model(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs);
 Model make_file_contact_model(std::shared_ptr<const ModelInfo> info,
                               std::shared_ptr<const FilePrograms> programs);
+/// The Model of a file of 2 or 3 states (FixedSizeFileModel<2>, <3>).
+Model make_file_model_2(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs);
+Model make_file_model_3(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs);
 /// True when a --model argument names a file rather than a registered model (ends in .toml).
 bool names_model_file(std::string_view name);
 
