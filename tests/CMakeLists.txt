@@ -24,6 +24,7 @@ set(STICKSLIP_TEST_SOURCES
   test_cycle_segments.cpp
   test_cycles_from_simulation.cpp
   test_hybrid_cycles.cpp
+  test_condensation.cpp
   test_cyclic_solver.cpp
   test_golden.cpp
   test_hopf.cpp

@@ -291,7 +291,7 @@ class CollocationProblem {
   using Solver = CyclicBorderedSolver<N, 2>;
   std::vector<typename Solver::Block> blocks_;  // condensed rows per interval
   Solver solver_;
-  std::vector<Eigen::HouseholderQR<Eigen::MatrixXd>> qr_;  // per interval, interior columns
+  std::vector<IntervalQR> qr_;                         // per interval, interior columns
   std::vector<Eigen::MatrixXd> ecoef_;                         // per interval, E of the condensation
   Eigen::MatrixXd scratch_;                            // work space of the condensation
   std::vector<Eigen::VectorXd> top_;                       // work space of solve()

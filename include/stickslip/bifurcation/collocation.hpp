@@ -115,18 +115,27 @@ Eigen::VectorXd node_integration_weights(const std::vector<double>& mesh,
 Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::MatrixXd& nodes,
                                   int m, Eigen::MatrixXd* where = nullptr);
 
+/// The Householder QR of one interval's interior columns, packed as Eigen's HouseholderQR (and
+/// LAPACK's dgeqrf) leave it: R on and above the diagonal, the reflectors' essential parts below,
+/// their coefficients in `h`. Kept per interval for the right-hand sides (condense_rhs).
+struct IntervalQR {
+  Eigen::MatrixXd qr;
+  Eigen::VectorXd h;
+};
+
 /// Condensation of one interval (AUTO's condensation of parameters): the interior columns `ci`
 /// (rows x ni) are factorised by a Householder QR (into `qr`); with Q^T co = [T; B],
 /// `elim` = R^-1 T (the interior unknowns are dI = R^-1 (Q^T r)_top - elim dO) and `reduced` = B,
 /// the rows left on the outer unknowns. Non-template so that Eigen's Householder code is compiled
-/// once, in the library.
+/// once, in the library. The shapes of 2 and 3 states at m = 4 (8 x 6 and 12 x 9 interior
+/// columns) run on fixed-size matrices: the same Householder algorithm, to the bit, at about half
+/// the time of the run-time-sized one in isolation (tests/test_condensation.cpp compares them).
 /// `scratch` is work space (kept by the caller so that nothing is allocated per interval).
-void condense_interval(const Eigen::MatrixXd& ci, const Eigen::MatrixXd& co,
-                       Eigen::HouseholderQR<Eigen::MatrixXd>& qr, Eigen::MatrixXd& elim,
-                       Eigen::MatrixXd& reduced, Eigen::MatrixXd& scratch);
+void condense_interval(const Eigen::MatrixXd& ci, const Eigen::MatrixXd& co, IntervalQR& qr,
+                       Eigen::MatrixXd& elim, Eigen::MatrixXd& reduced, Eigen::MatrixXd& scratch);
 /// The same transformation applied to a right-hand side r of the interval: top = R^-1 (Q^T r)_top,
 /// tail = (Q^T r)_bottom.
-void condense_rhs(const Eigen::HouseholderQR<Eigen::MatrixXd>& qr, const Eigen::Ref<const Eigen::VectorXd>& r,
+void condense_rhs(const IntervalQR& qr, const Eigen::Ref<const Eigen::VectorXd>& r,
                   Eigen::VectorXd& top, Eigen::VectorXd& tail, Eigen::VectorXd& scratch);
 /// -A_I^-1 A_O restricted to its last `dim` rows: the interval's transfer matrix of the
 /// linearised collocation equations [A_O A_I] (A_O: the first dim columns), by partial-pivot LU.
