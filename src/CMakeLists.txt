@@ -8,6 +8,7 @@ set(STICKSLIP_SOURCES
   bifurcation/chart_3.cpp
   bifurcation/chart_dyn.cpp
   bifurcation/collocation.cpp
+  bifurcation/condensation.cpp
   bifurcation/continuation.cpp
   bifurcation/cycle_curve.cpp
   bifurcation/cycles.cpp

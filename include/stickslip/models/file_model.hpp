@@ -124,25 +124,14 @@ R pow_by(const A& a, const B& b) {
     return R(exp(b * log(a)));
   }
 }
-}  // namespace file_detail
-
-namespace file_detail {
-/// a^b for an exponent slot b (not a constant of the file): an exponent that carries no
-/// derivative (a parameter, in double or in a Dual that differentiates something else) as
-/// pow_by takes a plain one: a^1 = a, else pow(a, b), so that no exp and log are paid per
-/// evaluation (the paper's delta = 1); one that carries a derivative through exp(b log a), so
-/// that d/db enters. 0^b = 0 (b > 0), so that no log(0) enters.
+/// a^b for an exponent slot b that is not a constant of the file: pow_by with a plain exponent
+/// when b carries no derivative (a parameter, in double or in a Dual that differentiates
+/// something else), so that the paper's delta = 1 costs no exp and log per evaluation; else
+/// exp(b log a), so that d/db enters.
 template <class T>
 T pow_slot(const T& a, const T& b) {
-  using std::exp;
-  using std::log;
-  using std::pow;
-  if (a == 0.0) return a * 0.0;
-  if (is_constant(b)) {
-    const double e = value_of(b);
-    return e == 1.0 ? a : T(pow(a, e));
-  }
-  return exp(b * log(a));
+  if (is_constant(b)) return pow_by<T>(a, value_of(b));
+  return pow_by<T>(a, b);
 }
 }  // namespace file_detail
 
