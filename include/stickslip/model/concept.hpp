@@ -298,20 +298,25 @@ bool equilibrium_of(const M& model, const S* p, S* w, const double* guess = null
   } else {
     const int n = model.size();
     const std::size_t np = model.info().parameters->size();
-    std::vector<double> pv(np);
-    for (std::size_t i = 0; i < np; ++i) pv[i] = value_of(p[i]);
+    auto plain = [&] {
+      std::vector<double> v(np);
+      for (std::size_t i = 0; i < np; ++i) v[i] = value_of(p[i]);
+      return v;
+    };
     if constexpr (detail::HasRuntimeExactEquilibrium<M>) {
       // The model's guess is its equilibrium in closed form: taken in S arithmetic, so the
-      // derivatives S carries are exact, without Newton (as a closed form above).
+      // derivatives S carries are exact, without Newton (as a closed form above). No plain copy
+      // of the parameters unless it fails (the inner loop of a Hopf scan).
       if (model.has_exact_equilibrium()) {
         const bool ok = model.exact_equilibrium(p, w);
         if (report) {
           report->found = ok;
-          if (!ok) report->message = model.equilibrium_obstacle(pv.data());
+          if (!ok) report->message = model.equilibrium_obstacle(plain().data());
         }
         return ok;
       }
     }
+    const std::vector<double> pv = plain();
     StateVec<double, M::dim> w0(n);
     if (guess)
       for (int i = 0; i < n; ++i) w0[i] = guess[i];
