@@ -11,14 +11,22 @@
 
 namespace stickslip {
 
-Eigen::VectorXd lagrange_values(int m, double tau) {
-  Eigen::VectorXd l(m + 1);
+namespace {
+// lagrange_values into l (of size m + 1): the loops that sample a polynomial many times (the
+// crossings, the extrema, remeshing) reuse one buffer instead of allocating per sample.
+void lagrange_into(int m, double tau, Eigen::VectorXd& l) {
   for (int i = 0; i <= m; ++i) {
     double v = 1;
     for (int r = 0; r <= m; ++r)
       if (r != i) v *= (tau - double(r) / m) / (double(i - r) / m);
     l(i) = v;
   }
+}
+}  // namespace
+
+Eigen::VectorXd lagrange_values(int m, double tau) {
+  Eigen::VectorXd l(m + 1);
+  lagrange_into(m, tau, l);
   return l;
 }
 
@@ -97,24 +105,34 @@ int find_interval(const std::vector<double>& mesh, double t) {
   const auto it = std::upper_bound(mesh.begin(), mesh.end(), t);
   return std::clamp(int(it - mesh.begin()) - 1, 0, ntst - 1);
 }
+
+// evaluate_piecewise into u (sized), with l (m + 1) as the basis buffer: no allocation.
+void evaluate_into(const std::vector<double>& mesh, const Eigen::MatrixXd& nodes, int m, double t,
+                   Eigen::VectorXd& l, Eigen::VectorXd& u) {
+  const int j = find_interval(mesh, t);
+  const double h = mesh[j + 1] - mesh[j];
+  lagrange_into(m, (t - mesh[j]) / h, l);
+  u.noalias() = nodes.middleCols(j * m, m + 1) * l;
+}
 }  // namespace
 
 Eigen::VectorXd evaluate_piecewise(const std::vector<double>& mesh, const Eigen::MatrixXd& nodes,
                                    int m, double t) {
-  const int j = find_interval(mesh, t);
-  const double h = mesh[j + 1] - mesh[j];
-  const Eigen::VectorXd l = lagrange_values(m, (t - mesh[j]) / h);
-  return nodes.middleCols(j * m, m + 1) * l;
+  Eigen::VectorXd l(m + 1), u(nodes.rows());
+  evaluate_into(mesh, nodes, m, t, l, u);
+  return u;
 }
 
 Eigen::MatrixXd interpolate_piecewise(const std::vector<double>& mesh, const Eigen::MatrixXd& nodes,
                                       int m, const std::vector<double>& new_mesh) {
   const int ntst = int(new_mesh.size()) - 1;
   Eigen::MatrixXd out(nodes.rows(), ntst * m + 1);
+  Eigen::VectorXd l(m + 1), u(nodes.rows());
   for (int j = 0; j < ntst; ++j)
     for (int i = 0; i < m; ++i) {
       const double t = new_mesh[j] + (new_mesh[j + 1] - new_mesh[j]) * double(i) / m;
-      out.col(j * m + i) = evaluate_piecewise(mesh, nodes, m, t);
+      evaluate_into(mesh, nodes, m, t, l, u);
+      out.col(j * m + i) = u;
     }
   out.col(ntst * m) = nodes.col(nodes.cols() - 1);
   return out;
@@ -278,9 +296,11 @@ std::vector<double> switching_crossings(const std::vector<double>& mesh,
   std::vector<Eigen::VectorXd> basis(per + 1);
   for (int s = 0; s <= per; ++s) basis[s] = lagrange_values(m, double(s) / per);
   Eigen::VectorXd g0, g1, gc, last;
+  Eigen::VectorXd u(nodes.rows()), l(m + 1);  // the sample and its basis, reused
   for (int j = 0; j < ntst; ++j) {
     const auto block = nodes.middleCols(j * m, m + 1);
-    g(block * basis[0], g0);
+    u.noalias() = block * basis[0];
+    g(u, g0);
     // A crossing exactly on the mesh point (an anchor of a segmented orbit: g there is ~1e-19):
     // the two intervals' polynomials evaluate the shared node to rounding, possibly with
     // opposite signs, so neither interval sees a change of sign. Compare across the mesh point.
@@ -288,7 +308,8 @@ std::vector<double> switching_crossings(const std::vector<double>& mesh,
       for (Eigen::Index c = 0; c < g0.size(); ++c)
         if ((last(c) < 0) != (g0(c) < 0)) out.push_back({mesh[j], int(c)});
     for (int s = 1; s <= per; ++s) {
-      g(block * basis[s], g1);
+      u.noalias() = block * basis[s];
+      g(u, g1);
       for (Eigen::Index c = 0; c < g1.size(); ++c) {
         if ((g0(c) < 0) == (g1(c) < 0)) continue;
         // Bisection on the interval's polynomial: tau in [a, b] of this sample pair.
@@ -296,7 +317,9 @@ std::vector<double> switching_crossings(const std::vector<double>& mesh,
         const bool left_negative = g0(c) < 0;
         for (int it = 0; it < 60 && bb - a > 1e-17; ++it) {
           const double mid = 0.5 * (a + bb);
-          g(block * lagrange_values(m, mid), gc);
+          lagrange_into(m, mid, l);
+          u.noalias() = block * l;
+          g(u, gc);
           if ((gc(c) < 0) == left_negative)
             a = mid;
           else
@@ -424,6 +447,7 @@ Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::
       times[j * per + s] = mesh[j] + (mesh[j + 1] - mesh[j]) * double(s) / per;
     }
   Eigen::MatrixXd out(dim, 2);
+  Eigen::VectorXd l(m + 1), u(dim);  // buffers of the golden-section search
   if (where) where->resize(dim, 2);
   for (Eigen::Index c = 0; c < dim; ++c)
     for (int which = 0; which < 2; ++which) {
@@ -437,7 +461,8 @@ Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::
       if (bl > b) lo -= 1.0;
       if (br < b) hi += 1.0;
       auto value = [&](double t) {
-        return sign * evaluate_piecewise(mesh, nodes, m, t - std::floor(t))(c);
+        evaluate_into(mesh, nodes, m, t - std::floor(t), l, u);
+        return sign * u(c);
       };
       constexpr double invphi = 0.6180339887498949;
       double t1 = hi - invphi * (hi - lo), t2 = lo + invphi * (hi - lo);
