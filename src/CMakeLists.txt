@@ -12,6 +12,7 @@ set(STICKSLIP_SOURCES
   bifurcation/continuation.cpp
   bifurcation/cycle_curve.cpp
   bifurcation/cycles.cpp
+  bifurcation/hybrid_continuation.cpp
   bifurcation/hybrid_cycles.cpp
   bifurcation/cycles_2.cpp
   bifurcation/cycles_3.cpp

@@ -83,10 +83,10 @@ TEST_P(Condensation, GivesTheBitsOfEigensRunTimeSizedHouseholderQR) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, Condensation,
                          ::testing::Values(Shape{12, 9, 8}, Shape{8, 6, 6}, Shape{15, 12, 8}),
-                         [](const ::testing::TestParamInfo<Shape>& info) {
-                           return std::to_string(info.param.rows) + "x" +
-                                  std::to_string(info.param.interior) + "x" +
-                                  std::to_string(info.param.outer);
+                         [](const ::testing::TestParamInfo<Shape>& shape) {
+                           return std::to_string(shape.param.rows) + "x" +
+                                  std::to_string(shape.param.interior) + "x" +
+                                  std::to_string(shape.param.outer);
                          });
 
 }  // namespace

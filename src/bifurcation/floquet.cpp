@@ -6,7 +6,7 @@
 #include <complex>
 #include <vector>
 
-#include "stickslip/bifurcation/periodic.hpp"
+#include "stickslip/bifurcation/periodic_types.hpp"
 
 namespace stickslip {
 

@@ -55,7 +55,7 @@
 #include <vector>
 
 #include "stickslip/bifurcation/continuation.hpp"
-#include "stickslip/bifurcation/periodic.hpp"
+#include "stickslip/bifurcation/periodic_types.hpp"
 #include "stickslip/model/parameters.hpp"
 
 namespace stickslip {

@@ -53,7 +53,7 @@
 #include <string>
 #include <vector>
 
-#include "stickslip/bifurcation/periodic.hpp"
+#include "stickslip/bifurcation/periodic_types.hpp"
 #include "stickslip/integrate/contact_mode.hpp"
 #include "stickslip/model/contact_field.hpp"
 #include "stickslip/model/parameters.hpp"

@@ -11,7 +11,7 @@
 // source includes changes, so __DATE__ __TIME__ below changes with it, and a rebuilt stickslip
 // never loads a shared object compiled against other headers.
 #include "stickslip/bifurcation/cyclic_solver.hpp"
-#include "stickslip/bifurcation/periodic.hpp"
+#include "stickslip/bifurcation/periodic_types.hpp"
 #include "stickslip/linear/spectrum.hpp"
 #include "stickslip/model/model_impl.hpp"
 #include "stickslip/version.hpp"

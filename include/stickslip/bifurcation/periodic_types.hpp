@@ -1,0 +1,218 @@
+// The types of the continuation of periodic orbits (periodic.hpp has the method and the
+// algorithms): the orbit on its collocation mesh, the options, a measured point of a branch, its
+// special points, the branch and the results of single solves. Units: the model's (states, the
+// parameter), seconds for periods and durations. A header without the algorithms' templates, for
+// the code that only reads or writes these (results, JSON, the bindings).
+#pragma once
+
+#include <Eigen/Core>
+#include <complex>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "stickslip/bifurcation/collocation.hpp"
+#include "stickslip/bifurcation/continuation.hpp"
+#include "stickslip/integrate/contact_mode.hpp"
+
+namespace stickslip {
+
+enum class CycleStatus {
+  reached_end,     ///< the parameter reached CycleOptions::param_end (last point exactly there)
+  parameter_bound, ///< the branch reached the edge of the parameter's valid set (param_min, param_max)
+  max_steps,       ///< max_steps continuation steps done
+  step_too_small,  ///< Newton failed with ds below ds_min
+  period_limit,    ///< the period exceeded period_max (approach to a homoclinic orbit?)
+  start_failed,    ///< no first cycle converged
+  grazing_stop,    ///< (smooth branch of a model with sticking contacts) the cycle touched v_r = 0
+  sequence_change, ///< (hybrid cycles, hybrid_cycles.hpp) the segment sequence changed there
+  hopf_point,      ///< (hybrid cycles) on as pure-slip cycles down to the Hopf point they are born at
+};
+const char* to_string(CycleStatus s);
+
+/// Hybrid cycles (hybrid_cycles.hpp): grazing_sliding, a stick segment is born or vanishes where
+/// the orbit touches v_r = 0; crossing_sliding, a crossing of v_r = 0 (a slip reversal) becomes a
+/// stick phase (the required force there reaches the static bound); sequence_change, another
+/// change of the segment sequence.
+enum class CycleEvent { fold, period_doubling, torus, grazing, grazing_sliding, sequence_change, crossing_sliding };
+const char* to_string(CycleEvent e);
+
+/// A periodic orbit on its collocation mesh (original, unscaled units).
+struct PeriodicOrbit {
+  std::vector<double> mesh;  ///< N + 1 points, 0 .. 1
+  int ncol = 4;
+  Eigen::MatrixXd nodes;     ///< dim x (N ncol + 1) node values
+  double period = 0;
+  double param = 0;
+  Eigen::VectorXd at(double t) const { return evaluate_piecewise(mesh, nodes, ncol, t); }
+  int ntst() const { return int(mesh.size()) - 1; }
+};
+
+/// The start of a branch at a Hopf point.
+struct HopfStart {
+  Eigen::VectorXd equilibrium;
+  Eigen::VectorXcd eigenvector;  ///< J q = i omega q
+  double omega = 0;              ///< rad per unit time
+  double param = 0;
+};
+
+struct CyclePoint;
+
+/// One segment of a hybrid cycle (hybrid_cycles.hpp): the contacts' modes and its duration.
+struct CycleSegment {
+  std::vector<ContactMode> modes;
+  double duration = 0;  ///< [s]
+};
+
+struct CycleOptions {
+  int ntst = 100;                 ///< mesh intervals N (2 .. 20000)
+  int ncol = 4;                   ///< degree m of the polynomials (2 .. 7)
+  /// The engine's step control and corrector (continuation.hpp) in the scaled arclength: first
+  /// step ds = 1e-2 (first_step), ds_min = 1e-8, ds_max = 0.5, growth 1.5 after a corrector of at
+  /// most half newton.max_iterations, shrink 0.7 after three quarters or more, min_cos 0.95
+  /// between successive tangents (turn control), max_steps 2000; Newton to newton.tolerance 1e-10
+  /// (max-norm of the scaled update) in at most newton.max_iterations = 10 iterations.
+  ContinuationParams continuation{.max_step = 0.5,
+                                  .min_step = 1e-8,
+                                  .first_step = 1e-2,
+                                  .growth = 1.5,
+                                  .grow_by_iterations = true,
+                                  .shrink = 0.7,
+                                  .min_cos = 0.95,
+                                  .max_steps = 2000,
+                                  .newton = {.max_iterations = 10, .tolerance = 1e-10}};
+  double param_end = std::numeric_limits<double>::quiet_NaN();  ///< stop there (NaN: never)
+  /// The parameter's valid set (the model's ParameterInfo; cycles() fills it in): the branch
+  /// stops at its edge, with a last point on a closed edge (sigma2 = 0) and none past an open
+  /// one (m > 0), status parameter_bound. A branch can turn towards the edge however far away
+  /// param_end lies: the vertical branch of a degenerate Hopf point at sigma2 = 0 went on to
+  /// sigma2 = -3, values the model refuses everywhere else.
+  double param_min = -std::numeric_limits<double>::infinity();
+  double param_max = std::numeric_limits<double>::infinity();
+  bool param_min_open = false, param_max_open = false;
+  double period_max = std::numeric_limits<double>::infinity();  ///< stop beyond this period
+  /// Chord iterations: once the scaled update is below chord_below and still contracting fast,
+  /// Newton reuses the last factorised Jacobian (only the residual is evaluated); 0: never.
+  double chord_below = 1e-3;
+  int adapt_every = 3;            ///< adapt the mesh every this many steps (0: never)
+  double adapt_floor = 0.05;      ///< density floor of the mesh adaptation (collocation.hpp)
+  double param_scale = 1;         ///< mu_s
+  double period_scale = 0;        ///< T_s (0: the first period)
+  std::vector<double> state_scale;  ///< s, one per component (empty: all 1)
+  bool detect = true;             ///< detect and refine special points
+  double fold_noise = 1e-6;       ///< |d mu/ds| below this is noise for fold detection
+  int refine_max_iter = 16;
+  double refine_tol = 1e-6;       ///< special points: bracket width in s relative to the step
+  bool keep_orbits = false;       ///< store every orbit in CycleBranch::orbits
+  /// Grazing test function of an orbit and its measured point (extrema filled; empty: none).
+  /// A zero crossing is a `grazing` point.
+  std::function<double(const PeriodicOrbit&, const CyclePoint&)> grazing;
+  /// Called with every accepted point (progress reporting; the library itself never prints).
+  std::function<void(const CyclePoint&)> on_point;
+  /// Multipliers count as unreliable (period-doubling and torus tests skipped) when the computed
+  /// trivial multiplier is farther than this from 1.
+  double trivial_tol = 1e-2;
+  /// The field's switching functions g(w, mu, out) (its kinks, e.g. v_r = 0 of each contact);
+  /// empty: a smooth field. With them the orbit's crossings of the switching surfaces are segment
+  /// ends (collocation_problem.hpp, docs/periodic.md "Segments"): their times are unknowns of
+  /// Newton's method with one event condition g_c(u(t_k), mu) = 0 each, so that no polynomial
+  /// straddles a kink (the order 2m comes back), and the monodromy matrix has a saltation matrix
+  /// at each.
+  std::function<void(const Eigen::VectorXd& w, double mu, Eigen::VectorXd& out)> switching;
+  /// A point's crossings are its segment ends when each is within kink_tol of its anchor (t in
+  /// [0, 1]); else the point is re-solved on a mesh anchored on them (the segment sequence
+  /// changed during the step), at most kink_passes times.
+  double kink_tol = 1e-9;
+  /// End the branch at its first grazing (status grazing_stop, the located grazing orbit its last
+  /// point and CycleBranch::last): a model whose contacts stick there goes on as a hybrid cycle.
+  bool stop_at_grazing = false;
+  int kink_passes = 6;
+  /// A forced field (ForcingInfo, model/parameters.hpp): the state time_state (the last one) is
+  /// the time, dt/dt = 1, and the period is fixed by the forcing, T = period_multiple *
+  /// forced_period(mu) (forced_period also gives dT/dmu into its second argument). The rows of
+  /// the system change (docs/periodic.md "Forced responses"): t(0) = 0 replaces the time's
+  /// periodicity (its collocation gives t(1) = T exactly), T = k T_f(mu) the phase condition; the
+  /// multipliers are those of the other states (no trivial one). time_state < 0: autonomous.
+  int time_state = -1;
+  int period_multiple = 1;
+  std::function<double(double mu, double* dperiod)> forced_period;
+  /// Per point, the orbit re-solved on the halved mesh (every other point, the crossings kept):
+  /// the differences are the point's error estimates (CyclePoint::period_error, ...).
+  bool error_estimate = true;
+};
+
+/// One point of a cycle branch.
+struct CyclePoint {
+  double param = 0;
+  double period = 0;
+  /// Extrema of each component over the cycle: times on the collocation polynomial, values by a
+  /// Gauss step from the mesh point before each (order 2m, like the period).
+  Eigen::VectorXd max, min;
+  std::vector<std::complex<double>> multipliers;  ///< all dim multipliers, decreasing modulus
+  int trivial = -1;            ///< index of the trivial multiplier (the one closest to 1; -1:
+                               ///< none, a forced response)
+  double trivial_error = 0;    ///< |trivial multiplier - 1| (accuracy indicator)
+  bool stable = false;         ///< all nontrivial multipliers inside the unit circle
+  double param_rate = 0;       ///< d mu / ds (tangent); sign change = fold
+  double grazing_value = std::numeric_limits<double>::quiet_NaN();
+  double ds = 0;               ///< the step that reached this point
+  int newton_iterations = 0;
+  int ntst = 0;
+  /// Error estimates (CycleOptions::error_estimate): |value - the value on the halved mesh|. When
+  /// the error behaves like C h^p with p >= 1 this bounds it (it is (2^p - 1) times the error),
+  /// down to what the Newton tolerance leaves (about 1e-11 s in the period of S3 at the default 1e-10);
+  /// NaN when not estimated (ntst < 4, or the coarse solve failed).
+  double period_error = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd max_error, min_error;  ///< of max and min, per component (empty: none)
+  double grazing_error = std::numeric_limits<double>::quiet_NaN();
+  /// Hybrid cycles (set-valued contacts that stick): the segments from the first event, and the
+  /// number of multipliers that are exactly zero (a stick phase removes that many directions;
+  /// they are listed as 0). Empty and 0 for a smooth cycle.
+  std::vector<CycleSegment> segments;
+  int zero_multipliers = 0;
+  int crossings = 0;          ///< crossings of the switching surfaces on the orbit
+  double kink_offset = 0;     ///< the largest distance of a crossing from its segment end (t in [0, 1])
+};
+
+struct CycleSpecialPoint {
+  CycleEvent type{};
+  CyclePoint point;
+  std::size_t after = 0;     ///< index in CycleBranch::points of the point before it
+  bool refined = false;      ///< the test function was driven to zero (else: the bracket's best)
+};
+
+struct CycleBranch {
+  CycleStatus status = CycleStatus::start_failed;
+  std::string message;
+  std::vector<CyclePoint> points;
+  std::vector<CycleSpecialPoint> special;
+  std::vector<PeriodicOrbit> orbits;  ///< with keep_orbits
+  PeriodicOrbit last;
+  int steps = 0, rejected = 0, newton_iterations = 0, factorizations = 0;
+  int estimate_iterations = 0;  ///< Newton iterations of the error estimates (also factorizations)
+  double seconds = 0;
+};
+
+/// Result of a fixed-parameter solve (solve_cycle_at).
+struct CycleSolve {
+  bool converged = false;
+  PeriodicOrbit orbit;
+  CyclePoint point;
+};
+
+/// A cycle of the branch through `base` (the other parameters fixed, mu free) on a hyperplane
+/// across it (solve_cycle_section): the orbit, its measured point (multipliers, grazing value, and
+/// param_rate = d mu / d s) and the branch's tangent there, d(nodes, period, mu) / d s, on the
+/// orbit's mesh.
+struct CycleSectionSolve {
+  bool converged = false;
+  PeriodicOrbit orbit;
+  CyclePoint point;
+  PeriodicOrbit tangent;
+};
+
+/// @throws InputError naming the option for values out of range.
+void validate(const CycleOptions& opt, int dim);
+
+}  // namespace stickslip

@@ -1,0 +1,240 @@
+// The branch of hybrid periodic orbits on the engine's PALC march (palc.hpp): the problem
+// (corrector, sequence changes, events, mesh adaptation) and continue_hybrid
+// (include/stickslip/bifurcation/hybrid_cycles.hpp has the method; hybrid_system.hpp the system).
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "hybrid_system.hpp"
+#include "stickslip/bifurcation/hybrid_cycles.hpp"
+#include "stickslip/bifurcation/palc.hpp"
+
+namespace stickslip {
+
+using namespace hybrid_detail;
+
+namespace {
+
+/// The hybrid branch as a problem of the engine's PALC march (palc.hpp).
+class HybridPalc {
+ public:
+  using End = CycleStatus;
+  HybridPalc(HybridSystem& sys, const HybridSetup& su, const CycleOptions& opt, HybridBranch& out, int ncol)
+      : sys_(sys), su_(su), opt_(opt), out_(out), ncol_(ncol) {}
+
+  bool correct(const Vec& x, const Vec& t, double h, bool, Vec& y, Vec& ty, int& its) {
+    const Vec extra = (t.array() * sys_.weights().array()).matrix();
+    Vec tn;
+    if (!sys_.newton(y, extra, x, h, its, &tn)) return false;
+    if (sys_.weighted(tn, t) < 0) tn = -tn;
+    ty = tn;
+    return true;
+  }
+  bool retry(Vec&, Vec&, int&) { return false; }
+  double norm(const Vec& t) const { return std::sqrt(sys_.weighted(t, t)); }
+  double cosine(const Vec& a, const Vec& b) const { return sys_.weighted(a, b) / (norm(a) * norm(b)); }
+  CyclePoint point(const Vec& y, const Vec& ty, double h, int its) {
+    CyclePoint p = measure(sys_, su_, sys_.unpack(y, ncol_));
+    p.param_rate = ty(sys_.imu());
+    p.ds = h;
+    p.newton_iterations = its;
+    return p;
+  }
+  std::array<double, 1> tests(const CyclePoint& p) const { return {p.param_rate}; }
+  std::array<double, 1> noise() const { return {opt_.fold_noise}; }
+  bool detect() const { return opt_.detect; }
+  LocatorParams locator(double h) const { return step_locator(opt_.refine_max_iter, opt_.refine_tol, h); }
+  bool watch_before_finalise(const Vec&) const { return false; }
+  void finalise(Vec&, Vec&, Vec&, Vec&) {}
+  CyclePoint measured(const Vec& y, const Vec& ty, double h, int its) { return point(y, ty, h, its); }
+
+  // The parameter's end and the sequence checks between the current point x and the new y.
+  std::optional<End> boundary(const Vec& x, const Vec& y, const Vec& ty, double h, bool) {
+    (void)ty;
+    (void)h;
+    const double ms = opt_.param_scale > 0 ? opt_.param_scale : 1.0;
+    const double mu0 = x(sys_.imu()) * ms, mu1 = y(sys_.imu()) * ms;
+    const HybridOrbit oy = sys_.unpack(y, ncol_);
+    const SequenceCheck cy = check_sequence(su_, oy);
+    if (cy.value < 0) return sequence_change(x, y, cy);
+    auto crossed = [&](double v) { return std::isfinite(v) && (mu0 - v) * (mu1 - v) < 0; };
+    std::optional<std::pair<double, End>> end;
+    if (crossed(opt_.param_end)) end = {{opt_.param_end, CycleStatus::reached_end}};
+    for (double b : {opt_.param_min, opt_.param_max})
+      if (crossed(b) && (!end || std::abs(b - mu0) < std::abs(end->first - mu0))) end = {{b, CycleStatus::parameter_bound}};
+    if (!end) return std::nullopt;
+    // The last point exactly at the end: the hybrid system at fixed mu from the chord's point.
+    const double f = (end->first - mu0) / (mu1 - mu0);
+    HybridOrbit guess = sys_.unpack(x + f * (y - x), ncol_);
+    const HybridSolve s = solve_hybrid_at(su_, guess, end->first, opt_, 0);
+    if (s.converged) {
+      record(s.point, sys_.pack(s.orbit));
+      out_.last_orbit = s.orbit;
+    }
+    out_.branch.status = end->second;
+    out_.branch.message = end->second == CycleStatus::reached_end ? "" : "the parameter's valid set ends there";
+    return end->second;
+  }
+  void record(const CyclePoint& p, const Vec& y) {
+    out_.branch.points.push_back(p);
+    if (opt_.on_point) opt_.on_point(p);
+    if (opt_.keep_orbits) out_.branch.orbits.push_back(sys_.unpack(y, ncol_).joined());
+    out_.last_orbit = sys_.unpack(y, ncol_);
+  }
+  const CyclePoint& recorded(std::size_t q) const { return out_.branch.points[q]; }
+  std::optional<End> accepted(Vec& x, Vec& t, const CyclePoint& p) {
+    if (p.period > opt_.period_max) return finish(CycleStatus::period_limit, "period above period_max");
+    if (opt_.adapt_every > 0 && ++since_adapt_ >= opt_.adapt_every) {
+      since_adapt_ = 0;
+      sys_.adapt(x, {&t});
+      t /= norm(t);
+    }
+    return std::nullopt;
+  }
+  void event(std::size_t, CyclePoint best, const Vec&, std::size_t segment, bool refined) {
+    out_.branch.special.push_back({CycleEvent::fold, std::move(best), segment, refined});
+  }
+  End collapsed(const Vec& x, bool have_point) {
+    if (!have_point) return finish(CycleStatus::start_failed, "no first hybrid cycle converged");
+    return finish(CycleStatus::step_too_small,
+                  "continuation step below ds_min at param " + format_double(x(sys_.imu()) * opt_.param_scale));
+  }
+  End out_of_steps(const Vec&) { return finish(CycleStatus::max_steps, "max_steps reached"); }
+
+ private:
+  End finish(CycleStatus s, std::string msg) {
+    out_.branch.status = s;
+    out_.branch.message = std::move(msg);
+    return s;
+  }
+
+  // Where the check of y fails, between x (holds) and y: a secant on mu of the failing measure,
+  // each trial the hybrid system at fixed mu from the chord's point.
+  End sequence_change(const Vec& x, const Vec& y, const SequenceCheck& cy) {
+    const double ms = opt_.param_scale > 0 ? opt_.param_scale : 1.0;
+    const HybridOrbit ox = sys_.unpack(x, ncol_);
+    // The measure that fails at y, followed along the step (the same sequence: the same list).
+    const std::size_t q = cy.worst;
+    auto value_of = [&](const SequenceCheck& c) {
+      return q < c.values.size() ? c.values[q] : std::numeric_limits<double>::quiet_NaN();
+    };
+    const SequenceCheck cx = check_sequence(su_, ox);
+    double a = 0, b = 1, fa = value_of(cx), fb = cy.value;
+    HybridOrbit best = ox;
+    CyclePoint best_pt;
+    bool have = false;
+    // Where the hybrid system turns singular at the change (a stick segment of duration 0 at a
+    // tangency with v_r = 0), the trials next to it may not converge: the point before the step
+    // is the change when its test is already at 1e-6.
+    if (std::abs(fa) < 1e-6) {
+      best_pt = measure(sys_, su_, ox);
+      have = true;
+    }
+    double best_value = have ? std::abs(fa) : std::numeric_limits<double>::infinity();
+    // The chord's direction in the march's inner product, and its length.
+    const double chord = norm(y - x);
+    const Vec extra = ((y - x).array() * sys_.weights().array()).matrix() / chord;
+    int side = 0;
+    const double mu1 = y(sys_.imu()) * ms;
+    for (int it = 0; it < 60 && fa > 0 && fb < 0; ++it) {
+      double c = b - fb * (b - a) / (fb - fa);
+      if (!(c > a && c < b)) c = 0.5 * (a + b);
+      // The trial: the point at arclength c L along the chord from x, corrected under that
+      // arclength condition (a fixed-parameter solve would be singular where the branch is
+      // vertical in mu, as on the canard next to the paper's grazing point).
+      Vec z = x + c * (y - x);
+      int its = 0;
+      if (!sys_.newton(z, extra, x, c * chord, its, nullptr)) break;
+      const HybridOrbit oz = sys_.unpack(z, ncol_);
+      const SequenceCheck cc = check_sequence(su_, oz);
+      const double fc = value_of(cc);
+      if (!std::isfinite(fc)) break;
+      if (std::abs(fc) < best_value) {
+        best_value = std::abs(fc);
+        best = oz;
+        best_pt = measure(sys_, su_, oz);
+        best_pt.newton_iterations = its;
+        have = true;
+      }
+      // Converged in the test, or in the position along the step (not in mu alone: on a canard the
+      // parameter hardly moves while the orbit, and the test, change by O(1)).
+      if (std::abs(fc) < 1e-12 || std::abs(b - a) < 1e-12) break;
+      // Illinois: halve the kept end's value when the same end is replaced twice running.
+      if (fc > 0) {
+        a = c;
+        fa = fc;
+        if (side == 1) fb *= 0.5;
+        side = 1;
+      } else {
+        b = c;
+        fb = fc;
+        if (side == -1) fa *= 0.5;
+        side = -1;
+      }
+    }
+    if (have) {
+      best_pt.param_rate = 0;
+      out_.branch.points.push_back(best_pt);
+      if (opt_.on_point) opt_.on_point(best_pt);
+      if (opt_.keep_orbits) out_.branch.orbits.push_back(best.joined());
+      out_.last_orbit = best;
+      out_.branch.special.push_back({cy.kind, best_pt, out_.branch.points.size() - 1, true});
+    }
+    return finish(CycleStatus::sequence_change,
+                  fmt::format("the segment sequence changes near param {} ({} reaches 0)",
+                              format_double(have ? best.param : mu1), cy.what));
+  }
+
+  HybridSystem& sys_;
+  const HybridSetup& su_;
+  const CycleOptions& opt_;
+  HybridBranch& out_;
+  int ncol_;
+  int since_adapt_ = 0;
+};
+
+}  // namespace
+
+HybridBranch continue_hybrid(const HybridSetup& su, const HybridOrbit& start, const CycleOptions& opt,
+                             double direction) {
+  const auto t0 = std::chrono::steady_clock::now();
+  HybridBranch out;
+  const HybridSolve first = solve_hybrid_at(su, start, start.param, opt);
+  if (!first.converged) {
+    out.branch.status = CycleStatus::start_failed;
+    out.branch.message = "the hybrid cycle did not converge at its parameter (" + first.message + ")";
+    return out;
+  }
+  out.branch.points.push_back(first.point);
+  if (opt.on_point) opt.on_point(first.point);
+  if (opt.keep_orbits) out.branch.orbits.push_back(first.orbit.joined());
+  out.last_orbit = first.orbit;
+  HybridSystem sys(su, first.orbit, opt);
+  Vec x = sys.pack(first.orbit);
+  // The first tangent: the solve's tangent with the parameter's row, oriented towards param_end.
+  Vec extra = Vec::Zero(sys.nv());
+  extra(sys.imu()) = 1.0;
+  Vec t;
+  int its = 0;
+  Vec xc = x;
+  if (!sys.newton(xc, extra, xc, 0.0, its, &t)) {
+    out.branch.status = CycleStatus::start_failed;
+    out.branch.message = "no tangent at the first hybrid cycle";
+    return out;
+  }
+  if (direction == 0) direction = !std::isnan(opt.param_end) && opt.param_end < start.param ? -1.0 : 1.0;
+  if (t(sys.imu()) * direction < 0) t = -t;
+  HybridPalc problem(sys, su, opt, out, start.ncol);
+  // The start is recorded: the march's first recorded point is the first step's.
+  ContinuationStats stats;
+  palc_continuation(problem, x, t, opt.continuation, stats);
+  out.branch.steps = int(stats.steps);
+  out.branch.rejected = int(stats.rejected);
+  out.branch.newton_iterations = int(stats.newton_iterations);
+  out.branch.last = out.last_orbit.joined();
+  out.branch.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace stickslip
