@@ -334,7 +334,9 @@ bool equilibrium_of(const M& model, const S* p, S* w, const double* guess = null
       for (int i = 0; i < n; ++i) ws[i] = S(w0[i]);
       model.rhs(p, ws.data(), fs.data());
       // w_S = w0 - J^-1 f_S, applied to each scalar component through the LU's inverse.
-      const StateMat<double, M::dim> jinv = lu.inverse();
+      // (solve of the identity: what inverse() evaluates to, without the copy of the LU that
+      // GCC flags as reading an unset threshold)
+      const StateMat<double, M::dim> jinv = lu.solve(StateMat<double, M::dim>::Identity(n, n));
       for (int i = 0; i < n; ++i) {
         S acc = S(w0[i]);
         for (int j = 0; j < n; ++j) acc = acc - jinv(i, j) * fs[j];
