@@ -219,7 +219,7 @@ def bifurcation_diagram(ax, sweep_up=None, sweep_down=None, hopf=None, param_ran
     return ax
 
 
-def _column(header, cols, name):
+def column_named(header, cols, name):
     for h, c in zip(header, cols):
         if h == name or h.split(" [")[0] == name:
             return c
@@ -257,8 +257,8 @@ def basin_plane(ax, header, cols, plane, value=None):
         pick = np.ones(len(v), dtype=bool) if not np.all(np.isfinite(v)) else v == v[0]
     else:
         pick = v == v[np.argmin(np.abs(v - value))]
-    a, b = _column(header, cols, plane[0])[pick], _column(header, cols, plane[1])[pick]
-    lab = _column(header, cols, "label")[pick]
+    a, b = column_named(header, cols, plane[0])[pick], column_named(header, cols, plane[1])[pick]
+    lab = column_named(header, cols, "label")[pick]
     for k in sorted(set(lab.tolist())):
         m = lab == k
         name = "undecided" if k < 0 else ("equilibrium" if k == 0 else "cycle %d" % int(k))

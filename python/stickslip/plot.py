@@ -31,13 +31,13 @@ import numpy as np  # noqa: E402
 # The drawing primitives, re-exported: from the package, or from the sibling file when plot.py runs
 # as a script (its folder is then sys.path[0]).
 try:
-    from .drawing import (STYLE, _column, attractor_map, basin_fractions, basin_plane,  # noqa: F401
-                          bifurcation_diagram, eigenvalue_parts, hurwitz_curves, phase_portrait,
-                          read_csv, save, stability_chart)
+    from .drawing import (STYLE, attractor_map, basin_fractions, basin_plane,  # noqa: F401
+                          bifurcation_diagram, column_named, eigenvalue_parts, hurwitz_curves,
+                          phase_portrait, read_csv, save, stability_chart)
 except ImportError:
-    from drawing import (STYLE, _column, attractor_map, basin_fractions, basin_plane,  # noqa: F401
-                         bifurcation_diagram, eigenvalue_parts, hurwitz_curves, phase_portrait,
-                         read_csv, save, stability_chart)
+    from drawing import (STYLE, attractor_map, basin_fractions, basin_plane,  # noqa: F401
+                         bifurcation_diagram, column_named, eigenvalue_parts, hurwitz_curves,
+                         phase_portrait, read_csv, save, stability_chart)
 
 
 def _study(summary):
@@ -280,7 +280,8 @@ def map_folder(folder):
             bounds.append((bc[0][m], bc[1][m]))
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots()
-        attractor_map(ax, cols[0], cols[1], _column(header, cols, "kind"), _column(header, cols, "amplitude"),
+        attractor_map(ax, cols[0], cols[1], column_named(header, cols, "kind"),
+                      column_named(header, cols, "amplitude"),
                       bounds, xlabel=header[0], ylabel=header[1], logx=summary["x"]["log"], logy=summary["y"]["log"])
         ax.set_title("Attractor map (%d cycle, %d equilibrium, %d undecided cells)"
                      % (summary["cycle"], summary["equilibrium"], summary["undecided"]))

@@ -3,27 +3,19 @@
 // orbit from a simulation. The collocation system is in hybrid_system.hpp, the branch in
 // hybrid_continuation.cpp.
 #include "stickslip/bifurcation/hybrid_cycles.hpp"
-#include "hybrid_system.hpp"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-#include <Eigen/SVD>
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <complex>
 #include <fmt/format.h>
 #include <limits>
-#include <initializer_list>
-#include <optional>
+#include <string>
+#include <vector>
 
 #include "stickslip/bifurcation/collocation.hpp"
-#include "stickslip/bifurcation/palc.hpp"
-#include "stickslip/core/error.hpp"
 #include "stickslip/integrate/integrator.hpp"
 #include "stickslip/model/model_concept.hpp"
+
+#include "hybrid_system.hpp"
 
 namespace stickslip {
 
