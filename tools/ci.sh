@@ -30,12 +30,15 @@ ctest --test-dir build --output-on-failure -j2
 stage "normal tests"
 
 asan="$here/build-asan"
+# lld: each sanitized test executable (the instrumented library is 460 MB) links in 1.8 s instead of
+# GNU ld's 7.5 s; 57 of them.
 # Without MPI (-DSTICKSLIP_MPI=OFF): LeakSanitizer reports Open MPI's own allocations at exit, and a
 # build without MPI checks that basin refuses to run as several processes (tests/basin_cli.sh);
 # the MPI runs are in the normal build's tests (mpirun -n 1, 2, 3, kill and resume).
 cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g0" \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
+  -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld -DCMAKE_SHARED_LINKER_FLAGS=-fuse-ld=lld \
   -DSTICKSLIP_BUILD_BENCH=OFF -DSTICKSLIP_BUILD_PYTHON=OFF -DSTICKSLIP_FUZZ=ON \
   -DSTICKSLIP_QUICK_MODEL_TUS=ON -DSTICKSLIP_QUICK_CALLERS=ON -DSTICKSLIP_HEAVY_TESTS=OFF \
   -DSTICKSLIP_COMPILED_TESTS=OFF -DSTICKSLIP_MPI=OFF -DSTICKSLIP_ANSWER_TESTS=OFF \

@@ -24,9 +24,10 @@ packages=(
   python3-dev            # Python.h for the compiled module stickslip._core (pybind11-dev does not pull it in)
   openmpi-bin libopenmpi-dev  # mpirun and MPI for `stickslip basin|map` on many processes
   # tools/ci.sh: the sanitized build and the fuzzers (clang's AddressSanitizer, UBSan and libFuzzer
-  # runtimes are in libclang-rt-14-dev; llvm gives llvm-symbolizer for readable reports; unshare
-  # for the full-disk test is in util-linux)
-  clang libclang-rt-14-dev llvm util-linux
+  # runtimes are in libclang-rt-14-dev; llvm gives llvm-symbolizer for readable reports; lld links
+  # the sanitized executables in a quarter of GNU ld's time; unshare for the full-disk test is in
+  # util-linux)
+  clang libclang-rt-14-dev llvm lld util-linux
 )
 missing=()
 for p in "${packages[@]}"; do
