@@ -6,12 +6,16 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
 
 #include "cli_run.hpp"
 
 namespace fs = std::filesystem;
 using stickslip::testing_cli::fresh_dir;
 using stickslip::testing_cli::run;
+using stickslip::testing_cli::slurp;
 
 namespace {
 
@@ -118,6 +122,57 @@ TEST(ConfigTables, BadKeysAndValuesNameFileLineAndKey) {
     EXPECT_EQ(r.err.find("terminate"), std::string::npos) << r.err;  // no crash
     EXPECT_FALSE(fs::exists(out)) << c.text;
   }
+}
+
+// The comma-separated list that follows `lead` in `text`, up to `end`.
+std::vector<std::string> list_after(const std::string& text, const std::string& lead, char end) {
+  const std::size_t at = text.find(lead);
+  if (at == std::string::npos) return {};
+  const std::size_t from = at + lead.size();
+  std::stringstream items(text.substr(from, text.find(end, from) - from));
+  std::vector<std::string> out;
+  for (std::string item; std::getline(items, item, ',');) out.push_back(item.substr(item.find_first_not_of(' ')));
+  return out;
+}
+
+TEST(ConfigTables, TheDocumentedKeysOfEveryCommandAreTheKeysItsTableAccepts) {
+  // docs/cli.md lists the keys of each command's table; the parser's list is the one its error
+  // for an unknown key gives (the command's own options, apply_command_table in
+  // apps/stickslip/commands.cpp).
+  const std::string doc = slurp(fs::path(STICKSLIP_SOURCE_DIR) / "docs" / "cli.md");
+  const std::regex row(R"(\| `\[([a-z-]+)\]` \| ([^|]*) \|)");
+  std::set<std::string> documented;
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), row); it != std::sregex_iterator(); ++it) {
+    const std::string command = (*it)[1];
+    documented.insert(command);
+    std::set<std::string> keys = {"out", "json", "quiet"};
+    const std::string cell = (*it)[2];
+    const std::regex key("`([a-z0-9_]+)`");
+    for (auto k = std::sregex_iterator(cell.begin(), cell.end(), key); k != std::sregex_iterator(); ++k)
+      keys.insert((*k)[1]);
+    const fs::path cfg = write_config("keys_" + command, "[" + command + "]\nnot_a_key = 1\n");
+    const auto r = run({command, "--config", cfg.string(), "--quiet"});
+    EXPECT_EQ(r.status, 2) << command << ": " << r.err;
+    const std::vector<std::string> accepted = list_after(r.err, "(the options of '" + command + "': ", ')');
+    EXPECT_EQ(std::set<std::string>(accepted.begin(), accepted.end()), keys) << command << ": " << r.err;
+  }
+  // Every command that reads a config file has its row, and the loader accepts exactly these
+  // tables besides [model] and [parameters].
+  const std::string help = run(std::vector<std::string>{"--help"}).out;
+  std::set<std::string> with_config;
+  const std::regex sub(R"(\n  ([a-z][a-z-]*) {2,})");
+  for (auto it = std::sregex_iterator(help.begin(), help.end(), sub); it != std::sregex_iterator(); ++it) {
+    const std::string command = (*it)[1];
+    if (run({command, "--help"}).out.find("--config") != std::string::npos) with_config.insert(command);
+  }
+  EXPECT_GE(with_config.size(), 12u) << help;
+  EXPECT_EQ(documented, with_config);
+  const fs::path cfg = write_config("keys_table", "[not_a_command]\n");
+  const std::vector<std::string> tables =
+      list_after(run({"analyze", "--config", cfg.string(), "--quiet"}).err, "(allowed top-level tables: ", ')');
+  std::set<std::string> expected = documented;
+  expected.insert({"model", "parameters"});
+  EXPECT_EQ(std::set<std::string>(tables.begin(), tables.end()), expected);
 }
 
 }  // namespace

@@ -78,9 +78,9 @@ constexpr std::size_t max_config_bytes = 1 << 20;
 
 const std::vector<std::string>& config_command_tables() {
   // Tables a command may read; anything else is a typo worth an error.
-  static const std::vector<std::string> names = {"analyze",  "hopf",  "hopf-curve", "chart", "eigen",
-                                                 "simulate", "sweep", "basin",      "map",   "cycles",
-                                                 "reproduce"};
+  static const std::vector<std::string> names = {
+      "analyze", "hopf", "hopf-curve", "chart",  "eigen",       "simulate",
+      "sweep",   "basin", "map",       "cycles", "cycle-curve", "reproduce"};
   return names;
 }
 
