@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # stickslip basin and map through the CLI (tests/basin_cli.cmake): the data files are the same
 # bytes for 1 and 2 threads and, when MPI is built in, for 1, 2 and 3 MPI processes; a run killed
-# with kill -9 and resumed from its checkpoint writes the same files; the figures are drawn; a
-# build without MPI refuses to run as several processes.
+# with kill -9 and resumed from its checkpoint (by the cluster example's script) writes the same
+# files; the figures are drawn; a build without MPI refuses to run as several processes.
 # Usage: basin_cli.sh STICKSLIP WORKDIR MPIEXEC|none
 set -euo pipefail
 trap 'echo "basin_cli.sh: failed at line $LINENO: $BASH_COMMAND" >&2' ERR
@@ -88,7 +88,10 @@ test ! -e "$dir/killed"
 test "$before" -ge 8
 test "$before" -lt "$total"  # the kill came before the end
 touch -d '2000-01-01' "$dir"/cp/chunk-*.bin
-"$mpiexec" -n 2 "$cli" "${long[@]}" --checkpoint "$dir/cp" --resume --out "$dir/resumed"
+# Resumed by the cluster example (examples/cluster/basin_slurm.sh, outside Slurm): it finds the
+# checkpoint's run.key and adds --resume.
+CHECKPOINT="$dir/cp" OUT="$dir/resumed" STICKSLIP="$cli" MPIEXEC="$mpiexec" NP=2 \
+  bash "$(dirname "$0")/../examples/cluster/basin_slurm.sh" "${long[@]:1}"  # without the word basin
 "$cli" "${long[@]}" --threads 2 --out "$dir/long"
 cmp "$dir/long/samples.csv" "$dir/resumed/samples.csv"
 old=$(find "$dir/cp" -name 'chunk-*.bin' ! -newermt '2001-01-01' | wc -l)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -267,19 +268,49 @@ void draw_figures(const std::string& kind, const std::filesystem::path& staging,
                                              stem, ext));
 }
 
-Progress::Progress(std::string label, bool quiet) : label_(std::move(label)), quiet_(quiet) {}
+Progress::Progress(std::string label, bool quiet, bool estimate)
+    : label_(std::move(label)), quiet_(quiet), estimate_(estimate) {}
+
+std::string duration_text(double seconds) {
+  const long s = std::lround(std::max(seconds, 0.0));
+  if (s < 60) return fmt::format("{} s", s);
+  if (s < 3600) return fmt::format("{} min {} s", s / 60, s % 60);
+  const long m = (s + 30) / 60;
+  return fmt::format("{} h {} min", m / 60, m % 60);
+}
 
 void Progress::update(double fraction) {
   if (quiet_) return;
-  const int pct = static_cast<int>(100.0 * std::clamp(fraction, 0.0, 1.0));
-  if (pct == last_) return;
+  fraction = std::clamp(fraction, 0.0, 1.0);
+  const int pct = static_cast<int>(100.0 * fraction);
+  const auto now = std::chrono::steady_clock::now();
+  if (first_ < 0) {
+    first_ = fraction;
+    first_time_ = now;
+  }
+  // A new line when the percentage changes; with an estimate also once a second (the time left
+  // moves between percentages of a long job).
+  const bool tick = estimate_ && now - last_time_ >= std::chrono::seconds(1);
+  if (pct == last_ && !tick) return;
   last_ = pct;
-  std::cerr << "\r" << label_ << ": " << pct << "%" << std::flush;
+  last_time_ = now;
+  std::string line = fmt::format("{}: {}%", label_, pct);
+  const double elapsed = std::chrono::duration<double>(now - first_time_).count();
+  // The rate once it means something: a second of work and a percent of the job since the first
+  // update.
+  if (estimate_ && elapsed >= 1.0 && fraction - first_ >= 0.01 && fraction < 1.0)
+    line += fmt::format(", about {} left", duration_text(elapsed * (1.0 - fraction) / (fraction - first_)));
+  const std::size_t w = line.size();
+  if (line.size() < width_) line.append(width_ - line.size(), ' ');
+  width_ = w;
+  std::cerr << "\r" << line << std::flush;
 }
 
 void Progress::done() {
   if (quiet_) return;
-  std::cerr << "\r" << label_ << ": done" << std::endl;
+  std::string line = label_ + ": done";
+  if (line.size() < width_) line.append(width_ - line.size(), ' ');
+  std::cerr << "\r" << line << std::endl;
 }
 
 std::string state_text(const Eigen::VectorXd& w, const ModelInfo& model) {

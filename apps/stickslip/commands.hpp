@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <cmath>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -114,19 +115,27 @@ class Outputs {
   std::vector<std::pair<std::string, std::string>> files_;
 };
 
-/// A progress line on stderr ("label: 42%"), silent with --quiet or when stderr is not a terminal
-/// and `force` is false.
+/// A progress line on stderr ("label: 42%"), silent with --quiet. With `estimate` (work in chunks
+/// of similar cost: basin, map) the line also says the time left ("label: 42%, about 3 min 10 s
+/// left"), extrapolated from the rate since the first update: the chunks a resumed run restores
+/// from its checkpoint arrive before it and do not count as speed.
 class Progress {
  public:
-  Progress(std::string label, bool quiet);
+  Progress(std::string label, bool quiet, bool estimate = false);
   void update(double fraction);
   void done();
 
  private:
   std::string label_;
-  bool quiet_;
+  bool quiet_, estimate_;
   int last_ = -1;
+  std::chrono::steady_clock::time_point first_time_{}, last_time_{};
+  double first_ = -1;        // the fraction at the first update
+  std::size_t width_ = 0;    // the last line's length (a shorter line blanks the rest)
 };
+
+/// "12 s", "3 min 10 s", "2 h 5 min": a duration for a progress line.
+std::string duration_text(double seconds);
 
 /// "x = 0.01 m, y = 0 m/s, z = 1.1e-05 m": a state with the model's names and units.
 std::string state_text(const Eigen::VectorXd& w, const ModelInfo& model);

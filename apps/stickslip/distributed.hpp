@@ -63,12 +63,13 @@ std::vector<std::string> run_distributed(std::size_t n, const std::function<std:
 int default_threads(int given);
 
 /// A plan's chunks (integrate/basin.hpp: BasinPlan, MapPlan) over the processes and threads, with
-/// progress on rank 0 (`label`, silent with `quiet`), the checkpoint folder and --resume. On the
-/// ranks that do not write outputs an empty vector.
+/// the whole job's progress and the time left on rank 0 (`label`, silent with `quiet`), the
+/// checkpoint folder and --resume. On the ranks that do not write outputs an empty vector.
 template <class Plan>
 std::vector<std::string> run_plan(const Plan& plan, const std::string& label, bool quiet,
                                   const std::string& checkpoint, bool resume) {
-  Progress progress(label, quiet || !is_output_rank());
+  // On rank 0 the share of the whole job's chunks finished on every process, and the time left.
+  Progress progress(label, quiet || !is_output_rank(), /*estimate=*/true);
   ChunkRunOptions co;
   co.threads = plan.options().threads;
   co.checkpoint = checkpoint;
