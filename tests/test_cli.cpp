@@ -239,3 +239,41 @@ TEST_F(Cli, BadInputExitsWith2OneLineNoFiles) {
   expect_bad("chart --x vb --y vb --nx 5 --ny 5", {"vb"});
   expect_bad("chart --x sigma2 --x-range 0:200 --log-x --nx 5 --ny 5", {"sigma2", "0"});
 }
+
+TEST_F(Cli, UnitsArePrintedOnlyWhereTheModelHasThem) {
+  // docs/cli.md, "Units": the built-in belt is in SI; the nondimensional Thomsen-Fidlin model file
+  // (states of unit "1", parameters without units) prints none, in CSV headers and in the text.
+  const std::string file = std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/thomsen_fidlin2003.toml";
+  auto first_line = [](const fs::path& p) {
+    const std::string s = slurp(p);
+    return s.substr(0, s.find('\n'));
+  };
+  // The belt: the paper's Hopf point in sigma2.
+  CliRun r = exec({"hopf", "--param", "sigma2", "--from", "80", "--to", "90", "--out", (dir / "hb").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(first_line(dir / "hb" / "hopf_points.csv"), "sigma2 [N*s/m],omega [rad/s],transversality,hopf");
+  EXPECT_NE(r.out.find(" rad/s, dDelta/dsigma2"), std::string::npos) << r.out;
+  r = exec({"simulate", "--t-end", "2", "--out", (dir / "sb").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(first_line(dir / "sb" / "timeseries.csv"), "t [s],x [m],y [m/s],z [m],v_r [m/s],friction_force [N],stick");
+  EXPECT_NE(r.out.find("at t = 2 s\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final state: x = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" m/s, z = "), std::string::npos) << r.out;
+  // The file: its Hopf point in vb (0.44096, the file's comment).
+  r = exec({"hopf", "--model", file, "--param", "vb", "--from", "0.2", "--to", "0.5", "--out", (dir / "hf").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(first_line(dir / "hf" / "hopf_points.csv"), "vb,omega,transversality,hopf");
+  EXPECT_NE(r.out.find("Hopf point: vb = 0.4409"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("rad/s"), std::string::npos) << r.out;
+  r = exec({"analyze", "--model", file, "--out", (dir / "af").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(first_line(dir / "af" / "eigenvalues.csv"), "re,im");
+  r = exec({"simulate", "--model", file, "--t-end", "2", "--out", (dir / "sf").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string header = first_line(dir / "sf" / "timeseries.csv");
+  EXPECT_EQ(header.rfind("t,x,y", 0), 0u) << header;
+  EXPECT_EQ(header.find('['), std::string::npos) << header;
+  EXPECT_NE(r.out.find("at t = 2\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final state: x = "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(" 1,"), std::string::npos) << "no unit \"1\" after a number: " << r.out;
+}

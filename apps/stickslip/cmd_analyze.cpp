@@ -33,8 +33,9 @@ void setup(CLI::App& app) {
       re.push_back(e.real());
       im.push_back(e.imag());
     }
-    eig.add_column("re", "1/s", re);
-    eig.add_column("im", "1/s", im);
+    const std::string rate = output_units(model).rate;  // none for a dimensionless model file
+    eig.add_column("re", rate, re);
+    eig.add_column("im", rate, im);
     out.add_csv("eigenvalues.csv", eig);
     CsvTable poly;
     std::vector<double> power, coeff;

@@ -74,17 +74,18 @@ void setup(CLI::App& app) {
       }
     const std::string pname = o.param.empty() ? "param_value" : plan.options().param;
     const std::string punit = o.param.empty() ? "" : p.set().info(p.index(o.param)).unit;
-    t.add_column(pname, punit, value);
+    t.add_column(pname, punit, value, /*empty_nan=*/o.param.empty());  // no parameter: empty cells
     t.add_column("sample", "", sample);
     add_state_columns(t, model, w0s);
     t.add_column("label", "", label);
     t.add_column("kind", "", kind);
-    t.add_column("period", "s", period);
-    t.add_column("amplitude", model.states.front().unit, amp);
+    const OutputUnits u = output_units(model);  // none for a dimensionless model file
+    t.add_column("period", u.time, period);
+    t.add_column("amplitude", u.amplitude, amp);
     t.add_column("stick_fraction", "", stick);
-    t.add_column("min_vr", "m/s", minvr);
-    t.add_column("decided_at", "s", decided);
-    t.add_column("t_used", "s", tused);
+    t.add_column("min_vr", u.vr, minvr);
+    t.add_column("decided_at", u.time, decided);
+    t.add_column("t_used", u.time, tused);
     t.add_column("steps", "", steps);
     t.add_column("linear_rule", "", linear);
     t.add_column("status", "", status);

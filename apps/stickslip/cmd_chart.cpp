@@ -70,8 +70,8 @@ void setup(CLI::App& app) {
                           b.points.size(), b.points.front()[0], b.points.front()[1],
                           b.points.back()[0], b.points.back()[1], to_string(b.ends));
     for (const auto& sp : chart.special_points)
-      text += fmt::format("  {} point: {} = {}, {} = {} (omega = {} rad/s)\n", to_string(sp.type), a->x, sp.x,
-                          a->y, sp.y, sp.omega);
+      text += fmt::format("  {} point: {} = {}, {} = {} (omega = {}{})\n", to_string(sp.type), a->x, sp.x,
+                          a->y, sp.y, sp.omega, unit_suffix(output_units(p.model().info()).angular));
     for (const auto& r : summary["regions"])
       text += fmt::format("  {} cells: {}\n", r["cells"].get<std::size_t>(),
                           r["name"].get<std::string>());

@@ -57,9 +57,10 @@ void setup(CLI::App& app) {
     }
     t.add_column(a->x, xunit, xs);
     t.add_column(a->y, yunit, ys);
-    t.add_column("period", "s", period);
-    t.add_column("amplitude", "m", amp);
-    t.add_column("min_vr", "m/s", minvr);
+    const OutputUnits u = output_units(p.model().info());  // none for a dimensionless model file
+    t.add_column("period", u.time, period);
+    t.add_column("amplitude", u.amplitude, amp);
+    t.add_column("min_vr", u.vr, minvr);
     t.add_column("test", "", test);
     t.add_column("stable", "", stable);
     CsvTable sp;
@@ -89,7 +90,8 @@ void setup(CLI::App& app) {
                           s.spread > 0 ? fmt::format(" (to {:.1e} in {})", s.spread, a->y) : "");
     for (double m : co.y_marks)
       for (const CycleCurvePoint& q : c.points)
-        if (q.y == m) text += fmt::format("  at {} = {}: {} = {} (T = {} s)\n", a->y, m, a->x, q.x, q.period);
+        if (q.y == m)
+          text += fmt::format("  at {} = {}: {} = {} (T = {}{})\n", a->y, m, a->x, q.x, q.period, unit_suffix(u.time));
     text += fmt::format("  {} cycle solves, {:.2f} s\n", c.evaluations, c.seconds);
     if (!c.special.empty()) out.add_csv("special_points.csv", sp);
     const bool figures = !a->no_figures && !opt->out.empty(), quiet = opt->quiet;

@@ -97,10 +97,12 @@ void setup(CLI::App& app) {
         mod[i].push_back(std::abs(m));
       }
     }
+    const OutputUnits u = output_units(p.model().info());  // none for a dimensionless model file
+    const std::string ts = unit_suffix(u.time), as = unit_suffix(u.amplitude), vrs = unit_suffix(u.vr);
     t.add_column(p.name(which), unit, mu);
-    t.add_column("period", "s", period);
-    t.add_column("amplitude", "m", amp);
-    t.add_column("min_vr", "m/s", minvr);
+    t.add_column("period", u.time, period);
+    t.add_column("amplitude", u.amplitude, amp);
+    t.add_column("min_vr", u.vr, minvr);
     for (std::size_t i = 0; i < nm; ++i) {
       t.add_column(fmt::format("multiplier{}_re", i + 1), "", re[i]);
       t.add_column(fmt::format("multiplier{}_im", i + 1), "", im[i]);
@@ -112,20 +114,20 @@ void setup(CLI::App& app) {
     t.add_column("ntst", "", ntst);
     // Error estimates (the point re-solved on the halved mesh, docs/periodic.md) and the
     // alignment of the mesh with the crossings of v_r = 0.
-    t.add_column("period_error", "s", period_err);
-    t.add_column("amplitude_error", "m", amp_err);
-    t.add_column("min_vr_error", "m/s", minvr_err);
+    t.add_column("period_error", u.time, period_err);
+    t.add_column("amplitude_error", u.amplitude, amp_err);
+    t.add_column("min_vr_error", u.vr, minvr_err);
     t.add_column("crossings", "", crossings);
     t.add_column("kink_offset", "", kink_offset);
     // Hybrid cycles (contacts that stick): the number of segments, the time with a contact stuck
     // and the multipliers that are exactly zero (0, 0, 0 for a smooth cycle).
     t.add_column("segments", "", nseg);
-    t.add_column("stick_time", "s", stick_time);
+    t.add_column("stick_time", u.time, stick_time);
     t.add_column("zero_multipliers", "", zeros);
     if (hybrid) {
       st.add_column("point", "", seg_point);
       st.add_column("segment", "", seg_index);
-      st.add_column("duration", "s", seg_duration);
+      st.add_column("duration", u.time, seg_duration);
       for (std::size_t c = 0; c < seg_modes.size(); ++c)
         st.add_column(fmt::format("mode_{}", c + 1), "", seg_modes[c]);
     }
@@ -151,9 +153,9 @@ void setup(CLI::App& app) {
       }
       sp.add_column("type", "", type);
       sp.add_column(p.name(which), unit, value);
-      sp.add_column("period", "s", sp_period);
-      sp.add_column("amplitude", "m", sp_amp);
-      sp.add_column("min_vr", "m/s", sp_minvr);
+      sp.add_column("period", u.time, sp_period);
+      sp.add_column("amplitude", u.amplitude, sp_amp);
+      sp.add_column("min_vr", u.vr, sp_minvr);
       sp.add_column("stable", "", sp_stable);
       sp.add_column("refined", "", refined);
       out.add_csv("special_points.csv", sp);
@@ -161,16 +163,16 @@ void setup(CLI::App& app) {
 
     std::string text;
     if (r.start == CycleStart::hopf) {
-      text = fmt::format("Hopf point: {} = {} (omega = {} rad/s, T = {} s)\n", a->param, r.hopf.value,
-                         r.hopf.omega, 2 * M_PI / r.hopf.omega);
+      text = fmt::format("Hopf point: {} = {} (omega = {}{}, T = {}{})\n", a->param, r.hopf.value,
+                         r.hopf.omega, unit_suffix(u.angular), 2 * M_PI / r.hopf.omega, ts);
     } else if (p.model().info().forced()) {
       const long k = std::lround(r.simulated_period / forcing_period(p));
-      text = fmt::format("simulated periodic response: {} = {}, T = {} s ({} forcing period{}; the strobe "
-                         "time t = {} s)\n", a->param, p.values()[which], r.simulated_period, k,
-                         k == 1 ? "" : "s", r.section_time);
+      text = fmt::format("simulated periodic response: {} = {}, T = {}{} ({} forcing period{}; the strobe "
+                         "time t = {}{})\n", a->param, p.values()[which], r.simulated_period, ts, k,
+                         k == 1 ? "" : "s", r.section_time, ts);
     } else {
-      text = fmt::format("simulated cycle: {} = {}, T = {} s (the return at t = {} s)\n", a->param,
-                         p.values()[which], r.simulated_period, r.section_time);
+      text = fmt::format("simulated cycle: {} = {}, T = {}{} (the return at t = {}{})\n", a->param,
+                         p.values()[which], r.simulated_period, ts, r.section_time, ts);
     }
     text += fmt::format("branch: {} points, status {} ({}), {} steps, {:.3f} s\n", br.points.size(),
                         to_string(br.status), br.message, br.steps, br.seconds);
@@ -183,18 +185,18 @@ void setup(CLI::App& app) {
                                 ? (f.stable ? "supercritical" : "subcritical?")
                                 : (f.stable ? "supercritical?" : "subcritical"));
       else
-        text += fmt::format("first cycle: {} = {}, T = {} s (+- {:.1e}), {}\n", a->param, f.param,
-                            f.period, f.period_error, f.stable ? "stable" : "unstable");
+        text += fmt::format("first cycle: {} = {}, T = {}{} (+- {:.1e}), {}\n", a->param, f.param,
+                            f.period, ts, f.period_error, f.stable ? "stable" : "unstable");
       const auto& l = br.points.back();
-      text += fmt::format("last cycle: {} = {}, T = {} s (+- {:.1e}), amplitude = {} m (+- {:.1e}), "
-                          "min v_r = {} m/s (+- {:.1e}), {}\n",
-                          a->param, l.param, l.period, l.period_error, cycle_amplitude(l),
-                          cycle_amplitude_error(l), l.grazing_value, l.grazing_error,
+      text += fmt::format("last cycle: {} = {}, T = {}{} (+- {:.1e}), amplitude = {}{} (+- {:.1e}), "
+                          "min v_r = {}{} (+- {:.1e}), {}\n",
+                          a->param, l.param, l.period, ts, l.period_error, cycle_amplitude(l), as,
+                          cycle_amplitude_error(l), l.grazing_value, vrs, l.grazing_error,
                           l.stable ? "stable" : "unstable");
     }
     for (const auto& sp : br.special)
-      text += fmt::format("{}: {} = {}, T = {} s, amplitude = {} m{}\n", to_string(sp.type),
-                          a->param, sp.point.param, sp.point.period, cycle_amplitude(sp.point),
+      text += fmt::format("{}: {} = {}, T = {}{}, amplitude = {}{}{}\n", to_string(sp.type),
+                          a->param, sp.point.param, sp.point.period, ts, cycle_amplitude(sp.point), as,
                           sp.refined ? "" : " (not refined)");
     const bool figures = !a->no_figures && !opt->out.empty(), quiet = opt->quiet;
     out.commit(*opt, summary, text, [&](const std::filesystem::path& staging) {

@@ -26,7 +26,7 @@ void setup(CLI::App& app) {
     start_computation();
     const EigenTrack track = a->run(p);
     Outputs out;
-    out.add_csv("eigenvalues.csv", eigen_track_table(track, a->param, p.set()));
+    out.add_csv("eigenvalues.csv", eigen_track_table(track, a->param, p.set(), output_units(p.model().info()).rate));
     const nlohmann::json summary = eigen_summary(p, track, argv());
     std::string text = fmt::format("{} samples of {} in [{}, {}]; eigenvalues.csv in --out\n", a->n,
                                    a->param, a->from, a->to);

@@ -38,7 +38,9 @@ void setup(CLI::App& app) {
       }
     const ParameterInfo& pinfo = p.set().info(p.index(range.param));
     t.add_column(pinfo.name, pinfo.unit, value);
-    t.add_column("omega", "rad/s", omega);
+    const OutputUnits u = output_units(p.model().info());  // none for a dimensionless model file
+    const std::string ws = unit_suffix(u.angular);
+    t.add_column("omega", u.angular, omega);
     t.add_column("transversality", "", trans);
     t.add_column("hopf", "", accepted);
     Outputs out;
@@ -46,8 +48,8 @@ void setup(CLI::App& app) {
 
     std::string text;
     for (const auto& h : scan.points) {
-      text += fmt::format("Hopf point: {} = {} (omega = {} rad/s, dDelta/d{} = {}, first Lyapunov coefficient = {}: {})\n",
-                          a->param, h.value, h.omega, a->param, h.transversality,
+      text += fmt::format("Hopf point: {} = {} (omega = {}{}, dDelta/d{} = {}, first Lyapunov coefficient = {}: {})\n",
+                          a->param, h.value, h.omega, ws, a->param, h.transversality,
                           h.first_lyapunov, to_string(h.criticality));
       if (!h.simple)
         text += fmt::format("  not simple: {} other eigenvalue(s) with Re >= 0 (Liu's criterion "
@@ -69,10 +71,10 @@ void setup(CLI::App& app) {
         return s;
       };
       text += fmt::format("neutral interval: {} in [{}, {}]: {} pair{} on the imaginary axis, no "
-                          "crossing (omega = {} rad/s at {} = {}: {}; omega = {} rad/s at {} = {}: {})\n",
+                          "crossing (omega = {}{} at {} = {}: {}; omega = {}{} at {} = {}: {})\n",
                           a->param, ni.from, ni.to, ni.pairs, ni.pairs == 1 ? "" : "s",
-                          omegas(ni.omega_from), a->param, ni.from, to_string(ni.from_end),
-                          omegas(ni.omega_to), a->param, ni.to, to_string(ni.to_end));
+                          omegas(ni.omega_from), ws, a->param, ni.from, to_string(ni.from_end),
+                          omegas(ni.omega_to), ws, a->param, ni.to, to_string(ni.to_end));
     }
     if (scan.points.empty() && scan.rejected.empty() && scan.neutral.empty())
       text += fmt::format("no zero of Delta_{} for {} in [{}, {}]\n", p.model().dim() - 1, a->param,

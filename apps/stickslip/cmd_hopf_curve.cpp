@@ -49,15 +49,16 @@ void setup(CLI::App& app) {
     }
     t.add_column(a->x, p.set().info(p.index(a->x)).unit, xs);
     t.add_column(a->y, p.set().info(p.index(a->y)).unit, ys);
-    t.add_column("omega", "rad/s", om);
+    const std::string angular = output_units(p.model().info()).angular;  // none when dimensionless
+    t.add_column("omega", angular, om);
     t.add_column("first_lyapunov", "", l1);
     t.add_column("criticality", "", crit);
     Outputs out;
     out.add_csv("hopf_curve.csv", t);
     std::string text = fmt::format("Hopf curve: {} points, {}\n", c.points.size(), to_string(c.ends));
     for (const auto& b : c.bautin)
-      text += fmt::format("  bautin point: {} = {}, {} = {} (omega = {} rad/s)\n", a->x, b.param[0],
-                          a->y, b.param[1], b.omega);
+      text += fmt::format("  bautin point: {} = {}, {} = {} (omega = {}{})\n", a->x, b.param[0],
+                          a->y, b.param[1], b.omega, unit_suffix(angular));
     if (c.bautin.empty()) text += "  no sign change of the first Lyapunov coefficient\n";
     out.commit(*opt, summary, text);
   });

@@ -73,13 +73,14 @@ void setup(CLI::App& app) {
     t.add_column(xr.param, p.set().info(p.index(xr.param)).unit, xs);
     t.add_column(yr.param, p.set().info(p.index(yr.param)).unit, ys);
     t.add_column("kind", "", kind);  // 0 equilibrium, 1 cycle, 2 undecided
-    t.add_column("amplitude", model.states.front().unit, amp);
-    t.add_column("period", "s", period);
-    t.add_column("min_vr", "m/s", minvr);
+    const OutputUnits u = output_units(model);  // none for a dimensionless model file
+    t.add_column("amplitude", u.amplitude, amp);
+    t.add_column("period", u.time, period);
+    t.add_column("min_vr", u.vr, minvr);
     t.add_column("stick_fraction", "", stick);
     t.add_column("linear_label", "", lin);  // the chart's Routh-Hurwitz label, 0: stable
     t.add_column("linear_stable", "", stable);
-    t.add_column("decided_at", "s", decided);
+    t.add_column("decided_at", u.time, decided);
     t.add_column("steps", "", steps);
     t.add_column("status", "", status);
 

@@ -38,7 +38,7 @@ void add_study_files(const ReproduceStudy& s, Outputs& out) {
   out.add_csv("fig3_delta2.csv", fig3);
   out.add_csv("fig4_region_map.csv", region_map_table(s.chart, s.params.set()));
   out.add_csv("fig4_boundary.csv", boundary_table(s.chart, s.params.set()));
-  out.add_csv("fig8_9_eigenvalues.csv", eigen_track_table(s.track, "sigma2", s.params.set()));
+  out.add_csv("fig8_9_eigenvalues.csv", eigen_track_table(s.track, "sigma2", s.params.set(), output_units(s.params.model().info()).rate));
   for (const PhasePortrait& ph : s.phase) {
     const SimulationResult& r = ph.result;
     CsvTable t;

@@ -41,6 +41,7 @@ void setup(CLI::App& app) {
     const IntegrationResult& ir = r.integration;
     const double thr = setup.stick_threshold;
     const ModelInfo& model = p.model().info();
+    const OutputUnits units = output_units(model);  // none for a dimensionless model file
     int contacts = 0;
     for (const SwitchingInfo& sw : model.switching)
       if (sw.kind == SwitchingKind::contact) ++contacts;
@@ -67,13 +68,14 @@ void setup(CLI::App& app) {
         }
         stick[k] = sticking ? 1.0 : 0.0;
       }
-      series.add_column("t", "s", t);
+      series.add_column("t", units.time, t);
       add_state_columns(series, model, states);
       // One contact (the belt): v_r, friction_force; several (a chain): v_r_i, friction_force_i.
       for (int c = 0; c < contacts; ++c) {
         const std::string suffix = contacts == 1 ? "" : "_" + std::to_string(c + 1);
-        series.add_column("v_r" + suffix, "m/s", vr[std::size_t(c)]);
-        series.add_column("friction_force" + suffix, "N", force[std::size_t(c)]);
+        const std::string vr_unit = std::size_t(c) < model.switching.size() ? model.switching[std::size_t(c)].unit : "";
+        series.add_column("v_r" + suffix, vr_unit == "1" ? "" : vr_unit, vr[std::size_t(c)]);
+        series.add_column("friction_force" + suffix, units.force, force[std::size_t(c)]);
       }
       series.add_column("stick", "", stick);
     }
@@ -90,7 +92,7 @@ void setup(CLI::App& app) {
         dir.push_back(e.direction);
         states.push_back(e.w);
       }
-      events.add_column("t", "s", t);
+      events.add_column("t", units.time, t);
       events.add_column("kind", "", kind);
       events.add_column("section", "", index);  // user section index (order of --section), else -1
       events.add_column("direction", "", dir);
@@ -109,7 +111,7 @@ void setup(CLI::App& app) {
         from.push_back(static_cast<int>(m.from));
         to.push_back(static_cast<int>(m.to));
       }
-      transitions.add_column("t", "s", t);
+      transitions.add_column("t", units.time, t);
       transitions.add_column("contact", "", contact);
       transitions.add_column("from", "", from);
       transitions.add_column("to", "", to);
@@ -121,18 +123,20 @@ void setup(CLI::App& app) {
     out.add_csv("timeseries.csv", series);
     out.add_csv("events.csv", events);
     if (modal) out.add_csv("transitions.csv", transitions);
-    std::string text = fmt::format("status: {} at t = {} s\nattractor: {}{}\n", status_name(ir.status), ir.t,
+    const std::string ts = unit_suffix(units.time);
+    std::string text = fmt::format("status: {} at t = {}{}\nattractor: {}{}\n", status_name(ir.status), ir.t, ts,
                                    attractor_name(r.attractor), r.message.empty() ? "" : " (" + r.message + ")");
     if (r.attractor == AttractorKind::cycle && model.forced())
       // A forced model's response on the stroboscopic map (docs/integration.md, "Forced models").
-      text += fmt::format("periodic response of {} forcing period{} (k = {}{}): period {} s, amplitude {}, "
-                          "min v_r {}, stick fraction {}\n",
+      text += fmt::format("periodic response of {} forcing period{} (k = {}{}): period {}{}, amplitude {}{}, "
+                          "min v_r {}{}, stick fraction {}\n",
                           r.cycle.multiplicity, r.cycle.multiplicity == 1 ? "" : "s", r.cycle.multiplicity,
-                          r.cycle.multiplicity == 1 ? "" : ", a subharmonic", r.cycle.period, r.cycle.amplitude,
-                          r.cycle.min_vr, r.cycle.stick_fraction);
+                          r.cycle.multiplicity == 1 ? "" : ", a subharmonic", r.cycle.period, ts, r.cycle.amplitude,
+                          unit_suffix(units.amplitude), r.cycle.min_vr, unit_suffix(units.vr), r.cycle.stick_fraction);
     else if (r.attractor == AttractorKind::cycle)
-      text += fmt::format("cycle: period {} s, amplitude {} m, min v_r {} m/s, stick fraction {}\n",
-                          r.cycle.period, r.cycle.amplitude, r.cycle.min_vr, r.cycle.stick_fraction);
+      text += fmt::format("cycle: period {}{}, amplitude {}{}, min v_r {}{}, stick fraction {}\n", r.cycle.period, ts,
+                          r.cycle.amplitude, unit_suffix(units.amplitude), r.cycle.min_vr, unit_suffix(units.vr),
+                          r.cycle.stick_fraction);
     text += "final state: " + state_text(ir.w, model) + "\n";
     text += fmt::format("steps {} (rejected {}, landings {}), f evals {}, Jacobians {}, events {}\n",
                         ir.stats.steps, ir.stats.rejected, ir.stats.landings, ir.stats.f_evals,

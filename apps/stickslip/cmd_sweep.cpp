@@ -60,14 +60,15 @@ void setup(CLI::App& app) {
     t.add_column("direction", "", dir);        // +1 up, -1 down
     t.add_column("attractor", "", kind);       // 0 equilibrium, 1 cycle, 2 undecided
     t.add_column("failed", "", failed);
-    t.add_column("amplitude", "m", amp);
-    t.add_column("period", "s", period);
-    t.add_column("min_vr", "m/s", minvr);
+    const OutputUnits u = output_units(p.model().info());  // none for a dimensionless model file
+    t.add_column("amplitude", u.amplitude, amp);
+    t.add_column("period", u.time, period);
+    t.add_column("min_vr", u.vr, minvr);
     t.add_column("stick_fraction", "", stick);
     t.add_column(first.name + "_min", first.unit, xmin);
     t.add_column(first.name + "_max", first.unit, xmax);
     t.add_column("switchings", "", sw);
-    t.add_column("t_used", "s", tused);
+    t.add_column("t_used", u.time, tused);
     t.add_column("steps", "", steps);
 
     const nlohmann::json summary = sweep_summary(p, *a, so, res, argv());

@@ -316,8 +316,8 @@ void Progress::done() {
 std::string state_text(const Eigen::VectorXd& w, const ModelInfo& model) {
   std::string out;
   for (std::size_t i = 0; i < model.states.size() && Eigen::Index(i) < w.size(); ++i)
-    out += fmt::format("{}{} = {} {}", out.empty() ? "" : ", ", model.states[i].name,
-                       w[Eigen::Index(i)], model.states[i].unit);
+    out += fmt::format("{}{} = {}{}", out.empty() ? "" : ", ", model.states[i].name,
+                       w[Eigen::Index(i)], unit_suffix(model.states[i].unit));
   return out;
 }
 

@@ -38,8 +38,8 @@ std::string repr(const Analysis& a) {
   const ModelInfo& info = a.params.model().info();
   std::string eq;
   for (std::size_t i = 0; i < info.states.size() && Eigen::Index(i) < r.equilibrium.size(); ++i)
-    eq += fmt::format("{}{}={:.6g} {}", i ? ", " : "", info.states[i].name,
-                      r.equilibrium[Eigen::Index(i)], info.states[i].unit);
+    eq += fmt::format("{}{}={:.6g}{}", i ? ", " : "", info.states[i].name,
+                      r.equilibrium[Eigen::Index(i)], unit_suffix(info.states[i].unit));
   const Eigen::Index n = r.coefficients.size() - 1;
   std::string poly = fmt::format("lambda^{}", n);
   for (Eigen::Index i = 1; i <= n; ++i) {

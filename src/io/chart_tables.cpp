@@ -49,7 +49,7 @@ CsvTable boundary_table(const StabilityChart& chart, const ParameterSet& params)
 }
 
 CsvTable eigen_track_table(const EigenTrack& track, const std::string& param_column,
-                           const ParameterSet& params) {
+                           const ParameterSet& params, const std::string& rate_unit) {
   CsvTable t;
   t.add_column(param_column, params.info(params.index(track.range.param)).unit, track.values);
   const std::size_t n = track.roots.empty() ? 0 : track.roots.front().size();
@@ -59,8 +59,8 @@ CsvTable eigen_track_table(const EigenTrack& track, const std::string& param_col
       re.push_back(r[i].real());
       im.push_back(r[i].imag());
     }
-    t.add_column(fmt::format("re_{}", i + 1), "1/s", re);
-    t.add_column(fmt::format("im_{}", i + 1), "1/s", im);
+    t.add_column(fmt::format("re_{}", i + 1), rate_unit, re);
+    t.add_column(fmt::format("im_{}", i + 1), rate_unit, im);
   }
   return t;
 }

@@ -1,6 +1,8 @@
 #include "stickslip/io/output.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -9,19 +11,45 @@
 
 namespace stickslip {
 
-void CsvTable::add_column(std::string name, std::string unit, std::vector<double> values) {
+void CsvTable::add_column(std::string name, std::string unit, std::vector<double> values, bool empty_nan) {
   if (!columns.empty() && values.size() != rows())
     throw std::logic_error("CsvTable: column " + name + " has a different length");
+  nan_as_empty.push_back(empty_nan);
   names.push_back(std::move(name));
   units.push_back(std::move(unit));
   columns.push_back(std::move(values));
 }
 
+namespace {
+bool physical(const std::string& unit) { return !unit.empty() && unit != "1"; }
+}  // namespace
+
+OutputUnits output_units(const ModelInfo& model) {
+  const bool forced_time = model.forcing && model.forcing->time_state >= 0 && model.forcing->time_state < model.dim();
+  const bool has_units =
+      std::any_of(model.states.begin(), model.states.end(), [](const StateInfo& s) { return physical(s.unit); });
+  const std::string time = forced_time ? model.states[std::size_t(model.forcing->time_state)].unit
+                                       : std::string(has_units ? "s" : "");
+  const bool timed = physical(time);
+  const std::string& first = model.states.empty() ? time : model.states.front().unit;
+  const std::string& vr = model.switching.empty() ? time : model.switching.front().unit;
+  return OutputUnits{timed ? time : std::string(),
+                     timed ? "1/" + time : std::string(),
+                     timed ? "rad/" + time : std::string(),
+                     !model.states.empty() && physical(first) ? first : std::string(),
+                     !model.switching.empty() && physical(vr) ? vr : std::string(),
+                     // A model with units is in SI (docs/model_files.md).
+                     time == "s" ? std::string("N") : std::string()};
+}
+
+std::string unit_suffix(const std::string& unit) { return physical(unit) ? " " + unit : std::string(); }
+
 std::string to_csv(const CsvTable& t) {
   std::string out;
   for (std::size_t c = 0; c < t.names.size(); ++c) {
     if (c) out += ',';
-    out += t.units[c].empty() ? t.names[c] : t.names[c] + " [" + t.units[c] + "]";
+    // No unit, or "1" (what a model file's parameter without a unit has): a bare name.
+    out += t.units[c].empty() || t.units[c] == "1" ? t.names[c] : t.names[c] + " [" + t.units[c] + "]";
   }
   out += '\n';
   const std::size_t n = t.rows();
@@ -29,7 +57,9 @@ std::string to_csv(const CsvTable& t) {
   for (std::size_t r = 0; r < n; ++r) {
     for (std::size_t c = 0; c < t.columns.size(); ++c) {
       if (c) buf.push_back(',');
-      fmt::format_to(std::back_inserter(buf), "{}", t.columns[c][r]);
+      const double v = t.columns[c][r];
+      if (std::isnan(v) && c < t.nan_as_empty.size() && t.nan_as_empty[c]) continue;
+      fmt::format_to(std::back_inserter(buf), "{}", v);
     }
     buf.push_back('\n');
   }

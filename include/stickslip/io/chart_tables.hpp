@@ -14,8 +14,9 @@ namespace stickslip {
 
 CsvTable region_map_table(const StabilityChart& chart, const ParameterSet& params);
 CsvTable boundary_table(const StabilityChart& chart, const ParameterSet& params);
-/// `param_column`: the header of the parameter column (e.g. the name the user gave).
+/// `param_column`: the header of the parameter column (e.g. the name the user gave); `rate_unit`:
+/// the eigenvalues' unit ("1/s"; OutputUnits::rate, none for a dimensionless model file).
 CsvTable eigen_track_table(const EigenTrack& track, const std::string& param_column,
-                           const ParameterSet& params);
+                           const ParameterSet& params, const std::string& rate_unit);
 
 }  // namespace stickslip

@@ -232,7 +232,11 @@ void read_forcing(FileContents& fc, const toml::node& node) {
   const toml::table* t = node.as_table();
   if (!t) fail(origin_of(fc.file, node), "[model] forcing must be a table ([model.forcing] period = \"...\")");
   fc.forcing_at = origin_of(fc.file, node);
-  std::string time_unit = fc.units.empty() ? "" : "s";
+  // Seconds when a state has a physical unit (not "" or "1"), as the outputs' time
+  // (io/output.hpp, output_units); a dimensionless file's time has none.
+  std::string time_unit =
+      std::any_of(fc.units.begin(), fc.units.end(), [](const std::string& u) { return !u.empty() && u != "1"; })
+          ? "s" : "";
   for (const auto& [k, v] : in_file_order(*t)) {
     const std::string key(k->str());
     if (key == "period") {
