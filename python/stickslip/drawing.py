@@ -46,11 +46,13 @@ STYLE = {
 
 
 def read_csv(path):
-    """Read a stickslip CSV: returns (header, columns as float arrays). Header cells keep units."""
+    """Read a stickslip CSV: returns (header, columns as float arrays). Header cells keep units;
+    an empty cell (a value that does not exist, such as basin's param_value without a parameter)
+    reads as nan."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header = rows[0]
-    data = np.array([[float(v) for v in r] for r in rows[1:]], dtype=float)
+    data = np.array([[float(v) if v else np.nan for v in r] for r in rows[1:]], dtype=float)
     if data.size == 0:
         data = np.zeros((0, len(header)))
     return header, [data[:, i] for i in range(len(header))]
@@ -219,6 +221,24 @@ def bifurcation_diagram(ax, sweep_up=None, sweep_down=None, hopf=None, param_ran
     return ax
 
 
+def annotate_points(ax, points, xytext=(5, 5), fontsize=8):
+    """Label points [(x, y, text), ...]; a label that would overlap one already placed (within a
+    line's height and 60 points across) moves up a line at a time, so that special points close
+    together (a fold and a grazing point, a Bautin point and a cusp) stay readable. Call after the
+    data are drawn: the axes' limits and scales decide where the labels fall."""
+    ax.get_xlim(), ax.get_ylim()  # settles a pending autoscale: transData is stale until then
+    scale = 72.0 / ax.figure.dpi  # display pixels -> points
+    line = fontsize * 1.3
+    placed = []
+    for x, y, text in points:
+        px, py = ax.transData.transform((x, y)) * scale
+        dy = xytext[1]
+        while any(abs(px + xytext[0] - qx) < 60 and abs(py + dy - qy) < line for qx, qy in placed):
+            dy += line
+        ax.annotate(text, (x, y), textcoords="offset points", xytext=(xytext[0], dy), fontsize=fontsize)
+        placed.append((px + xytext[0], py + dy))
+
+
 def column_named(header, cols, name):
     for h, c in zip(header, cols):
         if h == name or h.split(" [")[0] == name:
@@ -228,10 +248,11 @@ def column_named(header, cols, name):
 
 def basin_fractions(ax, summary):
     """Each attractor's fraction against the study's parameter, with error bars of one standard
-    error (binomial), from a basin summary.json dict; the undecided fraction dotted."""
+    error (binomial), from a basin summary.json dict; the undecided fraction dotted. A study at
+    one point (no parameter) draws the fractions as bars with their standard errors."""
     pts = summary["points"]
-    xs = np.array([p["param_value"] if p["param_value"] is not None else 0.0 for p in pts])
     labels = sorted({a["label"] for p in pts for a in p["attractors"]})
+    names, fractions, errors = [], [], []
     for lab in labels:
         f, e, kind = [], [], "cycle"
         for p in pts:
@@ -240,12 +261,33 @@ def basin_fractions(ax, summary):
             e.append(a[0]["standard_error"] if a else 0.0)
             if a:
                 kind = a[0]["kind"]
-        name = "equilibrium" if kind == "equilibrium" else "cycle %d" % lab
-        ax.errorbar(xs, f, yerr=e, marker="o", ms=3, capsize=2, label=name)
-    ax.plot(xs, [p["undecided"] for p in pts], "k:", label="undecided")
-    ax.set_xlabel(summary["param"] or "")
+        names.append("equilibrium" if kind == "equilibrium" else "cycle %d" % lab)
+        fractions.append(f)
+        errors.append(e)
+    undecided = [p["undecided"] for p in pts]
     ax.set_ylabel("basin stability (fraction of samples)")
-    ax.set_ylim(-0.02, 1.02)
+    ax.set_ylim(0 if not summary["param"] else -0.02, 1.02)
+    if not summary["param"]:
+        # One point: a bar per attractor and one for the undecided samples (the standard error of
+        # a fraction f of n samples is sqrt(f (1 - f) / n)).
+        n = max(pts[0]["samples"], 1)
+        u = undecided[0]
+        heights = [f[0] for f in fractions] + [u]
+        errs = [e[0] for e in errors] + [np.sqrt(u * (1 - u) / n)]
+        colors = ["C%d" % i for i in range(len(names))] + ["0.6"]
+        pos = np.arange(len(heights))
+        ax.bar(pos, heights, yerr=errs, capsize=4, color=colors, edgecolor="k", linewidth=0.6)
+        ax.set_xticks(pos)
+        ax.set_xticklabels(names + ["undecided"])
+        for x, h, e in zip(pos, heights, errs):
+            ax.annotate("%.3f $\\pm$ %.3f" % (h, e), (x, min(h + e, 0.92)), textcoords="offset points",
+                        xytext=(0, 4), ha="center", fontsize=8)
+        return
+    xs = np.array([p["param_value"] for p in pts], dtype=float)
+    for name, f, e in zip(names, fractions, errors):
+        ax.errorbar(xs, f, yerr=e, marker="o", ms=3, capsize=2, label=name)
+    ax.plot(xs, undecided, "k:", label="undecided")
+    ax.set_xlabel(summary["param"])
     ax.legend(loc="best")
 
 
@@ -268,9 +310,13 @@ def basin_plane(ax, header, cols, plane, value=None):
     ax.legend(loc="best", markerscale=2)
 
 
-def attractor_map(ax, x, y, kind, amplitude, boundaries=(), xlabel="", ylabel="", logx=False, logy=False):
-    """Cells coloured by the attractor's amplitude (cycles; log scale), equilibria white and
-    undecided grey, with the chart's linear stability boundaries (lists of (x, y) arrays) over it."""
+def attractor_map(ax, x, y, kind, amplitude, boundaries=(), xlabel="", ylabel="", logx=False, logy=False,
+                  amplitude_label="cycle amplitude"):
+    """Cells coloured by the attractor's amplitude (cycles; a log colour scale only when the
+    amplitudes span more than a decade), equilibria white and undecided grey, with the chart's
+    linear stability boundaries (lists of (x, y) arrays) over it; the legend names each kind of
+    cell present."""
+    from matplotlib.patches import Patch
     xs, ys = np.unique(x), np.unique(y)
     amp = np.full((len(ys), len(xs)), np.nan)
     kin = np.full((len(ys), len(xs)), np.nan)
@@ -278,19 +324,30 @@ def attractor_map(ax, x, y, kind, amplitude, boundaries=(), xlabel="", ylabel=""
     amp[iy, ix] = np.where(kind == 1, amplitude, np.nan)
     kin[iy, ix] = kind
     ax.pcolormesh(xs, ys, np.where(kin == 2, 1.0, np.nan), cmap=ListedColormap(["0.7"]), shading="nearest")
+    handles = []
+    if np.any(kin == 0):
+        handles.append(Patch(facecolor="white", edgecolor="k", linewidth=0.6, label="equilibrium"))
+    if np.any(kin == 2):
+        handles.append(Patch(facecolor="0.7", edgecolor="k", linewidth=0.6, label="undecided"))
     pos = amp[np.isfinite(amp) & (amp > 0)]
     if pos.size:
-        from matplotlib.colors import LogNorm
-        m = ax.pcolormesh(xs, ys, amp, cmap="viridis", shading="nearest",
-                          norm=LogNorm(vmin=pos.min(), vmax=pos.max()) if pos.max() > pos.min() else None)
-        plt.colorbar(m, ax=ax, label="cycle amplitude")
+        from matplotlib.colors import LogNorm, Normalize
+        lo, hi = pos.min(), pos.max()
+        norm = LogNorm(vmin=lo, vmax=hi) if hi > 10 * lo else Normalize(vmin=lo, vmax=hi if hi > lo else lo * 1.01)
+        m = ax.pcolormesh(xs, ys, amp, cmap="viridis", shading="nearest", norm=norm)
+        plt.colorbar(m, ax=ax, label=amplitude_label)
+        handles.append(Patch(facecolor=plt.get_cmap("viridis")(0.6), edgecolor="k", linewidth=0.6,
+                             label="cycle (colour: amplitude)"))
     for i, (bx, by) in enumerate(boundaries):
-        ax.plot(bx, by, "r-", lw=1.2, label="linear stability boundary (chart)" if i == 0 else None)
+        line, = ax.plot(bx, by, "r-", lw=1.2)
+        if i == 0:
+            line.set_label("linear stability boundary (chart)")
+            handles.append(line)
     if logx:
         ax.set_xscale("log")
     if logy:
         ax.set_yscale("log")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
-    if len(boundaries):
-        ax.legend(loc="best")
+    if handles:
+        ax.legend(handles=handles, loc="best", fontsize=8)

@@ -31,11 +31,11 @@ import numpy as np  # noqa: E402
 # The drawing primitives, re-exported: from the package, or from the sibling file when plot.py runs
 # as a script (its folder is then sys.path[0]).
 try:
-    from .drawing import (STYLE, attractor_map, basin_fractions, basin_plane,  # noqa: F401
+    from .drawing import (STYLE, annotate_points, attractor_map, basin_fractions, basin_plane,  # noqa: F401
                           bifurcation_diagram, column_named, eigenvalue_parts, hurwitz_curves,
                           phase_portrait, read_csv, save, stability_chart)
 except ImportError:
-    from drawing import (STYLE, attractor_map, basin_fractions, basin_plane,  # noqa: F401
+    from drawing import (STYLE, annotate_points, attractor_map, basin_fractions, basin_plane,  # noqa: F401
                          bifurcation_diagram, column_named, eigenvalue_parts, hurwitz_curves,
                          phase_portrait, read_csv, save, stability_chart)
 
@@ -177,9 +177,10 @@ def cycle_curves_overlay(ax, folder, curves, hopf_x, hopf_y):
         ax.plot(c[0], c[1], ls, color=colour, lw=1.5, label=name + " of cycles")
         if name == "fold":
             fold = (c[0], c[1])
-        for sp in (curves.get(name) or {}).get("special_points", []):
+        specials = (curves.get(name) or {}).get("special_points", [])
+        for sp in specials:
             ax.plot([sp["x"]], [sp["y"]], "o" if sp["type"] == "bautin" else "v", color="k", ms=6)
-            ax.annotate(sp["type"], (sp["x"], sp["y"]), textcoords="offset points", xytext=(6, -10), fontsize=8)
+        annotate_points(ax, [(sp["x"], sp["y"], sp["type"]) for sp in specials], xytext=(6, -10))
     if fold is not None and len(hopf_x):
         fx, fy = fold
         order = np.argsort(hopf_y)
@@ -280,9 +281,11 @@ def map_folder(folder):
             bounds.append((bc[0][m], bc[1][m]))
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots()
+        amp_header = [h for h in header if h.split(" [")[0] == "amplitude"][0]
         attractor_map(ax, cols[0], cols[1], column_named(header, cols, "kind"),
                       column_named(header, cols, "amplitude"),
-                      bounds, xlabel=header[0], ylabel=header[1], logx=summary["x"]["log"], logy=summary["y"]["log"])
+                      bounds, xlabel=header[0], ylabel=header[1], logx=summary["x"]["log"], logy=summary["y"]["log"],
+                      amplitude_label="cycle " + amp_header)
         ax.set_title("Attractor map (%d cycle, %d equilibrium, %d undecided cells)"
                      % (summary["cycle"], summary["equilibrium"], summary["undecided"]))
         save(fig, os.path.join(folder, "attractor_map"))
@@ -290,8 +293,8 @@ def map_folder(folder):
 
 def cycles_folder(folder):
     """The figure of a folder written by ``stickslip cycles``: amplitude and period along the branch
-    (stable solid, unstable dashed; stick-slip cycles, those with a stick segment, in their own
-    colour) with the special points by type."""
+    (stable solid, unstable dashed; pure slip, past grazing with v_r reversing, and stick-slip
+    cycles with a stick segment each in their own colour) with the special points by type."""
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
     header, cols = read_csv(os.path.join(folder, "cycles.csv"))
@@ -300,12 +303,17 @@ def cycles_folder(folder):
     amp, period = cols[names.index("amplitude")], cols[names.index("period")]
     stable = cols[names.index("stable")] > 0.5
     stick = cols[names.index("stick_time")] > 0 if "stick_time" in names else np.zeros(len(x), bool)
+    reverses = cols[names.index("crossings")] > 0 if "crossings" in names else np.zeros(len(x), bool)
     markers = {"fold": "o", "period_doubling": "s", "torus": "^", "grazing": "D",
                "grazing_sliding": "D", "sequence_change": "X", "crossing_sliding": "P"}
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
         for ax, y, label in ((axes[0], amp, "amplitude of x (half peak-to-peak)"), (axes[1], period, "period")):
-            for part, colour, what in ((~stick, "C0", "pure slip"), (stick, "C3", "stick-slip")):
+            # Pure slip (v_r keeps its sign), past grazing (v_r reverses: the smooth laws' stick-slip)
+            # and, with contacts that stick, cycles with stick segments.
+            for part, colour, what in ((~stick & ~reverses, "C0", "pure slip"),
+                                       (~stick & reverses, "C2", "v_r reverses (past grazing)"),
+                                       (stick, "C3", "stick-slip (stick segments)")):
                 if not part.any():
                     continue
                 for mask, ls, st in ((stable, "-", "stable"), (~stable, "--", "unstable")):
@@ -313,11 +321,12 @@ def cycles_folder(folder):
                     seg = np.where(part & mask, y, np.nan)
                     if np.isfinite(seg).any():
                         ax.plot(x, seg, ls, color=colour, lw=1.4, label=f"{what}, {st}")
+            labels = []
             for sp in summary.get("special_points", []):
                 v = sp["period"] if y is period else sp["amplitude"]
                 ax.plot([sp["value"]], [v], markers.get(sp["type"], "D"), color="C4", ms=7)
-                ax.annotate(sp["type"].replace("_", "-"), (sp["value"], v), textcoords="offset points",
-                            xytext=(5, 5), fontsize=8)
+                labels.append((sp["value"], v, sp["type"].replace("_", "-")))
+            annotate_points(ax, labels)
             ax.set_xlabel(header[0])
             ax.set_ylabel(label + (" [" + header[names.index("amplitude" if y is amp else "period")].split(" [")[1]
                                    if " [" in header[names.index("amplitude" if y is amp else "period")] else ""))
@@ -344,8 +353,8 @@ def cycle_curve_folder(folder):
         ax.plot([seed["x"]], [seed["y"]], "x", color="k", ms=7, label="seed")
         for sp in curve["special_points"]:
             ax.plot([sp["x"]], [sp["y"]], markers.get(sp["type"], "s"), color="C3", ms=7)
-            ax.annotate(sp["type"].replace("_", " "), (sp["x"], sp["y"]), textcoords="offset points",
-                        xytext=(6, 4), fontsize=8)
+        annotate_points(ax, [(sp["x"], sp["y"], sp["type"].replace("_", " ")) for sp in curve["special_points"]],
+                        xytext=(6, 4))
         ax.set_xlabel(header[0])
         ax.set_ylabel(header[1])
         ax.legend(loc="best")
