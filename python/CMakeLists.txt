@@ -86,4 +86,10 @@ if(STICKSLIP_BUILD_TESTS)
       set_tests_properties(python_${name} PROPERTIES RESOURCE_LOCK model_cache LABELS compiled)
     endif()
   endforeach()
+  # `pip install .` (pyproject.toml, setup.py) into a temporary virtual environment, the module
+  # built in this build folder.
+  add_test(NAME python_pip_install
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/pip_install.sh ${STICKSLIP_PYTHON} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip_install)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()

@@ -19,6 +19,19 @@ def test_version_is_the_cli_version():
     assert code == 0 and out.split() == ["stickslip", ss.__version__]
 
 
+def test_the_pip_package_has_the_version_of_the_build():
+    # pyproject.toml's version (what pip installs) is CMakeLists.txt's project VERSION.
+    import os
+    import re
+    root = os.environ["STICKSLIP_SOURCE_DIR"]
+    with open(os.path.join(root, "pyproject.toml")) as f:
+        pip_version = re.search(r'^version = "([^"]+)"', f.read(), re.M).group(1)
+    with open(os.path.join(root, "CMakeLists.txt")) as f:
+        cmake_version = re.search(r"project\(stickslip VERSION ([0-9.]+)", f.read()).group(1)
+    assert pip_version == cmake_version
+    assert ss.__version__.startswith(cmake_version)
+
+
 def test_input_error_is_a_value_error():
     assert issubclass(ss.InputError, ValueError)
     assert ss.InputError.__module__ == "stickslip"
