@@ -86,6 +86,15 @@ if(STICKSLIP_BUILD_TESTS)
       set_tests_properties(python_${name} PROPERTIES RESOURCE_LOCK model_cache LABELS compiled)
     endif()
   endforeach()
+  # The notebooks of examples/notebooks, each run in a fresh kernel (tests/run_notebook.py; they
+  # assert their own results).
+  file(GLOB STICKSLIP_NOTEBOOKS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/notebooks/*.ipynb)
+  foreach(nb ${STICKSLIP_NOTEBOOKS})
+    get_filename_component(name ${nb} NAME_WE)
+    add_test(NAME notebook_${name} COMMAND ${STICKSLIP_PYTHON} ${PROJECT_SOURCE_DIR}/tests/run_notebook.py ${nb})
+    set_tests_properties(notebook_${name} PROPERTIES TIMEOUT 600 COST 10 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+  endforeach()
   # `pip install .` (pyproject.toml, setup.py) into a temporary virtual environment, the module
   # built in this build folder.
   add_test(NAME python_pip_install
