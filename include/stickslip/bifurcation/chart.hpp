@@ -34,9 +34,10 @@
 
 namespace stickslip {
 
+/// A stability chart: threads, the boundaries' tracing and l1 along the Hopf branches.
 struct ChartOptions {
   std::size_t threads = 0;     ///< 0: all hardware threads
-  bool trace_boundaries = true;
+  bool trace_boundaries = true;  ///< trace the boundaries (false: the region map only)
   double max_step = 0.01;      ///< largest continuation step, in window units
   double min_step = 1e-7;      ///< smallest step before a branch is given up
   std::size_t max_points = 100000;  ///< per branch
@@ -47,10 +48,12 @@ struct ChartOptions {
 /// neutral_saddle: Delta_(n-1) = 0 where they do not (for n = 3 a real pair +-sqrt(-l1), or an
 /// unstable remainder): not a stability boundary; zero_eigenvalue: l0 = 0.
 enum class BoundaryKind { hopf, zero_eigenvalue, neutral_saddle };
+/// "hopf", "zero_eigenvalue", "neutral_saddle".
 std::string to_string(BoundaryKind k);
 
+/// One traced branch of a chart's boundary.
 struct BoundaryBranch {
-  BoundaryKind kind = BoundaryKind::hopf;
+  BoundaryKind kind = BoundaryKind::hopf;  ///< what zero set it is on
   std::vector<std::array<double, 2>> points;  ///< (x, y) in parameter units
   bool closed = false;                         ///< a closed curve inside the window
   CurveEnds ends;                              ///< why tracing stopped at each end (continuation.hpp)
@@ -68,22 +71,30 @@ const char* to_string(ChartPointType t);  ///< "bautin"
 
 /// A codimension-two point found on a boundary.
 struct ChartSpecialPoint {
-  ChartPointType type = ChartPointType::bautin;
+  ChartPointType type = ChartPointType::bautin;  ///< what kind of point
+  /// @var ChartSpecialPoint::x
+  /// The x parameter's value (see y).
   double x = 0, y = 0; ///< parameter values
   double omega = 0;    ///< [rad/s]
   std::size_t branch = 0;  ///< index into StabilityChart::boundaries
 };
 
+/// A stability chart: the region map of the grid, the traced boundaries and their special points.
 struct StabilityChart {
+  /// @var StabilityChart::x
+  /// The grid's x axis.
+  /// @var StabilityChart::y
+  /// The grid's y axis.
   ParamRange x, y;
   int degree = 3;                   ///< n, the degree of the characteristic polynomial
   bool polynomial_trusted = true;   ///< see the file comment
   std::vector<std::int8_t> labels;  ///< y-major: labels[j * x.n + i] at (x.at(i), y.at(j))
-  std::vector<BoundaryBranch> boundaries;
-  std::vector<ChartSpecialPoint> special_points;
+  std::vector<BoundaryBranch> boundaries;  ///< every traced branch
+  std::vector<ChartSpecialPoint> special_points;  ///< the Bautin points on the Hopf branches
   /// The boundary functions' evaluations (region map, seed grid, seeds and tracing), the tracing's
   /// Newton iterations, steps and rejections (continuation.hpp), all branches.
   ContinuationStats stats;
+  /// The label at (x.at(i), y.at(j)).
   std::int8_t label(std::size_t i, std::size_t j) const { return labels[j * x.n + i]; }
 };
 

@@ -23,14 +23,19 @@ namespace stickslip {
 /// tracer is compiled once, in the library (chart.cpp).
 class ChartKernel {
  public:
+  /// F and its gradient at a point.
   struct Eval {
-    double f = 0;
-    std::array<double, 2> g{0, 0};
+    double f = 0;                   ///< F(x, y)
+    std::array<double, 2> g{0, 0};  ///< (dF/dx, dF/dy) in parameter units
   };
   virtual ~ChartKernel() = default;
+  /// F and its gradient at (x, y): Delta_(n-1) if `hopf`, else a_n.
   virtual Eval eval(const std::array<double, 2>& xy, bool hopf) const = 0;
+  /// F alone at (x, y).
   virtual double value(const std::array<double, 2>& xy, bool hopf) const = 0;
+  /// Liu's side conditions (C) and (D) hold at (x, y) (liu.hpp).
   virtual bool side_ok(const std::array<double, 2>& xy) const = 0;
+  /// l1 and the Bautin points along the points of a Hopf branch (hopf_curve.hpp).
   virtual HopfCurve annotate(const std::vector<std::array<double, 2>>& points) const = 0;
 };
 

@@ -35,7 +35,7 @@ namespace stickslip {
 
 /// Collocation tables of degree m on the reference interval [0, 1].
 struct CollocationTables {
-  int m = 4;
+  int m = 4;                      ///< the degree m
   Eigen::VectorXd gauss;          ///< m Gauss-Legendre points in (0, 1)
   Eigen::VectorXd gauss_weights;  ///< their quadrature weights (sum 1)
   Eigen::MatrixXd lval;           ///< m x (m+1): l_i(c_k), Lagrange basis on the nodes i/m
@@ -119,8 +119,8 @@ Eigen::MatrixXd piecewise_extrema(const std::vector<double>& mesh, const Eigen::
 /// LAPACK's dgeqrf) leave it: R on and above the diagonal, the reflectors' essential parts below,
 /// their coefficients in `h`. Kept per interval for the right-hand sides (condense_rhs).
 struct IntervalQR {
-  Eigen::MatrixXd qr;
-  Eigen::VectorXd h;
+  Eigen::MatrixXd qr;  ///< R and the reflectors' essential parts, packed
+  Eigen::VectorXd h;   ///< the reflectors' coefficients
 };
 
 /// Condensation of one interval (AUTO's condensation of parameters): the interior columns `ci`

@@ -75,16 +75,16 @@ const char* to_string(CurveEnd e);
 /// Both ends of a traced curve (backward from the seed, forward from it; equal for a closed curve
 /// or a one-point failure).
 struct CurveEnds {
-  CurveEnd backward = CurveEnd::edge;
-  CurveEnd forward = CurveEnd::edge;
-  bool operator==(const CurveEnds&) const = default;
+  CurveEnd backward = CurveEnd::edge;  ///< why the march backward from the seed stopped
+  CurveEnd forward = CurveEnd::edge;   ///< why the march forward from the seed stopped
+  bool operator==(const CurveEnds&) const = default;  ///< both ends equal
 };
 /// One name for output: "edge" when both ends are the same, "edge/max_points" when they differ.
 std::string to_string(const CurveEnds& e);
 
 /// Newton corrector (the NewtonPar of BifurcationKit.jl).
 struct NewtonParams {
-  int max_iterations = 16;
+  int max_iterations = 16;    ///< iterations before the corrector fails
   /// On the update: window units (plane curves), the max-norm of the scaled update (cycles).
   double tolerance = 1e-14;
   double max_update = 0.5;    ///< a larger update is a divergence (plane curves, window units)
@@ -109,11 +109,11 @@ struct ContinuationParams {
   /// corrector took at most half of newton.max_iterations, shrink by `shrink` when it took three
   /// quarters or more, else keep the step.
   bool grow_by_iterations = false;
-  double shrink = 0.7;
+  double shrink = 0.7;                ///< step factor after a slow corrector (grow_by_iterations)
   /// The smallest cosine between successive tangents (turn control; 0.98: ~11 degrees; -inf: none).
   double min_cos = 0.98;
   std::size_t max_steps = 19999;      ///< accepted steps per march (per direction of a plane curve)
-  NewtonParams newton;
+  NewtonParams newton;                ///< the corrector
 
   /// The step after a rejected trial.
   double rejected(double h) const { return 0.5 * h; }
@@ -142,9 +142,10 @@ ContinuationParams continuation_params(const Options& o) {
 /// What a march cost (reported by charts and Hopf curves as the cycle branches report theirs).
 struct ContinuationStats {
   std::size_t evaluations = 0;        ///< F and grad F evaluations
-  std::size_t newton_iterations = 0;
+  std::size_t newton_iterations = 0;  ///< corrector iterations
   std::size_t steps = 0;              ///< accepted steps, both directions
   std::size_t rejected = 0;           ///< halved steps
+  /// Add the counts of another march.
   ContinuationStats& operator+=(const ContinuationStats& o) {
     evaluations += o.evaluations;
     newton_iterations += o.newton_iterations;
@@ -193,7 +194,9 @@ auto march(Problem& problem, const ContinuationParams& params, ContinuationStats
 /// are skipped.
 class TestFunctionWatch {
  public:
+  /// A watch whose values of magnitude <= noise are skipped.
   explicit TestFunctionWatch(double noise = 0) : noise_(noise) {}
+  /// A sign change seen by update().
   struct Change {
     std::size_t since;  ///< index of the point with the last value of the other sign
     bool adjacent;      ///< since == index - 1: a bracket of one step, for locate_zero
@@ -219,13 +222,14 @@ class TestFunctionWatch {
 
 /// The locator of every event: a zero of a test function between two points of a curve.
 struct LocatorParams {
-  int max_iterations = 16;
+  int max_iterations = 16;     ///< trials before the locator gives up
   double width_tol = 1e-6;     ///< stop when the bracket is narrower than this (in s)
   double residual_tol = 1e-12; ///< or |test| below this times |f0| + |f1|
 };
+/// What locate_zero did.
 struct Located {
   bool refined = false;  ///< the bracket or the test value met its tolerance
-  int trials = 0;
+  int trials = 0;        ///< trials evaluated
 };
 /// Illinois (the regula falsi that halves the value kept twice on one side) on s in [s0, s1],
 /// test values f0, f1 of opposite signs there. trial(s) corrects the point at s onto the curve and
@@ -265,6 +269,7 @@ Located locate_zero(Trial&& trial, double s0, double s1, double f0, double f1,
   return out;
 }
 
+/// A point of a continuation window, u in [0, 1]^2 (CurveAxis).
 using WindowPoint = std::array<double, 2>;
 
 /// The engine's predictors. PALC (pseudo-arclength continuation, BifurcationKit's PALC()): from x
@@ -275,9 +280,12 @@ template <class V>
 V tangent_predictor(const V& x, const V& t, double h) {
   return x + h * t;
 }
+/// u + h t in the window (the plane curves' PALC predictor).
 inline WindowPoint tangent_predictor(const WindowPoint& u, const WindowPoint& t, double h) {
   return {u[0] + h * t[0], u[1] + h * t[1]};
 }
+/// The natural continuation's predictor at the parameter q: x + (q - p) / (p - p_prev) (x - prev),
+/// x itself when prev is empty.
 template <class V>
 V secant_predictor(const V& x, const V& prev, double p, double p_prev, double q) {
   V y = x;
@@ -342,10 +350,17 @@ bool natural_continuation(Problem& problem, V& x, double from, double to,
 
 /// One axis of the continuation window: [from, to], linear or logarithmic; u in [0, 1].
 struct CurveAxis {
+  /// @var CurveAxis::from
+  /// The value at u = 0.
+  /// @var CurveAxis::to
+  /// The value at u = 1.
   double from = 0, to = 1;
-  bool log = false;
+  bool log = false;  ///< logarithmic (from and to of one sign, nonzero)
+  /// The value at window coordinate u.
   double value(double u) const { return log ? from * std::pow(to / from, u) : from + (to - from) * u; }
+  /// d value / du at u.
   double dvalue(double u) const { return log ? value(u) * std::log(to / from) : to - from; }
+  /// The window coordinate u of value v.
   double coord(double v) const {
     return log ? std::log(v / from) / std::log(to / from) : (v - from) / (to - from);
   }
@@ -354,11 +369,13 @@ struct CurveAxis {
 /// The problem of a plane curve: F and its gradient in window coordinates.
 class PlaneCurveProblem {
  public:
+  /// F and its gradient at a point.
   struct Eval {
-    double f = 0;
-    WindowPoint g{0, 0};
+    double f = 0;         ///< F(u)
+    WindowPoint g{0, 0};  ///< grad F(u) in window coordinates
   };
   virtual ~PlaneCurveProblem() = default;
+  /// F and grad F at u (F not finite: not evaluable there).
   virtual Eval eval(const WindowPoint& u) const = 0;
 };
 
@@ -371,21 +388,21 @@ class PlaneCurveTest {
   virtual ~PlaneCurveTest() = default;
   /// The test at u, a point of the curve or a trial of the locator (NaN: not evaluable there).
   virtual double value(const WindowPoint& u) = 0;
-  double lambda_tol = 1e-12;
+  double lambda_tol = 1e-12;  ///< the locator's bracket in the chord's parameter lambda
 };
 
 /// A zero of the test located during the march, between points[segment] and points[segment + 1].
 struct PlaneCurveZero {
-  std::size_t segment = 0;
+  std::size_t segment = 0;  ///< the index of the point before it
   WindowPoint u{0, 0};  ///< on the curve (the locator's last trial)
 };
 
 /// A traced curve in window coordinates.
 struct PlaneCurve {
   std::vector<WindowPoint> points;  ///< in order along the curve (a closed curve repeats its start)
-  CurveEnds ends;
-  bool closed = false;
-  ContinuationStats stats;
+  CurveEnds ends;         ///< why each march stopped
+  bool closed = false;    ///< the curve came back to its start
+  ContinuationStats stats;  ///< what the marches cost
   std::vector<double> tests;         ///< the test at each point (with a PlaneCurveTest)
   std::vector<PlaneCurveZero> zeros; ///< its located zeros, in order along the curve
 };

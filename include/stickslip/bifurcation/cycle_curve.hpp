@@ -67,18 +67,28 @@ const char* to_string(CycleCurveType t);
 /// The CycleEvent of a one-parameter branch whose special point seeds the curve.
 CycleEvent cycle_event_of(CycleCurveType t);
 
+/// A curve of special points of cycles: its type, window, steps and the cycles' options.
 struct CycleCurveOptions {
-  CycleCurveType type = CycleCurveType::fold;
+  CycleCurveType type = CycleCurveType::fold;  ///< the special points followed
+  /// @var CycleCurveOptions::x_min
+  /// The window in x, lower end (see x_max).
   double x_min = 0, x_max = 1;  ///< the window in x (the seed branch is bounded by it)
+  /// @var CycleCurveOptions::y_min
+  /// The window in y, lower end (see y_max).
   double y_min = 0, y_max = 1;  ///< the window in y
-  /// Steps in y, in units of the window's height (y_max - y_min).
+  /// @var CycleCurveOptions::max_step
+  /// Steps in y, in units of the window's height (y_max - y_min). max_step: the largest.
+  /// @var CycleCurveOptions::min_step
+  /// The smallest step in y before the curve ends (step size collapse), in the same units.
+  /// @var CycleCurveOptions::first_step
+  /// The first step in y, in the same units.
   double max_step = 0.02, min_step = 1e-9, first_step = 2e-3;
   std::size_t max_points = 2000;  ///< per direction
   /// The cycles' options (mesh, Newton): the seed branch's, and every curve point's.
   CycleOptions cycle;
   /// Fold on a canard plateau (the file comment): x stationary to x_flat relative over flat_step.
   double x_flat = 1e-12;
-  double flat_step = 1e-2;
+  double flat_step = 1e-2;  ///< the step in s over which x is stationary (see x_flat)
   /// Values of y where the curve gets a point (the march's step is cut to land on each): its
   /// intersections with those lines.
   std::vector<double> y_marks;
@@ -86,7 +96,12 @@ struct CycleCurveOptions {
   std::function<void(double y)> on_point;
 };
 
+/// One point of a curve of special points of cycles: its parameters and its cycle.
 struct CycleCurvePoint {
+  /// @var CycleCurvePoint::x
+  /// The parameter x.
+  /// @var CycleCurvePoint::y
+  /// The parameter y.
   double x = 0, y = 0;
   double period = 0;          ///< [s]
   double amplitude = 0;       ///< half the range of state 0 over the cycle
@@ -94,11 +109,16 @@ struct CycleCurvePoint {
   double test = 0;            ///< the located test function (the file comment), ~0
   bool stable = false;        ///< all nontrivial multipliers inside the unit circle
   double period_error = 0;    ///< the collocation's error estimate (CyclePoint::period_error)
-  std::vector<std::complex<double>> multipliers;
+  std::vector<std::complex<double>> multipliers;  ///< the cycle's Floquet multipliers
 };
 
+/// A codimension-two point on a curve of cycles (the file comment).
 struct CycleCurveSpecial {
   std::string type;   ///< "bautin", "fold_grazing", "resonance_1_q"
+  /// @var CycleCurveSpecial::x
+  /// The parameter x.
+  /// @var CycleCurveSpecial::y
+  /// The parameter y.
   double x = 0, y = 0;
   std::size_t after = 0;  ///< between points[after] and points[after + 1] (bautin: the last point)
   /// How well it is located: a cusp, the distance in y between the last points of its two folds
@@ -107,17 +127,21 @@ struct CycleCurveSpecial {
   double spread = 0;
 };
 
+/// A traced curve of special points of cycles, its codimension-two points and its ends.
 struct CycleCurve {
-  CycleCurveType type = CycleCurveType::fold;
+  CycleCurveType type = CycleCurveType::fold;  ///< the special points followed
   std::vector<CycleCurvePoint> points;  ///< in order of y along the curve
-  std::vector<CycleCurveSpecial> special;
+  std::vector<CycleCurveSpecial> special;  ///< the codimension-two points, in order along the curve
+  /// @var CycleCurve::end_backward
   /// Why each end stopped: "edge", "max_points", "step size collapse", "hopf" (the cycles shrink
   /// to the equilibrium: the Bautin end), backward (decreasing y from the seed) and forward.
+  /// @var CycleCurve::end_forward
+  /// Why the forward end (increasing y from the seed) stopped (see end_backward).
   std::string end_backward, end_forward;
   CycleSpecialPoint seed;      ///< the one-parameter branch's special point the curve starts from
   std::size_t seed_index = 0;  ///< its curve point
   int evaluations = 0;         ///< section solves
-  double seconds = 0;
+  double seconds = 0;          ///< wall time [s]
 };
 
 /// The curve of special points of `opt.type` through the one-parameter branch's special point

@@ -29,17 +29,19 @@ namespace stickslip {
 /// Where a branch starts: at a Hopf point of the equilibrium (cycles), or on the cycle that a
 /// simulation reaches (cycles_from_simulation).
 enum class CycleStart { hopf, simulation };
+/// "hopf", "simulation".
 const char* to_string(CycleStart s);
 
+/// A cycle branch of a model and where it started.
 struct CycleRun {
-  CycleStart start = CycleStart::hopf;
+  CycleStart start = CycleStart::hopf;  ///< a Hopf point or a simulation
   HopfPoint hopf;      ///< the Hopf point the branch starts from (start == hopf)
   /// start == simulation: the simulation's initial state, its cycle's period [s], and the state
   /// and time [s] of the return to its section that the branch started from.
   Eigen::VectorXd initial_state;
-  double simulated_period = 0;
-  Eigen::VectorXd section_state;
-  double section_time = 0;
+  double simulated_period = 0;    ///< the simulated cycle's period [s] (see initial_state)
+  Eigen::VectorXd section_state;  ///< the state of the return the branch started from
+  double section_time = 0;        ///< the time of that return [s]
   CycleBranch branch;  ///< grazing_value of each point = min v_r
 };
 

@@ -37,12 +37,12 @@ namespace stickslip {
 template <int N, int B>
 class CyclicBorderedSolver {
  public:
-  static constexpr bool fixed = N != Eigen::Dynamic;
-  static constexpr int N2 = fixed ? 2 * N : Eigen::Dynamic;
+  static constexpr bool fixed = N != Eigen::Dynamic;  ///< the block size is known at compile time
+  static constexpr int N2 = fixed ? 2 * N : Eigen::Dynamic;  ///< rows of a stacked pair 2N
   static constexpr int W = fixed ? 2 * N + B : Eigen::Dynamic;  ///< columns of a block row
   using Block = Eigen::Matrix<double, N, W>;                    ///< [A_j C_j P_j]
   using Border = Eigen::Matrix<double, B, Eigen::Dynamic>;  ///< B x ((n + 1) N + B)
-  using Vec = Eigen::VectorXd;
+  using Vec = Eigen::VectorXd;  ///< a right-hand side or a solution
 
   /// Factorise. blocks[j] = [A_j C_j P_j]; closing = [E_0 E_n E_p]; border = [W_0 .. W_n W_p].
   /// Returns false if the system is singular to working precision or has non-finite entries.
@@ -51,7 +51,7 @@ class CyclicBorderedSolver {
   /// Solve with the last factorisation; rhs and result in the row / unknown order above.
   Vec solve(const Vec& rhs) const;
 
-  int blocks() const { return n_; }
+  int blocks() const { return n_; }  ///< n, the block rows of the last factorisation
 
  private:
   int nd() const {

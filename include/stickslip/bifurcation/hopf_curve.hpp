@@ -40,14 +40,16 @@
 
 namespace stickslip {
 
+/// The step limits of a Hopf curve's march, the Bautin points' tolerance and l1's options.
 struct HopfCurveOptions {
   double max_step = 0.01;           ///< largest continuation step [window units]
   double min_step = 1e-9;           ///< smallest step before the curve is given up
   std::size_t max_points = 20000;   ///< per direction
   double bautin_lambda_tol = 1e-12; ///< relative chord tolerance of a refined Bautin point
-  LyapunovOptions lyapunov;
+  LyapunovOptions lyapunov;         ///< the computation of l1 along the curve
 };
 
+/// A generalized Hopf (Bautin) point on a Hopf curve: where l1 changes sign.
 struct BautinPoint {
   std::array<double, 2> param{};  ///< (p1, p2) of the generalized Hopf point
   double omega = 0;               ///< [rad / time unit]
@@ -56,13 +58,14 @@ struct BautinPoint {
   std::size_t segment = 0;        ///< l1 changes sign between points[segment] and points[segment+1]
 };
 
+/// A traced Hopf curve with omega, l1 and the criticality at each point, and its Bautin points.
 struct HopfCurve {
   std::vector<std::array<double, 2>> points;  ///< (p1, p2) along the curve, in order
   std::vector<double> omega;                  ///< aligned with points (NaN: no complex pair)
   std::vector<double> first_lyapunov;         ///< aligned with points (NaN: not computable)
   std::vector<Criticality> criticality;       ///< aligned with points
   std::vector<BautinPoint> bautin;            ///< sign changes of l1, refined
-  bool closed = false;
+  bool closed = false;     ///< the curve came back to its start
   CurveEnds ends;          ///< why each end stopped (to_string(ends): "edge", "edge/max_points", ...)
   ContinuationStats stats; ///< evaluations of Delta, Newton iterations, accepted steps, rejections
 };
@@ -82,11 +85,12 @@ class HopfCurveKernel : public PlaneCurveProblem {
 template <int N, class F, class E>
 class FieldCurveKernel final : public HopfCurveKernel {
  public:
+  /// The kernel of f and eq (kept by reference) in the window ax x ay, with l1's options of o.
   FieldCurveKernel(const F& f, const E& eq, const CurveAxis& ax, const CurveAxis& ay,
                    const HopfCurveOptions& o)
       : f_(f), eq_(eq), ax_(ax), ay_(ay), opt_(o) {}
-  // Delta and its gradient in window coordinates: parameters as Dual<double, 2>, the state
-  // Jacobian by ad_jacobian over that scalar (lyapunov.hpp), so it carries d/dp.
+  /// Delta and its gradient in window coordinates: parameters as Dual<double, 2>, the state
+  /// Jacobian by ad_jacobian over that scalar (lyapunov.hpp), so it carries d/dp.
   Eval eval(const std::array<double, 2>& u) const override {
     using D2 = Dual<double, 2>;
     const std::array<D2, 2> p{D2(ax_.value(u[0]), {ax_.dvalue(u[0]), 0.0}),
@@ -154,15 +158,21 @@ inline CurveAxis curve_axis(const ParamRange& r) {
 /// equilibrium eq((p1, p2)) that continue_hopf_curve takes.
 template <class M>
 struct ModelPlane {
-  const M& model;
-  const double* base;
+  const M& model;      ///< the model
+  const double* base;  ///< every parameter's value; ix and iy are replaced by the point's
+  /// @var ModelPlane::ix
+  /// The index of the plane's first parameter p1.
+  /// @var ModelPlane::iy
+  /// The index of the plane's second parameter p2.
   std::size_t ix, iy;
+  /// The model's parameters as scalar S, with (p1, p2) = p at (ix, iy).
   template <class S>
   auto params(const std::array<S, 2>& p) const {
     auto out = promote(model, base, ix, p[0]);
     out[iy] = p[1];
     return out;
   }
+  /// f(w, (p1, p2)), a generic callable.
   auto field() const {
     return [this](const auto& w, const auto& p) {
       using T = std::decay_t<decltype(w[0])>;
@@ -172,6 +182,8 @@ struct ModelPlane {
       return out;
     };
   }
+  /// The equilibrium at (p1, p2), a generic callable (equilibrium_of: the model's closed form, or
+  /// Newton with derivatives through the implicit function theorem).
   auto equilibrium() const {
     return [this](const auto& p) {
       using S = std::decay_t<decltype(p[0])>;

@@ -35,17 +35,30 @@ const char* to_string(NeutralEnd e);
 /// A stretch of the parameter over which eigenvalue pairs stay on the imaginary axis (file
 /// comment). Pairs on the axis over the same stretch are one interval.
 struct NeutralInterval {
+  /// @var NeutralInterval::from
+  /// The parameter at the lower end (see to).
   double from = 0, to = 0;     ///< the parameter at the ends
+  /// @var NeutralInterval::from_end
+  /// How the interval ends at `from`.
+  /// @var NeutralInterval::to_end
+  /// How the interval ends at `to`.
   NeutralEnd from_end = NeutralEnd::range_end, to_end = NeutralEnd::range_end;
   int pairs = 1;               ///< pairs on the axis over the interval
-  /// Frequency of each pair at the two ends [rad/s] (at a coalescence the common frequency).
+  /// @var NeutralInterval::omega_from
+  /// Frequency of each pair at the two ends [rad/s] (at a coalescence the common frequency):
+  /// at `from`.
+  /// @var NeutralInterval::omega_to
+  /// The same at `to`.
   std::vector<double> omega_from, omega_to;
 };
 
+/// The refinement of the Hopf points of a scan.
 struct HopfOptions {
   double rel_tol = 1e-12;  ///< relative tolerance of the refined parameter value
 };
 
+/// A zero of Delta_(n-1) of a scan: a Hopf point (a crossing of a complex pair) or a rejected zero,
+/// with Liu's verdict, the eigenvalues and l1.
 struct HopfPoint {
   std::size_t param = 0;      ///< index of the parameter in the model's set
   std::string param_name;     ///< its name
@@ -56,8 +69,8 @@ struct HopfPoint {
   /// eigenvectors and the AD derivative of the Jacobian (well-conditioned for any n). NaN if
   /// there is no crossing.
   double eigen_transversality = std::numeric_limits<double>::quiet_NaN();
-  std::vector<std::complex<double>> eigenvalues;
-  LiuResult liu;
+  std::vector<std::complex<double>> eigenvalues;  ///< of the Jacobian at the point
+  LiuResult liu;              ///< Liu's conditions at the point (liu.hpp)
   bool crossing = false;      ///< a complex pair is on the imaginary axis here
   bool simple = false;        ///< crossing, and every other eigenvalue has Re < 0
   int unstable_others = 0;    ///< eigenvalues besides the pair with Re > 0
@@ -68,10 +81,11 @@ struct HopfPoint {
   /// state units), NaN when it could not be computed (lyapunov_status says why).
   double first_lyapunov = std::numeric_limits<double>::quiet_NaN();
   double lyapunov_scale = 0;  ///< size of the terms of the formula (degeneracy is judged against it)
-  Criticality criticality = Criticality::degenerate;
-  LyapunovStatus lyapunov_status = LyapunovStatus::not_finite;
+  Criticality criticality = Criticality::degenerate;  ///< the sign of l1: sub- or supercritical
+  LyapunovStatus lyapunov_status = LyapunovStatus::not_finite;  ///< whether l1 was computed, or why not
 };
 
+/// The outcome of a Hopf scan on an interval of one parameter (hopf.hpp).
 struct HopfScan {
   std::vector<HopfPoint> points;    ///< crossings of a complex pair, increasing in value
   std::vector<HopfPoint> rejected;  ///< zeros of Delta_(n-1) that are no crossing (liu.reason)

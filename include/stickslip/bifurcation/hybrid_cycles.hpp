@@ -66,15 +66,15 @@ struct HybridSegment {
   double duration = 0;             ///< [s]
   std::vector<double> mesh;        ///< its mesh on [0, 1]
   Eigen::MatrixXd nodes;           ///< n x (ntst ncol + 1) node values (unscaled)
-  int ntst() const { return int(mesh.size()) - 1; }
+  int ntst() const { return int(mesh.size()) - 1; }  ///< its mesh intervals
 };
 
 /// A hybrid periodic orbit: its segments in order (segment 0 starts at an event).
 struct HybridOrbit {
-  std::vector<HybridSegment> segments;
-  int ncol = 4;
-  double param = 0;
-  double period() const;
+  std::vector<HybridSegment> segments;  ///< in time order
+  int ncol = 4;        ///< degree m of the polynomials
+  double param = 0;    ///< the parameter mu
+  double period() const;  ///< T [s], the sum of the segments' durations
   /// The orbit on one mesh over [0, 1] of the period (the segments' meshes joined), for output
   /// and for the smooth collocation when a stick segment has vanished.
   PeriodicOrbit joined() const;
@@ -85,7 +85,7 @@ int changed_contact(const HybridSegment& a, const HybridSegment& b);
 
 /// What the hybrid solver needs of a model at one parameter set.
 struct HybridSetup {
-  ContactField* field = nullptr;
+  ContactField* field = nullptr;  ///< the model's contact fields (not owned)
   std::vector<double> base;   ///< every parameter's value
   std::size_t which = 0;      ///< the continuation parameter
   Eigen::VectorXd state_scale;  ///< the states' continuation scales
@@ -95,10 +95,10 @@ struct HybridSetup {
 /// The hybrid orbit solved at fixed parameter `param` from `guess` (same segments and meshes);
 /// converged orbit and its measured point.
 struct HybridSolve {
-  bool converged = false;
-  HybridOrbit orbit;
-  CyclePoint point;
-  std::string message;
+  bool converged = false;  ///< Newton converged
+  HybridOrbit orbit;       ///< the orbit
+  CyclePoint point;        ///< its measured point
+  std::string message;     ///< why not, when not converged
 };
 /// `adapt_passes`: the meshes adapted to the solution and solved again this many times.
 HybridSolve solve_hybrid_at(const HybridSetup& s, const HybridOrbit& guess, double param,
@@ -107,7 +107,7 @@ HybridSolve solve_hybrid_at(const HybridSetup& s, const HybridOrbit& guess, doub
 /// The sequence check of an orbit (file comment): its smallest value (negative: the sequence does
 /// not hold) and what it measures.
 struct SequenceCheck {
-  double value = 0;
+  double value = 0;   ///< the smallest measure (negative: the sequence does not hold)
   std::string what;   ///< "duration of segment k", ...
   /// What its zero is: grazing_sliding (a stick segment's duration, a slip touching v_r = 0
   /// inside), crossing_sliding (a reversal's required force at the static bound), else
@@ -116,10 +116,11 @@ struct SequenceCheck {
   /// Every measure checked, in a fixed order for one segment sequence (value of each), so that
   /// the one that fails can be followed from point to point.
   std::vector<double> values;
-  std::vector<std::string> whats;
-  std::vector<CycleEvent> kinds;
+  std::vector<std::string> whats;  ///< what each of values measures (as `what`)
+  std::vector<CycleEvent> kinds;   ///< what each one's zero is (as `kind`)
   std::size_t worst = 0;  ///< the index of the smallest
 };
+/// The sequence check of the orbit o (see SequenceCheck).
 SequenceCheck check_sequence(const HybridSetup& s, const HybridOrbit& o);
 
 /// The branch of hybrid orbits from `start` (converged or nearly so) in the direction of
@@ -127,8 +128,8 @@ SequenceCheck check_sequence(const HybridSetup& s, const HybridOrbit& o);
 /// max_steps, step_too_small, period_limit, or sequence_change with the located orbit in
 /// `last_orbit` (and as the branch's last point and special point).
 struct HybridBranch {
-  CycleBranch branch;
-  HybridOrbit last_orbit;
+  CycleBranch branch;      ///< the points, special points, status and counters
+  HybridOrbit last_orbit;  ///< the orbit of the last point (sequence_change: the located one)
 };
 /// `direction` (+1, -1) is the parameter's direction of the first step; 0: towards opt.param_end.
 HybridBranch continue_hybrid(const HybridSetup& s, const HybridOrbit& start, const CycleOptions& opt,

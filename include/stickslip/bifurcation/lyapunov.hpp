@@ -59,10 +59,13 @@
 
 namespace stickslip {
 
+/// The sign of l1: supercritical (l1 < 0, stable cycles are born), subcritical (l1 > 0) or
+/// degenerate (|l1| at the rounding level of its terms: the file comment).
 enum class Criticality { supercritical, subcritical, degenerate };
 /// "supercritical", "subcritical", "degenerate".
 std::string to_string(Criticality c);
 
+/// Whether l1 was computed, or why not.
 enum class LyapunovStatus {
   ok,            ///< l1 computed
   no_hopf_pair,  ///< A has no eigenvalue with positive imaginary part
@@ -70,16 +73,20 @@ enum class LyapunovStatus {
   not_finite,    ///< a derivative or the result is not finite
   nonsmooth,     ///< the equilibrium lies on a kink of the vector field: no third derivative
 };
+/// "ok", "no_hopf_pair", "singular", "not_finite", "nonsmooth".
 std::string to_string(LyapunovStatus s);
 
+/// When l1 counts as zero (the file comment's criticality).
 struct LyapunovOptions {
   double degenerate_tol = 1e-9;  ///< |l1| <= tol * scale -> degenerate
 };
 
+/// l1 at an equilibrium with its eigenvectors, the terms of the formula and the criticality (see
+/// the file comment).
 template <int N>
 struct FirstLyapunov {
-  using CVec = Eigen::Matrix<std::complex<double>, N, 1>;
-  LyapunovStatus status = LyapunovStatus::not_finite;
+  using CVec = Eigen::Matrix<std::complex<double>, N, 1>;  ///< a complex state vector
+  LyapunovStatus status = LyapunovStatus::not_finite;  ///< ok, or why l1 was not computed
   double l1 = std::numeric_limits<double>::quiet_NaN();  ///< Kuznetsov, <q,q> = 1, <p,q> = 1
   double omega = 0;           ///< Im of the critical eigenvalue [rad / time unit]
   double critical_real = 0;   ///< Re of the critical eigenvalue (0 at an exact Hopf point)
@@ -87,12 +94,17 @@ struct FirstLyapunov {
   double scale = 0;           ///< (|t1| + 2|t2| + |t3|) / (2 omega)
   std::complex<double> g21;   ///< t1 - 2 t2 + t3; l1 = Re(g21) / (2 omega)
   std::array<std::complex<double>, 3> terms{};  ///< t1 = <p,C(q,q,qbar)>, t2, t3 as in the formula
-  Criticality criticality = Criticality::degenerate;
-  CVec q, p;                  ///< the normalised eigenvectors
+  Criticality criticality = Criticality::degenerate;  ///< from l1 and scale (classify_l1)
+  /// @var FirstLyapunov::q
+  /// The normalised eigenvectors: A q = i omega q, <q, q> = 1.
+  /// @var FirstLyapunov::p
+  /// A^T p = -i omega p, <p, q> = 1.
+  CVec q, p;
 };
 
 /// The result with run-time-sized eigenvectors (what the type-erased model interface returns).
 using LyapunovResult = FirstLyapunov<Eigen::Dynamic>;
+/// r with run-time-sized eigenvectors.
 template <int N>
 LyapunovResult to_dynamic(const FirstLyapunov<N>& r) {
   LyapunovResult d;
@@ -213,7 +225,8 @@ inline Criticality classify_l1(double l1, double scale, double tol) {
 /// The second and third derivatives as complex multilinear forms (what the formula needs).
 template <int N>
 struct LyapunovForms {
-  std::function<detail::CVecN<N>(const detail::CVecN<N>&, const detail::CVecN<N>&)> second;
+  std::function<detail::CVecN<N>(const detail::CVecN<N>&, const detail::CVecN<N>&)> second;  ///< B(u, v)
+  /// C(u, v, w).
   std::function<detail::CVecN<N>(const detail::CVecN<N>&, const detail::CVecN<N>&,
                                  const detail::CVecN<N>&)> third;
 };

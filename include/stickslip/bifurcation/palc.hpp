@@ -56,6 +56,8 @@ namespace stickslip {
 template <class Problem, class Vector>
 class PalcMarch {
  public:
+  /// The march of `problem` (kept by reference) from the point x along the tangent t (any length:
+  /// normalised in the problem's norm).
   PalcMarch(Problem& problem, Vector x, Vector t)
       : problem_(problem), x_(std::move(x)), t_(std::move(t)) {
     t_ /= problem_.norm(t_);
@@ -63,6 +65,9 @@ class PalcMarch {
     for (double n : noise) watch_.emplace_back(n);
   }
 
+  /// The march's trial (continuation.hpp): the step of length h from the current point predicted
+  /// and corrected, once more after the problem's retry if the corrector fails; false: no
+  /// convergence. `iterations`: the corrector's, in all.
   bool trial(double h, int& iterations) {
     if (step(h, !have_point_, yn_, tn_, iterations)) return true;
     int more = 0;
@@ -73,12 +78,16 @@ class PalcMarch {
     iterations += more;
     return ok;
   }
+  /// The cosine between the trial's tangent and the current one (+inf before the first accepted
+  /// point).
   double turn_cos() const {
     return have_point_ ? problem_.cosine(tn_, t_) : std::numeric_limits<double>::infinity();
   }
-  auto collapsed() { return problem_.collapsed(x_, have_point_); }
-  auto out_of_steps() { return problem_.out_of_steps(x_); }
+  auto collapsed() { return problem_.collapsed(x_, have_point_); }  ///< the problem's End: step collapse
+  auto out_of_steps() { return problem_.out_of_steps(x_); }  ///< the problem's End: max_steps taken
 
+  /// The trial becomes the current point: its events watched and located, the problem's
+  /// finalisation, boundary events and record, then its accepted() hook; an End stops the march.
   std::optional<typename Problem::End> accept(double h, int iterations) {
     const bool before = problem_.watch_before_finalise(yn_);
     if (before && problem_.detect()) {

@@ -115,8 +115,8 @@ HopfStart hopf_start(const F& field, const Eigen::VectorXd& equilibrium, double 
 template <int N>
 class CollocationKernel {
  public:
-  using VecN = Eigen::Matrix<double, N, 1>;
-  using MatN = Eigen::Matrix<double, N, N>;
+  using VecN = Eigen::Matrix<double, N, 1>;  ///< a state
+  using MatN = Eigen::Matrix<double, N, N>;  ///< a Jacobian
   virtual ~CollocationKernel() = default;
   /// f(s v, mu) / s, its derivative with respect to v and to mu, at the scaled state v.
   virtual void eval(const VecN& v, double mu, const VecN& scale, VecN& f, MatN& jv,
@@ -130,8 +130,9 @@ class CollocationKernel {
 template <int N, class F>
 class FieldKernel final : public CollocationKernel<N> {
  public:
-  using VecN = Eigen::Matrix<double, N, 1>;
-  using MatN = Eigen::Matrix<double, N, N>;
+  using VecN = Eigen::Matrix<double, N, 1>;  ///< a state
+  using MatN = Eigen::Matrix<double, N, N>;  ///< a Jacobian
+  /// The kernel of `field` (kept by reference).
   explicit FieldKernel(const F& field) : field_(field) {}
   void eval(const VecN& v, double mu, const VecN& scale, VecN& f, MatN& jv,
             VecN& jmu) const override {
@@ -194,17 +195,21 @@ class FieldKernel final : public CollocationKernel<N> {
 template <int N>
 CycleBranch continue_cycles_kernel(const CollocationKernel<N>& field, const HopfStart& start,
                                    const CycleOptions& opt);
+/// The core of continue_cycles from an orbit.
 template <int N>
 CycleBranch continue_cycles_kernel(const CollocationKernel<N>& field, const PeriodicOrbit& orbit,
                                    double direction, const CycleOptions& opt);
+/// The core of solve_cycle_at.
 template <int N>
 CycleSolve solve_cycle_at_kernel(const CollocationKernel<N>& field, const PeriodicOrbit& guess,
                                  double param, const CycleOptions& opt);
+/// The core of solve_cycle_section.
 template <int N>
 CycleSectionSolve solve_cycle_section_kernel(const CollocationKernel<N>& field, const PeriodicOrbit& base,
                                              const PeriodicOrbit& direction, double s,
                                              const CycleOptions& opt, int adapt_passes,
                                              const PeriodicOrbit* guess);
+/// The cores' explicit instantiation declarations for state size N (compiled in the library).
 #define STICKSLIP_PERIODIC_EXTERN(N)                                                             \
   extern template CycleSectionSolve solve_cycle_section_kernel<N>(                                \
       const CollocationKernel<N>&, const PeriodicOrbit&, const PeriodicOrbit&, double,            \
@@ -225,7 +230,8 @@ STICKSLIP_PERIODIC_EXTERN(Eigen::Dynamic)
 /// A fixed-size field as a run-time-sized one (for the sizes the library does not compile).
 template <int N, class F>
 struct AsDynamicField {
-  const F& field;
+  const F& field;  ///< the fixed-size field(std::array<T, N>, mu)
+  /// field(u, mu) with u and the result as vectors of N values.
   template <class T, class M>
   std::vector<T> operator()(const std::vector<T>& u, const M& mu) const {
     std::array<T, N> x;

@@ -10,20 +10,21 @@
 
 namespace stickslip {
 
+/// How a range's samples are spaced: uniform in the value or in its logarithm.
 enum class Spacing { linear, logarithmic };
 
 /// A closed interval of one parameter (by name or alias, resolved against the model's set),
 /// sampled at n points.
 struct ParamRange {
-  std::string param = "sigma2";
-  double from = 0;
-  double to = 1;
-  std::size_t n = 2001;
-  Spacing spacing = Spacing::linear;
+  std::string param = "sigma2";  ///< the parameter's name or alias
+  double from = 0;               ///< the first value, in the parameter's unit
+  double to = 1;                 ///< the last value (from < to)
+  std::size_t n = 2001;          ///< the number of samples, ends included
+  Spacing spacing = Spacing::linear;  ///< linear or logarithmic
 
   /// The i-th sample (i = 0..n-1); logarithmic spacing is uniform in log(value).
   double at(std::size_t i) const;
-  std::vector<double> samples() const;
+  std::vector<double> samples() const;  ///< every sample, at(0) .. at(n - 1)
 };
 
 /// The most samples of one range (a scan of 1e7 values of Delta takes minutes; more is a typo or

@@ -22,35 +22,43 @@
 
 namespace stickslip {
 
+/// A value of scalar type S with N partial derivatives (see the file comment); S may be a Dual.
 template <class S, int N>
 struct Dual {
-  S val{};
-  std::array<S, N> der{};
+  S val{};                  ///< the value
+  std::array<S, N> der{};   ///< the partial derivatives
 
   Dual() = default;
+  /// A constant: value v, derivatives 0 (implicit, like a scalar).
   Dual(double v) : val(v) {}  // NOLINT: implicit from constants, like a scalar
+  /// A constant of the inner scalar type (S not double): value v, derivatives 0.
   template <class U = S, class = std::enable_if_t<!std::is_same_v<U, double>>>
   Dual(const S& v) : val(v) {}  // NOLINT
+  /// Value v with derivatives d.
   Dual(const S& v, const std::array<S, N>& d) : val(v), der(d) {}
 
-  const S& value() const { return val; }
-  const std::array<S, N>& derivatives() const { return der; }
+  const S& value() const { return val; }  ///< the value
+  const std::array<S, N>& derivatives() const { return der; }  ///< the partial derivatives
 
+  /// Sum rule, in place.
   Dual& operator+=(const Dual& o) {
     val += o.val;
     for (int i = 0; i < N; ++i) der[i] += o.der[i];
     return *this;
   }
+  /// Difference, in place.
   Dual& operator-=(const Dual& o) {
     val -= o.val;
     for (int i = 0; i < N; ++i) der[i] -= o.der[i];
     return *this;
   }
+  /// Product rule, in place.
   Dual& operator*=(const Dual& o) {
     for (int i = 0; i < N; ++i) der[i] = der[i] * o.val + val * o.der[i];
     val *= o.val;
     return *this;
   }
+  /// Quotient rule, in place.
   Dual& operator/=(const Dual& o) {
     const S inv = S(1.0) / o.val;
     val *= inv;
@@ -61,24 +69,28 @@ struct Dual {
 
 // Binary operations build their result in place (no copy through a compound assignment): this
 // keeps the Jacobian of the belt oscillator at a few nanoseconds (bench/bench_core.cpp).
+/// a + b (sum rule).
 template <class S, int N>
 Dual<S, N> operator+(const Dual<S, N>& a, const Dual<S, N>& b) {
   Dual<S, N> r(a.val + b.val);
   for (int i = 0; i < N; ++i) r.der[i] = a.der[i] + b.der[i];
   return r;
 }
+/// a - b.
 template <class S, int N>
 Dual<S, N> operator-(const Dual<S, N>& a, const Dual<S, N>& b) {
   Dual<S, N> r(a.val - b.val);
   for (int i = 0; i < N; ++i) r.der[i] = a.der[i] - b.der[i];
   return r;
 }
+/// a b (product rule).
 template <class S, int N>
 Dual<S, N> operator*(const Dual<S, N>& a, const Dual<S, N>& b) {
   Dual<S, N> r(a.val * b.val);
   for (int i = 0; i < N; ++i) r.der[i] = a.der[i] * b.val + a.val * b.der[i];
   return r;
 }
+/// a / b (quotient rule).
 template <class S, int N>
 Dual<S, N> operator/(const Dual<S, N>& a, const Dual<S, N>& b) {
   const S inv = S(1.0) / b.val;
@@ -86,16 +98,18 @@ Dual<S, N> operator/(const Dual<S, N>& a, const Dual<S, N>& b) {
   for (int i = 0; i < N; ++i) r.der[i] = (a.der[i] - r.val * b.der[i]) * inv;
   return r;
 }
+/// -a.
 template <class S, int N>
 Dual<S, N> operator-(const Dual<S, N>& a) {
   Dual<S, N> r(-a.val);
   for (int i = 0; i < N; ++i) r.der[i] = -a.der[i];
   return r;
 }
+/// +a.
 template <class S, int N>
 Dual<S, N> operator+(const Dual<S, N>& a) { return a; }
 
-// Mixed operations with the inner scalar S and with double (constants), without promotion cost.
+/// Mixed operations with the inner scalar S and with double (constants), without promotion cost.
 #define STICKSLIP_DUAL_MIXED(T)                                                              \
   template <class S, int N>                                                                  \
   Dual<S, N> operator+(Dual<S, N> a, const T& b) { a.val += b; return a; }                   \
@@ -117,6 +131,22 @@ Dual<S, N> operator+(const Dual<S, N>& a) { return a; }
   }                                                                                          \
   template <class S, int N>                                                                  \
   Dual<S, N> operator/(const T& b, const Dual<S, N>& a) { return Dual<S, N>(S(b)) / a; }
+/// @fn template <class S, int N> Dual<S, N> operator+(Dual<S, N> a, const double& b)
+/// a + b with a constant b.
+/// @fn template <class S, int N> Dual<S, N> operator+(const double& b, Dual<S, N> a)
+/// b + a with a constant b.
+/// @fn template <class S, int N> Dual<S, N> operator-(Dual<S, N> a, const double& b)
+/// a - b with a constant b.
+/// @fn template <class S, int N> Dual<S, N> operator-(const double& b, const Dual<S, N>& a)
+/// b - a with a constant b.
+/// @fn template <class S, int N> Dual<S, N> operator*(Dual<S, N> a, const double& b)
+/// a b with a constant b.
+/// @fn template <class S, int N> Dual<S, N> operator*(const double& b, Dual<S, N> a)
+/// b a with a constant b.
+/// @fn template <class S, int N> Dual<S, N> operator/(Dual<S, N> a, const double& b)
+/// a / b with a constant b.
+/// @fn template <class S, int N> Dual<S, N> operator/(const double& b, const Dual<S, N>& a)
+/// b / a with a constant b.
 STICKSLIP_DUAL_MIXED(double)
 #undef STICKSLIP_DUAL_MIXED
 
@@ -160,31 +190,39 @@ bool is_constant(const T& x) {
 
 // Operations with the inner scalar when it is a class (a nested Dual or a traced scalar), so
 // that e.g. sigma0 * |v_r| works whatever the parameter scalar is.
+/// a + b with b of the inner scalar type (a class).
 template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>
 Dual<S, N> operator+(Dual<S, N> a, const S& b) { a.val += b; return a; }
+/// b + a with b of the inner scalar type (a class).
 template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>
 Dual<S, N> operator+(const S& b, Dual<S, N> a) { a.val += b; return a; }
+/// a - b with b of the inner scalar type (a class).
 template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>
 Dual<S, N> operator-(Dual<S, N> a, const S& b) { a.val -= b; return a; }
+/// b - a with b of the inner scalar type (a class).
 template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>
 Dual<S, N> operator-(const S& b, const Dual<S, N>& a) { return -a + b; }
+/// a b with b of the inner scalar type (a class).
 template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>
 Dual<S, N> operator*(Dual<S, N> a, const S& b) {
   a.val *= b;
   for (auto& d : a.der) d *= b;
   return a;
 }
+/// b a with b of the inner scalar type (a class).
 template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>
 Dual<S, N> operator*(const S& b, Dual<S, N> a) { return a * b; }
+/// a / b with b of the inner scalar type (a class).
 template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>
 Dual<S, N> operator/(Dual<S, N> a, const S& b) {
   const S inv = S(1.0) / b;
   return a * inv;
 }
+/// b / a with b of the inner scalar type (a class).
 template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>
 Dual<S, N> operator/(const S& b, const Dual<S, N>& a) { return Dual<S, N>(b) / a; }
 
-// Comparisons look at values only (branches of the model, pivoting).
+/// Comparisons look at values only (branches of the model, pivoting).
 #define STICKSLIP_DUAL_CMP(OP)                                                               \
   template <class S, int N>                                                                  \
   bool operator OP(const Dual<S, N>& a, const Dual<S, N>& b) { return a.val OP b.val; }      \
@@ -192,18 +230,70 @@ Dual<S, N> operator/(const S& b, const Dual<S, N>& a) { return Dual<S, N>(b) / a
   bool operator OP(const Dual<S, N>& a, double b) { return a.val OP b; }                     \
   template <class S, int N>                                                                  \
   bool operator OP(double b, const Dual<S, N>& a) { return b OP a.val; }
-// A nested Dual against its inner scalar when that is a class (a Dual, or the traced scalar of
-// sweep/staged.hpp): a state value against a parameter of the parameters' scalar type.
+/// A nested Dual against its inner scalar when that is a class (a Dual, or the traced scalar of
+/// sweep/staged.hpp): a state value against a parameter of the parameters' scalar type.
 #define STICKSLIP_DUAL_CMP_INNER(OP)                                                         \
   template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>   \
   bool operator OP(const Dual<S, N>& a, const S& b) { return a.val OP b; }                  \
   template <class S, int N, class = std::enable_if_t<detail::is_scalar_class<S>::value>>   \
   bool operator OP(const S& b, const Dual<S, N>& a) { return b OP a.val; }
+/// @fn template <class S, int N, class> bool operator<(const Dual<S, N>& a, const S& b)
+/// a.val < b, b of the inner scalar type (a class).
+/// @fn template <class S, int N, class> bool operator<(const S& b, const Dual<S, N>& a)
+/// b < a.val, b of the inner scalar type (a class).
+/// @fn template <class S, int N, class> bool operator>(const Dual<S, N>& a, const S& b)
+/// a.val > b, b of the inner scalar type (a class).
+/// @fn template <class S, int N, class> bool operator>(const S& b, const Dual<S, N>& a)
+/// b > a.val, b of the inner scalar type (a class).
+/// @fn template <class S, int N, class> bool operator<=(const Dual<S, N>& a, const S& b)
+/// a.val <= b, b of the inner scalar type (a class).
+/// @fn template <class S, int N, class> bool operator<=(const S& b, const Dual<S, N>& a)
+/// b <= a.val, b of the inner scalar type (a class).
+/// @fn template <class S, int N, class> bool operator>=(const Dual<S, N>& a, const S& b)
+/// a.val >= b, b of the inner scalar type (a class).
+/// @fn template <class S, int N, class> bool operator>=(const S& b, const Dual<S, N>& a)
+/// b >= a.val, b of the inner scalar type (a class).
 STICKSLIP_DUAL_CMP_INNER(<)
 STICKSLIP_DUAL_CMP_INNER(>)
 STICKSLIP_DUAL_CMP_INNER(<=)
 STICKSLIP_DUAL_CMP_INNER(>=)
 #undef STICKSLIP_DUAL_CMP_INNER
+/// @fn template <class S, int N> bool operator<(const Dual<S, N>& a, const Dual<S, N>& b)
+/// a.val < b.val (values only).
+/// @fn template <class S, int N> bool operator<(const Dual<S, N>& a, double b)
+/// a.val < b (values only).
+/// @fn template <class S, int N> bool operator<(double b, const Dual<S, N>& a)
+/// b < a.val (values only).
+/// @fn template <class S, int N> bool operator>(const Dual<S, N>& a, const Dual<S, N>& b)
+/// a.val > b.val (values only).
+/// @fn template <class S, int N> bool operator>(const Dual<S, N>& a, double b)
+/// a.val > b (values only).
+/// @fn template <class S, int N> bool operator>(double b, const Dual<S, N>& a)
+/// b > a.val (values only).
+/// @fn template <class S, int N> bool operator<=(const Dual<S, N>& a, const Dual<S, N>& b)
+/// a.val <= b.val (values only).
+/// @fn template <class S, int N> bool operator<=(const Dual<S, N>& a, double b)
+/// a.val <= b (values only).
+/// @fn template <class S, int N> bool operator<=(double b, const Dual<S, N>& a)
+/// b <= a.val (values only).
+/// @fn template <class S, int N> bool operator>=(const Dual<S, N>& a, const Dual<S, N>& b)
+/// a.val >= b.val (values only).
+/// @fn template <class S, int N> bool operator>=(const Dual<S, N>& a, double b)
+/// a.val >= b (values only).
+/// @fn template <class S, int N> bool operator>=(double b, const Dual<S, N>& a)
+/// b >= a.val (values only).
+/// @fn template <class S, int N> bool operator==(const Dual<S, N>& a, const Dual<S, N>& b)
+/// a.val == b.val (values only).
+/// @fn template <class S, int N> bool operator==(const Dual<S, N>& a, double b)
+/// a.val == b (values only).
+/// @fn template <class S, int N> bool operator==(double b, const Dual<S, N>& a)
+/// b == a.val (values only).
+/// @fn template <class S, int N> bool operator!=(const Dual<S, N>& a, const Dual<S, N>& b)
+/// a.val != b.val (values only).
+/// @fn template <class S, int N> bool operator!=(const Dual<S, N>& a, double b)
+/// a.val != b (values only).
+/// @fn template <class S, int N> bool operator!=(double b, const Dual<S, N>& a)
+/// b != a.val (values only).
 STICKSLIP_DUAL_CMP(<)
 STICKSLIP_DUAL_CMP(>)
 STICKSLIP_DUAL_CMP(<=)
@@ -220,17 +310,20 @@ Dual<S, N> chain(const Dual<S, N>& a, const S& fv, const S& dfv) {
   return r;
 }
 
+/// exp(a).
 template <class S, int N>
 Dual<S, N> exp(const Dual<S, N>& a) {
   using std::exp;
   const S e = exp(a.val);
   return chain(a, e, e);
 }
+/// log(a) (a > 0).
 template <class S, int N>
 Dual<S, N> log(const Dual<S, N>& a) {
   using std::log;
   return chain(a, S(log(a.val)), S(1.0) / a.val);
 }
+/// sqrt(a) (a > 0 for a finite derivative).
 template <class S, int N>
 Dual<S, N> sqrt(const Dual<S, N>& a) {
   using std::sqrt;
@@ -242,6 +335,7 @@ template <class S, int N>
 Dual<S, N> abs(const Dual<S, N>& a) {
   return a.val < 0 ? -a : a;
 }
+/// a^e with a constant exponent e.
 template <class S, int N>
 Dual<S, N> pow(const Dual<S, N>& a, double e) {
   using std::pow;
@@ -252,35 +346,41 @@ template <class S, int N>
 Dual<S, N> pow(const Dual<S, N>& a, const Dual<S, N>& b) {
   return exp(b * log(a));
 }
+/// sin(a).
 template <class S, int N>
 Dual<S, N> sin(const Dual<S, N>& a) {
   using std::cos;
   using std::sin;
   return chain(a, S(sin(a.val)), S(cos(a.val)));
 }
+/// cos(a).
 template <class S, int N>
 Dual<S, N> cos(const Dual<S, N>& a) {
   using std::cos;
   using std::sin;
   return chain(a, S(cos(a.val)), S(-sin(a.val)));
 }
+/// tan(a).
 template <class S, int N>
 Dual<S, N> tan(const Dual<S, N>& a) {
   using std::tan;
   const S t = tan(a.val);
   return chain(a, t, S(1.0) + t * t);
 }
+/// tanh(a).
 template <class S, int N>
 Dual<S, N> tanh(const Dual<S, N>& a) {
   using std::tanh;
   const S t = tanh(a.val);
   return chain(a, t, S(1.0) - t * t);
 }
+/// atan(a).
 template <class S, int N>
 Dual<S, N> atan(const Dual<S, N>& a) {
   using std::atan;
   return chain(a, S(atan(a.val)), S(1.0) / (S(1.0) + a.val * a.val));
 }
+/// The value and every derivative finite.
 template <class S, int N>
 bool isfinite(const Dual<S, N>& a) {
   using std::isfinite;
@@ -342,6 +442,7 @@ Eigen::Matrix<S, N, N> forward_jacobian(Eval&& eval, const S* x, Eigen::Index n)
 
 /// The plain value of a possibly nested Dual.
 inline double value_of(double x) { return x; }
+/// The plain value of a (possibly nested) Dual: value_of(x.val).
 template <class S, int N>
 double value_of(const Dual<S, N>& x) {
   return value_of(x.val);
@@ -350,21 +451,25 @@ double value_of(const Dual<S, N>& x) {
 }  // namespace stickslip
 
 namespace Eigen {
+/// Eigen's traits of a Dual: a real, signed, non-integer scalar whose reads and sums cost N + 1
+/// doubles' and products 2N + 1 (so that Eigen matrices of Dual work).
 template <class S, int N>
 struct NumTraits<stickslip::Dual<S, N>> : NumTraits<double> {
-  using Real = stickslip::Dual<S, N>;
-  using NonInteger = stickslip::Dual<S, N>;
-  using Nested = stickslip::Dual<S, N>;
-  using Literal = double;
+  using Real = stickslip::Dual<S, N>;        ///< its real type: itself
+  using NonInteger = stickslip::Dual<S, N>;  ///< its non-integer type: itself
+  using Nested = stickslip::Dual<S, N>;      ///< held by value in expressions
+  using Literal = double;                    ///< literals are doubles
   enum { IsComplex = 0, IsInteger = 0, IsSigned = 1, RequireInitialization = 1,
          ReadCost = 1 + N, AddCost = 1 + N, MulCost = 1 + 2 * N };
 };
+/// A Dual with a double in an Eigen expression gives a Dual.
 template <class S, int N, typename BinaryOp>
 struct ScalarBinaryOpTraits<stickslip::Dual<S, N>, double, BinaryOp> {
-  using ReturnType = stickslip::Dual<S, N>;
+  using ReturnType = stickslip::Dual<S, N>;  ///< the result's scalar
 };
+/// A double with a Dual in an Eigen expression gives a Dual.
 template <class S, int N, typename BinaryOp>
 struct ScalarBinaryOpTraits<double, stickslip::Dual<S, N>, BinaryOp> {
-  using ReturnType = stickslip::Dual<S, N>;
+  using ReturnType = stickslip::Dual<S, N>;  ///< the result's scalar
 };
 }  // namespace Eigen

@@ -22,9 +22,10 @@ class InputError : public std::invalid_argument {
 /// that a config loader can point at the line that set it.
 class ParameterError : public InputError {
  public:
+  /// `which` is the parameter's index, `message` the one-line text.
   ParameterError(std::size_t which, const std::string& message)
       : InputError(message), param(which) {}
-  std::size_t param;
+  std::size_t param;  ///< index of the parameter in the model's parameter set
 };
 
 /// Shortest decimal text that reads back to the same double (messages and outputs).

@@ -19,7 +19,7 @@ namespace stickslip {
 std::string read_text_file(const std::filesystem::path& file, std::string_view what,
                            std::size_t max_bytes);
 
-/// `text` with control characters as escapes (\n, \t, \r, \xNN), so that a message that quotes
+/// `text` with control characters as escapes (`\n`, `\t`, `\r`, `\xNN`), so that a message that quotes
 /// user input stays one line: toml++ quotes what it saw ("saw 'n\n'"), a quoted TOML key or a
 /// command-line argument may hold any character.
 std::string one_line(std::string_view text);

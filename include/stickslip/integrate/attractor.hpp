@@ -44,9 +44,12 @@
 
 namespace stickslip {
 
+/// What a trajectory settled on: an equilibrium, a cycle, or neither within the time allowed.
 enum class AttractorKind { equilibrium, cycle, undecided };
+/// "equilibrium", "cycle", "undecided".
 std::string_view attractor_name(AttractorKind k);
 
+/// How a simulation decides its attractor (see the file comment).
 struct AttractorOptions {
   double cycle_tol = 1e-6;        ///< relative (to physical scales) agreement of returns
   double equilibrium_tol = 1e-6;  ///< relative distance to the equilibrium
@@ -62,32 +65,38 @@ struct AttractorOptions {
   bool linear_rate_decides = false;
 };
 
+/// The measures of a converged cycle over one period (see the file comment).
 struct CycleMeasures {
   double period = 0.0;      ///< [s]
   double amplitude = 0.0;   ///< (x_max - x_min) / 2 [m] of the first state
-  Eigen::VectorXd state_min, state_max;  ///< extremes of each state over the period
+  /// @var CycleMeasures::state_min
+  /// The minimum of each state over the period.
+  /// @var CycleMeasures::state_max
+  /// The maximum of each state over the period.
+  Eigen::VectorXd state_min, state_max;
   double min_vr = 0.0;      ///< [m/s]
   double stick_fraction = 0.0;  ///< share of the period with some |v_r| < stick threshold
   int switchings = 0;       ///< contact crossings v_r = 0 per period
   int multiplicity = 1;     ///< section returns per period
   double return_gap = 0.0;  ///< d_k at convergence (see file comment)
   Eigen::VectorXd section_state;  ///< state at the last return (start of a continuation)
-  double section_time = 0.0;
-  double x_min() const { return state_min.size() ? state_min[0] : 0.0; }
-  double x_max() const { return state_max.size() ? state_max[0] : 0.0; }
+  double section_time = 0.0;  ///< time of the last return [s]
+  double x_min() const { return state_min.size() ? state_min[0] : 0.0; }  ///< the first state's minimum
+  double x_max() const { return state_max.size() ? state_max[0] : 0.0; }  ///< the first state's maximum
 };
 
 /// An equilibrium a simulation classified against: the model's, or one found by Newton from the
 /// trajectory (file comment).
 struct KnownEquilibrium {
-  Eigen::VectorXd state;
+  Eigen::VectorXd state;    ///< the equilibrium w_e
   bool stable = false;      ///< every eigenvalue of the AD Jacobian has Re lambda < 0
   bool from_model = false;  ///< the model's equilibrium (SimulationResult::equilibrium)
 };
 
+/// The outcome of simulate(): the integration and the attractor it settled on.
 struct SimulationResult {
-  IntegrationResult integration;
-  AttractorKind attractor = AttractorKind::undecided;
+  IntegrationResult integration;  ///< the run (status, final state, counters, events, samples)
+  AttractorKind attractor = AttractorKind::undecided;  ///< equilibrium, cycle or undecided
   CycleMeasures cycle;            ///< valid when attractor == cycle
   Eigen::VectorXd equilibrium;    ///< the model's equilibrium (NaN where it has none)
   /// The equilibrium the trajectory reached (attractor == equilibrium; else empty): the model's
@@ -98,7 +107,7 @@ struct SimulationResult {
   double decided_at = 0.0;        ///< [s] time the attractor was decided
   bool decided_by_linear_rate = false;  ///< by AttractorOptions::linear_rate_decides' rule
   int returns = 0;                ///< section returns seen
-  std::string message;
+  std::string message;            ///< how the attractor was decided, or why the integration failed
 };
 
 /// Integrate p's model from (t0, w0) to t_end and classify the attractor (see file comment). The

@@ -16,6 +16,7 @@
 
 namespace stickslip::integration {
 
+/// max_i |a_i - b_i| / s_i: the distance in the physical scales s.
 template <int Dim>
 double distance(const Vec<Dim>& a, const Vec<Dim>& b, const Vec<Dim>& s) {
   double d = 0;
@@ -28,17 +29,17 @@ double distance(const Vec<Dim>& a, const Vec<Dim>& b, const Vec<Dim>& s) {
 template <class Sys>
 class Tracker {
  public:
-  static constexpr int dim = Sys::dim;
-  using State = Vec<dim>;
-  static constexpr double inf = std::numeric_limits<double>::infinity();
+  static constexpr int dim = Sys::dim;  ///< the System's state dimension
+  using State = Vec<dim>;               ///< the state vector
+  static constexpr double inf = std::numeric_limits<double>::infinity();  ///< +infinity
 
   /// An equilibrium the trajectory is classified against: the model's, or one found by Newton
   /// from where the trajectory settles.
   struct Equilibrium {
-    State w;
+    State w;              ///< the equilibrium w_e
     bool stable = false;  ///< Re lambda < 0 for every eigenvalue of the AD Jacobian at w
     double leading_re = std::numeric_limits<double>::quiet_NaN();  ///< max Re lambda (linear rule)
-    bool from_model = false;
+    bool from_model = false;  ///< the model's equilibrium (not one found by Newton)
   };
 
   /// `equilibria`: the model's (if it has one); `rate[i]`: the state that is state i's time
@@ -54,6 +55,8 @@ class Tracker {
     cur_.t_start = t0;
   }
 
+  /// The observer of the integration: the step's section returns and measures, the
+  /// classification; false stops the run (decided, with stop_when_converged).
   bool on_step(const StepViewT<dim>& v) {
     const DenseOutput<dim>& d = v.dense;
     double th_a = 0.0;
@@ -87,6 +90,7 @@ class Tracker {
     return !(decided_ && options_.stop_when_converged);
   }
 
+  /// The attractor, its measures and the equilibria into r.
   void finish(SimulationResult& r) const {
     r.attractor = kind_;
     r.decided_at = decided_at_;

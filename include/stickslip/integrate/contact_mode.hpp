@@ -17,10 +17,10 @@ std::string_view mode_name(ContactMode m);
 
 /// A change of mode of contact `contact` (0-based, the model's order) at time t.
 struct ModeTransition {
-  int contact = 0;
-  double t = 0.0;
-  ContactMode from = ContactMode::stick;
-  ContactMode to = ContactMode::stick;
+  int contact = 0;                        ///< the contact (0-based)
+  double t = 0.0;                         ///< time of the change [s]
+  ContactMode from = ContactMode::stick;  ///< the mode before
+  ContactMode to = ContactMode::stick;    ///< the mode after
 };
 
 }  // namespace stickslip

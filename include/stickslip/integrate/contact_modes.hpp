@@ -53,8 +53,9 @@ namespace stickslip::integration {
 template <class M>
 class ContactModes {
  public:
-  static constexpr int dim = M::dim;
-  using State = Eigen::Matrix<double, dim, 1>;
+  static constexpr int dim = M::dim;  ///< the model's state dimension
+  using State = Eigen::Matrix<double, dim, 1>;  ///< the state vector
+  /// The force directions b_j do not depend on w (model/contacts.hpp): taken once.
   static constexpr bool constant_directions = stickslip::detail::contact_directions_constant<M>();
 
   /// p: the model's parameters; scales: the states' physical scales (the projection's metric).
@@ -87,13 +88,14 @@ class ContactModes {
     }
   }
 
-  int count() const { return nc_; }
-  const std::vector<ContactMode>& modes() const { return modes_; }
-  const ContactMode* mode_data() const { return modes_.data(); }
-  ContactMode mode(int c) const { return modes_[std::size_t(c)]; }
-  double bound(int c) const { return bound_[std::size_t(c)]; }
-  bool any_stuck() const { return !stuck_.empty(); }
+  int count() const { return nc_; }  ///< the number of contacts nc
+  const std::vector<ContactMode>& modes() const { return modes_; }  ///< the current modes
+  const ContactMode* mode_data() const { return modes_.data(); }  ///< the same, as an array
+  ContactMode mode(int c) const { return modes_[std::size_t(c)]; }  ///< contact c's mode
+  double bound(int c) const { return bound_[std::size_t(c)]; }  ///< contact c's F_S [N]
+  bool any_stuck() const { return !stuck_.empty(); }  ///< some contact is stuck
 
+  /// v_r,c(w) [m/s].
   double relative_velocity(const State& w, int c) const {
     return model_->relative_velocity(p_.data(), w.data(), c);
   }
@@ -139,9 +141,9 @@ class ContactModes {
 
   /// The outcome of a choice of modes.
   struct Choice {
-    bool ok = true;
+    bool ok = true;             ///< a consistent mode set was found
     std::vector<int> conflict;  ///< the contacts of a mode conflict
-    std::string why;
+    std::string why;            ///< what the conflict is (when not ok)
   };
 
   /// Choose the modes of the contacts at rest (file comment): `at_rest` are projected onto v_r = 0

@@ -26,12 +26,16 @@ namespace stickslip::integration {
 /// its own controller, is not asked).
 inline double error_exponent(Method m) { return m == Method::rodas4 ? 0.25 : 0.2; }
 
+/// Hairer's error norm sqrt(mean_i (e_i / (atol_i + rtol max(|w0_i|, |w1_i|)))^2): <= 1 accepts a
+/// step.
 template <int Dim>
 class ErrorNorm {
  public:
-  using State = Eigen::Matrix<double, Dim, 1>;
+  using State = Eigen::Matrix<double, Dim, 1>;  ///< the state vector
+  /// Absolute tolerances per component and the relative tolerance.
   ErrorNorm(const State& atol, double rtol) : atol_(atol), rtol_(rtol) {}
 
+  /// The norm of the error estimate e of a step from w0 to w1.
   double operator()(const State& e, const State& w0, const State& w1) const {
     const Eigen::Index n = atol_.size();
     double s = 0;
@@ -42,10 +46,10 @@ class ErrorNorm {
     }
     return std::sqrt(s / static_cast<double>(n));
   }
-  double atol(Eigen::Index i) const { return atol_[i]; }
-  double rtol() const { return rtol_; }
-  const State& atol() const { return atol_; }
-  Eigen::Index size() const { return atol_.size(); }
+  double atol(Eigen::Index i) const { return atol_[i]; }  ///< component i's absolute tolerance
+  double rtol() const { return rtol_; }  ///< the relative tolerance
+  const State& atol() const { return atol_; }  ///< the absolute tolerances
+  Eigen::Index size() const { return atol_.size(); }  ///< the number of components
 
  private:
   State atol_;
@@ -97,6 +101,7 @@ inline double root8(double x) { return std::sqrt(std::sqrt(std::sqrt(x))); }
 /// dopri5: Gustafsson's PI controller, beta = 0.04 (Hairer's DOPRI5): growth <= 10, shrink <= 5.
 class PiController {
  public:
+  /// The next step after an accepted step h with error norm err.
   double accepted(double h, double err) {
     const double beta = 0.04, expo1 = 0.2 - beta * 0.75;
     const double e = std::max(err, 1e-10);
@@ -107,6 +112,8 @@ class PiController {
   }
   /// The factor after a rejected step (no growth right after it: the driver caps the next one).
   static double rejected(double err) { return std::max(0.2, 0.9 * std::pow(err, -0.2)); }
+  /// Keep err as the previous error (a step of another method), so that a switch back to
+  /// dopri5 starts from a history.
   void note(double err) { err_old_ = std::max(err, 1e-4); }
 
  private:
@@ -142,6 +149,7 @@ class Dop853Controller {
 /// rodas4, 1/5 for rodas5p.
 class RodasController {
  public:
+  /// The next step after an accepted step h with error norm err.
   double accepted(double h, double err, double expo) {
     const double e = std::max(err, 1e-10);
     double fac = std::clamp(std::pow(e, expo) / 0.9, 1.0 / 6.0, 5.0);
@@ -154,6 +162,7 @@ class RodasController {
     err_acc_ = std::max(1e-2, e);
     return h / fac;
   }
+  /// The factor after a rejected step (shrink <= 5).
   static double rejected(double err, double expo) { return std::max(0.2, 0.9 * std::pow(err, -expo)); }
   /// Forget the history (after a switch to the implicit method).
   void reset() { h_acc_ = 0.0; }

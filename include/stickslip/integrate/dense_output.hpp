@@ -13,13 +13,15 @@
 
 namespace stickslip {
 
+/// The dense output of one step (see the file comment).
 template <int Dim>
 struct DenseOutput {
-  using State = Eigen::Matrix<double, Dim, 1>;
-  double t0 = 0.0;
-  double h = 0.0;
-  std::array<State, 8> r{};
+  using State = Eigen::Matrix<double, Dim, 1>;  ///< the state vector
+  double t0 = 0.0;  ///< the step's start [s]
+  double h = 0.0;   ///< the step's length [s]
+  std::array<State, 8> r{};  ///< the coefficients r0 .. r7 (r0: the state at t0)
 
+  /// Coefficients of n components, zero.
   void resize(Eigen::Index n) {
     for (State& c : r) c.setZero(n);
   }
@@ -35,6 +37,7 @@ struct DenseOutput {
                             th * (r[3][i] +
                                   th1 * (r[4][i] + th * (r[5][i] + th1 * (r[6][i] + th * r[7][i]))))));
   }
+  /// The state at theta (theta = 0: t0, 1: t0 + h).
   State at_theta(double th) const {
     State w(r[0].size());
     at_theta(th, w);
@@ -64,9 +67,10 @@ struct DenseOutput {
   }
   /// component_derivative at theta = 0 and 1 in closed form: r1 + r2 and r1 - r2 - r3.
   double component_derivative_at_start(Eigen::Index i) const { return r[1][i] + r[2][i]; }
+  /// component_derivative at theta = 1 (see component_derivative_at_start).
   double component_derivative_at_end(Eigen::Index i) const { return r[1][i] - r[2][i] - r[3][i]; }
-  State operator()(double t) const { return at_theta((t - t0) / h); }
-  double t1() const { return t0 + h; }
+  State operator()(double t) const { return at_theta((t - t0) / h); }  ///< the state at time t [s]
+  double t1() const { return t0 + h; }  ///< the step's end [s]
 };
 
 /// The dense output of [t0, t0 + th_end h] (0 < th_end <= 1) in the same form: the polynomial

@@ -19,6 +19,7 @@
 
 namespace stickslip::integration {
 
+/// +1, -1 or 0.
 inline int sign_of(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
 /// theta in [lo, hi] where the function q(theta) of a step changes sign (TOMS 748 until the
@@ -57,23 +58,27 @@ double locate(const DenseOutput<Dim>& dense, const G& g, double lo, double hi) {
 template <class Sys>
 class SwitchingSurfaces {
  public:
-  static constexpr int dim = Sys::dim;
-  using State = Eigen::Matrix<double, dim, 1>;
+  static constexpr int dim = Sys::dim;  ///< the System's state dimension
+  using State = Eigen::Matrix<double, dim, 1>;  ///< the state vector
 
+  /// The switching functions of sys (kept by reference), their signs taken at w0 (0 where a
+  /// function is zero there: it does not fire until it leaves zero).
   SwitchingSurfaces(const Sys& sys, const State& w0) : sys_(sys), g_(sys.switching_count()) {
     sign_.resize(g_.size());
     values(w0, g_);
     for (std::size_t k = 0; k < g_.size(); ++k) sign_[k] = sign_of(g_[k]);
   }
-  std::size_t size() const { return sign_.size(); }
+  std::size_t size() const { return sign_.size(); }  ///< the number of switching functions
+  /// Every switching function at w into g (of size()).
   void values(const State& w, std::vector<double>& g) const { sys_.switching(w, g.data()); }
+  /// Switching function k at w.
   double value(const State& w, std::size_t k) const {
     values(w, scratch_);
     return scratch_[k];
   }
-  int sign(std::size_t k) const { return sign_[k]; }
-  void set_sign(std::size_t k, int s) { sign_[k] = s; }
-  std::vector<double>& buffer() { return g_; }
+  int sign(std::size_t k) const { return sign_[k]; }  ///< function k's last known sign (0: none yet)
+  void set_sign(std::size_t k, int s) { sign_[k] = s; }  ///< set function k's known sign
+  std::vector<double>& buffer() { return g_; }  ///< storage for values() of size()
 
  private:
   const Sys& sys_;

@@ -75,10 +75,12 @@ namespace stickslip {
 /// (= "rodas4"), "dop853", "rodas5p".
 enum class Method { automatic, dopri5, rodas4, dop853, rodas5p };
 
+/// "auto", "dopri5", "rodas4", "dop853", "rodas5p".
 std::string_view method_name(Method m);
 /// @throws InputError naming the unknown method and listing the valid names.
 Method method_from_name(std::string_view name);
 
+/// How an integration ended.
 enum class IntegrationStatus {
   success,              ///< reached t_end
   stopped,              ///< the observer asked to stop (e.g. an attractor converged)
@@ -93,26 +95,28 @@ enum class IntegrationStatus {
   zeno,                 ///< a contact's mode events accumulate (IntegrateOptions::zeno_events)
   mode_conflict,        ///< no consistent mode set of the contacts at an instant
 };
+/// The enumerator's name, e.g. "step_size_underflow".
 std::string_view status_name(IntegrationStatus s);
 
 /// A Poincare section w[component] = value. direction: +1 counts upward crossings only, -1
 /// downward only, 0 both.
 struct Section {
-  int component = 0;
-  double value = 0.0;
-  int direction = +1;
+  int component = 0;   ///< the state component
+  double value = 0.0;  ///< the section's level, in the component's unit
+  int direction = +1;  ///< +1 upward, -1 downward, 0 both
 };
 
+/// A crossing of a switching function, or of a Poincare section.
 enum class EventKind { switching, section };
 
 /// An event: a crossing of switching function `index` (the model's order: contacts first), or of
 /// section `index`.
 struct Event {
-  EventKind kind = EventKind::switching;
-  int index = 0;
+  EventKind kind = EventKind::switching;  ///< a switching function or a section
+  int index = 0;      ///< which switching function or section
   int direction = 0;  ///< +1: the event function went from negative to positive
-  double t = 0.0;
-  Eigen::VectorXd w;
+  double t = 0.0;     ///< time of the crossing [s]
+  Eigen::VectorXd w;  ///< state at the crossing
 };
 
 /// Run counters (every result carries them).
@@ -122,18 +126,20 @@ struct IntegrationStats {
   std::int64_t landings = 0;         ///< steps shortened to land on a switching surface
   std::int64_t f_evals = 0;          ///< evaluations of the vector field
   std::int64_t jacobian_evals = 0;   ///< AD Jacobians
-  std::int64_t lu_decompositions = 0;
+  std::int64_t lu_decompositions = 0;  ///< LU decompositions (implicit steps)
   std::int64_t events = 0;           ///< events recorded (switching + sections)
   std::int64_t method_switches = 0;  ///< automatic explicit <-> implicit switches
-  std::int64_t steps_explicit = 0;
-  std::int64_t steps_implicit = 0;
+  std::int64_t steps_explicit = 0;   ///< accepted steps of dopri5 or dop853
+  std::int64_t steps_implicit = 0;   ///< accepted steps of rodas4 or rodas5p
   std::int64_t transitions = 0;      ///< changes of a contact's mode (set-valued contacts)
 };
 
+/// Which samples an integration keeps: none, one per accepted step, or uniform in time.
 enum class OutputMode { none, every_step, uniform };
 
+/// How to integrate: method, tolerances, step bounds, events and output (docs/integration.md).
 struct IntegrateOptions {
-  Method method = Method::automatic;
+  Method method = Method::automatic;  ///< the method (automatic: the file comment)
   double rtol = 1e-8;  ///< relative tolerance, allowed 1e-14 <= rtol <= 1e-2
   /// Absolute tolerance per component (empty: rtol times the model's scales); a negative entry
   /// means rtol times that component's scale.
@@ -153,22 +159,23 @@ struct IntegrateOptions {
   /// benchmark).
   bool fused_stages = true;
   std::vector<Section> sections;  ///< user events
+  /// Samples to keep: none, one per accepted step (and the start), or every output_step.
   OutputMode output = OutputMode::none;
   double output_step = 0.0;  ///< [s], for OutputMode::uniform
   std::size_t max_samples = 1'000'000;  ///< bound on stored samples (uniform: checked up front)
   /// Zeno-like chatter of set-valued contacts: `zeno_events` mode events of one contact within
   /// `zeno_window` seconds end the run with status zeno (0: 1e-9 (t_end - t0)).
   int zeno_events = 20;
-  double zeno_window = 0.0;
+  double zeno_window = 0.0;  ///< [s] (see zeno_events)
 };
 
 /// What an observer sees after each accepted step: the step's dense output, its end points and the
 /// events that fired in it (in time order).
 struct StepView {
-  const DenseStep& dense;
-  const Eigen::VectorXd& w0;
-  const Eigen::VectorXd& w1;
-  const std::vector<Event>& events;
+  const DenseStep& dense;            ///< the step's dense output
+  const Eigen::VectorXd& w0;         ///< the state at the step's start
+  const Eigen::VectorXd& w1;         ///< the state at its end
+  const std::vector<Event>& events;  ///< the events of the step, in time order
   Method method;  ///< method that took the step (dopri5, dop853, rodas4 or rodas5p)
 };
 /// Return false to stop the integration (status `stopped`).
@@ -176,48 +183,55 @@ using StepObserver = std::function<bool(const StepView&)>;
 
 /// Output samples: times and states, one row per sample (row-major: sample k is w[k * dim ..]).
 struct SampleTable {
-  int dim = 0;
-  std::vector<double> t;
-  std::vector<double> w;
+  int dim = 0;            ///< the state dimension: the length of a row
+  std::vector<double> t;  ///< the sample times [s]
+  std::vector<double> w;  ///< the states, row-major
   /// Models with set-valued contacts: the contacts' modes at each sample (row-major, `contacts`
   /// per row; the mode of the step the sample lies in), else empty.
   int contacts = 0;
-  std::vector<ContactMode> modes;
-  std::size_t size() const { return t.size(); }
-  bool empty() const { return t.empty(); }
+  std::vector<ContactMode> modes;  ///< the modes, `contacts` per row (empty without contacts)
+  std::size_t size() const { return t.size(); }  ///< the number of samples
+  bool empty() const { return t.empty(); }       ///< no sample
+  /// Append a sample: time [s] and `dim` state values.
   void push(double time, const double* state) {
     t.push_back(time);
     w.insert(w.end(), state, state + dim);
   }
+  /// Append a sample with the contacts' modes (`contacts` of them; null: none).
   void push(double time, const double* state, const ContactMode* m) {
     push(time, state);
     if (m) modes.insert(modes.end(), m, m + contacts);
   }
+  /// The modes of sample k, null if none are kept.
   const ContactMode* modes_at(std::size_t k) const {
     return modes.empty() ? nullptr : modes.data() + k * static_cast<std::size_t>(contacts);
   }
+  /// The state of sample k (a view of its row).
   Eigen::Map<const Eigen::VectorXd> state(std::size_t k) const {
     return Eigen::Map<const Eigen::VectorXd>(w.data() + k * static_cast<std::size_t>(dim), dim);
   }
+  /// Component i of sample k.
   double component(std::size_t k, int i) const { return w[k * static_cast<std::size_t>(dim) + i]; }
 };
 
+/// The outcome of integrate(): how the run ended, where, its counters, events and samples.
 struct IntegrationResult {
-  IntegrationStatus status = IntegrationStatus::success;
-  std::string message;
+  IntegrationStatus status = IntegrationStatus::success;  ///< how the run ended
+  std::string message;  ///< why it ended early (empty for success)
   double t = 0.0;       ///< time reached [s]
   Eigen::VectorXd w;    ///< state reached
-  IntegrationStats stats;
-  std::vector<Event> events;
-  SampleTable samples;
+  IntegrationStats stats;  ///< the run's counters
+  std::vector<Event> events;  ///< the events recorded, in time order
+  SampleTable samples;  ///< the output samples (IntegrateOptions::output)
   bool samples_truncated = false;  ///< every_step output hit max_samples
-  Method last_method = Method::dopri5;
+  Method last_method = Method::dopri5;  ///< the method of the last step
   double last_step = 0.0;  ///< last accepted step [s]
   /// Set-valued contacts (docs/integration.md, "Contact modes"): every change of a contact's
   /// mode, in time order (kept when IntegrateOptions::record_switching, counted always), and the
   /// modes at the end.
   std::vector<ModeTransition> transitions;
-  std::vector<ContactMode> final_modes;
+  std::vector<ContactMode> final_modes;  ///< the contacts' modes at the end
+  /// The run reached t_end or the observer stopped it.
   bool ok() const {
     return status == IntegrationStatus::success || status == IntegrationStatus::stopped;
   }
@@ -239,10 +253,11 @@ IntegrationResult integrate(const Parameters& p, const Eigen::VectorXd& w0, doub
 /// orders of accuracy and event times (tests/test_integrate.cpp). Absolute tolerances default to
 /// rtol * scales.
 struct LinearSystem {
-  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-  double switching_value = 0.0;
-  Eigen::Vector3d scales{1.0, 1.0, 1.0};
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();  ///< the matrix A
+  double switching_value = 0.0;  ///< the switching surface is w[1] = switching_value
+  Eigen::Vector3d scales{1.0, 1.0, 1.0};  ///< physical scales of the components
 };
+/// Integrate the linear test system from (t0, w0) to t_end. @throws InputError as integrate().
 IntegrationResult integrate(const LinearSystem& sys, const Eigen::VectorXd& w0, double t0,
                             double t_end, const IntegrateOptions& options,
                             const StepObserver& observer = {});

@@ -23,8 +23,13 @@
 
 namespace stickslip {
 
+/// A solution of LCP(M, q) (file comment), as solve_lcp found it.
 struct LcpSolution {
-  bool solved = false;
+  bool solved = false;  ///< Siconos reported success and the complementarity holds
+  /// @var LcpSolution::z
+  /// z >= 0.
+  /// @var LcpSolution::w
+  /// w = M z + q >= 0.
   Eigen::VectorXd z, w;
   int info = 0;          ///< Siconos' termination value (0: solved)
 };
@@ -36,8 +41,9 @@ LcpSolution solve_lcp(const Eigen::MatrixXd& m, const Eigen::VectorXd& q);
 /// Why Siconos numerics could not be loaded; "" once it is (or before it was needed).
 std::string lcp_solver_error();
 
+/// Friction at rest with a box bound (file comment): the forces and the accelerations.
 struct BoxFriction {
-  bool solved = false;
+  bool solved = false;  ///< solve_lcp solved the LCP
   Eigen::VectorXd force;  ///< F, |F_i| <= b_i
   Eigen::VectorXd accel;  ///< a = q - A F
 };

@@ -27,9 +27,11 @@ namespace stickslip::integration {
 template <class Sys>
 class ModeEvents {
  public:
-  static constexpr int dim = Sys::dim;
-  using State = Eigen::Matrix<double, dim, 1>;
+  static constexpr int dim = Sys::dim;  ///< the System's state dimension
+  using State = Eigen::Matrix<double, dim, 1>;  ///< the state vector
 
+  /// The contact modes of sys (kept by reference), with the Zeno test of `options` over [t0,
+  /// t_end] (zeno_window 0: 1e-9 (t_end - t0)).
   ModeEvents(const Sys& sys, const IntegrateOptions& options, double t0, double t_end)
       : sys_(sys), modes_(sys.contact_modes()), n_(modes_.count()),
         zeno_events_(options.zeno_events),
@@ -43,10 +45,10 @@ class ModeEvents {
       zero_tol_[std::size_t(c)] = std::max(1e3 * eps, 1e-3 * options.rtol) * s[std::size_t(c)];
   }
 
-  int count() const { return n_; }
-  const ContactMode* modes() const { return modes_.mode_data(); }
-  const std::vector<ContactMode>& modes_vector() const { return modes_.modes(); }
-  int changes() const { return changes_; }
+  int count() const { return n_; }  ///< the number of contacts
+  const ContactMode* modes() const { return modes_.mode_data(); }  ///< the current modes, one per contact
+  const std::vector<ContactMode>& modes_vector() const { return modes_.modes(); }  ///< the same, as a vector
+  int changes() const { return changes_; }  ///< the mode changes of the last transition
 
   /// The modes at the start (w may be projected onto v_r = 0). false: a conflict (res says so).
   bool start(double t, State& w, IntegrationResult& res) {

@@ -25,9 +25,11 @@
 
 namespace stickslip::integration {
 
+/// A state of Dim components (Eigen::Dynamic: set at run time).
 template <int Dim>
 using Vec = Eigen::Matrix<double, Dim, 1>;
 
+/// Every component finite.
 template <int Dim>
 inline bool finite(const Vec<Dim>& w) {
   for (Eigen::Index i = 0; i < w.size(); ++i)
@@ -38,9 +40,13 @@ inline bool finite(const Vec<Dim>& w) {
 /// What a step of any method produced (accepted or not: the controller decides).
 template <int Dim>
 struct StepResult {
-  Vec<Dim> w1, f1;      ///< the end state and f there (the next step's first stage, FSAL)
+  /// @var StepResult::w1
+  /// The end state.
+  /// @var StepResult::f1
+  /// f(w1), the next step's first stage (FSAL).
+  Vec<Dim> w1, f1;
   double err = 0.0;     ///< error norm (ErrorNorm: <= 1 accepts)
-  explicit StepResult(Eigen::Index n) : w1(n), f1(n) {}
+  explicit StepResult(Eigen::Index n) : w1(n), f1(n) {}  ///< for n states
 };
 
 /// The system with the evaluation counters: every f and Jacobian evaluation of a run goes
@@ -49,15 +55,18 @@ struct StepResult {
 template <class Sys>
 class Evaluator {
  public:
-  static constexpr int dim = Sys::dim;
-  using State = Vec<dim>;
-  using J = Eigen::Matrix<double, dim, dim>;
+  static constexpr int dim = Sys::dim;  ///< the System's state dimension
+  using State = Vec<dim>;               ///< the state vector
+  using J = Eigen::Matrix<double, dim, dim>;  ///< the Jacobian
+  /// A copy of sys, counting into `stats` (kept by reference).
   Evaluator(const Sys& sys, IntegrationStats& stats) : sys_(sys), stats_(stats) {}
 
+  /// f(w), counted.
   void rhs(const State& w, State& f) {
     ++stats_.f_evals;
     sys_.rhs(w, f);
   }
+  /// df/dw at w0: the kept one when w0 is where it was taken, else a new one (counted).
   const J& jacobian(const State& w0) {
     if (!jac_valid_ || w0 != jac_at_) {
       jac_ = sys_.jacobian(w0);
@@ -67,11 +76,11 @@ class Evaluator {
     }
     return jac_;
   }
-  const J& last_jacobian() const { return jac_; }
+  const J& last_jacobian() const { return jac_; }  ///< the Jacobian taken last
   /// The field changed (a contact's mode): the kept Jacobian no longer belongs to it.
   void invalidate_jacobian() { jac_valid_ = false; }
-  const Sys& system() const { return sys_; }
-  IntegrationStats& stats() { return stats_; }
+  const Sys& system() const { return sys_; }  ///< the System
+  IntegrationStats& stats() { return stats_; }  ///< the run's counters
 
  private:
   Sys sys_;
@@ -83,16 +92,21 @@ class Evaluator {
 
 // ---- dopri5 ------------------------------------------------------------------------------------
 
+/// The explicit Dormand-Prince 5(4) method (integrator.hpp) with its 4th-order dense output and
+/// Hairer's stiffness indicator.
 template <class Sys>
 class Dopri5Stepper {
  public:
-  static constexpr int dim = Sys::dim;
-  using State = Vec<dim>;
+  static constexpr int dim = Sys::dim;  ///< the System's state dimension
+  using State = Vec<dim>;               ///< the state vector
+  /// The stages' storage for n states.
   explicit Dopri5Stepper(Eigen::Index n)
       : y_(n), y6_(n), k2_(n), k3_(n), k4_(n), k5_(n), k6_(n), k7_(n), e_(n) {
     dense_.resize(n);
   }
 
+  /// One step of length h from (t0, w0) (6 new f evaluations), k1 = f(w0) (FSAL): w1, f(w1) and
+  /// the error norm into `result`; the dense output and the stiffness indicator are kept.
   [[gnu::flatten]] void step(Evaluator<Sys>& ev, const ErrorNorm<dim>& norm, const State& w0,
                              const State& k1, double t0, double h, StepResult<dim>& result) {
     using namespace tableaus::dopri5_tableau;
@@ -140,6 +154,7 @@ class Dopri5Stepper {
       d.r[5][i] = d.r[6][i] = d.r[7][i] = 0.0;
     }
   }
+  /// The 4th-order dense output of the last step (no further f evaluations).
   const DenseOutput<dim>& dense(Evaluator<Sys>&) { return dense_; }
   /// Hairer's stiffness indicator h |lambda| of the last step (|k7 - k6| / |w1 - y6|).
   double stiffness() const { return stiffness_; }
@@ -189,14 +204,17 @@ inline double dot(const std::array<State, 16>& k, Eigen::Index i, std::integer_s
 }
 }  // namespace dop853_detail
 
+/// The explicit Dormand-Prince 8(5,3) method (integrator.hpp) with its 7th-order dense output,
+/// computed when asked, and the fused stage chain for Systems in stage form.
 template <class Sys>
 class Dop853Stepper {
  public:
-  static constexpr int dim = Sys::dim;
-  using State = Vec<dim>;
+  static constexpr int dim = Sys::dim;  ///< the System's state dimension
+  using State = Vec<dim>;               ///< the state vector
   /// Systems that offer the stage form of f (the belt with lugre) get the fused stage chain.
   static constexpr bool has_stage_form = Sys::has_stage_form;
 
+  /// The stages' storage for n states.
   explicit Dop853Stepper(Eigen::Index n) : y_(n), acc_(n), w0_(n) {
     for (State& s : k_) s.setZero(n);
     dense_.resize(n);
@@ -281,7 +299,7 @@ class Dop853Stepper {
   /// f(w1)'s y component in stage form, smooth_y - late (the next step's k1_smooth_y, k1_late;
   /// late = 0 when the step did not use the fused chain).
   double next_smooth_y() const { return next_smooth_y_; }
-  double next_late() const { return next_late_; }
+  double next_late() const { return next_late_; }  ///< the late part of f(w1)'s y (see next_smooth_y)
 
  private:
   // The rest of a step once w1 is known: y is the argument of stage 11, eval_f1 sets k[12] =
@@ -377,9 +395,10 @@ class Dop853Stepper {
 template <class Sys, class Tableau>
 class RosenbrockStepper {
  public:
-  static constexpr int dim = Sys::dim;
-  using State = Vec<dim>;
-  using Mat = Eigen::Matrix<double, dim, dim>;
+  static constexpr int dim = Sys::dim;  ///< the System's state dimension
+  using State = Vec<dim>;               ///< the state vector
+  using Mat = Eigen::Matrix<double, dim, dim>;  ///< the Jacobian and the iteration matrix
+  /// The stages' storage for n states.
   explicit RosenbrockStepper(Eigen::Index n) : y_(n), fs_(n) {
     for (State& s : u_) s.setZero(n);
     dense_.resize(n);
@@ -453,6 +472,7 @@ class RosenbrockStepper {
     }
     return true;
   }
+  /// The dense output of the last step (3rd order for RODAS 4(3), 4th for Rodas5P).
   const DenseOutput<dim>& dense(Evaluator<Sys>&) { return dense_; }
 
  private:

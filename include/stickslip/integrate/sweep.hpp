@@ -18,37 +18,46 @@
 
 namespace stickslip {
 
+/// The sweeps to run: up, down or both (two independent runs).
 enum class SweepDirection { up, down, both };
 /// @throws InputError for an unknown name ("up", "down", "both").
 SweepDirection direction_from_name(std::string_view name);
 
+/// The grid and the simulations of a sweep (see the file comment).
 struct SweepOptions {
   std::string param = "sigma2";  ///< a parameter name (or alias) of the model
+  /// @var SweepOptions::from
+  /// The first grid value, in the parameter's unit.
+  /// @var SweepOptions::to
+  /// The last grid value, in the parameter's unit.
   double from = 40.0, to = 120.0;
   std::size_t n = 200;  ///< grid points, >= 2
-  SweepDirection direction = SweepDirection::up;
+  SweepDirection direction = SweepDirection::up;  ///< up, down or both sweeps
   double duration = 200.0;  ///< [s] simulated time allowed per point
-  IntegrateOptions integrate;
-  AttractorOptions attractor;
+  IntegrateOptions integrate;  ///< the integration of every point
+  AttractorOptions attractor;  ///< how every point's attractor is decided
   std::optional<Eigen::VectorXd> w0;  ///< start of the first point (default: the model's initial state)
   int threads = 2;                  ///< 1: up and down one after the other
 };
 
+/// One grid point of a sweep: its attractor and the run that found it.
 struct SweepPoint {
-  double value = 0.0;
-  bool up = true;
-  AttractorKind attractor = AttractorKind::undecided;
+  double value = 0.0;  ///< the parameter's value
+  bool up = true;      ///< of the sweep up (false: down)
+  AttractorKind attractor = AttractorKind::undecided;  ///< equilibrium, cycle or undecided
   CycleMeasures cycle;  ///< valid for a cycle
-  IntegrationStatus status = IntegrationStatus::success;
+  IntegrationStatus status = IntegrationStatus::success;  ///< how the integration ended
   bool failed = false;  ///< the integration did not reach its end or stop on a decision
-  std::string message;
-  Eigen::VectorXd start;
-  Eigen::VectorXd final_state;
+  std::string message;  ///< the simulation's message (SimulationResult::message)
+  Eigen::VectorXd start;  ///< the initial state of the point
+  Eigen::VectorXd final_state;  ///< the state at the end of its run
   double t_end = 0.0;  ///< simulated time used [s]
+  /// max_i |w_i - w_e,i| / s_i at the end, to the model's equilibrium (SimulationResult).
   double equilibrium_distance = 0.0;
-  IntegrationStats stats;
+  IntegrationStats stats;  ///< the integration's counters
 };
 
+/// The points of the sweeps up and down (one of them empty unless both were asked for).
 struct SweepResult {
   std::vector<SweepPoint> up;    ///< in increasing parameter order
   std::vector<SweepPoint> down;  ///< in decreasing parameter order

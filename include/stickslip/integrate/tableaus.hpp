@@ -11,19 +11,91 @@ namespace stickslip::tableaus {
 // Dormand-Prince 5(4) coefficients (Hairer, Norsett & Wanner I, Table II.5.2) and the dense output
 // of Hairer's DOPRI5 code.
 namespace dopri5_tableau {
+/// @var c2
+/// The node c2: stage 2 is at t0 + c2 h.
+/// @var c3
+/// The node c3: stage 3 is at t0 + c3 h.
+/// @var c4
+/// The node c4: stage 4 is at t0 + c4 h.
+/// @var c5
+/// The node c5: stage 5 is at t0 + c5 h.
 constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+/// @var a21
+/// a21: the weight of k1 in stage 2's argument w0 + h sum_j a2j k_j.
 constexpr double a21 = 1.0 / 5;
+/// @var a31
+/// a31: the weight of k1 in stage 3's argument w0 + h sum_j a3j k_j.
+/// @var a32
+/// a32: the weight of k2 in stage 3's argument w0 + h sum_j a3j k_j.
 constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+/// @var a41
+/// a41: the weight of k1 in stage 4's argument w0 + h sum_j a4j k_j.
+/// @var a42
+/// a42: the weight of k2 in stage 4's argument w0 + h sum_j a4j k_j.
+/// @var a43
+/// a43: the weight of k3 in stage 4's argument w0 + h sum_j a4j k_j.
 constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+/// @var a51
+/// a51: the weight of k1 in stage 5's argument w0 + h sum_j a5j k_j.
+/// @var a52
+/// a52: the weight of k2 in stage 5's argument w0 + h sum_j a5j k_j.
+/// @var a53
+/// a53: the weight of k3 in stage 5's argument w0 + h sum_j a5j k_j.
+/// @var a54
+/// a54: the weight of k4 in stage 5's argument w0 + h sum_j a5j k_j.
 constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
                  a54 = -212.0 / 729;
+/// @var a61
+/// a61: the weight of k1 in stage 6's argument w0 + h sum_j a6j k_j.
+/// @var a62
+/// a62: the weight of k2 in stage 6's argument w0 + h sum_j a6j k_j.
+/// @var a63
+/// a63: the weight of k3 in stage 6's argument w0 + h sum_j a6j k_j.
+/// @var a64
+/// a64: the weight of k4 in stage 6's argument w0 + h sum_j a6j k_j.
+/// @var a65
+/// a65: the weight of k5 in stage 6's argument w0 + h sum_j a6j k_j.
 constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
                  a65 = -5103.0 / 18656;
+/// @var a71
+/// a71 = b1, the 5th-order weight of k1 (w1 is stage 7's argument, FSAL).
+/// @var a73
+/// a73 = b3, the 5th-order weight of k3 (w1 is stage 7's argument, FSAL).
+/// @var a74
+/// a74 = b4, the 5th-order weight of k4 (w1 is stage 7's argument, FSAL).
+/// @var a75
+/// a75 = b5, the 5th-order weight of k5 (w1 is stage 7's argument, FSAL).
+/// @var a76
+/// a76 = b6, the 5th-order weight of k6 (w1 is stage 7's argument, FSAL).
 constexpr double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192, a75 = -2187.0 / 6784,
                  a76 = 11.0 / 84;
 // e = b - bhat (5th minus 4th order weights)
+/// @var e1
+/// e1 = b1 - bhat1, the weight of k1 in the error estimate.
+/// @var e3
+/// e3 = b3 - bhat3, the weight of k3 in the error estimate.
+/// @var e4
+/// e4 = b4 - bhat4, the weight of k4 in the error estimate.
+/// @var e5
+/// e5 = b5 - bhat5, the weight of k5 in the error estimate.
+/// @var e6
+/// e6 = b6 - bhat6, the weight of k6 in the error estimate.
+/// @var e7
+/// e7 = b7 - bhat7, the weight of k7 in the error estimate.
 constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
                  e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
+/// @var d1
+/// d1: the weight of k1 in the dense output's r4 = h sum_j d_j k_j.
+/// @var d3
+/// d3: the weight of k3 in the dense output's r4 = h sum_j d_j k_j.
+/// @var d4
+/// d4: the weight of k4 in the dense output's r4 = h sum_j d_j k_j.
+/// @var d5
+/// d5: the weight of k5 in the dense output's r4 = h sum_j d_j k_j.
+/// @var d6
+/// d6: the weight of k6 in the dense output's r4 = h sum_j d_j k_j.
+/// @var d7
+/// d7: the weight of k7 in the dense output's r4 = h sum_j d_j k_j.
 constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
                  d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
                  d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
@@ -132,20 +204,29 @@ constexpr double hd[3][8] = {
      -52.072871366152654, -59.78993625266729, -0.15582684282751913, 4.883087185713722}};
 }  // namespace rodas5p_tableau
 
-// The two Rosenbrock tableaus as types for RosenbrockStepper.
+/// The two Rosenbrock tableaus as types for RosenbrockStepper: RODAS 4(3).
 struct Rodas4Tableau {
+  /// @var Rodas4Tableau::stages
+  /// The number of stages.
+  /// @var Rodas4Tableau::explicit_stages
+  /// The stages whose argument is w0 + sum a_ij u_j (the later ones add u_(s-1) to the previous).
   static constexpr int stages = rodas4_tableau::stages, explicit_stages = rodas4_tableau::explicit_stages;
-  static constexpr double gamma = rodas4_tableau::gamma;
-  static constexpr const auto& a = rodas4_tableau::a;
-  static constexpr const auto& c = rodas4_tableau::c;
-  static constexpr const auto& dense = rodas4_tableau::d;
+  static constexpr double gamma = rodas4_tableau::gamma;  ///< the diagonal: I/(gamma h) - J
+  static constexpr const auto& a = rodas4_tableau::a;     ///< the stage arguments' a_ij
+  static constexpr const auto& c = rodas4_tableau::c;     ///< the stage equations' c_ij
+  static constexpr const auto& dense = rodas4_tableau::d;  ///< the dense output's rows (r2, r3)
 };
+/// The two Rosenbrock tableaus as types for RosenbrockStepper: Rodas5P 5(4).
 struct Rodas5pTableau {
+  /// @var Rodas5pTableau::stages
+  /// The number of stages.
+  /// @var Rodas5pTableau::explicit_stages
+  /// The stages whose argument is w0 + sum a_ij u_j (the later ones add u_(s-1) to the previous).
   static constexpr int stages = rodas5p_tableau::stages, explicit_stages = rodas5p_tableau::explicit_stages;
-  static constexpr double gamma = rodas5p_tableau::gamma;
-  static constexpr const auto& a = rodas5p_tableau::a;
-  static constexpr const auto& c = rodas5p_tableau::c;
-  static constexpr const auto& dense = rodas5p_tableau::hd;
+  static constexpr double gamma = rodas5p_tableau::gamma;  ///< the diagonal: I/(gamma h) - J
+  static constexpr const auto& a = rodas5p_tableau::a;     ///< the stage arguments' a_ij
+  static constexpr const auto& c = rodas5p_tableau::c;     ///< the stage equations' c_ij
+  static constexpr const auto& dense = rodas5p_tableau::hd;  ///< the dense output's rows (d1, d2, d3)
 };
 
 }  // namespace stickslip::tableaus

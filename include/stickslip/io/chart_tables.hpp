@@ -12,7 +12,9 @@
 
 namespace stickslip {
 
+/// The region map: x, y, label per cell (see the file comment).
 CsvTable region_map_table(const StabilityChart& chart, const ParameterSet& params);
+/// The boundaries: branch, kind, first_lyapunov, x, y per point (see the file comment).
 CsvTable boundary_table(const StabilityChart& chart, const ParameterSet& params);
 /// `param_column`: the header of the parameter column (e.g. the name the user gave); `rate_unit`:
 /// the eigenvalues' unit ("1/s"; OutputUnits::rate, none for a dimensionless model file).

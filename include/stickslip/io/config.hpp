@@ -33,29 +33,30 @@ namespace stickslip {
 /// A parameter value set by a config file, and where it was set (for messages).
 struct ConfigValue {
   std::string name;  ///< as written (resolved against the model later)
-  double value;
+  double value;      ///< the value, in the parameter's unit
   int line;          ///< 1-based line of the key in the file
 };
 /// One key of a command table: its value as command-line text (numbers in shortest round-trip
 /// form, booleans as true/false), and where it was set.
 struct ConfigSetting {
-  std::string key;
-  std::string text;
-  int line;
+  std::string key;   ///< the key as written
+  std::string text;  ///< its value as command-line text
+  int line;          ///< 1-based line of the key in the file
 };
 /// The [model] table.
 struct ConfigModel {
-  std::string name;
+  std::string name;  ///< [model] name, a registry name (e.g. "belt_chain"); empty if not given
   std::string file;  ///< a model file (docs/model_files.md), relative paths resolved; else empty
   models::FileBackend backend = models::FileBackend::interpreter;  ///< [model] backend (with file)
-  bool has_backend = false;
-  ModelOptions options;
-  int line = 0;
+  bool has_backend = false;  ///< the table sets backend
+  ModelOptions options;      ///< the model's options, KEY = VALUE
+  int line = 0;              ///< 1-based line of [model] in the file
 };
+/// What a config file holds: the [parameters] values, the command tables' keys and the [model].
 struct ConfigValues {
-  std::vector<ConfigValue> values;
+  std::vector<ConfigValue> values;  ///< [parameters], in file order
   std::map<std::string, std::vector<ConfigSetting>> settings;  ///< per command table, in file order
-  std::optional<ConfigModel> model;
+  std::optional<ConfigModel> model;  ///< [model], if the file has one
 };
 
 /// Names of the tables a config file may have besides [model] and [parameters] (the commands).
@@ -77,10 +78,12 @@ ConfigValues load_config(std::string_view text, const std::filesystem::path& fil
 /// no spaces). A subnormal value (1e-310) is a number; a nonzero value that underflows to 0
 /// (1e-400) or overflows (1e400) is not.
 struct ParsedNumber {
+  /// A number, not one, or one out of the double range.
   enum class Status { ok, not_a_number, underflow, overflow };
-  Status status = Status::not_a_number;
-  double value = 0;
+  Status status = Status::not_a_number;  ///< whether the text is a number
+  double value = 0;                      ///< the number (status ok)
 };
+/// The number `text` writes (see ParsedNumber).
 ParsedNumber parse_number(std::string_view text);
 
 /// Parse "NAME=VALUE" (NAME resolved against the model later). @throws InputError naming the text.

@@ -16,7 +16,7 @@ namespace stickslip {
 /// Step, evaluation and event counters of one integration.
 nlohmann::json stats_json(const IntegrationStats& s);
 /// Measures of a converged cycle (period [s], amplitude [m], min v_r [m/s], the extremes of each
-/// state as <state>_min, <state>_max, ...).
+/// state as `<state>_min`, `<state>_max`, ...).
 nlohmann::json cycle_json(const CycleMeasures& c, const ModelInfo& model);
 
 /// simulate: initial_state, final_state {t, the states by name}, status, attractor, message, decided_at,

@@ -13,15 +13,18 @@ namespace stickslip {
 
 /// A table stored by columns. Header cells are "name [unit]" (unit omitted when empty or "1").
 struct CsvTable {
-  std::vector<std::string> names;
-  std::vector<std::string> units;
-  std::vector<std::vector<double>> columns;
+  std::vector<std::string> names;  ///< the column names
+  std::vector<std::string> units;  ///< their units ("" or "1": none)
+  std::vector<std::vector<double>> columns;  ///< the values, one vector per column
   /// Per column: a NaN is written as an empty cell (a value that does not exist, such as the
   /// parameter's value of a study without a parameter), not as `nan` (a value that could not be
   /// computed).
   std::vector<bool> nan_as_empty;
 
+  /// Append a column (`empty_nan`: NaN written as an empty cell). @throws std::logic_error for a
+  /// length other than the table's.
   void add_column(std::string name, std::string unit, std::vector<double> values, bool empty_nan = false);
+  /// The number of rows (0 without columns).
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
 };
 
@@ -38,6 +41,7 @@ struct OutputUnits {
   std::string vr;         ///< min v_r (the first switching function): "m/s" for the belt
   std::string force;      ///< friction forces: "N" where the time is in seconds (SI), else ""
 };
+/// The units of `model`'s quantities (see OutputUnits).
 OutputUnits output_units(const ModelInfo& model);
 
 /// " s" to put after a number in text; "" for no unit ("" or "1").

@@ -16,6 +16,7 @@
 
 namespace stickslip {
 
+/// Complex numbers as [{re, im}, ...].
 nlohmann::json complex_list_json(const std::vector<std::complex<double>>& v);
 
 /// A state vector as an object keyed by the model's state names ({"x": .., "y": .., "z": ..}).
@@ -47,6 +48,7 @@ nlohmann::json to_json(const LinearAnalysis& a, const ModelInfo& model);
 /// unstable_others, liu_trusted, liu_agrees, detected_by, eigen_transversality, lyapunov_status;
 /// the scan eigen_scan, eigen_evaluations, failed_samples.
 nlohmann::json to_json(const HopfScan& s);
+/// One Hopf point as in to_json(const HopfScan&).
 nlohmann::json to_json(const HopfPoint& h);
 
 /// The counters of a traced curve or chart (continuation.hpp): evaluations, newton_iterations,

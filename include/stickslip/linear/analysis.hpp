@@ -29,31 +29,34 @@ namespace stickslip {
 /// Relative agreement of polynomial roots and eigenvalues below which the polynomial is trusted.
 inline constexpr double polynomial_tol = 1e-6;
 
+/// Whether a linear analysis has a verdict.
 enum class AnalysisStatus {
   ok,               ///< everything finite, eigenvalues computed
   no_equilibrium,   ///< the model has no isolated equilibrium here (message says why)
   not_finite,       ///< the equilibrium, the Jacobian or the coefficients are not finite
   eigen_failed,     ///< the eigenvalue solver did not converge
 };
+/// "ok", "no_equilibrium", "not_finite", "eigen_failed".
 std::string_view status_name(AnalysisStatus s);
 
+/// The linear stability of an equilibrium (see the file comment).
 struct LinearAnalysis {
-  AnalysisStatus status = AnalysisStatus::ok;
-  std::string message;
-  Eigen::VectorXd equilibrium;
-  Eigen::MatrixXd jacobian;
+  AnalysisStatus status = AnalysisStatus::ok;  ///< ok, or why there is no verdict
+  std::string message;          ///< why, when status is not ok
+  Eigen::VectorXd equilibrium;  ///< the equilibrium w_e
+  Eigen::MatrixXd jacobian;     ///< J = df/dw at w_e
   Vector<double> coefficients;  ///< a_0 .. a_n, highest power first (a_0 = 1)
   Vector<double> hurwitz;       ///< Delta_1 .. Delta_n
-  std::vector<Condition> conditions;
+  std::vector<Condition> conditions;  ///< the Routh-Hurwitz conditions with their values
   std::vector<std::complex<double>> eigenvalues;  ///< sorted by decreasing real part
   bool stable = false;          ///< the trusted verdict (see the file comment)
   int failed_condition = -1;    ///< index into conditions, -1 when the polynomial is Hurwitz
-  bool routh_hurwitz_stable = false;
-  bool eigenvalues_stable = false;
+  bool routh_hurwitz_stable = false;  ///< every Routh-Hurwitz condition holds
+  bool eigenvalues_stable = false;    ///< Re lambda < 0 for every eigenvalue
   double polynomial_error = 0;  ///< max over eigenvalues of |nearest root - lambda| / max(1, rho)
-  bool polynomial_trusted = true;
+  bool polynomial_trusted = true;  ///< polynomial_error <= polynomial_tol
   std::string verdict = "routh_hurwitz";  ///< "routh_hurwitz" or "eigenvalues"
-  bool ok() const { return status == AnalysisStatus::ok; }
+  bool ok() const { return status == AnalysisStatus::ok; }  ///< status is ok: there is a verdict
 };
 
 /// Everything about the equilibrium at p (a model's, p.model()). @throws InputError if the model

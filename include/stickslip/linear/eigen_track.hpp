@@ -15,8 +15,9 @@
 
 namespace stickslip {
 
+/// The eigenvalues at the equilibrium along a parameter range, ordered into continuous branches.
 struct EigenTrack {
-  ParamRange range;
+  ParamRange range;  ///< the sampled range
   std::vector<double> values;                            ///< parameter samples
   std::vector<std::vector<std::complex<double>>> roots;  ///< roots[k][i]: branch i at sample k
   std::size_t failed = 0;                                ///< samples with NaN eigenvalues

@@ -22,6 +22,7 @@
 
 namespace stickslip {
 
+/// Outcome of Liu's criterion at one mu0: whether (C), (D), (Z) and (T) hold, and their values.
 struct LiuResult {
   bool hopf = false;                  ///< every condition holds
   std::vector<Condition> conditions;  ///< each with its value

@@ -25,6 +25,7 @@
 
 namespace stickslip {
 
+/// A run-time-sized column vector of scalar S (coefficients, Hurwitz determinants).
 template <class S>
 using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 
@@ -92,9 +93,9 @@ auto hurwitz_determinants(const Eigen::MatrixBase<Derived>& coeffs) {
 
 /// One condition of the Routh-Hurwitz test, e.g. "l0 > 0" or "Delta_2 > 0".
 struct Condition {
-  std::string name;
-  double value = 0;
-  bool holds = false;
+  std::string name;     ///< e.g. "l0 > 0"
+  double value = 0;     ///< the coefficient or determinant
+  bool holds = false;   ///< value > 0
 };
 
 /// Index of the first Routh-Hurwitz condition that fails, or -1 if the polynomial is Hurwitz

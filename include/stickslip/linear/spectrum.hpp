@@ -13,10 +13,11 @@
 
 namespace stickslip {
 
+/// The eigenvalues of a real N x N matrix and, when asked for, its eigenvectors.
 template <int N>
 struct EigenDecomposition {
   bool ok = false;  ///< the solver converged on a finite matrix
-  Eigen::Matrix<std::complex<double>, N, 1> values;
+  Eigen::Matrix<std::complex<double>, N, 1> values;  ///< the eigenvalues
   Eigen::Matrix<std::complex<double>, N, N> vectors;  ///< columns (when asked for)
 };
 

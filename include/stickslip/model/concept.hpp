@@ -55,8 +55,10 @@
 
 namespace stickslip {
 
+/// A state of scalar T and dimension Dim (Eigen::Dynamic: set at run time).
 template <class T, int Dim>
 using StateVec = Eigen::Matrix<T, Dim, 1>;
+/// A Jacobian of scalar T, Dim x Dim.
 template <class T, int Dim>
 using StateMat = Eigen::Matrix<T, Dim, Dim>;
 
@@ -237,7 +239,7 @@ StateVec<double, M::dim> initial_state(const M& model, const double* p) {
 
 /// Outcome of an equilibrium solve.
 struct EquilibriumSolve {
-  bool found = false;
+  bool found = false;        ///< whether an equilibrium was found (scaled residual below 1e-8)
   int iterations = 0;        ///< Newton iterations (0 for a closed form)
   double residual = 0;       ///< max_i |f_i(w)| / scale_i at the result
   std::string message;       ///< why none, when not found

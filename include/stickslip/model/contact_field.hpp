@@ -21,6 +21,8 @@
 
 namespace stickslip {
 
+/// The field of a model's contact modes (see the file comment): value, Jacobian, each contact's
+/// relative velocity, force and static bound in the modes set last.
 class ContactField {
  public:
   virtual ~ContactField() = default;

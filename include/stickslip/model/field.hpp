@@ -31,8 +31,8 @@ namespace stickslip {
 /// The scalar type of the parameters (S) and of the state (T) of one evaluation of a field.
 template <class S, class T>
 struct FieldSignature {
-  using Param = S;
-  using State = T;
+  using Param = S;  ///< scalar type of the parameters
+  using State = T;  ///< scalar type of the state
 };
 
 namespace detail {
@@ -81,11 +81,15 @@ struct FieldScalars {
   /// Seeds of one forward-mode pass over the state (model/concept.hpp, state_jacobian), and
   /// over the state and one parameter (the collocation's f, J_x, J_mu: periodic.hpp).
   static constexpr int jet = N == Eigen::Dynamic ? ad_chunk : N;
+  /// Seeds of one forward-mode pass over the state and one parameter.
   static constexpr int jet_mu = N == Eigen::Dynamic ? ad_chunk : N + 1;
   using D1 = Dual<double, 1>;  ///< d/dmu of one parameter (Liu's transversality, d lambda/dmu)
   using D2 = Dual<D1, 1>;      ///< second directional derivative (l1's B)
   using D3 = Dual<D2, 1>;      ///< third directional derivative (l1's C)
   using P2 = Dual<double, 2>;  ///< d/dp of two parameters (a chart's or a Hopf curve's gradient)
+  /// The (parameter, state) scalar types of the rhs, without repeats: values, J_x, Newton
+  /// equilibria carrying d/dmu or d/dp, J_x and its derivatives in them, l1's B and C, the cycles'
+  /// start and the collocation.
   using Rhs = typename detail::Unique<
       detail::TypeList<>,
       FieldSignature<double, double>,                    // values
@@ -111,18 +115,19 @@ struct FieldScalars {
 template <int N>
 class Field {
  public:
-  static constexpr int dim = N;
-  static constexpr int num_params = Eigen::Dynamic;
-  static constexpr bool closed_form_equilibrium = true;  // the model's own solve (file comment)
+  static constexpr int dim = N;                          ///< the state dimension (Eigen::Dynamic: run time)
+  static constexpr int num_params = Eigen::Dynamic;      ///< the parameter count, known at run time
+  static constexpr bool closed_form_equilibrium = true;  ///< the model's own solve (file comment)
   /// The coefficients a_0 .. a_n of a characteristic polynomial.
   template <class S>
   using Coefficients = Eigen::Matrix<S, N == Eigen::Dynamic ? Eigen::Dynamic : N + 1, 1>;
 
   virtual ~Field() = default;
-  virtual const ModelInfo& info() const = 0;
-  virtual int size() const = 0;
-  virtual int switching_count() const = 0;
+  virtual const ModelInfo& info() const = 0;  ///< names, units, parameters (parameters.hpp)
+  virtual int size() const = 0;               ///< the state dimension n
+  virtual int switching_count() const = 0;    ///< the number of switching functions g_i
 
+  /// The vector field f = dw/dt at (p, w), in one of the scalar types of FieldScalars<N>::Rhs.
   template <class S, class T>
   void rhs(const S* p, const T* w, T* f) const {
     using Slots = typename FieldScalars<N>::Rhs;
@@ -131,6 +136,8 @@ class Field {
                   "a field is evaluated in these scalar types: add them to FieldScalars");
     rhs_slot(slot, p, w, f);
   }
+  /// The model's equilibrium at p into w, in a scalar type of FieldScalars<N>::Equilibrium;
+  /// false: none.
   template <class S>
   bool equilibrium(const S* p, S* w) const {
     using Slots = typename FieldScalars<N>::Equilibrium;
@@ -166,13 +173,19 @@ class Field {
   }
   /// The switching functions at plain values (the analyses need no derivatives of them).
   virtual void switching(const double* p, const double* w, double* g) const = 0;
+  /// Typical size of each switching function g_i.
   virtual void switching_scales(const double* p, double* s) const = 0;
   /// Why there is no isolated equilibrium at p ("" if there is one): the model's reason, or the
   /// failure of its Newton solve.
   virtual std::string equilibrium_obstacle(const double* p) const = 0;
+  /// The physical scale of each state (tolerances, distances).
   virtual void scales(const double* p, double* s) const = 0;
+  /// The scales of the collocation unknowns (the model's continuation_scales, else its scales).
   virtual void continuation_scales(const double* p, double* s) const = 0;
+  /// The model's initial state.
   virtual void initial_state(const double* p, double* w) const = 0;
+  /// A typical relative speed (the belt speed |v_b| of the library models); the default stick
+  /// threshold is 1e-2 of it.
   virtual double stick_speed(const double* p) const = 0;
 
  protected:
@@ -181,7 +194,7 @@ class Field {
   /// The model's equilibrium in the scalar type of slot `slot` of FieldScalars<N>::Equilibrium.
   virtual bool equilibrium_slot(std::size_t slot, const void* p, void* w) const = 0;
   /// The model's coefficients in the scalar type of slot `slot` of FieldScalars<N>::Equilibrium
-  /// (c: a Coefficients<S>).
+  /// (c: a `Coefficients<S>`).
   virtual void coefficients_slot(std::size_t slot, const void* p, void* c) const = 0;
   /// The same with parameter `which` = *mu, in the scalar type of slot `slot` of
   /// FieldScalars<N>::OneParameter.

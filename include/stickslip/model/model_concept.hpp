@@ -34,14 +34,20 @@ struct StepView;
 struct AttractorOptions;
 struct SimulationResult;
 
+/// The analyses of a model behind one interface (see the file comment); a Model is a handle to
+/// one. Every Parameters argument must be a point of this model, every state of its size.
 class ModelConcept {
  public:
   virtual ~ModelConcept() = default;
-  virtual const ModelInfo& info() const = 0;
+  virtual const ModelInfo& info() const = 0;  ///< what the model says about itself
 
   // Evaluation (outputs, Python, tests).
+  /// The vector field f(w) = dw/dt at p. @throws InputError for another model's p or a w of the
+  /// wrong size.
   virtual Eigen::VectorXd rhs(const Parameters& p, const Eigen::VectorXd& w) const = 0;
+  /// df/dw at w (row i, column j: d(dw_i/dt)/dw_j), by automatic differentiation.
   virtual Eigen::MatrixXd jacobian(const Parameters& p, const Eigen::VectorXd& w) const = 0;
+  /// The switching functions g_i(w) (ModelInfo::switching names them).
   virtual Eigen::VectorXd switching(const Parameters& p, const Eigen::VectorXd& w) const = 0;
   /// Relative velocity and friction force of each contact at w.
   virtual void contacts(const Parameters& p, const Eigen::VectorXd& w, Eigen::VectorXd& vr,
@@ -50,9 +56,14 @@ class ModelConcept {
   /// carry contact modes (set-valued contacts), a stuck contact's force is its required force.
   virtual void sample_contacts(const Parameters& p, const SampleTable& samples, Eigen::MatrixXd& vr,
                                Eigen::MatrixXd& force) const = 0;
+  /// The physical scale of each state (tolerances, distances).
   virtual Eigen::VectorXd scales(const Parameters& p) const = 0;
+  /// The scales of the collocation unknowns (the model's continuation_scales, else its scales).
   virtual Eigen::VectorXd continuation_scales(const Parameters& p) const = 0;
+  /// The model's initial state.
   virtual Eigen::VectorXd initial_state(const Parameters& p) const = 0;
+  /// A typical relative speed (the belt speed |v_b| of the library models); the default stick
+  /// threshold is 1e-2 of it.
   virtual double stick_speed(const Parameters& p) const = 0;
   /// The equilibrium; false (and `why`) where there is no isolated one.
   virtual bool equilibrium(const Parameters& p, Eigen::VectorXd& w, std::string& why) const = 0;
@@ -64,12 +75,17 @@ class ModelConcept {
                                               const ParamRange& y, std::size_t threads) const = 0;
 
   // Simulation.
+  /// Integrate from (t0, w0) to t_end; `observer` sees every step and returns false to stop (an
+  /// empty one: never). What integrate() (integrate/integrator.hpp) calls.
   virtual IntegrationResult integrate(const Parameters& p, const Eigen::VectorXd& w0, double t0,
                                       double t_end, const IntegrateOptions& o,
                                       const std::function<bool(const StepView&)>& observer) const = 0;
+  /// Integrate from (t0, w0) to t_end and classify the attractor: what simulate()
+  /// (integrate/attractor.hpp) calls for an autonomous model.
   virtual SimulationResult simulate(const Parameters& p, const Eigen::VectorXd& w0, double t0,
                                     double t_end, const IntegrateOptions& o,
                                     const AttractorOptions& a) const = 0;
+  /// Spectral radius of the AD Jacobian at w [1/s] (stiffness estimate).
   virtual double spectral_radius(const Parameters& p, const Eigen::VectorXd& w) const = 0;
 
   /// The fields of the contact modes at p (contact_field.hpp), for the hybrid cycles; null for a
@@ -83,6 +99,7 @@ template <class F>
 decltype(auto) with_field(const ModelConcept& m, F&& f) {
   return std::visit([&](const auto* field) -> decltype(auto) { return f(*field); }, m.field());
 }
+/// The same for the field of a Model.
 template <class F>
 decltype(auto) with_field(const Model& m, F&& f) {
   return with_field(m.impl(), std::forward<F>(f));

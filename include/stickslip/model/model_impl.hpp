@@ -117,6 +117,7 @@ class FieldImpl final : public Field<field_size<M::dim>> {
   static constexpr int N = field_size<M::dim>;
 
  public:
+  /// The field of `model`, which must outlive it (it keeps a reference).
   explicit FieldImpl(const M& model) : model_(model) {}
   FieldImpl(const FieldImpl&) = delete;
   FieldImpl& operator=(const FieldImpl&) = delete;
@@ -197,7 +198,8 @@ class FieldImpl final : public Field<field_size<M::dim>> {
 template <class M>
 class ContactFieldImpl final : public ContactField {
  public:
-  using Modes = integration::ContactModes<M>;
+  using Modes = integration::ContactModes<M>;  ///< the integrator's contact modes of M
+  /// The contact fields of `model` (kept by reference) at the parameter values p.
   ContactFieldImpl(const M& model, std::vector<double> p) : model_(model) { set_parameters(p); }
   int size() const override { return model_.size(); }
   int contacts() const override { return modes_->count(); }
@@ -244,14 +246,17 @@ class ContactFieldImpl final : public ContactField {
   std::unique_ptr<Modes> modes_;
 };
 
+/// The type-erased interface of model_concept.hpp for a model type M (see the file comment);
+/// make_model<M> wraps one in a Model.
 template <class M>
 class ModelImpl final : public ModelConcept {
  public:
+  /// Owns `model`.
   explicit ModelImpl(M model) : model_(std::move(model)), field_(model_) {}
   ModelImpl(const ModelImpl&) = delete;
   ModelImpl& operator=(const ModelImpl&) = delete;
   const ModelInfo& info() const override { return model_.info(); }
-  const M& model() const { return model_; }
+  const M& model() const { return model_; }  ///< the model itself
 
   Eigen::VectorXd rhs(const Parameters& p, const Eigen::VectorXd& w) const override {
     check(p, w);

@@ -37,11 +37,11 @@ struct ParameterInfo {
   std::string name;         ///< identifier in CLI, config files, CSV and JSON
   std::string unit;         ///< SI unit ("1" for dimensionless)
   std::string description;  ///< what it is
-  double default_value = 0;
-  double min = -std::numeric_limits<double>::infinity();
-  double max = std::numeric_limits<double>::infinity();
+  double default_value = 0;  ///< the value of the model's defaults, in `unit`
+  double min = -std::numeric_limits<double>::infinity();  ///< lower end of the range (-inf: none)
+  double max = std::numeric_limits<double>::infinity();   ///< upper end of the range (inf: none)
   bool min_open = false;    ///< min itself excluded (m > 0 rather than m >= 0)
-  bool max_open = false;
+  bool max_open = false;    ///< max itself excluded
   std::vector<std::string> aliases;  ///< other accepted spellings (v_belt for vb)
 };
 
@@ -49,20 +49,23 @@ struct ParameterInfo {
 /// value of the point; `allowed` says what is allowed in the words of a message ("Fs >= Fc =
 /// 1 N"); the failure is blamed on parameter `param`.
 struct ParameterConstraint {
-  std::size_t param = 0;
-  std::function<bool(std::span<const double>)> holds;
-  std::function<std::string(std::span<const double>)> allowed;
+  std::size_t param = 0;                                        ///< the parameter blamed
+  std::function<bool(std::span<const double>)> holds;           ///< whether the point satisfies it
+  std::function<std::string(std::span<const double>)> allowed;  ///< what is allowed, as text
 };
 
 /// The parameters of a model, in their order.
 class ParameterSet {
  public:
   ParameterSet() = default;
+  /// The parameters in their order, and the relations checked after their ranges.
   ParameterSet(std::vector<ParameterInfo> params, std::vector<ParameterConstraint> constraints = {});
 
-  std::size_t size() const { return params_.size(); }
+  std::size_t size() const { return params_.size(); }  ///< the number of parameters
+  /// Parameter i. @throws std::out_of_range for i >= size().
   const ParameterInfo& info(std::size_t i) const { return params_.at(i); }
-  const std::vector<ParameterInfo>& infos() const { return params_; }
+  const std::vector<ParameterInfo>& infos() const { return params_; }  ///< every parameter, in order
+  /// The relations between parameters.
   const std::vector<ParameterConstraint>& constraints() const { return constraints_; }
 
   /// The index of a name or alias, if any.
@@ -73,6 +76,7 @@ class ParameterSet {
   std::string range_text(std::size_t i) const;
   /// Comma-separated names, in order (for messages).
   std::string names() const;
+  /// The default values, in order.
   std::vector<double> defaults() const;
 
   /// Every value finite and in its range, then every constraint. `context` (may be empty) is
@@ -100,10 +104,11 @@ struct StateInfo {
 /// (e.g. the edges of the elasto-plastic model's stick region). The integrator lands on both.
 enum class SwitchingKind { contact, kink };
 
+/// One switching function g_i of a model.
 struct SwitchingInfo {
   std::string name;  ///< e.g. "v_r", "v_r_3"
-  std::string unit;
-  SwitchingKind kind = SwitchingKind::contact;
+  std::string unit;  ///< e.g. "m/s"
+  SwitchingKind kind = SwitchingKind::contact;  ///< a contact's relative velocity, or a kink
   /// For a contact whose relative velocity is v_b - w[c] (the belt models): c, so that its
   /// extremes follow from the state's; -1 if not of that form.
   int velocity_state = -1;
@@ -111,9 +116,9 @@ struct SwitchingInfo {
 
 /// A model's option as chosen (e.g. {"blocks", "5"}), and the options a model accepts.
 struct ModelOption {
-  std::string name;
-  std::string description;
-  std::string default_value;
+  std::string name;                  ///< the key, e.g. "blocks"
+  std::string description;           ///< what it chooses
+  std::string default_value;         ///< the value when the option is not given
   std::vector<std::string> choices;  ///< empty: any value the model accepts (e.g. an integer)
 };
 
@@ -135,13 +140,13 @@ struct ModelInfo {
   std::string description;          ///< one line
   std::vector<std::pair<std::string, std::string>> options;  ///< as chosen, in the model's order
   std::vector<ModelOption> option_info;  ///< every option the model accepts
-  std::vector<StateInfo> states;
-  std::shared_ptr<const ParameterSet> parameters;
-  std::vector<SwitchingInfo> switching;
+  std::vector<StateInfo> states;    ///< the state components, in order
+  std::shared_ptr<const ParameterSet> parameters;  ///< the parameters (shared by the model's points)
+  std::vector<SwitchingInfo> switching;  ///< the switching functions, contacts first
   /// Set for a forced model (ForcingInfo); empty for an autonomous one.
   std::optional<ForcingInfo> forcing;
-  int dim() const { return static_cast<int>(states.size()); }
-  bool forced() const { return forcing.has_value(); }
+  int dim() const { return static_cast<int>(states.size()); }  ///< the state dimension n
+  bool forced() const { return forcing.has_value(); }  ///< whether the model is forced
   /// The state index of a name. @throws InputError listing the state names.
   int state_index(std::string_view name) const;
 };
@@ -157,18 +162,19 @@ class Parameters;
 class Model {
  public:
   Model();
+  /// The model that `impl` implements (make_model<M>, model_impl.hpp, builds one).
   explicit Model(std::shared_ptr<const ModelConcept> impl);
 
-  const ModelInfo& info() const;
-  const std::string& name() const { return info().name; }
-  const ParameterSet& parameter_set() const { return *info().parameters; }
-  int dim() const { return info().dim(); }
-  Parameters defaults() const;
+  const ModelInfo& info() const;  ///< what the model says about itself
+  const std::string& name() const { return info().name; }  ///< the registry name
+  const ParameterSet& parameter_set() const { return *info().parameters; }  ///< its parameters
+  int dim() const { return info().dim(); }  ///< the state dimension n
+  Parameters defaults() const;  ///< the point of every parameter's default value
   /// A validated point. @throws ParameterError.
   Parameters parameters(std::vector<double> values) const;
 
-  const ModelConcept& impl() const { return *impl_; }
-  const std::shared_ptr<const ModelConcept>& handle() const { return impl_; }
+  const ModelConcept& impl() const { return *impl_; }  ///< the model's analyses (model_concept.hpp)
+  const std::shared_ptr<const ModelConcept>& handle() const { return impl_; }  ///< the shared impl()
   /// The same model: the same name and options.
   bool same_as(const Model& other) const;
   /// "belt_chain(blocks=5, friction=lugre)", or the bare name without options.
@@ -186,22 +192,26 @@ class Parameters {
   /// @throws ParameterError if a value is out of its range.
   Parameters(Model model, std::vector<double> values);
 
-  const Model& model() const { return model_; }
-  const ParameterSet& set() const { return model_.parameter_set(); }
-  std::size_t size() const { return values_.size(); }
-  const std::vector<double>& values() const { return values_; }
-  const double* data() const { return values_.data(); }
+  const Model& model() const { return model_; }  ///< the model the point belongs to
+  const ParameterSet& set() const { return model_.parameter_set(); }  ///< the model's parameters
+  std::size_t size() const { return values_.size(); }  ///< the number of values
+  const std::vector<double>& values() const { return values_; }  ///< the values, in the set's order
+  const double* data() const { return values_.data(); }  ///< values() as the array models read
 
-  double operator[](std::size_t i) const { return values_[i]; }
+  double operator[](std::size_t i) const { return values_[i]; }  ///< the value of parameter i
   /// The value of a name or alias. @throws InputError for an unknown name.
   double operator[](std::string_view name) const { return values_[index(name)]; }
+  /// The value of a name or alias. @throws InputError for an unknown name.
   double operator[](const char* name) const { return (*this)[std::string_view(name)]; }
+  /// The index of a name or alias. @throws InputError for an unknown name.
   std::size_t index(std::string_view name) const { return set().index(name); }
-  const std::string& name(std::size_t i) const { return set().info(i).name; }
+  const std::string& name(std::size_t i) const { return set().info(i).name; }  ///< parameter i's name
 
   /// A validated copy with one value changed. @throws InputError.
   Parameters with(std::size_t i, double value) const;
+  /// The same, the value named by a name or alias. @throws InputError.
   Parameters with(std::string_view name, double value) const { return with(index(name), value); }
+  /// The same, the value named by a name or alias. @throws InputError.
   Parameters with(const char* name, double value) const { return with(std::string_view(name), value); }
 
  private:

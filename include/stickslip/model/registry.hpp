@@ -20,12 +20,13 @@
 
 namespace stickslip {
 
+/// A model's options as KEY=VALUE pairs, in order.
 using ModelOptions = std::vector<std::pair<std::string, std::string>>;
 
 /// A registered structural model.
 struct ModelEntry {
-  std::string name;
-  std::string description;
+  std::string name;                  ///< the registry name, e.g. "belt_chain"
+  std::string description;           ///< one line
   std::vector<ModelOption> options;  ///< the options it accepts, with their defaults
   /// Builds the model from options already checked against `options` (unknown keys rejected,
   /// defaults filled in, in the order of `options`). @throws InputError for a bad value.
@@ -34,6 +35,12 @@ struct ModelEntry {
 
 /// A friction law of the library.
 struct FrictionLawInfo {
+  /// @var FrictionLawInfo::name
+  /// The registry name, e.g. "lugre".
+  /// @var FrictionLawInfo::description
+  /// One line.
+  /// @var FrictionLawInfo::source
+  /// The citation of the law's source.
   std::string name, description, source;
   std::vector<ParameterInfo> parameters;  ///< its own parameters (main then shape)
 };

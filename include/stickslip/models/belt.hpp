@@ -37,21 +37,33 @@ namespace stickslip::models {
 template <class L>
 std::shared_ptr<const ModelInfo> belt_info();
 
+/// The paper's single block on a moving belt with friction law L (see the file comment): a model
+/// in the sense of model/concept.hpp.
 template <class L>
 class Belt {
  public:
-  static constexpr int dim = 2 + L::states;
-  static constexpr int num_params = 3 + L::main_count + L::shape_count;
+  static constexpr int dim = 2 + L::states;  ///< the state dimension: x, y, the law's states
+  static constexpr int num_params = 3 + L::main_count + L::shape_count;  ///< m, k, v_b and the law's
   // Parameter indices: m, k, the law's main parameters, v_b, the law's shape parameters.
+  /// @var Belt::i_m
+  /// Index of the mass m [kg] in p.
+  /// @var Belt::i_k
+  /// Index of the spring stiffness k [N/m] in p.
+  /// @var Belt::i_main
+  /// Index of the law's first main parameter in p.
+  /// @var Belt::i_vb
+  /// Index of the belt speed v_b [m/s] in p.
+  /// @var Belt::i_shape
+  /// Index of the law's first shape parameter in p.
   static constexpr int i_m = 0, i_k = 1, i_main = 2, i_vb = 2 + L::main_count, i_shape = i_vb + 1;
-  using Law = typename L::template At<i_main, i_shape>;
-  static constexpr int switching_total = 1 + Law::kink_count;
+  using Law = typename L::template At<i_main, i_shape>;  ///< the law at this model's indices
+  static constexpr int switching_total = 1 + Law::kink_count;  ///< v_r and the law's kinks
 
   Belt() : info_(belt_info<L>()) {}
 
-  int size() const { return dim; }
-  const ModelInfo& info() const { return *info_; }
-  const std::shared_ptr<const ModelInfo>& info_ptr() const { return info_; }
+  int size() const { return dim; }  ///< the state dimension n (= dim)
+  const ModelInfo& info() const { return *info_; }  ///< names, units, parameters (parameters.hpp)
+  const std::shared_ptr<const ModelInfo>& info_ptr() const { return info_; }  ///< info(), shared
 
   /// f(w) = dw/dt (see the file comment).
   template <class S, class T>
@@ -72,6 +84,7 @@ class Belt {
     }
   }
 
+  /// v_r = v_b - y [m/s].
   template <class S, class T>
   static T relative_velocity(const S* p, const T* w) {
     return p[i_vb] - w[1];
@@ -87,19 +100,22 @@ class Belt {
   }
 
   // ---- a set-valued contact (L::set_valued: coulomb; model/contacts.hpp) -------------------
-  static constexpr bool contact_directions_constant = true;  // b = e_y / m
+  static constexpr bool contact_directions_constant = true;  ///< b = e_y / m, the same for every w
+  /// v_r = v_b - y [m/s] of the one contact.
   template <class S, class T>
   static T relative_velocity(const S* p, const T* w, int /*contact*/)
     requires(set_valued_law<L>)
   {
     return relative_velocity(p, w);
   }
+  /// F_S [N], the bound of the stuck contact's force.
   template <class S>
   static S static_bound(const S* p, int /*contact*/)
     requires(set_valued_law<L>)
   {
     return Law::static_bound(p);
   }
+  /// The friction force [N] of the contact slipping in direction s = +-1: s g(s v_r) + sigma2 v_r.
   template <class S, class T>
   static T kinetic_force(const S* p, const T* w, int /*contact*/, int s)
     requires(set_valued_law<L>)
@@ -115,13 +131,15 @@ class Belt {
     f[1] = (force[0] - p[i_k] * w[0]) / p[i_m];
   }
 
-  int switching_count() const { return switching_total; }
-  int contact_count() const { return 1; }
+  int switching_count() const { return switching_total; }  ///< v_r and the law's kinks
+  int contact_count() const { return 1; }  ///< one contact, block and belt
+  /// v_r, then the law's kinks.
   template <class S, class T>
   void switching(const S* p, const T* w, T* g) const {
     g[0] = relative_velocity(p, w);
     if constexpr (Law::kink_count > 0) Law::kink_values(p, g[0], w + 2, g + 1);
   }
+  /// The scale of y for v_r, the internal state's for the kinks.
   void switching_scales(const double* p, double* s) const {
     double st[dim];
     scales(p, st);
@@ -143,8 +161,11 @@ class Belt {
     w[0] = force / p[i_k];
     return true;
   }
+  /// At v_b = 0, why there is no isolated equilibrium; "" otherwise.
   std::string equilibrium_obstacle(const double* p) const;
 
+  /// The physical scales (file comment): x by the law's force scale / k, y by max(|v_b|, v_s), z
+  /// by the law's.
   void scales(const double* p, double* s) const {
     s[0] = Law::force_scale(p) / p[i_k];
     s[1] = std::max(std::abs(p[i_vb]), Law::speed_scale(p));
@@ -167,6 +188,7 @@ class Belt {
     w[1] = p[i_vb];
     for (int i = 0; i < L::states; ++i) w[2 + i] = i == 0 ? 1.1e-5 : 0.0;
   }
+  /// |v_b| [m/s]; the default stick threshold is 1e-2 of it.
   double stick_speed(const double* p) const { return std::abs(p[i_vb]); }
 
   // ---- the fused stage form (L::has_stage_form; the integrator's fast path) ----------------
@@ -179,9 +201,10 @@ class Belt {
   /// the next exp.
   template <class T>
   struct StageForm {
-    T smooth[dim];
-    T late;
+    T smooth[dim];  ///< f without the late term
+    T late;         ///< (sigma1 / m) load / g, subtracted from dy/dt
   };
+  /// f at w in the stage form, g taken at the scaled relative velocity u (StageForm).
   template <class S, class T>
   StageForm<T> stage_form(const S* p, const T* w, const T& u) const
     requires(L::has_stage_form)
@@ -200,6 +223,7 @@ class Belt {
   {
     return Law::scaled(p, p[i_vb] - y);
   }
+  /// 1 / v_s [s/m]: the next stage's u changes by c / v_s times `late` (StageForm).
   double du_dlate(const double* p) const
     requires(L::has_stage_form)
   {
@@ -216,6 +240,7 @@ namespace stickslip::models {
 
 /// m and k of a block, v_b of the belt (the structures' own parameters; docs/model.md).
 std::vector<ParameterInfo> block_parameters();
+/// v_b, the belt velocity [m/s] (aliases v_belt, v_b).
 ParameterInfo belt_speed_parameter();
 /// "parameter vb = 0 has no isolated sliding equilibrium ..." (the structures' obstacle).
 std::string belt_equilibrium_obstacle(double vb);

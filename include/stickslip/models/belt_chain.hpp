@@ -36,28 +36,44 @@ namespace stickslip::models {
 /// the method.
 inline constexpr int max_chain_blocks = 1000;
 
+/// The parameter, state and switching descriptions of a chain of `blocks` blocks of law L.
 template <class L>
 std::shared_ptr<const ModelInfo> belt_chain_info(int blocks);
 
+/// N blocks on the belt coupled by springs, each with a contact of law L (see the file comment): a
+/// model in the sense of model/concept.hpp.
 template <class L>
 class BeltChain {
  public:
-  static constexpr int dim = Eigen::Dynamic;
-  static constexpr int block_dim = 2 + L::states;
-  static constexpr int num_params = 4 + L::main_count + L::shape_count;
+  static constexpr int dim = Eigen::Dynamic;  ///< the state dimension, N block_dim, set at run time
+  static constexpr int block_dim = 2 + L::states;  ///< states per block: x, y, the law's states
+  static constexpr int num_params = 4 + L::main_count + L::shape_count;  ///< m, k, kc, v_b, the law's
+  /// @var BeltChain::i_m
+  /// Index of the mass m [kg] of a block in p.
+  /// @var BeltChain::i_k
+  /// Index of the stiffness k [N/m] of a block's spring to the support in p.
+  /// @var BeltChain::i_kc
+  /// Index of the coupling stiffness kc [N/m] in p.
+  /// @var BeltChain::i_main
+  /// Index of the law's first main parameter in p.
+  /// @var BeltChain::i_vb
+  /// Index of the belt speed v_b [m/s] in p.
+  /// @var BeltChain::i_shape
+  /// Index of the law's first shape parameter in p.
   static constexpr int i_m = 0, i_k = 1, i_kc = 2, i_main = 3, i_vb = 3 + L::main_count,
                        i_shape = i_vb + 1;
-  using Law = typename L::template At<i_main, i_shape>;
-  static constexpr int per_block_switching = 1 + Law::kink_count;
+  using Law = typename L::template At<i_main, i_shape>;  ///< the law at this model's indices
+  static constexpr int per_block_switching = 1 + Law::kink_count;  ///< v_r and the law's kinks
 
   /// @throws InputError unless 1 <= blocks <= max_chain_blocks.
   explicit BeltChain(int blocks);
 
-  int blocks() const { return blocks_; }
-  int size() const { return blocks_ * block_dim; }
-  const ModelInfo& info() const { return *info_; }
-  const std::shared_ptr<const ModelInfo>& info_ptr() const { return info_; }
+  int blocks() const { return blocks_; }  ///< the number of blocks N
+  int size() const { return blocks_ * block_dim; }  ///< the state dimension n = N block_dim
+  const ModelInfo& info() const { return *info_; }  ///< names, units, parameters (parameters.hpp)
+  const std::shared_ptr<const ModelInfo>& info_ptr() const { return info_; }  ///< info(), shared
 
+  /// f(w) = dw/dt (see the file comment).
   template <class S, class T>
   void rhs(const S* p, const T* w, T* f) const {
     for (int b = 0; b < blocks_; ++b) {
@@ -74,6 +90,8 @@ class BeltChain {
     }
   }
 
+  /// Contact c (block c + 1): its relative velocity [m/s] and friction force [N], from the law
+  /// (for outputs).
   template <class S, class T>
   void contact(const S* p, const T* w, int c, T& vr, T& force) const {
     const T* wb = w + c * block_dim;
@@ -83,19 +101,23 @@ class BeltChain {
   }
 
   // ---- set-valued contacts (L::set_valued: coulomb; model/contacts.hpp) --------------------
-  static constexpr bool contact_directions_constant = true;  // b_j = e_(y_j) / m
+  static constexpr bool contact_directions_constant = true;  ///< b_j = e_(y_j) / m, for every w
+  /// v_r,c = v_b - y_c [m/s] of contact c.
   template <class S, class T>
   T relative_velocity(const S* p, const T* w, int c) const
     requires(set_valued_law<L>)
   {
     return p[i_vb] - w[c * block_dim + 1];
   }
+  /// F_S [N], the bound of a stuck contact's force (the same for every contact).
   template <class S>
   S static_bound(const S* p, int /*contact*/) const
     requires(set_valued_law<L>)
   {
     return Law::static_bound(p);
   }
+  /// The friction force [N] of contact c slipping in direction s = +-1: s g(s v_r,c) + sigma2
+  /// v_r,c.
   template <class S, class T>
   T kinetic_force(const S* p, const T* w, int c, int s) const
     requires(set_valued_law<L>)
@@ -115,8 +137,8 @@ class BeltChain {
     }
   }
 
-  int switching_count() const { return blocks_ * per_block_switching; }
-  int contact_count() const { return blocks_; }
+  int switching_count() const { return blocks_ * per_block_switching; }  ///< N per_block_switching
+  int contact_count() const { return blocks_; }  ///< one contact per block
   /// v_r,1 .. v_r,N, then the kinks of block 1, 2, ...
   template <class S, class T>
   void switching(const S* p, const T* w, T* g) const {
@@ -127,6 +149,7 @@ class BeltChain {
         Law::kink_values(p, g[b], wb + 2, g + blocks_ + b * Law::kink_count);
     }
   }
+  /// The scale of y for each v_r,i, the internal state's for the kinks.
   void switching_scales(const double* p, double* s) const {
     double st[block_dim];
     block_scales(p, st);
@@ -136,6 +159,7 @@ class BeltChain {
       for (int i = blocks_; i < switching_count(); ++i) s[i] = st[2];
   }
 
+  /// The uniform sliding equilibrium in closed form (file comment); false at v_b = 0.
   template <class S>
   bool equilibrium(const S* p, S* w) const {
     if (p[i_vb] == 0.0) return false;
@@ -151,11 +175,15 @@ class BeltChain {
     }
     return true;
   }
+  /// At v_b = 0, why there is no isolated equilibrium; "" otherwise.
   std::string equilibrium_obstacle(const double* p) const;
 
+  /// The physical scales, each block's those of the single block (belt.hpp).
   void scales(const double* p, double* s) const {
     for (int b = 0; b < blocks_; ++b) block_scales(p, s + b * block_dim);
   }
+  /// Scales of the collocation unknowns, each block's those of the single block (belt.hpp):
+  /// F_C / k, F_C / sqrt(k m), the law's.
   void continuation_scales(const double* p, double* s) const {
     const double fc = Law::coulomb_force(p);
     for (int b = 0; b < blocks_; ++b) {
@@ -174,6 +202,7 @@ class BeltChain {
       for (int i = 0; i < L::states; ++i) wb[2 + i] = i == 0 ? 1.1e-5 : 0.0;
     }
   }
+  /// |v_b| [m/s]; the default stick threshold is 1e-2 of it.
   double stick_speed(const double* p) const { return std::abs(p[i_vb]); }
 
  private:
@@ -201,6 +230,7 @@ class BeltChain {
 
 namespace stickslip::models {
 
+/// kc, the coupling stiffness between neighbouring blocks [N/m], >= 0.
 ParameterInfo coupling_parameter();
 /// The options model belt_chain accepts (blocks, friction), as the registry lists them.
 std::vector<ModelOption> belt_chain_options();

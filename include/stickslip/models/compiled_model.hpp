@@ -43,7 +43,7 @@ namespace stickslip::models {
 /// notice (docs/model_files.md, "Limits": l1's fixed-size code needs two states, and a fixed size
 /// of 100 exceeds Eigen's limit for objects on the stack).
 inline constexpr int compiled_min_fixed_states = 2;
-inline constexpr int compiled_max_fixed_states = 24;
+inline constexpr int compiled_max_fixed_states = 24;  ///< the largest (see compiled_min_fixed_states)
 
 /// The C++ source of a compiled model's programs (the file comment). It holds no text of the
 /// model (no origin, name, state name or unit): numbers, operations and the build's identity only.
@@ -53,9 +53,18 @@ std::string generate_model_source(const FilePrograms& programs);
 /// What compile_file_model did: the files in the cache, whether it compiled or found them, and
 /// the compiler's command line.
 struct CompileReport {
+  /// @var CompileReport::source
+  /// The generated C++ source in the cache.
+  /// @var CompileReport::library
+  /// The shared object in the cache.
+  /// @var CompileReport::log
+  /// The compiler's output (.log).
+  /// @var CompileReport::record
+  /// The record of the shared object's size and checksum (.rec).
   std::filesystem::path source, library, log, record;
-  bool cached = false;
+  bool cached = false;  ///< found in the cache, not compiled
   double seconds = 0;  ///< the compiler's wall time (0 when cached)
+  /// The compiler's command line (SOURCE and LIBRARY in place of the files), part of the cache key.
   std::vector<std::string> command;
   std::string rebuilt_because;  ///< why a cached entry was not used (empty: none was there, or it was)
   bool interpreted = false;     ///< outside the states' range: the interpreter, nothing compiled

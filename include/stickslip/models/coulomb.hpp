@@ -43,30 +43,58 @@
 
 namespace stickslip::models {
 
+/// Set-valued Coulomb friction that sticks (see the file comment), a friction law in the sense
+/// of friction_law.hpp.
 struct Coulomb {
-  static constexpr const char* name = "coulomb";
+  static constexpr const char* name = "coulomb";  ///< registry name
+  /// One line, for listings.
   static constexpr const char* description =
       "set-valued Coulomb friction that sticks: |F| <= Fs at rest, F = sgn(v_r) g(|v_r|) + sigma2 "
       "v_r in slip, g(v) = Fc + (Fs - Fc) exp(-(v/vs)^delta) (vs = 0: g = Fc)";
+  /// The citation of the law.
   static constexpr const char* source =
       "Armstrong-Helouvry, Dupont, Canudas de Wit, Automatica 30 (1994) 1083-1138; Pfeiffer, "
       "Glocker, Multibody Dynamics with Unilateral Contacts (1996)";
+  /// @var Coulomb::states
+  /// Internal states: none.
+  /// @var Coulomb::main_count
+  /// Main parameters: sigma2, F_C, F_S, v_s.
+  /// @var Coulomb::shape_count
+  /// Shape parameters: delta.
   static constexpr int states = 0, main_count = 4, shape_count = 1;
-  static constexpr bool has_stage_form = false;
+  static constexpr bool has_stage_form = false;  ///< no fused stage form (belt.hpp): the generic rhs
   /// The contact is set-valued: the structure describes it to the integrator's modes
   /// (model/contacts.hpp) instead of giving a force from internal states.
   static constexpr bool set_valued = true;
 
+  /// sigma2 [N s/m], Fc [N], Fs [N], vs [m/s] (the LuGre defaults' kinetic curve and static
+  /// level).
   static std::vector<ParameterInfo> main_parameters();
+  /// delta, the Stribeck exponent.
   static std::vector<ParameterInfo> shape_parameters() { return {stribeck_exponent_parameter()}; }
+  /// Fs >= Fc, for main parameters starting at index `main`.
   static std::vector<ParameterConstraint> constraints(std::size_t main, std::size_t shape);
+  /// None: the law has no internal state.
   static std::vector<StateInfo> internal_states(const std::string&) { return {}; }
+  /// None besides v_r = 0 (the structure's contact).
   static std::vector<SwitchingInfo> kinks(const std::string&) { return {}; }
 
+  /// The law with its main parameters from index Main and its shape parameter at index Shape of
+  /// the model's parameter array.
   template <int Main, int Shape>
   struct At {
+    /// @var At::sigma2
+    /// Index of sigma2 [N s/m] in p.
+    /// @var At::fc
+    /// Index of F_C [N] in p.
+    /// @var At::fs
+    /// Index of F_S [N] in p.
+    /// @var At::vs
+    /// Index of v_s [m/s] in p.
+    /// @var At::delta
+    /// Index of the Stribeck exponent delta in p.
     static constexpr int sigma2 = Main, fc = Main + 1, fs = Main + 2, vs = Main + 3, delta = Shape;
-    static constexpr int kink_count = 0;
+    static constexpr int kink_count = 0;  ///< switching functions of the law besides v_r = 0
 
     /// g at the slip speed u = s v_r (>= 0 in the mode; below 0 the smooth extension of the file
     /// comment).
@@ -96,6 +124,7 @@ struct Coulomb {
       else
         force = p[sigma2] * vr;
     }
+    /// No kinks to evaluate (kink_count = 0).
     template <class S, class T>
     static void kink_values(const S*, const T&, const T*, T*) {}
     /// Steady sliding at v != 0: F = sgn(v) g(|v|) + sigma2 v.
@@ -103,15 +132,16 @@ struct Coulomb {
     static void steady(const S* p, const S& v, S*, S& force) {
       force = kinetic(p, v, v > 0 ? 1 : -1);
     }
+    /// The bound F_S [N] of a stuck contact's force.
     template <class S>
     static S static_bound(const S* p) {
       return p[fs];
     }
-    static void internal_scales(const double*, double*) {}
-    static void internal_continuation_scales(const double*, double*) {}
-    static double force_scale(const double* p) { return p[fs]; }
-    static double coulomb_force(const double* p) { return p[fc]; }
-    static double speed_scale(const double* p) { return p[vs]; }
+    static void internal_scales(const double*, double*) {}  ///< none: no internal state
+    static void internal_continuation_scales(const double*, double*) {}  ///< none: no internal state
+    static double force_scale(const double* p) { return p[fs]; }  ///< the force scale F_S [N]
+    static double coulomb_force(const double* p) { return p[fc]; }  ///< the Coulomb level F_C [N]
+    static double speed_scale(const double* p) { return p[vs]; }  ///< the Stribeck velocity v_s [m/s]
   };
 };
 

@@ -23,35 +23,63 @@
 
 namespace stickslip::models {
 
+/// The Dahl model of solid friction (see the file comment), a friction law in the sense of
+/// friction_law.hpp.
 struct Dahl {
-  static constexpr const char* name = "dahl";
+  static constexpr const char* name = "dahl";  ///< registry name
+  /// One line, for listings.
   static constexpr const char* description =
       "Dahl solid friction dz/dt = v_r sgn(q)|q|^alpha, q = 1 - sigma0 z sgn(v_r)/Fc, with viscous "
       "damping sigma2";
+  /// The citation of the law.
   static constexpr const char* source =
       "Dahl, Aerospace Corp. TOR-0158 (1968); AIAA J. 14 (1976) 1675-1682";
+  /// @var Dahl::states
+  /// Internal states: the bristle deflection z.
+  /// @var Dahl::main_count
+  /// Main parameters: sigma0, F_C, sigma2.
+  /// @var Dahl::shape_count
+  /// Shape parameters: alpha.
   static constexpr int states = 1, main_count = 3, shape_count = 1;
-  static constexpr bool has_stage_form = false;
+  static constexpr bool has_stage_form = false;  ///< no fused stage form (belt.hpp): the generic rhs
 
+  /// sigma0 [N/m], Fc [N], sigma2 [N s/m].
   static std::vector<ParameterInfo> main_parameters();
+  /// alpha, Dahl's exponent (1: the classical model).
   static std::vector<ParameterInfo> shape_parameters();
+  /// None.
   static std::vector<ParameterConstraint> constraints(std::size_t, std::size_t) { return {}; }
+  /// The bristle deflection z, its name suffixed (e.g. "_3").
   static std::vector<StateInfo> internal_states(const std::string& suffix) {
     return {bristle_state(suffix)};
   }
+  /// q = 0, the kink of phi ("dahl_q", suffixed).
   static std::vector<SwitchingInfo> kinks(const std::string& suffix) {
     return {{"dahl_q" + suffix, "1", SwitchingKind::kink}};
   }
 
+  /// The law with its main parameters from index Main and its shape parameter at index Shape of
+  /// the model's parameter array.
   template <int Main, int Shape>
   struct At {
+    /// @var At::sigma0
+    /// Index of sigma0 [N/m] in p.
+    /// @var At::fc
+    /// Index of F_C [N] in p.
+    /// @var At::sigma2
+    /// Index of sigma2 [N s/m] in p.
+    /// @var At::alpha
+    /// Index of Dahl's exponent alpha in p.
     static constexpr int sigma0 = Main, fc = Main + 1, sigma2 = Main + 2, alpha = Shape;
-    static constexpr int kink_count = 1;
+    static constexpr int kink_count = 1;  ///< the kink q = 0 of phi
+    /// q = 1 - sigma0 z sgn(v_r) / F_C, the argument of phi.
     template <class S, class T>
     static T q_of(const S* p, const T& vr, const T& z) {
       const double sgn = vr > 0 ? 1.0 : (vr < 0 ? -1.0 : 0.0);
       return 1.0 - p[sigma0] * z * sgn / p[fc];
     }
+    /// dz/dt = v_r phi(q) and F = sigma0 z + sigma2 v_r [N] at relative velocity v_r [m/s] and
+    /// deflection z [m].
     template <class S, class T>
     static void rates(const S* p, const T& vr, const T* z, T* dz, T& force) {
       using std::abs;
@@ -75,17 +103,20 @@ struct Dahl {
     static void kink_values(const S* p, const T& vr, const T* z, T* g) {
       g[0] = p[alpha] == 1.0 ? T(1.0) : q_of(p, vr, z[0]);
     }
+    /// Steady sliding at v != 0: z = sgn(v) F_C / sigma0, F = sgn(v) F_C + sigma2 v.
     template <class S>
     static void steady(const S* p, const S& v, S* z, S& force) {
       z[0] = v > 0 ? p[fc] / p[sigma0] : -(p[fc] / p[sigma0]);
       S dz[1];
       rates(p, v, z, dz, force);
     }
+    /// Typical size of z: F_C / sigma0 [m].
     static void internal_scales(const double* p, double* s) { s[0] = p[fc] / p[sigma0]; }
+    /// Scale of z in the collocation: F_C / sigma0 [m].
     static void internal_continuation_scales(const double* p, double* s) { s[0] = p[fc] / p[sigma0]; }
-    static double force_scale(const double* p) { return p[fc]; }
-    static double coulomb_force(const double* p) { return p[fc]; }
-    static double speed_scale(const double*) { return 0.0; }
+    static double force_scale(const double* p) { return p[fc]; }  ///< the force scale F_C [N]
+    static double coulomb_force(const double* p) { return p[fc]; }  ///< the Coulomb level F_C [N]
+    static double speed_scale(const double*) { return 0.0; }  ///< none: no Stribeck velocity
   };
 };
 

@@ -52,29 +52,54 @@ namespace stickslip::models {
 enum class FileOp : std::uint8_t {
   add, sub, mul, div, neg, pow, exp, log, sqrt, sin, cos, tan, tanh, atan, abs, sign, min, max
 };
+/// One instruction of a FileProgram: its result goes to the next slot (the first after the
+/// inputs and constants, then one per instruction).
 struct FileInstr {
-  FileOp op;
+  FileOp op;  ///< the operation
+  /// @var FileInstr::a
+  /// The slot of the first operand.
+  /// @var FileInstr::b
+  /// The slot of the second operand (-1: none, a unary operation).
   std::int32_t a = -1, b = -1;
 };
 
 /// One compiled list of expressions: slots [0, np) parameters, [np, np + n) states, then the
 /// constants, then one slot per instruction in order; `outputs` are the slots of the expressions.
 struct FileProgram {
+  /// @var FileProgram::num_params
+  /// np, the parameter slots.
+  /// @var FileProgram::num_states
+  /// n, the state slots (with the inputs after the states, e.g. a contact's slip direction).
   int num_params = 0, num_states = 0;
-  std::vector<double> constants;
-  std::vector<FileInstr> code;
-  std::vector<std::int32_t> outputs;
+  std::vector<double> constants;      ///< the values of the constant slots, in order
+  std::vector<FileInstr> code;        ///< the instructions, in order of evaluation
+  std::vector<std::int32_t> outputs;  ///< the slot of each expression's value
+  /// The slot of the first instruction's result: np + n + the number of constants.
   int first_temp() const { return num_params + num_states + static_cast<int>(constants.size()); }
 };
 
 /// Everything compiled from a file: the field (outputs: d(state_i)/dt), the switching functions
 /// (declared contacts, then the kinks found), and the parameter-only expressions.
 struct FilePrograms {
+  /// @var FilePrograms::field
+  /// [model.equations]: d(state_i)/dt, one output per state.
+  /// @var FilePrograms::switching
+  /// The switching functions: the declared ones (contacts first), then the kinks found.
+  /// @var FilePrograms::switching_scales
+  /// The scale of each switching function (parameters only; NaN where none was given).
+  /// @var FilePrograms::guess
+  /// [model.equilibrium]: Newton's starting guess (parameters only; NaN where not given).
+  /// @var FilePrograms::initial
+  /// [model.initial]: the default initial state (parameters only; NaN where not given: 0).
+  /// @var FilePrograms::scales
+  /// [model.scales]: the physical scale of each state (parameters only; NaN where not given).
+  /// @var FilePrograms::continuation_scales
+  /// [model.continuation_scales]: the scale of each collocation unknown (parameters only).
   FileProgram field, switching, switching_scales, guess, initial, scales, continuation_scales;
   std::vector<bool> switching_declared_scale;  ///< per switching function: a scale was given
-  bool has_stick_speed = false;
-  FileProgram stick_speed;
-  int contacts = 0;
+  bool has_stick_speed = false;  ///< [model] stick_speed was given
+  FileProgram stick_speed;       ///< [model] stick_speed (parameters only; one output)
+  int contacts = 0;              ///< the declared contacts: the first switching functions
   /// [model] exact_equilibrium = true: `guess` is the equilibrium in closed form (checked at load).
   bool exact_equilibrium = false;
   /// [model.contacts]: the set-valued contacts (model/contacts.hpp), the first `contacts`
@@ -83,12 +108,18 @@ struct FilePrograms {
   /// after the states; static_bounds: each contact's F_S (parameters only). `field` is the
   /// pointwise field, each force its kinetic one at s = sgn(v_r).
   bool set_valued = false;
+  /// @var FilePrograms::field_forces
+  /// The equations with the friction forces as inputs after the states.
+  /// @var FilePrograms::kinetic
+  /// Each contact's kinetic force, the slip direction s the input after the states.
+  /// @var FilePrograms::static_bounds
+  /// Each contact's F_S (parameters only).
   FileProgram field_forces, kinetic, static_bounds;
   /// [model.forcing]: the forcing period (parameters only; one output) and the time's state (-1:
   /// not forced).
   int time_state = -1;
-  FileProgram period;
-  bool forced() const { return time_state >= 0; }
+  FileProgram period;  ///< [model.forcing] period: T(p) (parameters only; one output)
+  bool forced() const { return time_state >= 0; }  ///< whether the file declares [model.forcing]
 };
 
 /// FNV-1a, 64 bits (Fowler, Noll, Vo: offset basis 14695981039346656037, prime 1099511628211):
@@ -209,32 +240,40 @@ const std::vector<double>& eval_file_program_at(const FileProgram& prog, const d
 /// The model (concept.hpp) of a parsed file.
 class FileModel {
  public:
-  static constexpr int dim = Eigen::Dynamic;
-  static constexpr int num_params = Eigen::Dynamic;
-  static constexpr bool closed_form_equilibrium = false;
+  static constexpr int dim = Eigen::Dynamic;         ///< the state dimension, set at run time
+  static constexpr int num_params = Eigen::Dynamic;  ///< the parameter count, set at run time
+  static constexpr bool closed_form_equilibrium = false;  ///< Newton from equilibrium_guess
 
+  /// The model described by `info` and evaluated by `programs` (both from the parsed file).
   FileModel(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs)
       : info_(std::move(info)), prog_(std::move(programs)) {}
 
-  int size() const { return prog_->field.num_states; }
-  const ModelInfo& info() const { return *info_; }
-  const std::shared_ptr<const ModelInfo>& info_ptr() const { return info_; }
-  const FilePrograms& programs() const { return *prog_; }
+  int size() const { return prog_->field.num_states; }  ///< the state dimension n
+  const ModelInfo& info() const { return *info_; }  ///< names, units, parameters (parameters.hpp)
+  const std::shared_ptr<const ModelInfo>& info_ptr() const { return info_; }  ///< info(), shared
+  const FilePrograms& programs() const { return *prog_; }  ///< the compiled expressions
 
+  /// f(w) = dw/dt: the [model.equations].
   template <class S, class T>
   void rhs(const S* p, const T* w, T* f) const {
     thread_local std::vector<T> slots;  // per scalar type and thread: no allocation per call
     eval_file_program(prog_->field, p, w, f, slots);
   }
+  /// The declared switching functions and the kinks found.
   int switching_count() const { return static_cast<int>(prog_->switching.outputs.size()); }
-  int contact_count() const { return prog_->contacts; }
+  int contact_count() const { return prog_->contacts; }  ///< the declared contacts
+  /// The switching functions g_i(w): the declared ones, then the kinks found.
   template <class S, class T>
   void switching(const S* p, const T* w, T* g) const {
     thread_local std::vector<T> slots;
     eval_file_program(prog_->switching, p, w, g, slots);
   }
+  /// The scale of each g_i: the file's, else max(|g_i|) at the guess and the initial state (1
+  /// where that is 0 or not finite).
   void switching_scales(const double* p, double* s) const;
+  /// Newton's start: the file's [model.equilibrium], the initial state where a state has none.
   void equilibrium_guess(const double* p, double* w) const;
+  /// Not used: the equilibrium is Newton's from the guess (closed_form_equilibrium = false).
   template <class S>
   bool equilibrium(const S*, S*) const {
     return false;  // never called: closed_form_equilibrium = false (Newton from the guess)
@@ -252,16 +291,22 @@ class FileModel {
       if (!std::isfinite(value_of(w[i]))) return false;
     return true;
   }
+  /// Why there is no equilibrium: the exact one is not finite, or Newton found none.
   std::string equilibrium_obstacle(const double*) const {
     if (prog_->exact_equilibrium)
       return "the model file's [model.equilibrium] (exact_equilibrium = true) is not finite at "
              "these parameters";
     return "Newton found no equilibrium from the model file's [model.equilibrium] guess";
   }
+  /// The file's [model.scales], else max(|w_i|) at the guess and the initial state (1 where that
+  /// is 0 or not finite).
   void scales(const double* p, double* s) const;
   /// The scales of the collocation unknowns: the file's [model.continuation_scales], else scales.
   void continuation_scales(const double* p, double* s) const;
+  /// The file's [model.initial] (0 for a state it does not give).
   void initial_state(const double* p, double* w) const;
+  /// |stick_speed| if the file gives it; else the first contact's switching scale (1 without
+  /// contacts). The default stick threshold is 1e-2 of it.
   double stick_speed(const double* p) const;
 
  private:
@@ -276,16 +321,17 @@ class FileModel {
 template <int N>
 class FixedSizeFileModel : public FileModel {
  public:
-  using FileModel::FileModel;
-  static constexpr int dim = N;
-  int size() const { return N; }
+  using FileModel::FileModel;  ///< FileModel's constructor
+  static constexpr int dim = N;  ///< the state dimension, fixed
+  int size() const { return N; }  ///< the state dimension n = N
 };
 
 /// A model file with [model.contacts]: the file model and the description of its set-valued
 /// contacts (model/contacts.hpp), so that the integrator runs it in contact modes.
 class FileContactModel : public FileModel {
  public:
-  using FileModel::FileModel;
+  using FileModel::FileModel;  ///< FileModel's constructor
+  /// v_r,c(w): contact c's switching function.
   template <class S, class T>
   T relative_velocity(const S* p, const T* w, int c) const {
     thread_local std::vector<T> slots, g;
@@ -293,6 +339,7 @@ class FileContactModel : public FileModel {
     eval_file_program(programs().switching, p, w, g.data(), slots);
     return g[static_cast<std::size_t>(c)];
   }
+  /// F_S,c: contact c's static_bound expression.
   template <class S>
   S static_bound(const S* p, int c) const {
     thread_local std::vector<S> slots, out;
@@ -327,6 +374,7 @@ struct CompileReport;  // models/compiled_model.hpp
 /// How a model file is evaluated (models/compiled_model.hpp): the interpreter, or generated C++
 /// compiled at run time and cached.
 enum class FileBackend { interpreter, compiled };
+/// "interpreter", "compiled".
 const char* to_string(FileBackend b);
 /// @throws InputError naming the valid values.
 FileBackend parse_file_backend(std::string_view text);
@@ -343,10 +391,12 @@ Model model_from_string(std::string_view text, std::string_view origin = "<strin
 /// The Model of compiled programs (src/models/file_model.cpp instantiates every algorithm; a file
 /// with [model.contacts], src/models/file_contact_model.cpp).
 Model make_file_model(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs);
+/// The Model of a file with [model.contacts] (FileContactModel).
 Model make_file_contact_model(std::shared_ptr<const ModelInfo> info,
                               std::shared_ptr<const FilePrograms> programs);
 /// The Model of a file of 2 or 3 states (FixedSizeFileModel<2>, <3>).
 Model make_file_model_2(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs);
+/// The Model of a file of 3 states (FixedSizeFileModel<3>).
 Model make_file_model_3(std::shared_ptr<const ModelInfo> info, std::shared_ptr<const FilePrograms> programs);
 /// True when a --model argument names a file rather than a registered model (ends in .toml).
 bool names_model_file(std::string_view name);

@@ -7,9 +7,11 @@
 
 namespace stickslip {
 
+/// The linear analysis as `stickslip analyze` and Python's stickslip.analyze take it (see the file
+/// comment).
 struct AnalyzeRequest {
-  static const FieldTable<AnalyzeRequest>& fields();
-  LinearAnalysis run(const Parameters& p) const { return analyze(p); }
+  static const FieldTable<AnalyzeRequest>& fields();  ///< the request's fields (none)
+  LinearAnalysis run(const Parameters& p) const { return analyze(p); }  ///< analyze(p)
 };
 
 }  // namespace stickslip

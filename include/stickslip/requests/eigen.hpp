@@ -10,14 +10,20 @@
 
 namespace stickslip {
 
+/// An eigenvalue track as `stickslip eigen` and Python's stickslip.eigenvalues take it (fields();
+/// linear/eigen_track.hpp).
 struct EigenRequest {
-  std::string param = "sigma2";
+  std::string param = "sigma2";  ///< the parameter
+  /// @var EigenRequest::from
+  /// The start of the range.
+  /// @var EigenRequest::to
+  /// The end of the range.
   double from = 0, to = 200;
   std::size_t n = 401;  ///< samples
-  bool log = false;
+  bool log = false;     ///< logarithmic spacing
 
-  static const FieldTable<EigenRequest>& fields();
-  ParamRange range() const;
+  static const FieldTable<EigenRequest>& fields();  ///< the request's fields (field.hpp)
+  ParamRange range() const;  ///< the sampled range: param on [from, to], n samples
   /// The range is checked by track_eigenvalues. @throws InputError.
   EigenTrack run(const Parameters& p) const;
 };

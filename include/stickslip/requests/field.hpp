@@ -34,19 +34,21 @@ struct FieldInfo {
   std::string meaning{};    ///< the --help text and the docstring line
   std::string unit{};       ///< SI unit, "" for none
   std::string allowed{};    ///< allowed values in words ("" for counts: from min, max)
+  /// @var FieldInfo::min
+  /// Counts: the smallest integer allowed on the command line (see max).
   long long min = 0, max = 0;  ///< counts: the integers allowed on the command line
   std::string cli{};        ///< CLI11 name; "" = "--" + name with '-' for '_'
   std::string cli_second{}; ///< a pair of numbers given as two options: the second's name
   std::string meaning_second{};  ///< ... and its --help text
   std::string python{};     ///< Python keyword; "" = name
-  FrontEnds fronts = FrontEnds::both;
+  FrontEnds fronts = FrontEnds::both;  ///< the front ends that offer it
   bool keyword_only = false;  ///< Python: after `*`
   bool required = false;      ///< Python: no default (the CLI checks it itself, require_given)
 
   std::string flag() const;     ///< the CLI's long name, "--t-end" (the first of cli's names)
   std::string keyword() const;  ///< the Python keyword, "t_end"
-  bool on_cli() const { return fronts != FrontEnds::python; }
-  bool on_python() const { return fronts != FrontEnds::cli; }
+  bool on_cli() const { return fronts != FrontEnds::python; }  ///< the CLI offers it
+  bool on_python() const { return fronts != FrontEnds::cli; }  ///< Python offers it
 };
 
 /// A field and the request member it fills. The member's type says how a front end reads it:
@@ -56,15 +58,18 @@ struct FieldInfo {
 /// (Python only, through a converter of the binding).
 template <class R>
 struct RequestField {
+  /// A pointer to the request's member, of one of the types the front ends read.
   using Member =
       std::variant<double R::*, std::optional<double> R::*, std::size_t R::*, int R::*,
                    long long R::*, std::string R::*, std::optional<std::string> R::*, bool R::*,
                    std::vector<std::string> R::*, std::pair<double, double> R::*,
                    std::vector<Eigen::VectorXd> R::*>;
-  Member member;
-  FieldInfo info;
+  Member member;   ///< the member it fills
+  FieldInfo info;  ///< its name, meaning, unit, allowed values and front ends
 };
 
+/// Every field of request R, in the order of the CLI's --help and of the Python function's
+/// arguments.
 template <class R>
 using FieldTable = std::vector<RequestField<R>>;
 
@@ -78,8 +83,8 @@ std::vector<FieldInfo> field_infos() {
 
 /// What a message is about: a field and its value as text ("" for none).
 struct Subject {
-  std::string field;
-  std::string value;
+  std::string field;  ///< the field's table name
+  std::string value;  ///< its value as text ("" for none)
 };
 
 /// How a front end names fields in messages.
@@ -90,8 +95,10 @@ enum class Spelling { cli, python };
 /// bare name (rel-tol, rel_tol).
 class RequestError : public InputError {
  public:
+  /// The error about `subjects` (fields of the table `fields`), with the detail in table names;
+  /// what() spells it for the CLI.
   RequestError(std::vector<FieldInfo> fields, std::vector<Subject> subjects, std::string detail);
-  const std::vector<Subject>& subjects() const { return subjects_; }
+  const std::vector<Subject>& subjects() const { return subjects_; }  ///< what it is about
   /// The message with the fields spelled for a front end.
   std::string spelled(Spelling how) const;
 

@@ -21,15 +21,20 @@ namespace stickslip {
 
 /// Everything simulate() needs, from a checked request.
 struct SimulateSetup {
-  Eigen::VectorXd w0;
-  double t_end = 0.0;
-  IntegrateOptions integrate;
-  AttractorOptions attractor;
+  Eigen::VectorXd w0;          ///< the initial state (at t = 0)
+  double t_end = 0.0;          ///< the end time [s]
+  IntegrateOptions integrate;  ///< the integration's options
+  AttractorOptions attractor;  ///< how the attractor is decided
   double stick_threshold = 0.0;  ///< the one used [m/s]
   int user_sections = 0;         ///< events with a section index below this are the user's
 };
 
+/// One simulation as `stickslip simulate` and Python's stickslip.simulate take it (fields()).
 struct SimulateRequest {
+  /// @var SimulateRequest::x0
+  /// Initial displacement [m] (unset: the model's initial state; see z0).
+  /// @var SimulateRequest::y0
+  /// Initial velocity [m/s] (unset: the model's initial state; see z0).
   std::optional<double> x0, y0, z0;  ///< [m, m/s, m]; unset: the model's initial state
   std::vector<std::string> initial;  ///< NAME=VALUE per state (after x0, y0, z0)
   double t_end = 100.0;              ///< [s], > 0 (the run starts at t = 0)
@@ -44,10 +49,11 @@ struct SimulateRequest {
   long long max_steps = 50'000'000;  ///< accepted steps allowed
   std::vector<std::string> sections; ///< user Poincare sections, STATE:VALUE:DIRECTION
 
-  static const FieldTable<SimulateRequest>& fields();
+  static const FieldTable<SimulateRequest>& fields();  ///< the request's fields (field.hpp)
   /// Check the request and build the options. @throws RequestError naming the field, its value
   /// and the allowed range (e.g. "--rtol 1 is out of range (allowed: 1e-14 <= rtol <= 1e-2)").
   SimulateSetup validate(const Parameters& p) const;
+  /// simulate() (integrate/attractor.hpp) of p's model from s.w0 at t = 0 to s.t_end.
   SimulationResult run(const Parameters& p, const SimulateSetup& s) const;
 };
 

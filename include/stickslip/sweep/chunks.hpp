@@ -43,8 +43,9 @@ namespace stickslip {
 /// what is wrong (the checkpoint adds the file's name).
 using ChunkCheck = std::function<void(std::size_t chunk, const std::string& bytes)>;
 
+/// How run_chunks computes: threads and the checkpoint.
 struct ChunkRunOptions {
-  int threads = 2;
+  int threads = 2;                   ///< threads computing chunks
   std::filesystem::path checkpoint;  ///< empty: none
   bool resume = false;               ///< take the finished chunks from the checkpoint folder
   std::string key;                   ///< the plan's key (checkpoint identity)
@@ -69,7 +70,7 @@ class Checkpoint {
              const ChunkCheck& check = {});
   /// The chunk's bytes if it was finished before.
   const std::optional<std::string>& finished(std::size_t chunk) const { return done_[chunk]; }
-  std::size_t finished_count() const;
+  std::size_t finished_count() const;  ///< the chunks finished: read with resume, or stored
   /// Store a finished chunk (temporary file, then rename: a kill leaves no partial chunk).
   /// @throws std::runtime_error if the file cannot be written (a full disk: not bad input).
   void store(std::size_t chunk, const std::string& bytes);

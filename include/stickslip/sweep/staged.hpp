@@ -35,20 +35,27 @@ enum class Op : std::uint8_t {
   constant, input_x, input_y, add, sub, mul, div, neg, exp, log, sqrt, abs, pow, sin, cos, tan, tanh, atan
 };
 enum class Cmp : std::uint8_t { lt, le, gt, ge, eq, ne };
+/// One recorded operation: a node of the graph.
 struct Node {
-  Op op = Op::constant;
+  Op op = Op::constant;         ///< the operation (constant and inputs: none)
+  /// @var Node::a
+  /// The first operand's node id (-1: none).
   std::int32_t a = -1, b = -1;  ///< operand node ids
   double c = 0;                 ///< value of a constant, exponent of pow
 };
+/// One recorded comparison, checked on replay.
 struct Guard {
-  Cmp cmp;
+  Cmp cmp;            ///< the comparison
+  /// @var Guard::a
+  /// The left operand's node id.
   std::int32_t a, b;  ///< operand node ids (constants are nodes too)
   bool expected;      ///< the outcome at the recording point
 };
 /// Graph under construction; the traced operations append to the active recorder of the thread.
 struct Recorder {
-  std::vector<Node> nodes;
-  std::vector<Guard> guards;
+  std::vector<Node> nodes;    ///< the graph, by node id
+  std::vector<Guard> guards;  ///< the comparisons, in order
+  /// Append n; its node id.
   std::int32_t add(const Node& n) {
     nodes.push_back(n);
     return static_cast<std::int32_t>(nodes.size() - 1);
@@ -60,17 +67,19 @@ Recorder*& active_recorder();
 /// The traced scalar: a node of the active recorder (id >= 0) or a constant (id < 0), with its
 /// value at the recording point (used for comparisons and constant folding).
 struct Staged {
-  std::int32_t id = -1;
-  double v = 0;
+  std::int32_t id = -1;  ///< the node id; < 0: a constant
+  double v = 0;          ///< the value at the recording point
   Staged() = default;
+  /// A constant (implicit, like a scalar).
   Staged(double x) : v(x) {}  // NOLINT: constants convert implicitly, like a scalar
+  /// Node `node` of the active recorder, of value x at the recording point.
   Staged(std::int32_t node, double x) : id(node), v(x) {}
-  bool is_const() const { return id < 0; }
+  bool is_const() const { return id < 0; }  ///< a constant, not a node
 
-  Staged& operator+=(const Staged& o);
-  Staged& operator-=(const Staged& o);
-  Staged& operator*=(const Staged& o);
-  Staged& operator/=(const Staged& o);
+  Staged& operator+=(const Staged& o);  ///< *this = *this + o
+  Staged& operator-=(const Staged& o);  ///< *this = *this - o
+  Staged& operator*=(const Staged& o);  ///< *this = *this * o
+  Staged& operator/=(const Staged& o);  ///< *this = *this / o
 };
 
 namespace staged {
@@ -86,7 +95,9 @@ bool compare(Cmp cmp, const Staged& a, const Staged& b);
 }  // namespace staged
 
 inline Staged operator-(const Staged& a);
+/// +a.
 inline Staged operator+(const Staged& a) { return a; }
+/// -a, recorded (folded for a constant; -(-x) = x).
 inline Staged operator-(const Staged& a) {
   if (a.is_const()) return Staged(-a.v);
   if (a.id >= 0) {  // -(-x) = x
@@ -103,6 +114,7 @@ inline std::int32_t negated(const Staged& s) {
   return n.op == Op::neg ? n.a : -1;
 }
 }  // namespace staged
+/// a + b, recorded (folded: constants, x + 0, a + (-b) = a - b).
 inline Staged operator+(const Staged& a, const Staged& b) {
   const double v = a.v + b.v;
   if (a.is_const() && b.is_const()) return Staged(v);
@@ -112,6 +124,7 @@ inline Staged operator+(const Staged& a, const Staged& b) {
     return Staged(staged::active_recorder()->add({staged::Op::sub, staged::node_of(a), nb}), v);
   return staged::emit(staged::Op::add, a, b, v);
 }
+/// a - b, recorded (folded: constants, x - 0, 0 - x = -x, a - (-b) = a + b).
 inline Staged operator-(const Staged& a, const Staged& b) {
   const double v = a.v - b.v;
   if (a.is_const() && b.is_const()) return Staged(v);
@@ -121,6 +134,7 @@ inline Staged operator-(const Staged& a, const Staged& b) {
     return Staged(staged::active_recorder()->add({staged::Op::add, staged::node_of(a), nb}), v);
   return staged::emit(staged::Op::sub, a, b, v);
 }
+/// a b, recorded (folded: constants, x * 0 = 0, x * 1, x * (-1) = -x).
 inline Staged operator*(const Staged& a, const Staged& b) {
   const double v = a.v * b.v;
   if (a.is_const() && b.is_const()) return Staged(v);
@@ -134,6 +148,7 @@ inline Staged operator*(const Staged& a, const Staged& b) {
   }
   return staged::emit(staged::Op::mul, a, b, v);
 }
+/// a / b, recorded (folded: constants, x / 1, 0 / b = 0 for b != 0).
 inline Staged operator/(const Staged& a, const Staged& b) {
   const double v = a.v / b.v;
   if (a.is_const() && b.is_const()) return Staged(v);
@@ -146,12 +161,31 @@ inline Staged& Staged::operator-=(const Staged& o) { return *this = *this - o; }
 inline Staged& Staged::operator*=(const Staged& o) { return *this = *this * o; }
 inline Staged& Staged::operator/=(const Staged& o) { return *this = *this / o; }
 
+/// The traced elementary function NAME, recorded as operation OP (folded for a constant).
 #define STICKSLIP_STAGED_UNARY(NAME, OP)                                   \
   inline Staged NAME(const Staged& a) {                                    \
     const double v = std::NAME(a.v);                                       \
     if (a.is_const()) return Staged(v);                                    \
     return staged::emit(staged::Op::OP, a, a, v);                          \
   }
+/// @fn Staged exp(const Staged& a)
+/// exp(a), recorded (folded for a constant).
+/// @fn Staged log(const Staged& a)
+/// log(a), recorded (folded for a constant).
+/// @fn Staged sqrt(const Staged& a)
+/// sqrt(a), recorded (folded for a constant).
+/// @fn Staged abs(const Staged& a)
+/// abs(a), recorded (folded for a constant).
+/// @fn Staged sin(const Staged& a)
+/// sin(a), recorded (folded for a constant).
+/// @fn Staged cos(const Staged& a)
+/// cos(a), recorded (folded for a constant).
+/// @fn Staged tan(const Staged& a)
+/// tan(a), recorded (folded for a constant).
+/// @fn Staged tanh(const Staged& a)
+/// tanh(a), recorded (folded for a constant).
+/// @fn Staged atan(const Staged& a)
+/// atan(a), recorded (folded for a constant).
 STICKSLIP_STAGED_UNARY(exp, exp)
 STICKSLIP_STAGED_UNARY(log, log)
 STICKSLIP_STAGED_UNARY(sqrt, sqrt)
@@ -162,21 +196,61 @@ STICKSLIP_STAGED_UNARY(tan, tan)
 STICKSLIP_STAGED_UNARY(tanh, tanh)
 STICKSLIP_STAGED_UNARY(atan, atan)
 #undef STICKSLIP_STAGED_UNARY
+/// a^e with a constant exponent e, recorded (folded for a constant).
 inline Staged pow(const Staged& a, double e) {
   const double v = std::pow(a.v, e);
   if (a.is_const()) return Staged(v);
   return staged::emit(staged::Op::pow, a, a, v, e);
 }
+/// The value at the recording point is finite.
 inline bool isfinite(const Staged& a) { return std::isfinite(a.v); }
 /// The plain value at the recording point (autodiff.hpp's value_of for the traced scalar).
 inline double value_of(const Staged& a) { return a.v; }
 
+/// The comparison OP of traced values: its result at the recording point, recorded as a guard
+/// (staged::compare).
 #define STICKSLIP_STAGED_CMP(OP, CMP)                                                            \
   inline bool operator OP(const Staged& a, const Staged& b) {                                    \
     return staged::compare(staged::Cmp::CMP, a, b);                                              \
   }                                                                                              \
   inline bool operator OP(const Staged& a, double b) { return a OP Staged(b); }                  \
   inline bool operator OP(double a, const Staged& b) { return Staged(a) OP b; }
+/// @fn bool operator<(const Staged& a, const Staged& b)
+/// a < b at the recording point, recorded as a guard.
+/// @fn bool operator<(const Staged& a, double b)
+/// a < b with a constant b, recorded as a guard.
+/// @fn bool operator<(double a, const Staged& b)
+/// a < b with a constant a, recorded as a guard.
+/// @fn bool operator<=(const Staged& a, const Staged& b)
+/// a <= b at the recording point, recorded as a guard.
+/// @fn bool operator<=(const Staged& a, double b)
+/// a <= b with a constant b, recorded as a guard.
+/// @fn bool operator<=(double a, const Staged& b)
+/// a <= b with a constant a, recorded as a guard.
+/// @fn bool operator>(const Staged& a, const Staged& b)
+/// a > b at the recording point, recorded as a guard.
+/// @fn bool operator>(const Staged& a, double b)
+/// a > b with a constant b, recorded as a guard.
+/// @fn bool operator>(double a, const Staged& b)
+/// a > b with a constant a, recorded as a guard.
+/// @fn bool operator>=(const Staged& a, const Staged& b)
+/// a >= b at the recording point, recorded as a guard.
+/// @fn bool operator>=(const Staged& a, double b)
+/// a >= b with a constant b, recorded as a guard.
+/// @fn bool operator>=(double a, const Staged& b)
+/// a >= b with a constant a, recorded as a guard.
+/// @fn bool operator==(const Staged& a, const Staged& b)
+/// a == b at the recording point, recorded as a guard.
+/// @fn bool operator==(const Staged& a, double b)
+/// a == b with a constant b, recorded as a guard.
+/// @fn bool operator==(double a, const Staged& b)
+/// a == b with a constant a, recorded as a guard.
+/// @fn bool operator!=(const Staged& a, const Staged& b)
+/// a != b at the recording point, recorded as a guard.
+/// @fn bool operator!=(const Staged& a, double b)
+/// a != b with a constant b, recorded as a guard.
+/// @fn bool operator!=(double a, const Staged& b)
+/// a != b with a constant a, recorded as a guard.
 STICKSLIP_STAGED_CMP(<, lt)
 STICKSLIP_STAGED_CMP(<=, le)
 STICKSLIP_STAGED_CMP(>, gt)
@@ -211,17 +285,17 @@ class StagedProgram {
     return StagedProgram(std::move(rec), out);
   }
 
-  std::size_t outputs() const { return outputs_.size(); }
-  std::size_t row_ops() const { return row_nodes_.size(); }
-  std::size_t point_ops() const { return point_nodes_.size(); }
+  std::size_t outputs() const { return outputs_.size(); }  ///< the number of outputs of f
+  std::size_t row_ops() const { return row_nodes_.size(); }  ///< operations per row (level 1)
+  std::size_t point_ops() const { return point_nodes_.size(); }  ///< operations per point (level 2)
 
   /// Scratch space of one thread.
   struct Workspace {
     std::vector<double> scalar;  ///< value of every node of level <= 1 (by node id)
     std::vector<double> block;   ///< level-2 nodes, block_size values each
-    std::vector<std::uint8_t> ok;
+    std::vector<std::uint8_t> ok;  ///< per point of a block: its level-2 guards hold (eval_block)
   };
-  static constexpr std::size_t block_size = 256;
+  static constexpr std::size_t block_size = 256;  ///< the most points of one eval_block
 
   /// Evaluate the row-invariant part at y. Returns false if a level-1 guard fails (the caller must
   /// evaluate this row directly).
@@ -254,21 +328,25 @@ class StagedProgram {
 }  // namespace stickslip
 
 namespace Eigen {
+/// Eigen's traits of the traced scalar: a real, signed, non-integer scalar (so that Eigen
+/// matrices of Staged work).
 template <>
 struct NumTraits<stickslip::Staged> : NumTraits<double> {
-  using Real = stickslip::Staged;
-  using NonInteger = stickslip::Staged;
-  using Nested = stickslip::Staged;
-  using Literal = double;
+  using Real = stickslip::Staged;        ///< its real type: itself
+  using NonInteger = stickslip::Staged;  ///< its non-integer type: itself
+  using Nested = stickslip::Staged;      ///< held by value in expressions
+  using Literal = double;                ///< literals are doubles
   enum { IsComplex = 0, IsInteger = 0, IsSigned = 1, RequireInitialization = 1, ReadCost = 1,
          AddCost = 1, MulCost = 1 };
 };
+/// A Staged with a double in an Eigen expression gives a Staged.
 template <typename BinaryOp>
 struct ScalarBinaryOpTraits<stickslip::Staged, double, BinaryOp> {
-  using ReturnType = stickslip::Staged;
+  using ReturnType = stickslip::Staged;  ///< the result's scalar
 };
+/// A double with a Staged in an Eigen expression gives a Staged.
 template <typename BinaryOp>
 struct ScalarBinaryOpTraits<double, stickslip::Staged, BinaryOp> {
-  using ReturnType = stickslip::Staged;
+  using ReturnType = stickslip::Staged;  ///< the result's scalar
 };
 }  // namespace Eigen
