@@ -89,6 +89,7 @@ endif()
 if(STICKSLIP_BUILD_PYTHON)
   add_subdirectory(python)  # after apps and tests: its pytest tests run the CLI
 endif()
+add_subdirectory(docs)  # the reference site, target docs (after python: autodoc imports the module)
 
 # What a user runs: the library, the CLI and the Python package. tools/setup.sh (the README's first
 # command) builds this target only, so a new user waits for no test, benchmark or fuzzer (a third

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # CI, the README's test command (and .ci/run): on a fresh Debian 12 machine, as root or with sudo.
 #   1. tools/setup.sh: install what is missing, configure and build build/ (GCC, Release) for the
-#      user; then the rest of build/ (tests, benchmarks); every test (ctest).
+#      user; then the rest of build/ (tests, benchmarks); every test (ctest); the reference site
+#      (target docs: Doxygen and Sphinx, no warning allowed).
 #   2. The sanitized build build-asan/ (clang, -fsanitize=address,undefined, -O1, assertions on;
 #      no benchmarks, no Python module): the whole C++ test suite again, with the CLI runs the
 #      tests make (CLI tests, configs x commands, the kill test, the consumer project built with the
@@ -28,6 +29,10 @@ cmake --build build -j "$(nproc)" >&2  # the tests, benchmarks and fuzz regressi
 stage "normal build: the rest"
 ctest --test-dir build --output-on-failure -j2
 stage "normal tests"
+# The reference site (docs/CMakeLists.txt): Doxygen with zero warnings on the public headers, then
+# Sphinx with warnings as errors.
+cmake --build build --target docs >&2
+stage "reference site"
 
 asan="$here/build-asan"
 # lld: each sanitized test executable (the instrumented library is 460 MB) links in 1.8 s instead of

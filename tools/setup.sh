@@ -24,6 +24,7 @@ packages=(
   python3-dev            # Python.h for the compiled module stickslip._core (pybind11-dev does not pull it in)
   python3-nbclient python3-ipykernel python3-nbformat  # the notebooks of examples/notebooks, run as tests
   python3-venv python3-pip python3-setuptools python3-wheel  # pip install . into a venv (tests/pip_install.sh)
+  doxygen python3-sphinx python3-breathe python3-myst-parser furo  # the reference site (target docs)
   openmpi-bin libopenmpi-dev  # mpirun and MPI for `stickslip basin|map` on many processes
   # tools/ci.sh: the sanitized build and the fuzzers (clang's AddressSanitizer, UBSan and libFuzzer
   # runtimes are in libclang-rt-14-dev; llvm gives llvm-symbolizer for readable reports; lld links

@@ -45,7 +45,7 @@ const FieldTable<SimulateRequest>& SimulateRequest::fields() {
                        .meaning = "Returns agree to this (relative to physical scales) for a converged cycle",
                        .allowed = "> 0"}},
       {&R::stick_threshold, {.name = "stick_threshold",
-                             .meaning = "|v_r| below this is sticking [m/s] (default 1e-2 v_b; friction=coulomb: "
+                             .meaning = "abs(v_r) below this is sticking [m/s] (default 1e-2 v_b; friction=coulomb: "
                                         "the contact's mode instead)",
                              .unit = "m/s", .allowed = ">= 0"}},
       {&R::transient, {.name = "transient", .meaning = "Returns before this time are not used [s]", .unit = "s",

@@ -29,7 +29,7 @@ const FieldTable<SweepRequest>& SweepRequest::fields() {
       {&R::cycle_tol, {.name = "cycle_tol", .meaning = "Agreement of section returns for a converged cycle",
                        .allowed = "> 0"}},
       {&R::stick_threshold, {.name = "stick_threshold",
-                             .meaning = "|v_r| below this is sticking [m/s] (default 1e-2 v_b)", .unit = "m/s",
+                             .meaning = "abs(v_r) below this is sticking [m/s] (default 1e-2 v_b)", .unit = "m/s",
                              .allowed = ">= 0"}},
       {&R::transient, {.name = "transient", .meaning = "Returns before this time are not used [s]", .unit = "s",
                        .allowed = ">= 0"}},
