@@ -58,11 +58,12 @@ void setup(py::module_& m) {
   py::class_<Analysis>(m, "Analysis",
                        "Linear stability of the equilibrium at one parameter point. Arrays are "
                        "read-only views into this object.")
-      .def_readonly("params", &Analysis::params)
-      .def_property_readonly("model", [](const Analysis& a) { return a.params.model(); })
+      .def_readonly("params", &Analysis::params, "the Parameters of the analysed point")
+      .def_property_readonly("model", [](const Analysis& a) { return a.params.model(); },
+                             "the Model analysed (params.model)")
       .def_property_readonly("state_names", [](const Analysis& a) {
         return state_names(a.params.model().info());
-      })
+      }, "the model's state names, in the order of equilibrium")
       .def_property_readonly("equilibrium", [](py::object self) {
         return vec_view(self, self.cast<const Analysis&>().result.equilibrium);
       }, "the equilibrium, shape (n,), in the model's states (belt: x_e [m], y_e [m/s], z_e [m])")
@@ -96,19 +97,24 @@ void setup(py::module_& m) {
       .def_property_readonly("status", [](const Analysis& a) {
         return std::string(status_name(a.result.status));
       }, "'ok', or why there is no verdict ('not_finite', 'eigen_failed')")
-      .def_property_readonly("message", [](const Analysis& a) { return a.result.message; })
+      .def_property_readonly("message", [](const Analysis& a) { return a.result.message; },
+                             "why there is no verdict when status is not 'ok' (empty otherwise)")
       .def_property_readonly("verdict", [](const Analysis& a) { return a.result.verdict; },
                              "which test `stable` is: 'routh_hurwitz' (the polynomial is trusted) "
                              "or 'eigenvalues'")
       .def_property_readonly("routh_hurwitz_stable",
-                             [](const Analysis& a) { return a.result.routh_hurwitz_stable; })
+                             [](const Analysis& a) { return a.result.routh_hurwitz_stable; },
+                             "every Routh-Hurwitz condition holds (the polynomial's verdict)")
       .def_property_readonly("eigenvalues_stable",
-                             [](const Analysis& a) { return a.result.eigenvalues_stable; })
+                             [](const Analysis& a) { return a.result.eigenvalues_stable; },
+                             "Re lambda < 0 for every eigenvalue (the eigenvalues' verdict)")
       .def_property_readonly("polynomial_error", [](const Analysis& a) {
         return a.result.polynomial_error;
       }, "max distance of an eigenvalue to the nearest polynomial root, relative to max(1, rho)")
       .def_property_readonly("polynomial_trusted",
-                             [](const Analysis& a) { return a.result.polynomial_trusted; })
+                             [](const Analysis& a) { return a.result.polynomial_trusted; },
+                             "polynomial_error <= 1e-6: the characteristic polynomial's roots match "
+                             "the eigenvalues (its Routh-Hurwitz verdict is trusted)")
       .def("to_json", [](const Analysis& a) {
         return to_python(analyze_summary(a.params, a.result, {}));
       }, "The CLI's `analyze --json` summary as a dict.")

@@ -145,7 +145,7 @@ void setup(py::module_& m) {
   def_request<MapRequest>(
       m, "map", "map",
       "Attractor map (the CLI's `stickslip map`): the attractor at each cell of the grid of x and y, "
-      "from the model's initial state (or `initial`, {state: value}), or with continue_=True from the "
+      "from the model's initial state (or `initial`, {state: value}), or with ``continue_=True`` from the "
       "previous cell's attractor along each row. Returns a dict: 'x', 'y' (the axes) and arrays of "
       "shape (ny, nx): 'kind' (0 equilibrium, 1 cycle, 2 undecided), 'amplitude', 'period', "
       "'min_vr', 'stick_fraction', 'linear_label' (the chart's, 0: linearly stable). Raises "

@@ -35,8 +35,12 @@ void setup(py::module_& m) {
                              "'hopf' (Delta_(n-1) = 0 with a pair +-i omega, the others stable), "
                              "'neutral_saddle' (Delta_(n-1) = 0 otherwise: no stability boundary) "
                              "or 'zero_eigenvalue' (a_n = 0)")
-      .def_property_readonly("closed", [](const Boundary& b) { return b.branch().closed; })
-      .def_property_readonly("end_status", [](const Boundary& b) { return to_string(b.branch().ends); })
+      .def_property_readonly("closed", [](const Boundary& b) { return b.branch().closed; },
+                             "the branch is a closed curve inside the window")
+      .def_property_readonly("end_status", [](const Boundary& b) { return to_string(b.branch().ends); },
+                             "why the tracing stopped at each end: 'edge', 'closed', 'max_points', "
+                             "'step size collapse', 'bad seed' or 'split at a change of Liu's side "
+                             "conditions' ('edge/max_points' when the two ends differ)")
       .def_property_readonly("points", [](py::object self) {
         const auto& b = self.cast<const Boundary&>();
         const auto& pts = b.branch().points;
@@ -66,10 +70,14 @@ void setup(py::module_& m) {
 
   py::class_<Chart, std::shared_ptr<Chart>>(
       m, "Chart", "Stability chart: region labels on a grid and the traced boundary branches.")
-      .def_readonly("params", &Chart::params)
-      .def_property_readonly("model", [](const Chart& c) { return c.params.model(); })
-      .def_property_readonly("x_param", [](const Chart& c) { return canonical_name(c.params, c.chart.x.param); })
-      .def_property_readonly("y_param", [](const Chart& c) { return canonical_name(c.params, c.chart.y.param); })
+      .def_readonly("params", &Chart::params,
+                    "the base Parameters (x_param and y_param take the grid's values)")
+      .def_property_readonly("model", [](const Chart& c) { return c.params.model(); },
+                             "the Model charted (params.model)")
+      .def_property_readonly("x_param", [](const Chart& c) { return canonical_name(c.params, c.chart.x.param); },
+                             "the name of the x parameter (canonical, also when given by an alias)")
+      .def_property_readonly("y_param", [](const Chart& c) { return canonical_name(c.params, c.chart.y.param); },
+                             "the name of the y parameter (canonical)")
       .def_property_readonly("x", [](py::object self) {
         const auto& c = self.cast<const Chart&>();
         return readonly_view(self, {static_cast<py::ssize_t>(c.xs.size())}, c.xs.data());
@@ -88,7 +96,7 @@ void setup(py::module_& m) {
         std::vector<Boundary> out;
         for (std::size_t i = 0; i < c->chart.boundaries.size(); ++i) out.push_back({c, i});
         return out;
-      })
+      }, "the traced boundary branches, a list of Boundary")
       .def_property_readonly("evaluations", [](const Chart& c) { return c.chart.stats.evaluations; },
                              "of the boundary functions: region map, seed grid and tracing")
       .def_property_readonly("stats", [](const Chart& c) { return to_python(to_json(c.chart.stats)); },

@@ -28,10 +28,14 @@ void setup(py::module_& m) {
   py::class_<Curve>(m, "CycleCurve",
                     "A curve of special points of cycles (fold, grazing, period doubling, torus) in a plane of "
                     "two parameters, with its codimension-two points. Arrays are read-only views into this object.")
-      .def_readonly("params", &Curve::params)
-      .def_property_readonly("type", [](const Curve& c) { return std::string(to_string(c.curve.type)); })
-      .def_property_readonly("x_param", [](const Curve& c) { return canonical_name(c.params, c.request.x); })
-      .def_property_readonly("y_param", [](const Curve& c) { return canonical_name(c.params, c.request.y); })
+      .def_readonly("params", &Curve::params,
+                    "the base Parameters (x_param and y_param vary along the curve)")
+      .def_property_readonly("type", [](const Curve& c) { return std::string(to_string(c.curve.type)); },
+                             "the special points followed: 'fold', 'period_doubling', 'torus' or 'grazing'")
+      .def_property_readonly("x_param", [](const Curve& c) { return canonical_name(c.params, c.request.x); },
+                             "the name of the x parameter (canonical, also when given by an alias)")
+      .def_property_readonly("y_param", [](const Curve& c) { return canonical_name(c.params, c.request.y); },
+                             "the name of the y parameter (canonical)")
       .def_property_readonly("x", [](py::object self) { return vec_view(self, self.cast<const Curve&>().xs); },
                              "x along the curve [x's unit], in order")
       .def_property_readonly("y", [](py::object self) { return vec_view(self, self.cast<const Curve&>().ys); },

@@ -37,9 +37,12 @@ void setup(py::module_& m) {
   py::class_<Cycles>(m, "CycleBranch",
                      "Branch of periodic orbits from a Hopf point. Arrays (one entry per branch "
                      "point) are read-only views into this object.")
-      .def_readonly("params", &Cycles::params)
-      .def_property_readonly("model", [](const Cycles& c) { return c.params.model(); })
-      .def_readonly("param_name", &Cycles::param)
+      .def_readonly("params", &Cycles::params,
+                    "the base Parameters (the continuation parameter varies along the branch)")
+      .def_property_readonly("model", [](const Cycles& c) { return c.params.model(); },
+                             "the Model of the branch (params.model)")
+      .def_readonly("param_name", &Cycles::param,
+                    "the continuation parameter's name, as given (the values are `param`)")
       .def_property_readonly("param", [](py::object self) { return vec_view(self, self.cast<const Cycles&>().mu); },
                              "continuation parameter at each point")
       .def_property_readonly("period", [](py::object self) { return vec_view(self, self.cast<const Cycles&>().period); },
@@ -50,7 +53,7 @@ void setup(py::module_& m) {
                              "min v_r of any contact over the orbit [m/s] (< 0: the orbit would "
                              "stick)")
       .def_property_readonly("period_error", [](py::object self) { return vec_view(self, self.cast<const Cycles&>().period_error); },
-                             "error estimate of period [s]: |T - T on the halved mesh| (NaN: not "
+                             "error estimate of period [s]: abs(T - T on the halved mesh) (NaN: not "
                              "estimated)")
       .def_property_readonly("amplitude_error", [](py::object self) { return vec_view(self, self.cast<const Cycles&>().amplitude_error); },
                              "error estimate of amplitude [m]")
@@ -105,14 +108,19 @@ void setup(py::module_& m) {
         return z;
       }, "per point, how many Floquet multipliers are exactly 0 (a stick phase removes that many "
          "directions; they are listed as 0 in multipliers)")
-      .def_property_readonly("status", [](const Cycles& c) { return std::string(to_string(c.result.branch.status)); })
-      .def_property_readonly("message", [](const Cycles& c) { return c.result.branch.message; })
+      .def_property_readonly("status", [](const Cycles& c) { return std::string(to_string(c.result.branch.status)); },
+                             "why the branch ended: 'reached_end', 'parameter_bound', 'max_steps', "
+                             "'step_too_small', 'period_limit', 'start_failed', 'grazing_stop', "
+                             "'sequence_change' or 'hopf_point'")
+      .def_property_readonly("message", [](const Cycles& c) { return c.result.branch.message; },
+                             "the status's detail, for people")
       .def_property_readonly("special_points", [](const Cycles& c) {
         return to_python(cycles_json(c.result, c.param, c.options).at("special_points"));
       }, "list of dicts {type, param, value, period, amplitude, min_vr, stable, refined}")
       .def_property_readonly("counters", [](const Cycles& c) {
         return to_python(cycles_json(c.result, c.param, c.options).at("counters"));
-      })
+      }, "the continuation's counters: dict {steps, rejected, newton_iterations, factorizations, "
+         "estimate_iterations, seconds (wall time [s])}")
       .def("__len__", [](const Cycles& c) { return c.mu.size(); })
       .def("to_json", [](const Cycles& c) {
         return to_python(cycles_summary(c.params, c.request, c.options, c.result, {}));

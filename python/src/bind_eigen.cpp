@@ -28,9 +28,10 @@ void setup(py::module_& m) {
   py::class_<Track>(m, "EigenTrack",
                     "Eigenvalues against one parameter; column i of `roots` is one continuous "
                     "branch lambda_i(mu).")
-      .def_readonly("params", &Track::params)
-      .def_property_readonly("model", [](const Track& t) { return t.params.model(); })
-      .def_readonly("param", &Track::param)
+      .def_readonly("params", &Track::params, "the base Parameters (param takes the sampled values)")
+      .def_property_readonly("model", [](const Track& t) { return t.params.model(); },
+                             "the Model tracked (params.model)")
+      .def_readonly("param", &Track::param, "the parameter's name, as given (the samples are `values`)")
       .def_property_readonly("failed", [](const Track& t) { return t.track.failed; },
                              "samples without an equilibrium or with a failed eigenvalue solve "
                              "(NaN eigenvalues there)")

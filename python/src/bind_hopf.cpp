@@ -71,7 +71,8 @@ void setup(py::module_& m) {
                              "Delta_(n-1) at the refined value")
       .def_property_readonly("conditions", [](const HopfPoint& h) {
         return conditions_list(h.liu.conditions);
-      })
+      }, "Liu's conditions with their values: l_j > 0, Delta_k > 0 (k <= n-2), Delta_(n-1) = 0, "
+         "dDelta_(n-1)/dmu != 0")
       .def_readonly("first_lyapunov", &HopfPoint::first_lyapunov,
                     "first Lyapunov coefficient l1 (Kuznetsov's formula, <q, q> = 1, raw state "
                     "units; lyapunov.hpp); NaN when it could not be computed")
@@ -83,7 +84,8 @@ void setup(py::module_& m) {
       .def_property_readonly("lyapunov_status", [](const HopfPoint& h) {
         return to_string(h.lyapunov_status);
       }, "why first_lyapunov is NaN, if it is")
-      .def("to_json", [](const HopfPoint& h) { return to_python(to_json(h)); })
+      .def("to_json", [](const HopfPoint& h) { return to_python(to_json(h)); },
+           "The point as a dict, as in the CLI's `hopf --json` summary (an entry of hopf_points).")
       .def("__repr__", &point_repr);
 
   py::class_<NeutralInterval>(m, "NeutralInterval",
@@ -109,14 +111,17 @@ void setup(py::module_& m) {
   py::class_<Scan>(m, "HopfScan",
                    "Every Hopf point of one parameter on a range (crossings of a complex pair) "
                    "and the rejected zeros of Delta_(n-1).")
-      .def_readonly("params", &Scan::params)
-      .def_property_readonly("model", [](const Scan& s) { return s.params.model(); })
-      .def_readonly("param", &Scan::param)
+      .def_readonly("params", &Scan::params, "the base Parameters (param takes the scanned values)")
+      .def_property_readonly("model", [](const Scan& s) { return s.params.model(); },
+                             "the Model scanned (params.model)")
+      .def_readonly("param", &Scan::param, "the scanned parameter's name, as given")
       .def_property_readonly("range", [](const Scan& s) {
         return py::make_tuple(s.range.from, s.range.to);
-      })
-      .def_property_readonly("n", [](const Scan& s) { return s.range.n; })
-      .def_property_readonly("log", [](const Scan& s) { return s.range.spacing == Spacing::logarithmic; })
+      }, "(start, stop) of the scan, in the parameter's unit")
+      .def_property_readonly("n", [](const Scan& s) { return s.range.n; },
+                             "the number of samples, ends included")
+      .def_property_readonly("log", [](const Scan& s) { return s.range.spacing == Spacing::logarithmic; },
+                             "the samples are spaced logarithmically")
       .def_property_readonly("points", [](const Scan& s) { return s.scan.points; },
                              "Hopf points (crossings of a complex pair), increasing in value")
       .def_property_readonly("rejected", [](const Scan& s) { return s.scan.rejected; },
@@ -131,7 +136,8 @@ void setup(py::module_& m) {
                              "Liu's scan of Delta_(n-1) ran (always for n <= 3; for n > 3 only "
                              "where the polynomial is trusted)")
       .def_property_readonly("eigen_evaluations",
-                             [](const Scan& s) { return s.scan.eigen_evaluations; })
+                             [](const Scan& s) { return s.scan.eigen_evaluations; },
+                             "eigenvalue decompositions of the scan and the refinement")
       .def_property_readonly("failed_samples", [](const Scan& s) { return s.scan.failed_samples; },
                              "samples without an equilibrium or with non-finite values")
       .def_property_readonly("values", [](py::object self) {
@@ -146,7 +152,7 @@ void setup(py::module_& m) {
         const auto& s = self.cast<const Scan&>();
         return readonly_view(self, {static_cast<py::ssize_t>(s.transversality.size())},
                              s.transversality.data());
-      })
+      }, "their transversality dDelta_(n-1)/dmu")
       .def("__len__", [](const Scan& s) { return s.scan.points.size(); })
       .def("to_json", [](const Scan& s) {
         return to_python(hopf_summary(s.params, s.request, s.scan, {}));

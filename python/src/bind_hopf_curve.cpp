@@ -33,10 +33,14 @@ void setup(py::module_& m) {
   py::class_<Curve>(m, "HopfCurve",
                     "A Hopf curve in a plane of two parameters, with omega and l1 along it and the "
                     "Bautin points. Arrays are read-only views into this object.")
-      .def_readonly("params", &Curve::params)
-      .def_property_readonly("model", [](const Curve& c) { return c.params.model(); })
-      .def_property_readonly("x_param", [](const Curve& c) { return canonical_name(c.params, c.x); })
-      .def_property_readonly("y_param", [](const Curve& c) { return canonical_name(c.params, c.y); })
+      .def_readonly("params", &Curve::params,
+                    "the base Parameters (x_param and y_param vary along the curve)")
+      .def_property_readonly("model", [](const Curve& c) { return c.params.model(); },
+                             "the Model of the curve (params.model)")
+      .def_property_readonly("x_param", [](const Curve& c) { return canonical_name(c.params, c.x); },
+                             "the name of the x parameter (canonical, also when given by an alias)")
+      .def_property_readonly("y_param", [](const Curve& c) { return canonical_name(c.params, c.y); },
+                             "the name of the y parameter (canonical)")
       .def_property_readonly("points", [](py::object self) {
         const auto& p = self.cast<const Curve&>().curve.points;
         return readonly_view(self, {static_cast<py::ssize_t>(p.size()), 2},
@@ -59,11 +63,13 @@ void setup(py::module_& m) {
       .def_property_readonly("bautin", [](const Curve& c) {
         return to_python(summary(c).at("special_points"));
       }, "the Bautin points (l1 = 0): dicts {type: 'bautin', x, y, omega}")
-      .def_property_readonly("closed", [](const Curve& c) { return c.curve.closed; })
+      .def_property_readonly("closed", [](const Curve& c) { return c.curve.closed; },
+                             "the curve came back to its start (a closed curve inside the window)")
       .def_property_readonly("end_status", [](const Curve& c) { return to_string(c.curve.ends); },
                              "why each end stopped: 'edge', 'closed', 'step size collapse', 'max_points' or 'bad seed' "
                              "('edge/max_points' when the two ends differ)")
-      .def_property_readonly("steps", [](const Curve& c) { return c.curve.stats.steps; })
+      .def_property_readonly("steps", [](const Curve& c) { return c.curve.stats.steps; },
+                             "accepted continuation steps (as stats['steps'])")
       .def_property_readonly("stats", [](const Curve& c) { return to_python(to_json(c.curve.stats)); },
                              "the tracing's counters: dict {evaluations, newton_iterations, steps, rejected}")
       .def("__len__", [](const Curve& c) { return c.curve.points.size(); })

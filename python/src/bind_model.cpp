@@ -98,8 +98,10 @@ void setup(py::module_& m) {
                   py::arg("text"), py::arg("origin") = "<string>", py::arg("backend") = "interpreter",
                   "The model of a model file's text; `origin` names it in messages; `backend` as "
                   "for from_file.")
-      .def_property_readonly("name", [](const Model& x) { return x.name(); })
-      .def_property_readonly("description", [](const Model& x) { return x.info().description; })
+      .def_property_readonly("name", [](const Model& x) { return x.name(); },
+                             "the model's name, e.g. 'belt_chain' (a model file: its `name`)")
+      .def_property_readonly("description", [](const Model& x) { return x.info().description; },
+                             "what the model is, in one line")
       .def_property_readonly("options", &options_dict,
                              "the options as chosen, {key: value} (integers as int)")
       .def_property_readonly("option_info", [](const Model& x) {
@@ -121,7 +123,8 @@ void setup(py::module_& m) {
         for (const auto& s : x.info().states) out.append(py::make_tuple(s.name, s.unit));
         return out;
       }, "the states as (name, unit), in order")
-      .def_property_readonly("state_names", [](const Model& x) { return state_names(x.info()); })
+      .def_property_readonly("state_names", [](const Model& x) { return state_names(x.info()); },
+                             "the state names, in order (a tuple)")
       .def_property_readonly("contacts", [](const Model& x) { return contact_count(x.info()); },
                              "the number of frictional contacts (one v_r each)")
       .def_property_readonly("parameter_info", [](const Model& x) {
@@ -132,7 +135,7 @@ void setup(py::module_& m) {
         py::list names;
         for (const auto& i : x.parameter_set().infos()) names.append(i.name);
         return py::tuple(names);
-      })
+      }, "the parameter names, in order (a tuple; aliases not included)")
       .def("defaults", &Model::defaults, "The model's default Parameters.")
       .def("parameters", [](const Model& x, const py::kwargs& kw) {
              return Parameters(x, apply_keywords(x.parameter_set(), x.parameter_set().defaults(), kw));

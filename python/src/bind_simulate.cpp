@@ -111,11 +111,17 @@ void setup(py::module_& m) {
       }, "the maximum of each state over the period, shape (dim,)")
       .def_property_readonly("min_vr", [](const Cycle& c) { return c.measures.min_vr; },
                              "min v_r of any contact over the period [m/s]")
-      .def_property_readonly("stick_fraction", [](const Cycle& c) { return c.measures.stick_fraction; })
+      .def_property_readonly("stick_fraction", [](const Cycle& c) { return c.measures.stick_fraction; },
+                             "fraction of the period during which some contact sticks (abs(v_r) < "
+                             "stick_threshold)")
       .def_property_readonly("switchings", [](const Cycle& c) { return c.measures.switchings; },
                              "v_r = 0 crossings per period (all contacts)")
-      .def_property_readonly("multiplicity", [](const Cycle& c) { return c.measures.multiplicity; })
-      .def_property_readonly("return_gap", [](const Cycle& c) { return c.measures.return_gap; })
+      .def_property_readonly("multiplicity", [](const Cycle& c) { return c.measures.multiplicity; },
+                             "section returns per period (m of a period-m cycle; a forced model: "
+                             "forcing periods per period)")
+      .def_property_readonly("return_gap", [](const Cycle& c) { return c.measures.return_gap; },
+                             "how closely the last return agrees with the one a period before, "
+                             "max over states of abs(difference) / physical scale, at convergence")
       // <state>_min, <state>_max by the model's state names (x_min .. z_max for the belt).
       .def("__getattr__", [](const Cycle& c, const std::string& name) -> double {
         const ModelInfo& info = c.model.info();
@@ -125,7 +131,8 @@ void setup(py::module_& m) {
         }
         throw py::attribute_error(fmt::format("'CycleMeasures' object has no attribute '{}'", name));
       })
-      .def("to_json", [](const Cycle& c) { return to_python(cycle_json(c.measures, c.model.info())); })
+      .def("to_json", [](const Cycle& c) { return to_python(cycle_json(c.measures, c.model.info())); },
+           "The `cycle` block of the CLI's `simulate --json` summary as a dict.")
       .def("__repr__", [](const Cycle& c) {
         const auto& x = c.measures;
         return fmt::format("CycleMeasures(period={:.6g} s, amplitude={:.6g} m, min_vr={:.6g} m/s, "
@@ -136,8 +143,9 @@ void setup(py::module_& m) {
   py::class_<Simulation>(m, "Simulation",
                          "One trajectory and its attractor. t, state and each state by name (x, "
                          "y, z for the belt) are read-only views of the samples (no copy).")
-      .def_readonly("params", &Simulation::params)
-      .def_property_readonly("model", [](const Simulation& s) { return s.params.model(); })
+      .def_readonly("params", &Simulation::params, "the Parameters simulated")
+      .def_property_readonly("model", [](const Simulation& s) { return s.params.model(); },
+                             "the Model simulated (params.model)")
       .def_property_readonly("state_names", [](const Simulation& s) {
         return state_names(s.params.model().info());
       }, "the model's state names, the columns of `state`")
@@ -185,7 +193,7 @@ void setup(py::module_& m) {
         const auto n = static_cast<py::ssize_t>(out.size());
         return owning_array(std::move(out), {n}).attr("view")("bool");
       }, "bool, shape (N,): some contact sticks: its mode (set-valued contacts, friction=coulomb), "
-         "else |v_r| < stick_threshold (the CLI's stick column)")
+         "else abs(v_r) < stick_threshold (the CLI's stick column)")
       .def_property_readonly("modes", [](const Simulation& s) -> py::object {
         const SampleTable& st = samples(s);
         if (st.modes.empty()) return py::none();
@@ -217,25 +225,32 @@ void setup(py::module_& m) {
          "[s], contact (1-based), from, to (-1 slip-, 0 stick, +1 slip+); empty for other models")
       .def_property_readonly("initial_state", [](py::object self) {
         return vec_view(self, self.cast<const Simulation&>().w0);
-      })
+      }, "the state the simulation started from, shape (dim,)")
       .def_property_readonly("final_state", [](py::object self) {
         return vec_view(self, self.cast<const Simulation&>().result.integration.w);
-      })
-      .def_property_readonly("t_final", [](const Simulation& s) { return s.result.integration.t; })
+      }, "the state reached at t_final, shape (dim,)")
+      .def_property_readonly("t_final", [](const Simulation& s) { return s.result.integration.t; },
+                             "the time reached [s] (t_end, or earlier when stopped)")
       .def_property_readonly("equilibrium", [](py::object self) {
         return vec_view(self, self.cast<const Simulation&>().result.equilibrium);
       }, "the model's equilibrium (belt: the sliding equilibrium, docs/model.md Eqs. 4, 5)")
       .def_property_readonly("equilibrium_distance",
-                             [](const Simulation& s) { return s.result.equilibrium_distance; })
+                             [](const Simulation& s) { return s.result.equilibrium_distance; },
+                             "distance of the final state to the model's equilibrium: max over states "
+                             "of abs(w - w_e) / physical scale")
       .def_property_readonly("status", [](const Simulation& s) {
         return std::string(status_name(s.result.integration.status));
       }, "integration status: success, stopped, ... (numerical trouble is a status)")
       .def_property_readonly("attractor", [](const Simulation& s) {
         return std::string(attractor_name(s.result.attractor));
       }, "equilibrium, cycle or undecided")
-      .def_property_readonly("message", [](const Simulation& s) { return s.result.message; })
-      .def_property_readonly("decided_at", [](const Simulation& s) { return s.result.decided_at; })
-      .def_property_readonly("returns", [](const Simulation& s) { return s.result.returns; })
+      .def_property_readonly("message", [](const Simulation& s) { return s.result.message; },
+                             "how the attractor was decided, or why the integration failed")
+      .def_property_readonly("decided_at", [](const Simulation& s) { return s.result.decided_at; },
+                             "the time the attractor was decided [s] (0 when undecided)")
+      .def_property_readonly("returns", [](const Simulation& s) { return s.result.returns; },
+                             "section returns seen after the transient (x = x_e crossed upward; a "
+                             "forced model: forcing periods)")
       .def_property_readonly("cycle", [](const Simulation& s) -> py::object {
         if (s.result.attractor != AttractorKind::cycle) return py::none();
         return py::cast(Cycle{s.result.cycle, s.params.model()});
@@ -245,8 +260,10 @@ void setup(py::module_& m) {
       }, "step, evaluation and event counters (dict)")
       .def_property_readonly("last_method", [](const Simulation& s) {
         return std::string(method_name(s.result.integration.last_method));
-      })
-      .def_property_readonly("stick_threshold", [](const Simulation& s) { return s.stick_threshold; })
+      }, "the integration method of the last step: 'dopri5', 'rodas4', 'dop853' or 'rodas5p'")
+      .def_property_readonly("stick_threshold", [](const Simulation& s) { return s.stick_threshold; },
+                             "abs(v_r) below this counts as sticking [m/s] (the one used; default 1e-2 "
+                             "times the model's stick speed, v_b for the belt)")
       .def_property_readonly("events", [](const Simulation& s) {
         // The rows of the CLI's events.csv, as arrays (copies: events are few).
         const auto& ev = s.result.integration.events;
@@ -275,7 +292,8 @@ void setup(py::module_& m) {
          "-1), direction (+1 / -1), state (n, dim)")
       .def_property_readonly("truncated", [](const Simulation& s) {
         return s.result.integration.samples_truncated;
-      })
+      }, "the samples stopped at max_rows rows (output_step = 0), the series is incomplete "
+         "(the JSON's series_truncated)")
       .def("__len__", [](const Simulation& s) { return samples(s).size(); })
       .def("to_json", [](const Simulation& s) {
         return to_python(simulate_summary(s.params, s.request, s.setup, s.result, {}));

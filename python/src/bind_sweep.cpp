@@ -37,10 +37,12 @@ void setup(py::module_& m) {
   py::class_<Sweep>(m, "Sweep",
                     "Attractor at each value of one parameter (up points first, then down). "
                     "Arrays are read-only views into this object.")
-      .def_readonly("params", &Sweep::params)
-      .def_property_readonly("model", [](const Sweep& s) { return s.params.model(); })
-      .def_property_readonly("param", [](const Sweep& s) { return canonical_name(s.params, s.options.param); })
-      .def_readonly("direction", &Sweep::direction)
+      .def_readonly("params", &Sweep::params, "the base Parameters (param takes the swept values)")
+      .def_property_readonly("model", [](const Sweep& s) { return s.params.model(); },
+                             "the Model swept (params.model)")
+      .def_property_readonly("param", [](const Sweep& s) { return canonical_name(s.params, s.options.param); },
+                             "the swept parameter's name (canonical, also when given by an alias)")
+      .def_readonly("direction", &Sweep::direction, "'up', 'down' or 'both', as given")
       .def_property_readonly("value", [](py::object self) { return vec_view(self, self.cast<const Sweep&>().value); },
                              "parameter value of each point")
       .def_property_readonly("amplitude", [](py::object self) { return vec_view(self, self.cast<const Sweep&>().amplitude); },
@@ -64,7 +66,7 @@ void setup(py::module_& m) {
         std::size_t k = 0;
         for (auto f : s.failed) k += f;
         return k;
-      })
+      }, "the number of points whose integration failed")
       .def("__len__", [](const Sweep& s) { return s.value.size(); })
       .def("to_json", [](const Sweep& s) {
         return to_python(sweep_summary(s.params, s.request, s.options, s.result, {}));

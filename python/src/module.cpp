@@ -99,7 +99,10 @@ PYBIND11_MODULE(_core, m) {
             "docs/python.md).";
   m.attr("__version__") = stickslip::version;
   // Bad input: a ValueError subclass carrying the library's one-line message (the CLI's text).
-  pybind11::register_exception<stickslip::InputError>(m, "InputError", PyExc_ValueError);
+  pybind11::register_exception<stickslip::InputError>(m, "InputError", PyExc_ValueError).doc() =
+      "Bad input (a subclass of ValueError): an unknown model, option or parameter, a value out of "
+      "range, a bad model file. The message is the library's one line, the one the CLI prints "
+      "after 'stickslip: error: ', with the CLI's options spelled as the function's arguments.";
   // Tried before that translation (pybind11 tries the last registered first): the message is
   // decoded with "backslashreplace", so a byte that is not UTF-8 (a path or an origin given as
   // bytes) shows as \xNN. pybind11's own translation cannot decode it and raises the error with
@@ -119,9 +122,10 @@ PYBIND11_MODULE(_core, m) {
   // Condition is shared by analyze and hopf results.
   pybind11::class_<stickslip::Condition>(m, "Condition",
                                          "One stability or Liu condition with its value.")
-      .def_readonly("name", &stickslip::Condition::name)
-      .def_readonly("value", &stickslip::Condition::value)
-      .def_readonly("holds", &stickslip::Condition::holds)
+      .def_readonly("name", &stickslip::Condition::name, "the condition, e.g. 'l0 > 0' or 'Delta_2 > 0'")
+      .def_readonly("value", &stickslip::Condition::value,
+                    "the value it tests: a coefficient, a Hurwitz determinant or its derivative")
+      .def_readonly("holds", &stickslip::Condition::holds, "the condition is satisfied")
       .def("__repr__", [](const stickslip::Condition& c) {
         return fmt::format("Condition('{}', value={}, holds={})", c.name,
                            stickslip::format_double(c.value), c.holds ? "True" : "False");

@@ -24,15 +24,23 @@ std::string request_docstring(const std::string& function, const std::string& in
   for (std::size_t i = 0; i < fields.size(); ++i)
     if (fields[i].keyword_only) sig += ", " + arg(i);
   sig += ", model=None)";
-  std::string doc = sig + "\n--\n\n" + intro + "\n\nArguments (the CLI's options of the same name):\n";
+  // numpy-style sections (Parameters, Raises), as Sphinx's napoleon and IPython's help read them;
+  // each argument is the CLI's option of the same name, its meaning the option's --help text.
+  std::string doc = sig + "\n--\n\n" + intro +
+                    "\n\nParameters\n----------\nparams : Parameters, optional\n"
+                    "    The parameters; None: the model's defaults (the paper's Table 1 for the belt).\n";
   for (std::size_t i = 0; i < fields.size(); ++i) {
     const FieldInfo& f = fields[i];
     std::string allowed = f.allowed;
     if (allowed.empty() && f.max > f.min) allowed = fmt::format("an integer from {} to {}", f.min, f.max);
     const bool unit = !f.unit.empty() && f.meaning.find("[" + f.unit + "]") == std::string::npos;
-    doc += fmt::format("  {}: {}{}{}\n", f.keyword(), f.meaning, unit ? " [" + f.unit + "]" : "",
+    doc += fmt::format("{} : {}\n    {}{}{}\n", f.keyword(), f.required ? "required" : "default " + defaults[i],
+                       f.meaning, unit ? " [" + f.unit + "]" : "",
                        allowed.empty() ? "" : " (allowed: " + allowed + ")");
   }
+  doc += "model : Model or str, optional\n    The model to compute on, with params re-bound to it by name; "
+         "None: the model params carry.\n\nRaises\n------\nInputError\n    Bad input (a ValueError), "
+         "with the CLI's message naming this function's argument.\n";
   return doc;
 }
 

@@ -43,3 +43,24 @@ def test_import_does_not_load_matplotlib():
     code = "import sys, stickslip; assert 'matplotlib' not in sys.modules, 'matplotlib loaded'"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
+
+
+def test_every_public_name_class_member_and_function_has_a_docstring():
+    # The reference site (docs/api/python.md, autodoc) documents what has a docstring: every name
+    # of stickslip.__all__, and every public property and method of its classes, has one that says
+    # more than a signature.
+    import inspect
+    missing = []
+    for name in ss.__all__:
+        obj = getattr(ss, name)
+        if not (obj.__doc__ or "").strip():
+            missing.append(name)
+        if not inspect.isclass(obj):
+            continue
+        for key, member in vars(obj).items():
+            if key.startswith("_") or not (isinstance(member, property) or callable(member)):
+                continue
+            lines = [line for line in (member.__doc__ or "").strip().splitlines() if line.strip()]
+            if not lines or (callable(member) and len(lines) == 1 and lines[0].startswith(key + "(")):
+                missing.append(name + "." + key)
+    assert missing == []

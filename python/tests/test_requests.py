@@ -54,11 +54,14 @@ def test_keyword_arguments_are_the_requests_fields(command):
         assert (p.kind == p.KEYWORD_ONLY) == (name in keyword_only), name
     required = {f["keyword"] for f in table["fields"] if f["required"]}
     assert {n for n, p in sig.parameters.items() if p.default is p.empty} == required
-    # The docstring has a line per argument with its meaning.
+    # The docstring's numpy-style Parameters section has each argument with its meaning.
     doc = getattr(ss, table["function"]).__doc__
+    assert "\nParameters\n----------\nparams : Parameters, optional\n" in doc
+    assert "\nmodel : Model or str, optional\n" in doc and "\nRaises\n------\nInputError\n" in doc
     for f in table["fields"]:
         if f["keyword"] is not None:
-            assert f"  {f['keyword']}: {f['meaning']}" in doc
+            assert re.search(rf"\n{f['keyword']} : (required|default [^\n]+)\n    {re.escape(f['meaning'])}", doc), f
+
             assert "`" not in f["meaning"] and "--" not in f["meaning"], f["name"]
 
 
