@@ -7,6 +7,9 @@ Environment:
   STICKSLIP_BUILD_DIR   an existing, configured build folder to build the module in (e.g. build/:
                         nothing is rebuilt that is up to date); default a fresh folder under
                         pip's temporary build directory (the whole library: minutes).
+  STICKSLIP_NO_BUILD    with STICKSLIP_BUILD_DIR: take the module already built there, build
+                        nothing (tests/pip_install.sh: the tests run beside that build, which must
+                        not relink the module under them).
   CMAKE_BUILD_PARALLEL_LEVEL  parallel compile jobs (CMake's variable; default the core count).
 """
 import glob
@@ -34,8 +37,9 @@ class CMakeBuild(build_ext):
                             "-DSTICKSLIP_PYTHON=" + sys.executable, "-DSTICKSLIP_BUILD_TESTS=OFF",
                             "-DSTICKSLIP_BUILD_BENCH=OFF", "-DSTICKSLIP_BUILD_APPS=OFF", "-DSTICKSLIP_MPI=OFF"],
                            check=True)
-        jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL", str(os.cpu_count() or 1))
-        subprocess.run(["cmake", "--build", build, "--target", "stickslip_python", "-j", jobs], check=True)
+        if not (os.environ.get("STICKSLIP_BUILD_DIR") and os.environ.get("STICKSLIP_NO_BUILD")):
+            jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL", str(os.cpu_count() or 1))
+            subprocess.run(["cmake", "--build", build, "--target", "stickslip_python", "-j", jobs], check=True)
         built = glob.glob(os.path.join(build, "python", "stickslip", "_core*.so"))
         if len(built) != 1:
             raise RuntimeError("stickslip: the build did not make python/stickslip/_core*.so in " + build)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `pip install .` into a fresh virtual environment (python3 -m venv --system-site-packages:
-# Debian's numpy and matplotlib; Debian's pip and setuptools, no package index), the module built
-# in the existing build folder (STICKSLIP_BUILD_DIR: up to date, so nothing is compiled); then,
+# Debian's numpy and matplotlib; Debian's pip and setuptools, no package index), with the module
+# already built in the build folder (STICKSLIP_BUILD_DIR, STICKSLIP_NO_BUILD: the other tests run
+# beside it, and a build would relink the module under them); then,
 # from another folder and without PYTHONPATH, `import stickslip` finds the installed package, its
 # plot module imports, and it computes the paper's Hopf point S2. Uninstalls again.
 # Usage: pip_install.sh PYTHON SOURCE_DIR BUILD_DIR WORK_DIR
@@ -14,7 +15,7 @@ work=$4
 rm -rf "$work"
 mkdir -p "$work"
 "$python" -m venv --system-site-packages "$work/venv"
-STICKSLIP_BUILD_DIR="$build" "$work/venv/bin/pip" install --quiet --no-build-isolation --no-index "$src"
+STICKSLIP_BUILD_DIR="$build" STICKSLIP_NO_BUILD=1 "$work/venv/bin/pip" install --quiet --no-build-isolation --no-index "$src"
 cd "$work"
 env -u PYTHONPATH "$work/venv/bin/python" - <<'PY'
 import os
