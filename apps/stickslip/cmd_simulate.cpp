@@ -74,7 +74,7 @@ void setup(CLI::App& app) {
       for (int c = 0; c < contacts; ++c) {
         const std::string suffix = contacts == 1 ? "" : "_" + std::to_string(c + 1);
         const std::string vr_unit = std::size_t(c) < model.switching.size() ? model.switching[std::size_t(c)].unit : "";
-        series.add_column("v_r" + suffix, vr_unit == "1" ? "" : vr_unit, vr[std::size_t(c)]);
+        series.add_column("v_r" + suffix, vr_unit, vr[std::size_t(c)]);  // a header drops "1"
         series.add_column("friction_force" + suffix, units.force, force[std::size_t(c)]);
       }
       series.add_column("stick", "", stick);

@@ -30,14 +30,13 @@ OutputUnits output_units(const ModelInfo& model) {
       std::any_of(model.states.begin(), model.states.end(), [](const StateInfo& s) { return physical(s.unit); });
   const std::string time = forced_time ? model.states[std::size_t(model.forcing->time_state)].unit
                                        : std::string(has_units ? "s" : "");
+  auto unit = [](const std::string& u) { return physical(u) ? u : std::string(); };
   const bool timed = physical(time);
-  const std::string& first = model.states.empty() ? time : model.states.front().unit;
-  const std::string& vr = model.switching.empty() ? time : model.switching.front().unit;
-  return OutputUnits{timed ? time : std::string(),
+  return OutputUnits{unit(time),
                      timed ? "1/" + time : std::string(),
                      timed ? "rad/" + time : std::string(),
-                     !model.states.empty() && physical(first) ? first : std::string(),
-                     !model.switching.empty() && physical(vr) ? vr : std::string(),
+                     model.states.empty() ? std::string() : unit(model.states.front().unit),
+                     model.switching.empty() ? std::string() : unit(model.switching.front().unit),
                      // A model with units is in SI (docs/model_files.md).
                      time == "s" ? std::string("N") : std::string()};
 }
@@ -49,7 +48,7 @@ std::string to_csv(const CsvTable& t) {
   for (std::size_t c = 0; c < t.names.size(); ++c) {
     if (c) out += ',';
     // No unit, or "1" (what a model file's parameter without a unit has): a bare name.
-    out += t.units[c].empty() || t.units[c] == "1" ? t.names[c] : t.names[c] + " [" + t.units[c] + "]";
+    out += physical(t.units[c]) ? t.names[c] + " [" + t.units[c] + "]" : t.names[c];
   }
   out += '\n';
   const std::size_t n = t.rows();
