@@ -11,10 +11,13 @@
 // and the bad inputs refused by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <fstream>
 #include <initializer_list>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include "input_error.hpp"
@@ -248,6 +251,233 @@ TEST(ForcedCycles, DenHartogsCoulombOscillatorHasHisExactNonStopAmplitude) {
     EXPECT_TRUE(pt.stable);
   }
   EXPECT_LT(worst, 1e-9);  // measured: 1.2e-14 at eta = 0.6
+}
+
+// Den Hartog's oscillator with a static level Fs = 0.4 above the kinetic F = 0.3: the shipped
+// file with the parameter Fs and static_bound = "Fs".
+Model den_hartog_with_static_level() {
+  std::ifstream in(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/den_hartog.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string t = text.str();
+  const std::string bound = "static_bound = \"F\"", param = "P = {value = 1.0";
+  const auto b = t.find(bound), q = t.find(param);
+  EXPECT_NE(b, std::string::npos);
+  EXPECT_NE(q, std::string::npos);
+  t.replace(b, bound.size(), "static_bound = \"Fs\"");
+  t.insert(t.find(param), "Fs = {value = 0.4, min = 0.0, min_open = true, description = \"static level\"}\n");
+  return models::model_from_string(t, "den_hartog with Fs");
+}
+
+// That oscillator's numbers (m = k = 1, P = 1 by default): r = eta, the kinetic level F, the
+// static level Fs, U = tan(pi / (2 r)) / r, and the crossing-sliding point in P (the next test):
+// P* = (1 - r^2) sqrt(Fs^2 / r^4 + F^2 U^2) = 0.7347192.
+constexpr double kEta = 0.6, kKinetic = 0.3, kStatic = 0.4;
+double den_hartog_u() { return std::tan(kPi / (2 * kEta)) / kEta; }
+double den_hartog_p_star() {
+  const double r = kEta, u = den_hartog_u();
+  return (1 - r * r) * std::sqrt(kStatic * kStatic / (r * r * r * r) + kKinetic * kKinetic * u * u);
+}
+
+// Its branch in P from the response a simulation from rest at P = p0 reaches, to P = end.
+CycleRun den_hartog_branch_in_p(double p0, double end) {
+  SimulationStart s;
+  s.initial = Eigen::Vector3d(0, 0, 0);
+  s.t_end = 3000;
+  CycleOptions o;
+  o.param_end = end;
+  o.continuation.max_step = 0.1;
+  return cycles_from_simulation(den_hartog_with_static_level().defaults().with("P", p0), "P", s, o);
+}
+
+// Does the mass stick in the last 20 forcing periods of a simulation from the state w0 at its
+// time w0(2)?
+bool sticks_in_steady_state(const Parameters& p, const Eigen::Vector3d& w0, double period) {
+  IntegrateOptions io;
+  io.rtol = 1e-11;
+  const SimulationResult sim = simulate(p, w0, w0(2), w0(2) + 3000.0, io, AttractorOptions{});
+  for (const ModeTransition& m : sim.integration.transitions)
+    if (m.to == ContactMode::stick && m.t > sim.integration.t - 20 * period) return true;
+  return false;
+}
+
+TEST(ForcedCycles, DenHartogsResponseSticksAtItsReversalsBelowTheClosedFormForcing) {
+  // The non-stop response (two reversals per period) of x'' + x + F sgn(x') = P cos(eta t)
+  // (m = k = 1) has Den Hartog's amplitude X(P) whatever the static level. Over the half period
+  // from the reversal at x = -X (time t0) the solution gives P cos(eta t0) = -(1 - r^2) X, so the
+  // force that would hold the mass there is |k x - P cos(eta t0)| = r^2 X (docs/periodic.md,
+  // "Crossing-sliding"): it stops at its reversals once r^2 X(P) < Fs, the crossing-sliding point
+  //   P* = (1 - r^2) sqrt(Fs^2 / r^4 + F^2 U^2),  U = tan(pi / (2 r)) / r.
+  const double r = kEta, f = kKinetic, fs = kStatic, u = den_hartog_u(), p_star = den_hartog_p_star();
+  const Parameters p = den_hartog_with_static_level().defaults();  // P = 1, eta = 0.6
+  const CycleRun run = den_hartog_branch_in_p(1.0, 0.72);
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  ASSERT_FALSE(run.branch.special.empty());
+  const CycleSpecialPoint& sp = run.branch.special.front();
+  EXPECT_EQ(sp.type, CycleEvent::crossing_sliding);
+  EXPECT_TRUE(sp.refined);
+  EXPECT_NEAR(sp.point.param, p_star, 1e-10 * p_star);  // measured: 6e-14 relative (ntst 100-400)
+  EXPECT_NEAR(sp.point.reversal_margin, 0.0, 1e-10);
+  for (const CyclePoint& pt : run.branch.points) {
+    if (!pt.segments.empty()) continue;  // the stick-slip responses past it (the next test)
+    EXPECT_GE(pt.param, p_star * (1 - 1e-10));  // no slipping one past it: there the mass sticks
+    const double exact = den_hartog_amplitude(1, 1, f, pt.param, r);
+    EXPECT_NEAR(cycle_amplitude(pt), exact, 1e-8 * exact) << "P = " << pt.param;
+    // The reversal test is (r^2 X - Fs) / Fs.
+    EXPECT_NEAR(pt.reversal_margin, (r * r * exact - fs) / fs, 1e-8) << "P = " << pt.param;
+  }
+  // The simulation in contact modes (no collocation) agrees: started on the non-stop response at
+  // its reversal (x = -X, v = 0, sin(r t0) = F U (1 - r^2) / P, cos(r t0) = -(1 - r^2) X / P),
+  // a little above P* it never stops, a little below it sticks there.
+  const double period = 2 * kPi / r;
+  for (const double scale : {1.002, 0.998}) {
+    const double pp = scale * p_star, x = den_hartog_amplitude(1, 1, f, pp, r);
+    const double t0 = std::atan2(f * u * (1 - r * r) / pp, -(1 - r * r) * x / pp) / r;
+    EXPECT_EQ(sticks_in_steady_state(p.with("P", pp), Eigen::Vector3d(-x, 0, t0), period), scale < 1)
+        << "P = " << pp;
+  }
+}
+
+// The simulated steady response (contact modes, event-located) at p from rest: its cycle.
+CycleMeasures simulated_response(const Parameters& p) {
+  IntegrateOptions io;
+  io.rtol = 1e-12;
+  AttractorOptions ao;
+  ao.cycle_tol = 1e-9;
+  const SimulationResult sim = simulate(p, Eigen::Vector3d(0, 0, 0), 0.0, 6000.0, io, ao);
+  EXPECT_EQ(sim.attractor, AttractorKind::cycle) << sim.message;
+  return sim.cycle;
+}
+
+TEST(ForcedCycles, BelowTheCrossingSlidingPointTheResponseStopsAtOneReversalAsTheSimulation) {
+  // The branch of the previous test on past P*: a stop is born at one reversal (the orbit's
+  // symmetry x -> -x is broken: the simulation reaches the same response), segments slip+,
+  // stick, slip-, and the hybrid collocation follows it with the period fixed at 2 pi / eta.
+  const double r = kEta, p_star = den_hartog_p_star();
+  const Parameters p = den_hartog_with_static_level().defaults();
+  const CycleRun run = den_hartog_branch_in_p(1.0, 0.7);
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  EXPECT_NEAR(run.branch.points.back().param, 0.7, 1e-12);
+  int stops = 0;
+  for (const CyclePoint& pt : run.branch.points) {
+    EXPECT_NEAR(pt.period, 2 * kPi / r, 1e-12);
+    if (pt.param > p_star) continue;
+    ++stops;
+    ASSERT_EQ(pt.segments.size(), 3u) << "P = " << pt.param;
+    EXPECT_EQ(pt.segments[1].modes[0], ContactMode::stick);
+    EXPECT_TRUE(pt.stable) << "P = " << pt.param;
+    EXPECT_EQ(pt.trivial, -1);  // a forced response: no trivial multiplier
+    EXPECT_GE(pt.zero_multipliers, 1);
+  }
+  EXPECT_GE(stops, 3);
+  // At the end: the extremes of x against the simulation's.
+  const CycleMeasures c = simulated_response(p.with("P", 0.7));
+  const CyclePoint& end = run.branch.points.back();
+  EXPECT_NEAR(end.max(0), c.x_max(), 1e-8);
+  EXPECT_NEAR(end.min(0), c.x_min(), 1e-8);
+}
+
+TEST(ForcedCycles, TheTwoStopResponseLosesItsStopsAtTheClosedFormPointAndSlipsOnAsDenHartogs) {
+  // From the simulated response at P = 0.6 (a stop at each reversal, symmetric) upwards: the stops
+  // shrink and vanish together at P* (located from the sticking side as the vanishing of a stop,
+  // crossing_sliding), and the branch goes on as the non-stop response with Den Hartog's
+  // amplitude up to P = 1.
+  const double r = kEta, f = kKinetic, p_star = den_hartog_p_star();
+  const Parameters p = den_hartog_with_static_level().defaults().with("P", 0.6);
+  const CycleRun run = den_hartog_branch_in_p(0.6, 1.0);
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  ASSERT_EQ(run.branch.special.size(), 1u);
+  EXPECT_EQ(run.branch.special[0].type, CycleEvent::crossing_sliding);
+  EXPECT_NEAR(run.branch.special[0].point.param, p_star, 1e-10 * p_star);  // measured: 1e-13
+  const CyclePoint& first = run.branch.points.front();
+  ASSERT_EQ(first.segments.size(), 4u);
+  EXPECT_TRUE(first.stable);
+  const CycleMeasures c = simulated_response(p);
+  EXPECT_NEAR(first.max(0), c.x_max(), 1e-8);
+  EXPECT_NEAR(first.min(0), c.x_min(), 1e-8);
+  // Two stops of one duration (the response's symmetry x -> -x half a period later).
+  std::vector<double> stops;
+  for (const CycleSegment& g : first.segments)
+    if (g.modes[0] == ContactMode::stick) stops.push_back(g.duration);
+  ASSERT_EQ(stops.size(), 2u);
+  EXPECT_NEAR(stops[0], stops[1], 1e-11);
+  int slipping = 0;
+  for (const CyclePoint& pt : run.branch.points) {
+    if (!pt.segments.empty()) continue;
+    ++slipping;
+    EXPECT_GT(pt.param, p_star * (1 - 1e-10));
+    const double exact = den_hartog_amplitude(1, 1, f, pt.param, r);
+    EXPECT_NEAR(cycle_amplitude(pt), exact, 1e-8 * exact) << "P = " << pt.param;
+  }
+  EXPECT_GE(slipping, 5);
+}
+
+TEST(ForcedCycles, TheBranchDownToItsMirrorImageEndsWhereItWouldRetraceItself) {
+  // Down from P = 1 without an end in reach: non-stop to P*, the one-stop response to where a
+  // stop is born at its other reversal too (crossing-sliding at P = 0.68900917), the two-stop
+  // responses that join it to its mirror image (a stop at the other reversal; a fold between),
+  // and that mirror image back up to P*, where its stop vanishes: past it the non-stop responses
+  // it came down: the branch ends there, closed.
+  const double r = kEta, p_star = den_hartog_p_star();
+  const Parameters p = den_hartog_with_static_level().defaults();
+  const CycleRun run = den_hartog_branch_in_p(1.0, 0.3);
+  ASSERT_EQ(run.branch.status, CycleStatus::closed) << run.branch.message;
+  std::vector<double> at;
+  for (const CycleSpecialPoint& sp : run.branch.special)
+    if (sp.type == CycleEvent::crossing_sliding) at.push_back(sp.point.param);
+  ASSERT_EQ(at.size(), 4u);
+  EXPECT_NEAR(at[0], p_star, 1e-10 * p_star);
+  EXPECT_NEAR(at[1], at[2], 1e-10);  // the mirror images, the same P
+  EXPECT_NEAR(at[1], 0.68900917, 1e-7);
+  EXPECT_NEAR(at[3], p_star, 1e-10 * p_star);
+  EXPECT_NEAR(run.branch.points.back().param, p_star, 1e-10 * p_star);
+  // Each stop of the one-stop response is at one reversal: the simulation at P = 0.7 stops once
+  // per period (two mode changes into stick in two periods).
+  IntegrateOptions io;
+  io.rtol = 1e-11;
+  const SimulationResult sim = simulate(p.with("P", 0.7), Eigen::Vector3d(0, 0, 0), 0.0, 3000.0, io, AttractorOptions{});
+  int sticks = 0;
+  for (const ModeTransition& m : sim.integration.transitions)
+    if (m.to == ContactMode::stick && m.t > sim.integration.t - 2 * (2 * kPi / r)) ++sticks;
+  EXPECT_EQ(sticks, 2);
+}
+
+TEST(ForcedCycles, WithStaticEqualToKineticTheStopsStartAtTheClosedFormFriction) {
+  // The shipped file (static level = kinetic = F) along F: the non-stop response stops at its
+  // reversals once r^2 X(F) < F, at F* = P / ((1 - r^2) sqrt(1 / r^4 + U^2)) = 0.5315125 (the
+  // relation above with Fs = F). There the net force after a reversal, r^2 X - F, is 0: the mass
+  // leaves it tangentially, which the smooth collocation resolves less well (it stops 3e-3 early);
+  // the simulation just past that reaches the non-stop response, continued as a hybrid orbit with
+  // its reversals as events, which locates F*; from there the response stops at both reversals.
+  const double r = 0.6;
+  const double u = std::tan(kPi / (2 * r)) / r;
+  const double f_star = 1 / ((1 - r * r) * std::sqrt(1 / (r * r * r * r) + u * u));
+  const Model m = models::load_model_file(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/den_hartog.toml");
+  SimulationStart s;
+  s.initial = Eigen::Vector3d(0, 0, 0);
+  s.t_end = 3000;
+  CycleOptions o;
+  o.param_end = 0.7;
+  const CycleRun run = cycles_from_simulation(m.defaults(), "F", s, o);
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  ASSERT_EQ(run.branch.special.size(), 1u);
+  EXPECT_EQ(run.branch.special[0].type, CycleEvent::crossing_sliding);
+  EXPECT_NEAR(run.branch.special[0].point.param, f_star, 1e-10 * f_star);  // measured: 7e-14
+  for (const CyclePoint& pt : run.branch.points) {
+    const bool stops = std::any_of(pt.segments.begin(), pt.segments.end(), [](const CycleSegment& g) {
+      return g.modes[0] == ContactMode::stick;
+    });
+    if (stops)
+      EXPECT_GT(pt.param, f_star * (1 - 1e-10));
+    else
+      EXPECT_LT(pt.param, f_star * (1 + 1e-10));
+  }
+  // At F = 0.7: two stops per period, the simulation's extremes.
+  const CyclePoint& end = run.branch.points.back();
+  EXPECT_EQ(end.segments.size(), 4u);
+  const CycleMeasures c = simulated_response(m.defaults().with("F", 0.7));
+  EXPECT_NEAR(end.max(0), c.x_max(), 1e-8);  // measured: 4e-13
+  EXPECT_NEAR(end.min(0), c.x_min(), 1e-8);
 }
 
 TEST(ForcedCycles, TheBuiltInHarmonicForcingOnAFixedGroundIsDenHartogsOscillator) {

@@ -275,6 +275,36 @@ TEST(HybridCyclesCli, TheFolderListsTheGrazingSlidingPointAndDrawsTheBranch) {
   std::filesystem::remove_all(d);
 }
 
+TEST(HybridCyclesCli, AForcedResponseThatStartsToStopListsItsCrossingSlidingPoint) {
+  // Den Hartog's oscillator (the shipped file) along its friction level F: the non-stop response
+  // stops at its reversals from F* = 1 / ((1 - r^2) sqrt(1 / r^4 + U^2)), U = tan(pi / (2 r)) / r,
+  // r = 0.6 (docs/periodic.md, "Crossing-sliding"), then moves with two stops per period. The
+  // special point (type code 6 in special_points.csv, "crossing_sliding" in the JSON), the
+  // segments of the responses with stops, and the figure.
+  const double r = 0.6, u = std::tan(std::numbers::pi / (2 * r)) / r;
+  const double f_star = 1 / ((1 - r * r) * std::sqrt(1 / (r * r * r * r) + u * u));
+  const std::filesystem::path d = testing_cli::fresh_dir("forced_crossing_sliding");
+  const auto res = testing_cli::run("cycles --model " + std::string(STICKSLIP_SOURCE_DIR) +
+                                    "/configs/models/den_hartog.toml --from-simulation --initial x=0 --initial v=0 "
+                                    "--t-end 3000 --param F --to 0.7 --json --quiet --out " + d.string());
+  ASSERT_EQ(res.status, 0) << res.err;
+  const nlohmann::json j = nlohmann::json::parse(res.out);
+  EXPECT_EQ(j["status"], "reached_end");
+  ASSERT_EQ(j["special_points"].size(), 1u);
+  EXPECT_EQ(j["special_points"][0]["type"], "crossing_sliding");
+  EXPECT_NEAR(j["special_points"][0]["value"].get<double>(), f_star, 1e-10 * f_star);
+  EXPECT_EQ(j["last_point"]["segments"].size(), 4u);
+  std::ifstream sp(d / "special_points.csv");
+  std::string header, row;
+  std::getline(sp, header);
+  std::getline(sp, row);
+  EXPECT_EQ(row.substr(0, 2), "6,") << row;
+  EXPECT_NEAR(std::stod(row.substr(2)), j["special_points"][0]["value"].get<double>(), 1e-12);
+  EXPECT_TRUE(std::filesystem::exists(d / "segments.csv"));
+  EXPECT_TRUE(std::filesystem::exists(d / "cycle_branch.png"));
+  std::filesystem::remove_all(d);
+}
+
 }  // namespace
 }  // namespace stickslip
 namespace stickslip {
@@ -310,11 +340,15 @@ TEST(HybridCycles, ATwoBlockChainCycleOfEightSegmentsHasTheSimulatedPeriod) {
 }
 
 TEST(HybridCycles, ASequenceChangeInAChainEndsTheBranchThereWithWhatHappened) {
-  // The chain of the previous test continued in kc downwards: the blocks' slips draw together
-  // (the segments where one slips alone shrink) and the branch turns at a fold near kc = 143.33;
-  // past it a slipping contact's v_r falls below 0 inside a segment. The change is located, the
-  // cycle a simulation just past it reaches has the same segment sequence, and the branch ends
-  // with status sequence_change and a message that says both.
+  // The chain of the previous test continued in kc downwards: the segments where one block slips
+  // alone shrink (each block's slip starts and ends nearer the other's) and vanish together near
+  // kc = 143.33, where the cycle meets the in-phase motion: both blocks stick and slip together,
+  // the coupling spring unstretched, so each moves as the single block (k = 100, sigma2 = 0.4)
+  // and the eight-segment period is twice that block's stick-slip period. On the same step the
+  // branch, continued as a system of equations past the zero durations, folds and has a slip's
+  // v_r change sign: neither is a special point (they lie past the change, no orbit there). A
+  // simulation just past it reaches a cycle where both contacts change mode together, which the
+  // hybrid segments do not represent: the branch ends with status sequence_change saying both.
   const Parameters p = make_model("belt_chain", {{"blocks", "2"}, {"friction", "coulomb"}}).defaults().with("kc", 200.0);
   SimulationStart st;
   st.initial = p.model().impl().initial_state(p);
@@ -322,11 +356,33 @@ TEST(HybridCycles, ASequenceChangeInAChainEndsTheBranchThereWithWhatHappened) {
   st.t_end = 400;
   const CycleRun run = cycles_from_simulation(p, "kc", st, options(50.0));
   EXPECT_EQ(run.branch.status, CycleStatus::sequence_change) << run.branch.message;
-  EXPECT_NE(run.branch.message.find("relative velocity inside segment"), std::string::npos) << run.branch.message;
-  EXPECT_NE(run.branch.message.find("the branch does not go on"), std::string::npos) << run.branch.message;
-  ASSERT_FALSE(run.branch.special.empty());
-  EXPECT_NEAR(run.branch.points.back().param, 143.33, 0.05);
-  for (const CyclePoint& pt : run.branch.points) EXPECT_EQ(pt.segments.size(), 8u);
+  EXPECT_NE(run.branch.message.find("(the events at its ends merge) reaches 0"), std::string::npos) << run.branch.message;
+  EXPECT_NE(run.branch.message.find("several contacts chang"), std::string::npos)
+      << run.branch.message;
+  ASSERT_EQ(run.branch.special.size(), 1u);
+  const CycleSpecialPoint& change = run.branch.special.back();
+  EXPECT_EQ(change.type, CycleEvent::sequence_change);
+  // The eight-segment cycles approach kc* = 143.3308 (their short durations like sqrt(kc - kc*));
+  // the in-phase motion, as eight segments four of which last 0, solves the same equations at
+  // every kc, and the secant's trials may land on it: the located kc is good to 0.1 here.
+  EXPECT_GT(change.point.param, 143.2);
+  EXPECT_LT(change.point.param, 143.332);
+  for (const CycleSegment& g : change.point.segments) {
+    if (g.duration < 0.1) EXPECT_LT(g.duration, 1e-4 * change.point.period);
+  }
+  for (const CyclePoint& pt : run.branch.points) {
+    EXPECT_EQ(pt.segments.size(), 8u);
+    for (const CycleSegment& g : pt.segments) EXPECT_GT(g.duration, -1e-9 * pt.period) << "kc = " << pt.param;
+  }
+  // The single block's stick-slip cycle, simulated (contact modes, event-located).
+  const Parameters one = make_model("belt", {{"friction", "coulomb"}}).defaults().with("k", 100.0).with("sigma2", 0.4);
+  IntegrateOptions io;
+  io.rtol = 1e-11;
+  AttractorOptions ao;
+  ao.stop_when_converged = true;
+  const SimulationResult sim = simulate(one, one.model().impl().initial_state(one), 0.0, 2000.0, io, ao);
+  ASSERT_EQ(sim.attractor, AttractorKind::cycle);
+  EXPECT_NEAR(change.point.period, 2 * sim.cycle.period, 1e-8 * change.point.period);  // measured: 2e-10
 }
 
 TEST(HybridCycles, ANonIsolatedStickSlipCycleIsAStartFailureThatSaysSo) {

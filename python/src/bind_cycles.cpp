@@ -111,7 +111,7 @@ void setup(py::module_& m) {
       .def_property_readonly("status", [](const Cycles& c) { return std::string(to_string(c.result.branch.status)); },
                              "why the branch ended: 'reached_end', 'parameter_bound', 'max_steps', "
                              "'step_too_small', 'period_limit', 'start_failed', 'grazing_stop', "
-                             "'sequence_change' or 'hopf_point'")
+                             "'sequence_change', 'hopf_point' or 'closed'")
       .def_property_readonly("message", [](const Cycles& c) { return c.result.branch.message; },
                              "the status's detail, for people")
       .def_property_readonly("special_points", [](const Cycles& c) {

@@ -88,6 +88,7 @@ inline CyclePoint CollocationProblem<N>::measure(const Vec& x, bool multipliers)
     }
   }
   if (opt_.grazing) p.grazing_value = opt_.grazing(o, p);
+  if (opt_.reversal) p.reversal_margin = opt_.reversal(o, p);
   return p;
 }
 

@@ -69,10 +69,16 @@ class CycleProblem {
     p.newton_iterations = iters;
     return p;
   }
-  std::array<double, 4> tests(const CyclePoint& p) const {
-    return cycle_test_functions(p, opt_.trivial_tol);
+  // The four of cycle_test_functions (fold, period doubling, torus, grazing: CycleEvent's order),
+  // then the reversal test (CycleOptions::reversal), whose zero is a crossing-sliding point.
+  std::array<double, 5> tests(const CyclePoint& p) const {
+    const std::array<double, 4> t = cycle_test_functions(p, opt_.trivial_tol);
+    return {t[0], t[1], t[2], t[3], p.reversal_margin};
   }
-  std::array<double, 4> noise() const { return {opt_.fold_noise, 0, 0, 0}; }  // by CycleEvent
+  std::array<double, 5> noise() const { return {opt_.fold_noise, 0, 0, 0, 0}; }
+  static CycleEvent event_of(std::size_t e) {
+    return e == 4 ? CycleEvent::crossing_sliding : static_cast<CycleEvent>(e);
+  }
   bool detect() const { return opt_.detect; }
   LocatorParams locator(double h) const { return step_locator(opt_.refine_max_iter, opt_.refine_tol, h); }
 
@@ -120,8 +126,7 @@ class CycleProblem {
   std::optional<CycleStatus> accepted(Vec& x, Vec& t, const CyclePoint& p) {
     if (grazed_ && grazing_orbit_.nodes.size() == 0) {
       br_.last = prob_.orbit(x);  // not located: the first point past it ends the branch
-      return finish(CycleStatus::grazing_stop, "the cycle touches v_r = 0 near param " +
-                                                   format_double(p.param));
+      return finish(CycleStatus::grazing_stop, stop_what() + " near param " + format_double(p.param));
     }
     if (grazed_) {
       // The points past the grazing are not cycles of a contact that sticks there: the located
@@ -131,8 +136,8 @@ class CycleProblem {
       br_.points.push_back(br_.special.back().point);
       br_.last = grazing_orbit_;
       if (opt_.keep_orbits) br_.orbits.push_back(grazing_orbit_);
-      return finish(CycleStatus::grazing_stop, "the cycle touches v_r = 0 at param " +
-                                                   format_double(br_.special.back().point.param));
+      return finish(CycleStatus::grazing_stop,
+                    stop_what() + " at param " + format_double(br_.special.back().point.param));
     }
     if (p.period > opt_.period_max) {
       br_.last = prob_.orbit(x);
@@ -148,11 +153,13 @@ class CycleProblem {
   // The torus test is also zero at a neutral saddle (a real pair m, 1/m; floquet.hpp): a torus
   // only with a complex pair on the unit circle.
   void event(std::size_t e, CyclePoint best, const Vec& best_y, std::size_t segment, bool refined) {
-    const auto type = static_cast<CycleEvent>(e);
+    const CycleEvent type = event_of(e);
     if (type == CycleEvent::torus && !has_complex_nontrivial_pair_on_circle(best)) return;
     if (best_y.size() > 0) prob_.estimate(best_y, best);
-    if (type == CycleEvent::grazing && opt_.stop_at_grazing && !grazed_) {
+    if ((type == CycleEvent::grazing || type == CycleEvent::crossing_sliding) && opt_.stop_at_grazing &&
+        !grazed_) {
       grazed_ = true;
+      stop_ = type;
       grazing_orbit_ = best_y.size() > 0 ? prob_.orbit(best_y) : PeriodicOrbit{};
     }
     br_.special.push_back({type, std::move(best), segment, refined});
@@ -266,7 +273,15 @@ class CycleProblem {
   bool change_ = false;
   int crossings_ = 0;
   double offset_ = 0;
+  // What ended the branch (CycleOptions::stop_at_grazing), for its message.
+  std::string stop_what() const {
+    return stop_ == CycleEvent::crossing_sliding
+               ? "a slip reversal's required force reaches the static bound (crossing-sliding: the "
+                 "contact sticks there instead of reversing)"
+               : "the cycle touches v_r = 0";
+  }
   bool grazed_ = false;           // CycleOptions::stop_at_grazing: the grazing was seen
+  CycleEvent stop_ = CycleEvent::grazing;  // and whether it was a grazing or a crossing-sliding
   PeriodicOrbit grazing_orbit_;   // its located orbit
 };
 

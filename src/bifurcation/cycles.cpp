@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
+#include <boost/math/tools/roots.hpp>
 #include <fmt/format.h>
 
 #include "stickslip/bifurcation/hybrid_cycles.hpp"
@@ -73,6 +76,63 @@ PeriodicOrbit sampled_orbit(const Parameters& base, const Eigen::VectorXd& w0, d
   return o;
 }
 
+// A smooth branch of a model whose contacts stick ends where its orbit first sticks: where it
+// touches v_r = 0 (a grazing) or where a crossing of v_r = 0 would hold (CycleOptions::reversal).
+// The reversal test: at each crossing node of contact c (the mesh keeps a node on each crossing,
+// CycleOptions::switching, so v_r,c = 0 there to Newton's accuracy) the force that would hold c
+// stuck, with the other contacts slipping in their own directions, against c's static bound.
+void stop_where_it_sticks(const Parameters& base, std::size_t which, CycleOptions& opt) {
+  std::shared_ptr<ContactField> cf(base.model().impl().contact_field(base).release());
+  if (!cf) return;
+  opt.stop_at_grazing = true;
+  opt.reversal = [cf, values = base.values(), which](const PeriodicOrbit& o, const CyclePoint&) {
+    std::vector<double> q = values;
+    q[which] = o.param;
+    cf->set_parameters(q);
+    const int nc = cf->contacts();
+    const Eigen::Index cols = o.nodes.cols() - 1;  // the last node is the first again
+    // The node times: i / ncol of each mesh interval.
+    auto node_time = [&](Eigen::Index c) {
+      const Eigen::Index j = std::min<Eigen::Index>(c / o.ncol, o.ntst() - 1);
+      return o.mesh[std::size_t(j)] +
+             (o.mesh[std::size_t(j) + 1] - o.mesh[std::size_t(j)]) * double(c - j * o.ncol) / o.ncol;
+    };
+    Eigen::MatrixXd vr(nc, cols);
+    for (Eigen::Index j = 0; j < cols; ++j)
+      for (int c = 0; c < nc; ++c) vr(c, j) = cf->relative_velocity(o.nodes.col(j).data(), c);
+    std::vector<ContactMode> modes(static_cast<std::size_t>(nc));
+    std::vector<double> force(static_cast<std::size_t>(nc));
+    double best = std::numeric_limits<double>::quiet_NaN();
+    for (int c = 0; c < nc; ++c)
+      for (Eigen::Index j = 0; j < cols; ++j) {
+        // A sign change of v_r,c from node j to the next (an exact zero counted at its node): the
+        // crossing's time on the orbit's polynomials (TOMS 748, to rounding), its state there.
+        const Eigen::Index next = (j + 1) % cols;
+        const double a = vr(c, j), b = vr(c, next);
+        if (!(a * b < 0 || (a == 0 && vr(c, (j + cols - 1) % cols) * b < 0))) continue;
+        Eigen::VectorXd w = o.nodes.col(j);
+        if (a != 0) {
+          const double t0 = node_time(j), t1 = next == 0 ? 1.0 : node_time(next);
+          auto v_at = [&](double t) { return cf->relative_velocity(o.at(t).data(), c); };
+          std::uintmax_t iterations = 60;
+          const auto [lo, hi] = boost::math::tools::toms748_solve(
+              v_at, t0, t1, a, b, boost::math::tools::eps_tolerance<double>(52), iterations);
+          w = o.at(0.5 * (lo + hi));
+        }
+        for (int d = 0; d < nc; ++d)
+          modes[std::size_t(d)] = d == c ? ContactMode::stick
+                                  : vr(d, j) < 0 ? ContactMode::slip_negative
+                                                 : ContactMode::slip_positive;
+        cf->set_modes(modes);
+        cf->forces(w.data(), force.data());
+        const double bound = cf->bound(c);
+        const double margin = (std::abs(force[std::size_t(c)]) - bound) / bound;
+        if (!(margin >= best)) best = margin;  // (NaN best: the first)
+      }
+    return best;
+  };
+}
+
 // The hybrid solver's view of the model at base (hybrid_cycles.hpp), with the scales of opt.
 HybridSetup hybrid_setup(const Parameters& base, std::size_t which, ContactField& cf,
                          const CycleOptions& opt) {
@@ -92,7 +152,48 @@ HybridSetup hybrid_setup(const Parameters& base, std::size_t which, ContactField
       vs = std::max(vs, std::abs(cf.relative_velocity(e.data(), c) - cf.relative_velocity(z.data(), c)));
     }
   su.vr_scale = vs > 0 ? vs : 1.0;
+  su.time_state = opt.time_state;
+  su.forced_period = opt.forced_period;
+  su.period_multiple = opt.period_multiple;
   return su;
+}
+
+// A forced hybrid orbit's time moved into [0, T_f) (CycleOptions::time_state; autonomous: as it
+// is): only the forcing's phase matters, and a simulated cycle's time is thousands of seconds.
+void wrap_time(HybridOrbit& o, const CycleOptions& opt) {
+  if (opt.time_state < 0 || o.segments.empty()) return;
+  const double tf = opt.forced_period(o.param, nullptr);
+  const double shift = std::floor(o.segments.front().nodes(opt.time_state, 0) / tf) * tf;
+  for (HybridSegment& s : o.segments) s.nodes.row(opt.time_state).array() -= shift;
+}
+
+// A hybrid orbit without stick phases as the smooth collocation's start. A forced one from the
+// time where the forcing's phase is 0 (the collocation's t(0) = 0, CycleOptions::time_state),
+// resampled there on `fine` uniform intervals (solve_cycle_at adapts them).
+PeriodicOrbit smooth_guess(const HybridOrbit& h, const CycleOptions& opt) {
+  PeriodicOrbit po = h.joined();
+  if (opt.time_state < 0) return po;
+  const int ts = opt.time_state;
+  const double period = h.period(), tf = opt.forced_period(h.param, nullptr);
+  const double t0 = po.nodes(ts, 0);
+  const double tau0 = std::fmod(std::ceil(t0 / tf) * tf - t0, period) / period;
+  const int fine = std::min(4 * opt.ntst, 20'000);
+  PeriodicOrbit out;
+  out.ncol = po.ncol;
+  out.period = period;
+  out.param = po.param;
+  out.mesh.resize(std::size_t(fine) + 1);
+  for (int j = 0; j <= fine; ++j) out.mesh[std::size_t(j)] = double(j) / fine;
+  const int nodes = fine * po.ncol + 1;
+  out.nodes.resize(po.nodes.rows(), nodes);
+  for (int c = 0; c < nodes; ++c) {
+    const double tau = double(c) / double(nodes - 1);
+    double at = tau + tau0;
+    at -= std::floor(at);
+    out.nodes.col(c) = po.at(at);
+    out.nodes(ts, c) = tau * period;
+  }
+  return out;
 }
 
 // b's points and special points after a's (b's first point, a repeat of a's last, skipped when
@@ -134,6 +235,7 @@ HybridOrbit stuck_cycle_at(const Parameters& p1, std::size_t which, const Eigen:
   o = hybrid_orbit_from_simulation(p1, sim.cycle.section_state, sim.cycle.period, opt.ntst, opt.ncol,
                                    1e-12, why);
   o.param = p1.values()[which];
+  wrap_time(o, opt);
   return o;
 }
 
@@ -144,7 +246,7 @@ HybridOrbit stuck_cycle_at(const Parameters& p1, std::size_t which, const Eigen:
 bool append_pure_slip_from_hopf(const Parameters& base, std::size_t which, const HybridOrbit& g,
                                 const CycleOptions& opt, CycleBranch& br) {
   CycleOptions up = opt;
-  up.stop_at_grazing = true;
+  stop_where_it_sticks(base, which, up);
   up.param_end = std::numeric_limits<double>::quiet_NaN();
   up.on_point = nullptr;
   CycleRun run;
@@ -187,10 +289,39 @@ bool append_pure_slip_from_hopf(const Parameters& base, std::size_t which, const
   return true;
 }
 
+// The orbit o with a stop of contact c of duration 0 after segment k (at its end state): where a
+// reversal's required force reaches the static bound, the sequence a stop is born into.
+HybridOrbit with_stop_after(const HybridOrbit& o, std::size_t k, int c) {
+  HybridOrbit out = o;
+  HybridSegment stop;
+  stop.modes = o.segments[k].modes;
+  stop.modes[std::size_t(c)] = ContactMode::stick;
+  stop.duration = 0;
+  constexpr int intervals = 4;
+  for (int j = 0; j <= intervals; ++j) stop.mesh.push_back(double(j) / intervals);
+  const Eigen::VectorXd end = o.segments[k].nodes.col(o.segments[k].nodes.cols() - 1);
+  stop.nodes = end.replicate(1, intervals * o.ncol + 1);
+  out.segments.insert(out.segments.begin() + std::ptrdiff_t(k) + 1, std::move(stop));
+  return out;
+}
+
 // The hybrid branch from `guess` (a stick-slip cycle), and, where its stick segments vanish at a
 // grazing-sliding point, on as the pure-slip cycles of the smooth collocation.
+// A special point of `before` (all of them, or but the last: the change just located) where the
+// cycle p is: the same parameter, period and amplitude to 1e-8 of their sizes.
+bool passed_before(const CycleBranch& before, const CyclePoint& p, bool but_last, double mu_scale) {
+  const std::size_t n = before.special.size() - (but_last && !before.special.empty() ? 1 : 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const CyclePoint& q = before.special[i].point;
+    if (std::abs(q.param - p.param) <= 1e-8 * mu_scale && std::abs(q.period - p.period) <= 1e-8 * p.period &&
+        q.max.size() == p.max.size() && ((q.max - p.max).cwiseAbs().array() <= 1e-8 * (1 + p.max.cwiseAbs().array())).all())
+      return true;
+  }
+  return false;
+}
+
 CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const HybridOrbit& guess,
-                          const CycleOptions& opt, double direction) {
+                          const CycleOptions& opt, double direction, const CycleBranch* earlier) {
   const auto cf = base.model().impl().contact_field(base);
   const HybridSetup su = hybrid_setup(base, which, *cf, opt);
   HybridBranch hb = continue_hybrid(su, guess, opt, direction);
@@ -203,20 +334,43 @@ CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const Hybri
       return std::find(s.modes.begin(), s.modes.end(), ContactMode::stick) != s.modes.end();
     });
     const std::size_t np = br.points.size();
-    const double came = np >= 2 && br.points[np - 1].param < br.points[np - 2].param ? -1.0 : 1.0;
-    if (!o.segments.empty() && !sticks) {
+    // The way the branch came: from the last two points of different parameter (the located
+    // change can repeat the point before it).
+    double came = 1.0;
+    for (std::size_t q = np; q-- > 1;)
+      if (br.points[q].param != br.points[q - 1].param) {
+        came = br.points[q].param < br.points[q - 1].param ? -1.0 : 1.0;
+        break;
+      }
+    const bool vanished = o.segments.size() < hb.last_orbit.segments.size();
+    if (!o.segments.empty() && !sticks && vanished) {
       // Only slip left: the smooth collocation takes over, until it grazes again. The pure-slip
       // cycles lie on the side the hybrid branch came from where the branch folds at the grazing
       // point (the paper's values), else beyond it.
       CycleOptions smooth = opt;
-      smooth.stop_at_grazing = true;
-      const PeriodicOrbit po = o.joined();
+      stop_where_it_sticks(base, which, smooth);
+      const PeriodicOrbit po = smooth_guess(o, opt);
+      // Each way first a few steps, the way chosen, then the branch that way.
+      CycleOptions probe = smooth;
+      probe.continuation.max_steps = std::min<std::size_t>(smooth.continuation.max_steps, 3);
+      probe.on_point = nullptr;
       CycleBranch sm;
+      double way = 0;
       for (const double dir : {-came, came}) {
         sm = with_field(base.model(), [&](const auto& f) {
-          return generic::cycles_from_orbit(f, base, which, po, smooth, dir);
+          return generic::cycles_from_orbit(f, base, which, po, probe, dir);
         });
-        if (sm.points.size() >= 3 && sm.status != CycleStatus::start_failed) break;
+        // Not the way where a reversal would hold at once (past a crossing-sliding point from
+        // its sticking side the slipping cycles lie beyond it, not back).
+        const bool holds = sm.points.size() >= 2 && sm.points[1].reversal_margin < 0;
+        if (sm.points.size() >= 3 && sm.status != CycleStatus::start_failed && !holds) {
+          way = dir;
+          break;
+        }
+      }
+      if (way == 0 && !sm.points.empty()) {
+        sm.message = "neither way has slipping cycles that hold";
+        sm.points.clear();
       }
       if (sm.points.empty()) {
         // At the paper's values the grazing orbit sits on a canard (the pure-slip period changes
@@ -227,9 +381,59 @@ CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const Hybri
         br.message += "; the pure-slip cycles from there did not start (" + sm.message + ")";
         return br;
       }
+      // Slipping cycles from a change the branch has passed before (the non-stop responses it came
+      // down from, reached again up the mirror image of its one-stop responses): the rest would
+      // retrace them.
+      const double mu_scale = std::max(std::abs(o.param), opt.param_scale);
+      if ((earlier && passed_before(*earlier, sm.points.front(), false, mu_scale)) ||
+          passed_before(br, sm.points.front(), true, mu_scale)) {
+        br.status = CycleStatus::closed;
+        br.message += "; from there on it would retrace its own earlier points (the slipping cycles "
+                      "it passed at the same parameter and period)";
+        return br;
+      }
+      if (way != 0 && probe.continuation.max_steps < smooth.continuation.max_steps)
+        sm = with_field(base.model(), [&](const auto& f) {
+          return generic::cycles_from_orbit(f, base, which, po, smooth, way);
+        });
       append_branch(br, sm, true);
       return br;
     }
+    // The new sequence at the change itself where the change says what it is: the orbit without
+    // its vanished segments (a stop at a reversal, one contact's stick phase inside the others'
+    // motion), or with a stop of duration 0 born where a reversal's required force reached the
+    // static bound (crossing-sliding). Continued from there both ways: the way its new segment
+    // grows is the branch's way on; the other fails its sequence check at once.
+    std::vector<HybridOrbit> direct;
+    if (o.segments.size() >= 2 && vanished) direct.push_back(o);
+    const SequenceCheck& ch = hb.change;
+    if (ch.worst < ch.reversal_after.size() && ch.reversal_after[ch.worst] >= 0)
+      direct.push_back(with_stop_after(hb.last_orbit, std::size_t(ch.reversal_after[ch.worst]),
+                                       ch.reversal_contact[ch.worst]));
+    bool went_on = false;
+    const double mu_scale = std::max(std::abs(hb.last_orbit.param), opt.param_scale);
+    for (const HybridOrbit& d : direct) {
+      for (const double dir : {came, -came}) {
+        HybridBranch nb;
+        try {
+          nb = continue_hybrid(su, d, opt, dir);
+        } catch (const InputError&) {
+          break;  // not a sequence of one contact's change at each event
+        }
+        // Gone on: a few points away from the change (a branch may come back to its parameter:
+        // the two-stop orbits between mirror images of a one-stop response).
+        const bool moved = std::any_of(nb.branch.points.begin(), nb.branch.points.end(), [&](const CyclePoint& q) {
+          return std::abs(q.param - d.param) > 1e-9 * mu_scale;
+        });
+        if (nb.branch.points.size() < 3 || !moved) continue;
+        append_branch(br, nb.branch, true);
+        hb = std::move(nb);
+        went_on = true;
+        break;
+      }
+      if (went_on) break;
+    }
+    if (went_on) continue;
     // Another sequence: the cycle that a simulation a little past the change reaches (a stable
     // cycle), continued on with its own segments.
     const double mu_c = hb.last_orbit.param;
@@ -257,6 +461,17 @@ CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const Hybri
     hb = continue_hybrid(su, next, opt, came);
     if (hb.branch.points.empty()) {
       br.message += "; the cycle past it did not converge (" + hb.branch.message + ")";
+      return br;
+    }
+    // Segments that the solve shrinks to nothing: the simulation's cycle has contacts that change
+    // together (two blocks in phase), slightly apart only because its antiphase part had not died
+    // out yet.
+    const CyclePoint& first = hb.branch.points.front();
+    if (std::any_of(first.segments.begin(), first.segments.end(),
+                    [&](const CycleSegment& g) { return g.duration < 1e-6 * first.period; })) {
+      br.message += "; the branch does not go on (the cycle a simulation just past it reaches has "
+                    "several contacts changing their modes at one instant, not supported by the "
+                    "hybrid cycles)";
       return br;
     }
     append_branch(br, hb.branch, false);
@@ -300,7 +515,7 @@ PastGrazing past_grazing(const Parameters& base, std::size_t which, const Period
     const auto& m = out.start.segments[i].modes;
     if (std::find(m.begin(), m.end(), ContactMode::stick) != m.end()) k = int(i);
   }
-  if (k < 0 || out.start.segments.size() != 2) return out;
+  if (k < 0) return out;
   HybridSolve a = solve_hybrid_at(su, out.start, out.start.param, opt);
   if (!a.converged) return out;
   out.start = a.orbit;
@@ -311,7 +526,8 @@ PastGrazing past_grazing(const Parameters& base, std::size_t which, const Period
   back.on_point = nullptr;
   HybridBranch hb = continue_hybrid(su, a.orbit, back, -direction);
   if (hb.branch.status == CycleStatus::sequence_change && !hb.branch.special.empty() &&
-      hb.branch.special.back().type == CycleEvent::grazing_sliding) {
+      (hb.branch.special.back().type == CycleEvent::grazing_sliding ||
+       hb.branch.special.back().type == CycleEvent::crossing_sliding)) {
     HybridSolve onset;
     onset.converged = true;
     onset.orbit = hb.last_orbit;
@@ -322,34 +538,24 @@ PastGrazing past_grazing(const Parameters& base, std::size_t which, const Period
   out.toward = std::move(hb.branch);
   return out;
 }
-}  // namespace
 
-CycleRun cycles(const Parameters& base, const std::string& param, double near, CycleOptions opt) {
-  if (base.model().info().forced())
-    throw InputError(fmt::format("--from-hopf: {}; a forced model has no Hopf point to start from "
-                                 "(use --from-simulation)",
-                                 forced_equilibrium_obstacle(base.model().info())));
-  check_branch_end(base, param, opt);
-  const std::size_t which = base.index(param);
-  const auto cf = base.model().impl().contact_field(base);
-  // Contacts that stick: the pure-slip branch ends where the cycle first touches v_r = 0, and goes
-  // on as a hybrid cycle with a stick segment (hybrid_cycles.hpp).
-  if (cf) opt.stop_at_grazing = true;
-  CycleRun run = with_field(base.model(),
-                            [&](const auto& f) { return generic::cycles(f, base, which, near, opt); });
-  if (!cf || run.branch.status != CycleStatus::grazing_stop || run.branch.points.size() < 2) return run;
-  CycleBranch& br = run.branch;
+// A smooth branch of a model with contacts that stick, ended where its orbit sticks (status
+// grazing_stop: stop_where_it_sticks), goes on as hybrid cycles: from the cycle a simulation a
+// little past the located orbit reaches, back to the onset where it can be located from the hybrid
+// side, and on from there. `near`: the parameter value the branch's scales were prepared at.
+void continue_where_it_sticks(const Parameters& base, std::size_t which, double near, CycleOptions opt,
+                              CycleBranch& br) {
   const double direction =
       br.points.back().param >= br.points[br.points.size() - 2].param ? 1.0 : -1.0;
   // The scales and bounds the smooth branch had (generic::cycles prepared its own copy).
   with_field(base.model(), [&](const auto& f) {
-    generic::prepare_cycle_options(f, base, which, run.hopf.value, opt);
+    generic::prepare_cycle_options(f, base, which, near, opt);
     return 0;
   });
   const PastGrazing pg = past_grazing(base, which, br.last, direction, opt);
   if (!pg.ok) {
-    br.message = "the cycle touches v_r = 0 and sticks there; the hybrid branch could not start (" + pg.why + ")";
-    return run;
+    br.message += "; the hybrid branch past it could not start (" + pg.why + ")";
+    return;
   }
   // The grazing point is the grazing-sliding point, located from the hybrid side (the stick
   // segment's duration 0) when it could be; the branch keeps the pure-slip side's grazing orbit
@@ -368,8 +574,44 @@ CycleRun cycles(const Parameters& base, const std::string& param, double near, C
   for (CyclePoint& q : between.points) q.param_rate = -q.param_rate;
   between.status = br.status;
   append_branch(br, between, false);
-  const CycleBranch hy = hybrid_branch(base, which, pg.start, opt, pg.side);
+  CycleBranch hy = hybrid_branch(base, which, pg.start, opt, pg.side, &br);
+  // A simulation past a crossing-sliding point that reaches a slipping cycle: the smooth side
+  // stopped early (a reversal left tangentially, the static level equal to the kinetic one, is
+  // resolved less well by the smooth collocation), and the hybrid branch's first crossing-sliding
+  // point, its reversals as events, is the point: one special point where it is located there.
+  auto stuck = [](const HybridSegment& g) {
+    return std::find(g.modes.begin(), g.modes.end(), ContactMode::stick) != g.modes.end();
+  };
+  if (std::none_of(pg.start.segments.begin(), pg.start.segments.end(), stuck)) {
+    auto sp = std::find_if(br.special.begin(), br.special.end(),
+                           [](const CycleSpecialPoint& q) { return q.type == CycleEvent::crossing_sliding; });
+    auto again = std::find_if(hy.special.begin(), hy.special.end(),
+                              [](const CycleSpecialPoint& q) { return q.type == CycleEvent::crossing_sliding; });
+    if (sp != br.special.end() && again != hy.special.end()) {
+      sp->point = again->point;
+      sp->refined = again->refined;
+      hy.special.erase(again);
+    }
+  }
   append_branch(br, hy, !between.points.empty());
+}
+}  // namespace
+
+CycleRun cycles(const Parameters& base, const std::string& param, double near, CycleOptions opt) {
+  if (base.model().info().forced())
+    throw InputError(fmt::format("--from-hopf: {}; a forced model has no Hopf point to start from "
+                                 "(use --from-simulation)",
+                                 forced_equilibrium_obstacle(base.model().info())));
+  check_branch_end(base, param, opt);
+  const std::size_t which = base.index(param);
+  // Contacts that stick: the pure-slip branch ends where the cycle first touches v_r = 0 (or a
+  // reversal would hold), and goes on as a hybrid cycle with a stick segment (hybrid_cycles.hpp).
+  stop_where_it_sticks(base, which, opt);
+  CycleRun run = with_field(base.model(),
+                            [&](const auto& f) { return generic::cycles(f, base, which, near, opt); });
+  if (!opt.stop_at_grazing || run.branch.status != CycleStatus::grazing_stop || run.branch.points.size() < 2)
+    return run;
+  continue_where_it_sticks(base, which, run.hopf.value, opt, run.branch);
   return run;
 }
 
@@ -407,10 +649,8 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
                                     return m.to == ContactMode::stick && m.t >= last_period_from;
                                   });
   const ModelInfo& info = base.model().info();
-  if (sticks && info.forced())
-    throw InputError("--from-simulation: the forced response has stick phases (a stuck set-valued "
-                     "contact); periodic responses with stick segments are not continued yet (the "
-                     "hybrid collocation is autonomous): simulate it, or use a smooth friction law");
+  // A forced response: its period is k forcing periods (the stroboscopic map's), fixed.
+  if (info.forced()) opt.period_multiple = sim.cycle.multiplicity;
   if (sticks) {
     // A hybrid orbit: its segments from the simulation's mode changes (hybrid_cycles.hpp).
     std::string why;
@@ -422,15 +662,14 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
       generic::prepare_cycle_options(f, base, which, guess.param, opt);
       return 0;
     });
-    out.branch = hybrid_branch(base, which, guess, opt, 0.0);
+    wrap_time(guess, opt);
+    out.branch = hybrid_branch(base, which, guess, opt, 0.0, nullptr);
     return out;
   }
   Eigen::VectorXd w = sim.cycle.section_state;
   if (info.forced()) {
-    // A forced response: its period is k forcing periods (the stroboscopic map's), fixed, and the
-    // time its last state; the orbit from the last strobe time, a multiple of T after t = 0, so
-    // that the time of the collocation (from 0) sees the forcing in the same phase.
-    opt.period_multiple = sim.cycle.multiplicity;
+    // The orbit from the last strobe time, a multiple of T after t = 0, so that the time of the
+    // collocation (from 0) sees the forcing in the same phase.
     w[info.forcing->time_state] = 0.0;
   }
   // Sampled on four times the branch's mesh, so that solve_cycle_at adapts its ntst intervals to
@@ -438,9 +677,15 @@ CycleRun cycles_from_simulation(const Parameters& base, const std::string& param
   const int fine = std::min(4 * opt.ntst, 20'000);
   PeriodicOrbit guess = sampled_orbit(base, w, sim.cycle.period, fine, opt.ncol, io);
   guess.param = base.values()[which];
+  // Contacts that stick: a slipping cycle ends where it first sticks (a grazing, a reversal that
+  // would hold), then goes on as hybrid cycles (autonomous) or ends there (forced).
+  stop_where_it_sticks(base, which, opt);
   out.branch = with_field(base.model(), [&](const auto& f) {
     return generic::cycles_from_orbit(f, base, which, guess, opt);
   });
+  CycleBranch& br = out.branch;
+  if (!opt.stop_at_grazing || br.status != CycleStatus::grazing_stop || br.points.size() < 2) return out;
+  continue_where_it_sticks(base, which, guess.param, opt, br);
   return out;
 }
 

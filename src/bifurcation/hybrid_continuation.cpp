@@ -1,6 +1,7 @@
 // The branch of hybrid periodic orbits on the engine's PALC march (palc.hpp): the problem
 // (corrector, sequence changes, events, mesh adaptation) and continue_hybrid
 // (include/stickslip/bifurcation/hybrid_cycles.hpp has the method; hybrid_system.hpp the system).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -92,7 +93,14 @@ class HybridPalc {
     }
     return std::nullopt;
   }
-  void event(std::size_t, CyclePoint best, const Vec&, std::size_t segment, bool refined) {
+  // A fold located past a change of the sequence (on the same step) is a point of the algebraic
+  // system continued beyond its physical range (a negative duration, a slip against its sign):
+  // no orbit, so no special point; the change ends the branch there (boundary()).
+  void event(std::size_t, CyclePoint best, const Vec& best_y, std::size_t segment, bool refined) {
+    if (best_y.size() > 0 ? check_sequence(su_, sys_.unpack(best_y, ncol_)).value < 0
+                          : std::any_of(best.segments.begin(), best.segments.end(),
+                                        [](const CycleSegment& g) { return g.duration < 0; }))
+      return;
     out_.branch.special.push_back({CycleEvent::fold, std::move(best), segment, refined});
   }
   End collapsed(const Vec& x, bool have_point) {
@@ -109,34 +117,40 @@ class HybridPalc {
     return s;
   }
 
-  // Where the check of y fails, between x (holds) and y: a secant on mu of the failing measure,
-  // each trial the hybrid system at fixed mu from the chord's point.
-  End sequence_change(const Vec& x, const Vec& y, const SequenceCheck& cy) {
-    const double ms = opt_.param_scale > 0 ? opt_.param_scale : 1.0;
-    const HybridOrbit ox = sys_.unpack(x, ncol_);
-    // The measure that fails at y, followed along the step (the same sequence: the same list).
-    const std::size_t q = cy.worst;
+  // Where the sequence first fails on the step from x (holds) to y. A secant on the position c
+  // along the chord of the measure that fails at y, each trial corrected on the arclength
+  // hyperplane; then, where another measure is already negative at the located point (it failed
+  // first: on the two-block chain a duration and a velocity inside another segment both fail on
+  // one step, and at the velocity's zero the duration is -5e-4 s, no orbit), again on that one,
+  // between x and there. Not a secant on the smallest of all measures: that minimum can sit at
+  // 3e-7 for most of the step (a slip's tangential start next to a vanishing stick phase on the
+  // paper's canard) and the secant crawls.
+  struct Located {
+    bool have = false;
+    double c = 0, value = std::numeric_limits<double>::infinity();
+    HybridOrbit orbit;
+    CyclePoint point;
+    SequenceCheck check;
+  };
+  Located locate(const Vec& x, const Vec& y, std::size_t q, double a, double b, double fa, double fb,
+                 const SequenceCheck& cx) {
+    Located best;
     auto value_of = [&](const SequenceCheck& c) {
       return q < c.values.size() ? c.values[q] : std::numeric_limits<double>::quiet_NaN();
     };
-    const SequenceCheck cx = check_sequence(su_, ox);
-    double a = 0, b = 1, fa = value_of(cx), fb = cy.value;
-    HybridOrbit best = ox;
-    CyclePoint best_pt;
-    bool have = false;
     // Where the hybrid system turns singular at the change (a stick segment of duration 0 at a
     // tangency with v_r = 0), the trials next to it may not converge: the point before the step
     // is the change when its test is already at 1e-6.
-    if (std::abs(fa) < 1e-6) {
-      best_pt = measure(sys_, su_, ox);
-      have = true;
+    if (a == 0 && std::abs(fa) < 1e-6) {
+      best.have = true;
+      best.orbit = sys_.unpack(x, ncol_);
+      best.point = measure(sys_, su_, best.orbit);
+      best.check = cx;
+      best.value = std::abs(fa);
     }
-    double best_value = have ? std::abs(fa) : std::numeric_limits<double>::infinity();
-    // The chord's direction in the march's inner product, and its length.
     const double chord = norm(y - x);
     const Vec extra = ((y - x).array() * sys_.weights().array()).matrix() / chord;
     int side = 0;
-    const double mu1 = y(sys_.imu()) * ms;
     for (int it = 0; it < 60 && fa > 0 && fb < 0; ++it) {
       double c = b - fb * (b - a) / (fb - fa);
       if (!(c > a && c < b)) c = 0.5 * (a + b);
@@ -150,12 +164,14 @@ class HybridPalc {
       const SequenceCheck cc = check_sequence(su_, oz);
       const double fc = value_of(cc);
       if (!std::isfinite(fc)) break;
-      if (std::abs(fc) < best_value) {
-        best_value = std::abs(fc);
-        best = oz;
-        best_pt = measure(sys_, su_, oz);
-        best_pt.newton_iterations = its;
-        have = true;
+      if (std::abs(fc) < best.value) {
+        best.have = true;
+        best.value = std::abs(fc);
+        best.c = c;
+        best.orbit = oz;
+        best.point = measure(sys_, su_, oz);
+        best.point.newton_iterations = its;
+        best.check = cc;
       }
       // Converged in the test, or in the position along the step (not in mu alone: on a canard the
       // parameter hardly moves while the orbit, and the test, change by O(1)).
@@ -173,17 +189,51 @@ class HybridPalc {
         side = -1;
       }
     }
-    if (have) {
-      best_pt.param_rate = 0;
-      out_.branch.points.push_back(best_pt);
-      if (opt_.on_point) opt_.on_point(best_pt);
-      if (opt_.keep_orbits) out_.branch.orbits.push_back(best.joined());
-      out_.last_orbit = best;
-      out_.branch.special.push_back({cy.kind, best_pt, out_.branch.points.size() - 1, true});
+    if (best.have) {
+      best.check.worst = q;
+      best.check.what = best.check.whats[q];
+      best.check.kind = best.check.kinds[q];
+    }
+    return best;
+  }
+
+  End sequence_change(const Vec& x, const Vec& y, const SequenceCheck& cy) {
+    const double ms = opt_.param_scale > 0 ? opt_.param_scale : 1.0;
+    const SequenceCheck cx = check_sequence(su_, sys_.unpack(x, ncol_));
+    std::size_t q = cy.worst;
+    double b = 1, fb = cy.value;
+    Located best;
+    for (int round = 0; round < 4; ++round) {
+      const double fa = q < cx.values.size() ? cx.values[q] : std::numeric_limits<double>::quiet_NaN();
+      Located l = locate(x, y, q, 0.0, b, fa, fb, cx);
+      if (!l.have) break;
+      best = std::move(l);
+      // Another measure negative there, by more than the located one's own residual: it failed
+      // first.
+      std::size_t r = q;
+      for (std::size_t k = 0; k < best.check.values.size(); ++k)
+        if (best.check.values[k] < -std::max(1e-10, 10 * best.value) &&
+            (r == q || best.check.values[k] < best.check.values[r]))
+          r = k;
+      if (r == q || best.c <= 0) break;
+      q = r;
+      b = best.c;
+      fb = best.check.values[r];
+    }
+    const double mu1 = y(sys_.imu()) * ms;
+    if (best.have) {
+      best.point.param_rate = 0;
+      out_.branch.points.push_back(best.point);
+      if (opt_.on_point) opt_.on_point(best.point);
+      if (opt_.keep_orbits) out_.branch.orbits.push_back(best.orbit.joined());
+      out_.last_orbit = best.orbit;
+      out_.branch.special.push_back({best.check.kind, best.point, out_.branch.points.size() - 1, true});
+      out_.change = best.check;
     }
     return finish(CycleStatus::sequence_change,
                   fmt::format("the segment sequence changes near param {} ({} reaches 0)",
-                              format_double(have ? best.param : mu1), cy.what));
+                              format_double(best.have ? best.orbit.param : mu1),
+                              best.have ? best.check.what : cy.what));
   }
 
   HybridSystem& sys_;

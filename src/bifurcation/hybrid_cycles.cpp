@@ -67,7 +67,7 @@ using namespace hybrid_detail;
 SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
   SequenceCheck out;
   out.value = std::numeric_limits<double>::infinity();
-  auto consider = [&](double v, std::string what, CycleEvent kind) {
+  auto consider = [&](double v, std::string what, CycleEvent kind, int after = -1, int contact = -1) {
     if (v < out.value) {
       out.value = v;
       out.what = what;
@@ -77,6 +77,8 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
     out.values.push_back(v);
     out.whats.push_back(std::move(what));
     out.kinds.push_back(kind);
+    out.reversal_after.push_back(after);
+    out.reversal_contact.push_back(contact);
   };
   constexpr CycleEvent grazing = CycleEvent::grazing_sliding, other = CycleEvent::sequence_change;
   std::vector<double> p = su.base;
@@ -92,12 +94,25 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
     // A segment whose duration reaches 0 is a grazing-sliding point where it is one contact's
     // stick phase inside the same motion of the others (the modes before and after it equal:
     // slip, stick, slip); otherwise two events merge (two contacts change at one instant).
+    // A stick phase of one contact between its slips in opposite directions (slip s, stick,
+    // slip -s: a stop at a reversal) whose duration reaches 0 is a crossing-sliding point: the
+    // reversal crosses v_r = 0 without stopping beyond it.
     const std::size_t nk = o.segments.size();
-    const bool inserted = nk >= 2 && o.segments[(k + nk - 1) % nk].modes == o.segments[(k + 1) % nk].modes;
+    const HybridSegment& before = o.segments[(k + nk - 1) % nk];
+    const HybridSegment& after = o.segments[(k + 1) % nk];
+    const bool inserted = nk >= 2 && before.modes == after.modes;
+    bool stop_at_reversal = nk >= 2 && !inserted;
+    for (std::size_t c = 0; stop_at_reversal && c < s.modes.size(); ++c) {
+      const bool reverses = s.modes[c] == ContactMode::stick && before.modes[c] != ContactMode::stick &&
+                            after.modes[c] == ContactMode(-int(before.modes[c]));
+      stop_at_reversal = reverses || (before.modes[c] == s.modes[c] && after.modes[c] == s.modes[c]);
+    }
     consider(s.duration / period,
              inserted ? fmt::format("the duration of segment {}", k)
-                      : fmt::format("the duration of segment {} (the events at its ends merge)", k),
-             any_stuck && inserted ? grazing : other);
+             : stop_at_reversal
+                 ? fmt::format("the duration of segment {} (a stop at a slip reversal)", k)
+                 : fmt::format("the duration of segment {} (the events at its ends merge)", k),
+             any_stuck && inserted ? grazing : stop_at_reversal ? CycleEvent::crossing_sliding : other);
     su.field->set_modes(s.modes);
     // Inside the segment: slips keep their sign, stuck contacts their force below the bound. The
     // first and last mesh intervals are left out: a slip that starts at a breakaway where the
@@ -137,7 +152,7 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
       const double b = su.field->bound(c);
       consider((std::abs(force[std::size_t(c)]) - b) / b,
                fmt::format("contact {}'s required force at its reversal after segment {} against its static bound", c, k),
-               CycleEvent::crossing_sliding);
+               CycleEvent::crossing_sliding, int(k), c);
     }
   }
   return out;
@@ -229,7 +244,12 @@ HybridOrbit hybrid_orbit_from_simulation(const Parameters& p, const Eigen::Vecto
     starts.clear();
     for (std::size_t i = i0; i < i1; ++i) {
       if (i > i0) {
-        if (tr[i].t - tr[i - 1].t <= 1e-12 * period) {
+        // One instant to the simulation's accuracy, not to rounding: two contacts that change
+        // together by symmetry (two blocks in phase) do so slightly apart after a simulation whose
+        // antiphase part decays slowly (1e-7 of the period after 500 periods in a two-block
+        // chain next to where its antiphase cycles branch off), and a segment that short is no
+        // segment of the orbit (its collocation is singular to working accuracy).
+        if (tr[i].t - tr[i - 1].t <= 1e-6 * period) {
           why = "several contacts change their modes at one instant (not supported by the hybrid cycles)";
           return HybridOrbit{};
         }

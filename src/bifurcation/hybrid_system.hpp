@@ -195,6 +195,11 @@ class HybridSystem {
       const int last = base + ntst(k) * m_ * n_;
       const int next = offset_[std::size_t((k + 1) % S_)];
       r.segment(row, n_) = x.segment(last, n_) - x.segment(next, n_);
+      // A forced field's time does not come back: over the period it advances by k T_f(mu) (the
+      // parameter's column by the differences below, through T_f).
+      if (k == S_ - 1 && su_.time_state >= 0)
+        r(row + su_.time_state) -= su_.period_multiple * su_.forced_period(x(imu()) * ms_, nullptr) /
+                                   scale_[su_.time_state];
       if (trip)
         for (int a = 0; a < n_; ++a) {
           trip->emplace_back(row + a, last + a, 1.0);
@@ -290,25 +295,43 @@ class HybridSystem {
       if (denom != 0.0) salt += (fp - fm) * grad.transpose() / denom;
       mono = salt * mono;
     }
-    Eigen::EigenSolver<Mat> es(mono);
-    std::vector<std::complex<double>> ev(static_cast<std::size_t>(n_));
-    for (int i = 0; i < n_; ++i) ev[std::size_t(i)] = es.eigenvalues()(i);
+    // A forced field: the time's row of M is e_t (every field has dt/dt = 1, the saltations leave
+    // it), so M's eigenvalues are 1 (the time's) and those of the other states' block: the
+    // response's multipliers, without a trivial one.
+    const bool forced = su_.time_state >= 0;
+    const int nm = forced ? n_ - 1 : n_;
+    Mat red = mono;
+    if (forced) {
+      red.resize(nm, nm);
+      for (int a = 0, ra = 0; a < n_; ++a) {
+        if (a == su_.time_state) continue;
+        for (int b = 0, rb = 0; b < n_; ++b)
+          if (b != su_.time_state) red(ra, rb++) = mono(a, b);
+        ++ra;
+      }
+    }
+    Eigen::EigenSolver<Mat> es(red);
+    std::vector<std::complex<double>> ev(static_cast<std::size_t>(nm));
+    for (int i = 0; i < nm; ++i) ev[std::size_t(i)] = es.eigenvalues()(i);
     std::sort(ev.begin(), ev.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
-    const Eigen::JacobiSVD<Mat> svd(mono);
+    const Eigen::JacobiSVD<Mat> svd(red);
     const Vec sv = svd.singularValues();
     int zeros = 0;
-    for (int i = 0; i < n_; ++i)
+    for (int i = 0; i < nm; ++i)
       if (sv[i] <= 1e-10 * sv[0]) ++zeros;
-    for (int i = 0; i < zeros; ++i) ev[std::size_t(n_ - 1 - i)] = 0.0;
+    for (int i = 0; i < zeros; ++i) ev[std::size_t(nm - 1 - i)] = 0.0;
     pt.multipliers = ev;
     pt.zero_multipliers = zeros;
-    int trivial = 0;
-    for (int i = 1; i < n_; ++i)
-      if (std::abs(ev[std::size_t(i)] - 1.0) < std::abs(ev[std::size_t(trivial)] - 1.0)) trivial = i;
+    int trivial = -1;
+    if (!forced) {
+      trivial = 0;
+      for (int i = 1; i < nm; ++i)
+        if (std::abs(ev[std::size_t(i)] - 1.0) < std::abs(ev[std::size_t(trivial)] - 1.0)) trivial = i;
+    }
     pt.trivial = trivial;
-    pt.trivial_error = std::abs(ev[std::size_t(trivial)] - 1.0);
+    pt.trivial_error = trivial >= 0 ? std::abs(ev[std::size_t(trivial)] - 1.0) : 0.0;
     pt.stable = true;
-    for (int i = 0; i < n_; ++i)
+    for (int i = 0; i < nm; ++i)
       if (i != trivial && std::abs(ev[std::size_t(i)]) >= 1.0) pt.stable = false;
   }
 

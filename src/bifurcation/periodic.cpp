@@ -18,6 +18,7 @@ const char* to_string(CycleStatus s) {
     case CycleStatus::grazing_stop: return "grazing_stop";
     case CycleStatus::sequence_change: return "sequence_change";
     case CycleStatus::hopf_point: return "hopf_point";
+    case CycleStatus::closed: return "closed";
   }
   return "unknown";
 }

@@ -50,6 +50,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,14 @@ struct HybridSetup {
   std::size_t which = 0;      ///< the continuation parameter
   Eigen::VectorXd state_scale;  ///< the states' continuation scales
   double vr_scale = 1;        ///< a relative velocity's scale [m/s] (sequence checks)
+  /// A forced field (CycleOptions::time_state): the state that is the time (dt/dt = 1), -1 for an
+  /// autonomous one. Its periodicity row becomes t(end) - t(0) = period_multiple T_f(mu), the
+  /// period fixed by the forcing (segment 0 still starts at an event: t(0), the forcing's phase
+  /// there, is an unknown), and its row and column leave the monodromy matrix (no trivial
+  /// multiplier).
+  int time_state = -1;
+  std::function<double(double, double*)> forced_period;  ///< T_f(mu) [s] (forced)
+  int period_multiple = 1;                                ///< k of a period-k response (forced)
 };
 
 /// The hybrid orbit solved at fixed parameter `param` from `guess` (same segments and meshes);
@@ -118,6 +127,10 @@ struct SequenceCheck {
   std::vector<double> values;
   std::vector<std::string> whats;  ///< what each of values measures (as `what`)
   std::vector<CycleEvent> kinds;   ///< what each one's zero is (as `kind`)
+  /// For each measure of a slip reversal's required force (its zero: a stop is born there), the
+  /// segment the reversal follows; -1 for the other measures.
+  std::vector<int> reversal_after;
+  std::vector<int> reversal_contact;  ///< the contact of each such measure (as reversal_after)
   std::size_t worst = 0;  ///< the index of the smallest
 };
 /// The sequence check of the orbit o (see SequenceCheck).
@@ -130,6 +143,7 @@ SequenceCheck check_sequence(const HybridSetup& s, const HybridOrbit& o);
 struct HybridBranch {
   CycleBranch branch;      ///< the points, special points, status and counters
   HybridOrbit last_orbit;  ///< the orbit of the last point (sequence_change: the located one)
+  SequenceCheck change;    ///< sequence_change: the check at the located point (what reaches 0)
 };
 /// `direction` (+1, -1) is the parameter's direction of the first step; 0: towards opt.param_end.
 HybridBranch continue_hybrid(const HybridSetup& s, const HybridOrbit& start, const CycleOptions& opt,

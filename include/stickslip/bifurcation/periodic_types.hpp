@@ -26,9 +26,12 @@ enum class CycleStatus {
   step_too_small,  ///< Newton failed with ds below ds_min
   period_limit,    ///< the period exceeded period_max (approach to a homoclinic orbit?)
   start_failed,    ///< no first cycle converged
-  grazing_stop,    ///< (smooth branch of a model with sticking contacts) the cycle touched v_r = 0
+  grazing_stop,    ///< (smooth branch of a model with sticking contacts) the cycle touched v_r = 0,
+                   ///< or a reversal's force reached the static bound: the contact sticks there
   sequence_change, ///< (hybrid cycles, hybrid_cycles.hpp) the segment sequence changed there
   hopf_point,      ///< (hybrid cycles) on as pure-slip cycles down to the Hopf point they are born at
+  closed,          ///< (hybrid cycles) back at an earlier special point: the rest would retrace the
+                   ///< branch (a closed branch, or the mirror image of its start under a symmetry)
 };
 /// The enumerator's name, e.g. "reached_end".
 const char* to_string(CycleStatus s);
@@ -118,6 +121,13 @@ struct CycleOptions {
   /// Grazing test function of an orbit and its measured point (extrema filled; empty: none).
   /// A zero crossing is a `grazing` point.
   std::function<double(const PeriodicOrbit&, const CyclePoint&)> grazing;
+  /// Contacts that stick: the reversal test of an orbit and its measured point, the smallest
+  /// (|F_c| - F_S,c) / F_S,c over the crossings of v_r,c = 0 (slip reversals), F_c the force that
+  /// would hold contact c stuck there (NaN without a crossing; empty: none). A zero crossing is a
+  /// `crossing_sliding` point: below it the contact sticks at its reversal instead of crossing
+  /// (di Bernardo, Kowalczyk, Nordmark, Physica D 170 (2002) 175, "crossing-sliding"), and with
+  /// stop_at_grazing the branch ends there as at a grazing.
+  std::function<double(const PeriodicOrbit&, const CyclePoint&)> reversal;
   /// Called with every accepted point (progress reporting; the library itself never prints).
   std::function<void(const CyclePoint&)> on_point;
   /// Multipliers count as unreliable (period-doubling and torus tests skipped) when the computed
@@ -134,8 +144,9 @@ struct CycleOptions {
   /// [0, 1]); else the point is re-solved on a mesh anchored on them (the segment sequence
   /// changed during the step), at most kink_passes times.
   double kink_tol = 1e-9;
-  /// End the branch at its first grazing (status grazing_stop, the located grazing orbit its last
-  /// point and CycleBranch::last): a model whose contacts stick there goes on as a hybrid cycle.
+  /// End the branch at its first grazing or crossing-sliding point (status grazing_stop, the
+  /// located orbit its last point and CycleBranch::last): a model whose contacts stick there goes
+  /// on as a hybrid cycle.
   bool stop_at_grazing = false;
   int kink_passes = 6;            ///< re-solves on crossing-anchored meshes per point (see kink_tol)
   /// A forced field (ForcingInfo, model/parameters.hpp): the state time_state (the last one) is
@@ -171,6 +182,9 @@ struct CyclePoint {
   double param_rate = 0;       ///< d mu / ds (tangent); sign change = fold
   /// The grazing test function (CycleOptions::grazing) at this point; NaN without one.
   double grazing_value = std::numeric_limits<double>::quiet_NaN();
+  /// The reversal test (CycleOptions::reversal) at this point; NaN without one or without a
+  /// crossing.
+  double reversal_margin = std::numeric_limits<double>::quiet_NaN();
   double ds = 0;               ///< the step that reached this point
   int newton_iterations = 0;   ///< the corrector's iterations at this point
   int ntst = 0;                ///< mesh intervals N of its orbit
