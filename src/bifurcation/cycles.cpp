@@ -78,9 +78,10 @@ PeriodicOrbit sampled_orbit(const Parameters& base, const Eigen::VectorXd& w0, d
 
 // A smooth branch of a model whose contacts stick ends where its orbit first sticks: where it
 // touches v_r = 0 (a grazing) or where a crossing of v_r = 0 would hold (CycleOptions::reversal).
-// The reversal test: at each crossing node of contact c (the mesh keeps a node on each crossing,
-// CycleOptions::switching, so v_r,c = 0 there to Newton's accuracy) the force that would hold c
-// stuck, with the other contacts slipping in their own directions, against c's static bound.
+// The reversal test: at each crossing of v_r,c = 0 (its time on the orbit's polynomials: a
+// crossing is a segment end of the mesh only once the segments are established, and a forced
+// response's are not always) the force that would hold c stuck, with the other contacts slipping
+// in their own directions, against c's static bound.
 void stop_where_it_sticks(const Parameters& base, std::size_t which, CycleOptions& opt) {
   std::shared_ptr<ContactField> cf(base.model().impl().contact_field(base).release());
   if (!cf) return;
