@@ -386,9 +386,10 @@ TEST(ForcedCycles, TheTwoStopResponseLosesItsStopsAtTheClosedFormPointAndSlipsOn
   const Parameters p = den_hartog_with_static_level().defaults().with("P", 0.6);
   const CycleRun run = den_hartog_branch_in_p(0.6, 1.0);
   ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
-  ASSERT_EQ(run.branch.special.size(), 1u);
-  EXPECT_EQ(run.branch.special[0].type, CycleEvent::crossing_sliding);
-  EXPECT_NEAR(run.branch.special[0].point.param, p_star, 1e-10 * p_star);  // measured: 1e-13
+  const auto sp = std::find_if(run.branch.special.begin(), run.branch.special.end(),
+                               [](const CycleSpecialPoint& q) { return q.type == CycleEvent::crossing_sliding; });
+  ASSERT_NE(sp, run.branch.special.end());
+  EXPECT_NEAR(sp->point.param, p_star, 1e-10 * p_star);  // measured: 1e-13
   const CyclePoint& first = run.branch.points.front();
   ASSERT_EQ(first.segments.size(), 4u);
   EXPECT_TRUE(first.stable);
@@ -410,6 +411,36 @@ TEST(ForcedCycles, TheTwoStopResponseLosesItsStopsAtTheClosedFormPointAndSlipsOn
     EXPECT_NEAR(cycle_amplitude(pt), exact, 1e-8 * exact) << "P = " << pt.param;
   }
   EXPECT_GE(slipping, 5);
+}
+
+TEST(ForcedCycles, TheSymmetricTwoStopResponsesHaveABranchPointWhereTheAsymmetricOnesTurn) {
+  // Up from P = 0.6 the symmetric two-stop responses lose their stability where the asymmetric
+  // two-stop responses (the next test's branch down from P = 1, between the mirror images of the
+  // one-stop response) cross them: there those turn (a fold in P) and a multiplier of the
+  // symmetric ones passes +1 without a fold, a branch point. Two computations of one point: a
+  // branch point on one branch, a fold on the other. The hybrid system is singular at a branch
+  // point, so the locator's trials next to it do not converge: the point is the best trial of a
+  // bracket (unrefined; 3.4e-5 off at the CLI's default steps, 3e-8 at these).
+  const CycleRun up = den_hartog_branch_in_p(0.6, 1.0);
+  const CycleRun down = den_hartog_branch_in_p(1.0, 0.3);
+  std::vector<const CycleSpecialPoint*> bp, folds;
+  for (const CycleSpecialPoint& q : up.branch.special)
+    if (q.type == CycleEvent::branch_point) bp.push_back(&q);
+  for (const CycleSpecialPoint& q : down.branch.special)
+    if (q.type == CycleEvent::fold) folds.push_back(&q);
+  ASSERT_EQ(bp.size(), 1u);
+  ASSERT_EQ(folds.size(), 1u);
+  EXPECT_NEAR(bp[0]->point.param, folds[0]->point.param, 1e-4);
+  EXPECT_NEAR(bp[0]->point.period, folds[0]->point.period, 1e-12);
+  // Stable below it, unstable above (up to P*, where the stops vanish).
+  for (const CyclePoint& pt : up.branch.points) {
+    if (pt.segments.empty()) continue;
+    if (pt.param < bp[0]->point.param - 1e-6) {
+      EXPECT_TRUE(pt.stable) << "P = " << pt.param;
+    } else if (pt.param > bp[0]->point.param + 1e-6) {
+      EXPECT_FALSE(pt.stable) << "P = " << pt.param;
+    }
+  }
 }
 
 TEST(ForcedCycles, TheBranchDownToItsMirrorImageEndsWhereItWouldRetraceItself) {
@@ -467,10 +498,11 @@ TEST(ForcedCycles, WithStaticEqualToKineticTheStopsStartAtTheClosedFormFriction)
     const bool stops = std::any_of(pt.segments.begin(), pt.segments.end(), [](const CycleSegment& g) {
       return g.modes[0] == ContactMode::stick;
     });
-    if (stops)
+    if (stops) {
       EXPECT_GT(pt.param, f_star * (1 - 1e-10));
-    else
+    } else {
       EXPECT_LT(pt.param, f_star * (1 + 1e-10));
+    }
   }
   // At F = 0.7: two stops per period, the simulation's extremes.
   const CyclePoint& end = run.branch.points.back();

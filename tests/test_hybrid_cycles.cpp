@@ -368,7 +368,9 @@ TEST(HybridCycles, ASequenceChangeInAChainEndsTheBranchThereWithWhatHappened) {
   EXPECT_GT(change.point.param, 143.2);
   EXPECT_LT(change.point.param, 143.332);
   for (const CycleSegment& g : change.point.segments) {
-    if (g.duration < 0.1) EXPECT_LT(g.duration, 1e-4 * change.point.period);
+    if (g.duration < 0.1) {
+      EXPECT_LT(g.duration, 1e-4 * change.point.period);
+    }
   }
   for (const CyclePoint& pt : run.branch.points) {
     EXPECT_EQ(pt.segments.size(), 8u);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <optional>
 
@@ -42,8 +43,25 @@ class HybridPalc {
     p.newton_iterations = its;
     return p;
   }
-  std::array<double, 1> tests(const CyclePoint& p) const { return {p.param_rate}; }
-  std::array<double, 1> noise() const { return {opt_.fold_noise}; }
+  // The fold test, then the product of (m - 1) over the multipliers that are neither trivial nor
+  // exactly 0: its sign changes where one passes +1, at a fold (the first test's) or where
+  // another branch crosses this one and the march goes straight on (a branch point: the
+  // symmetric two-stop responses of Den Hartog's oscillator where the asymmetric ones cross
+  // them). Not evaluated where the product is rounding: a multiplier above 1e6, or an autonomous
+  // cycle's trivial multiplier farther than trivial_tol from 1 (the canard next to grazing).
+  std::array<double, 2> tests(const CyclePoint& p) const { return {p.param_rate, branch_test(p)}; }
+  std::array<double, 2> noise() const { return {opt_.fold_noise, 0}; }
+  double branch_test(const CyclePoint& p) const {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    if (p.multipliers.empty() || (p.trivial >= 0 && !(p.trivial_error <= opt_.trivial_tol))) return nan;
+    std::complex<double> product = 1.0;
+    for (std::size_t i = 0; i < p.multipliers.size(); ++i) {
+      if (int(i) == p.trivial || p.multipliers[i] == 0.0) continue;
+      if (std::abs(p.multipliers[i]) > 1e6) return nan;
+      product *= p.multipliers[i] - 1.0;
+    }
+    return product.real();
+  }
   bool detect() const { return opt_.detect; }
   LocatorParams locator(double h) const { return step_locator(opt_.refine_max_iter, opt_.refine_tol, h); }
   bool watch_before_finalise(const Vec&) const { return false; }
@@ -96,11 +114,18 @@ class HybridPalc {
   // A fold located past a change of the sequence (on the same step) is a point of the algebraic
   // system continued beyond its physical range (a negative duration, a slip against its sign):
   // no orbit, so no special point; the change ends the branch there (boundary()).
-  void event(std::size_t, CyclePoint best, const Vec& best_y, std::size_t segment, bool refined) {
+  void event(std::size_t e, CyclePoint best, const Vec& best_y, std::size_t segment, bool refined) {
     if (best_y.size() > 0 ? check_sequence(su_, sys_.unpack(best_y, ncol_)).value < 0
                           : std::any_of(best.segments.begin(), best.segments.end(),
                                         [](const CycleSegment& g) { return g.duration < 0; }))
       return;
+    if (e == 1) {
+      // A fold on the same step is that multiplier through +1.
+      const auto& sp = out_.branch.special;
+      if (!sp.empty() && sp.back().type == CycleEvent::fold && sp.back().after == segment) return;
+      out_.branch.special.push_back({CycleEvent::branch_point, std::move(best), segment, refined});
+      return;
+    }
     out_.branch.special.push_back({CycleEvent::fold, std::move(best), segment, refined});
   }
   End collapsed(const Vec& x, bool have_point) {

@@ -32,6 +32,7 @@ const char* to_string(CycleEvent e) {
     case CycleEvent::grazing_sliding: return "grazing_sliding";
     case CycleEvent::sequence_change: return "sequence_change";
     case CycleEvent::crossing_sliding: return "crossing_sliding";
+    case CycleEvent::branch_point: return "branch_point";
   }
   return "unknown";
 }

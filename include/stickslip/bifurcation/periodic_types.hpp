@@ -40,7 +40,18 @@ const char* to_string(CycleStatus s);
 /// the orbit touches v_r = 0; crossing_sliding, a crossing of v_r = 0 (a slip reversal) becomes a
 /// stick phase (the required force there reaches the static bound); sequence_change, another
 /// change of the segment sequence.
-enum class CycleEvent { fold, period_doubling, torus, grazing, grazing_sliding, sequence_change, crossing_sliding };
+/// branch_point (hybrid cycles): a multiplier passes +1 without a fold, where another branch
+/// crosses (the march goes straight on along its own).
+enum class CycleEvent {
+  fold,
+  period_doubling,
+  torus,
+  grazing,
+  grazing_sliding,
+  sequence_change,
+  crossing_sliding,
+  branch_point
+};
 /// The enumerator's name, e.g. "period_doubling".
 const char* to_string(CycleEvent e);
 
