@@ -17,7 +17,11 @@
 //                     the static bound)
 // The events fix the orbit's time shift, so there is no phase condition; the unknowns (the node
 // values, the S durations, mu) and the equations balance with one more, the arclength condition
-// of the continuation (or mu fixed). Each segment is collocated at the Gauss points on its own
+// of the continuation (or mu fixed). A forced field (its time t a state, dt/dt = 1: HybridSetup::
+// time_state) replaces the time's periodicity by
+//     t_(S-1)(1) - t_0(0) = k T_f(mu)                             (k forcing periods)
+// with t_0(0), the forcing's phase at segment 0's event, an unknown; its multipliers are those
+// of the monodromy matrix without the time's row and column (no trivial one). Each segment is collocated at the Gauss points on its own
 // mesh (degree m, collocation.hpp); a stick segment of the belt block (x' = v_b, v' = 0) is a
 // polynomial of degree 1, which the collocation represents exactly, so stick segments are
 // collocated like the others (docs/decisions.md, "Hybrid cycles"). Newton's method on the whole
