@@ -309,10 +309,11 @@ def cycles_folder(folder):
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
         for ax, y, label in ((axes[0], amp, "amplitude of x (half peak-to-peak)"), (axes[1], period, "period")):
-            # Pure slip (v_r keeps its sign), past grazing (v_r reverses: the smooth laws' stick-slip)
-            # and, with contacts that stick, cycles with stick segments.
+            # Pure slip (v_r keeps its sign), v_r reversing (past grazing: the smooth laws' stick-slip;
+            # a forced Coulomb contact's non-stop motion) and, with contacts that stick, cycles with
+            # stick segments.
             for part, colour, what in ((~stick & ~reverses, "C0", "pure slip"),
-                                       (~stick & reverses, "C2", "v_r reverses (past grazing)"),
+                                       (~stick & reverses, "C2", "v_r reverses"),
                                        (stick, "C3", "stick-slip (stick segments)")):
                 if not part.any():
                     continue
@@ -327,6 +328,11 @@ def cycles_folder(folder):
                 ax.plot([sp["value"]], [v], markers.get(sp["type"], "D"), color="C4", ms=7)
                 labels.append((sp["value"], v, sp["type"].replace("_", "-")))
             annotate_points(ax, labels)
+            # A period fixed by the forcing: its value, not an offset and rounding-level ticks.
+            finite = y[np.isfinite(y)]
+            if y is period and finite.size and np.ptp(finite) <= 1e-9 * abs(finite.mean()):
+                ax.ticklabel_format(axis="y", useOffset=False)
+                ax.set_ylim(0.99 * finite.mean(), 1.01 * finite.mean())
             ax.set_xlabel(header[0])
             ax.set_ylabel(label + (" [" + header[names.index("amplitude" if y is amp else "period")].split(" [")[1]
                                    if " [" in header[names.index("amplitude" if y is amp else "period")] else ""))
