@@ -512,6 +512,33 @@ TEST(ForcedCycles, WithStaticEqualToKineticTheStopsStartAtTheClosedFormFriction)
   EXPECT_NEAR(end.min(0), c.x_min(), 1e-8);
 }
 
+TEST(ForcedSimulation, AStuckBlockIsNeverHeldBeyondItsBoundInsideALongStep) {
+  // Stuck at x0, the mass needs the force P cos(eta t) - k x0 to stay; a stop through the
+  // forcing's peak where that exceeds F must break away there, even when the integrator's step
+  // (long: nothing moves while stuck) spans the peak with the force inside the bound at both of
+  // its ends. Every stuck sample of a run at eta = 0.2, F = 0.4262 within the bound.
+  const Model m = models::load_model_file(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/den_hartog.toml");
+  const double f = 0.4262, eta = 0.2;
+  IntegrateOptions io;
+  io.rtol = 1e-11;
+  io.output = OutputMode::uniform;
+  io.output_step = 0.01;
+  const SimulationResult sim = simulate(m.defaults().with("eta", eta).with("F", f), Eigen::Vector3d(0, 0, 0), 0.0,
+                                        1000.0, io, AttractorOptions{});
+  const SampleTable& s = sim.integration.samples;
+  ASSERT_EQ(s.contacts, 1);
+  double worst = 0;
+  int stuck = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.modes[i] != ContactMode::stick) continue;
+    ++stuck;
+    const double x = s.w[i * std::size_t(s.dim)];
+    worst = std::max(worst, std::abs(std::cos(eta * s.t[i]) - x) - f);
+  }
+  EXPECT_GT(stuck, 1000);
+  EXPECT_LT(worst, 1e-9 * f);  // before: 4.2e-4 (held through the peak at x0 = 0.5734)
+}
+
 TEST(ForcedCycles, TheBuiltInHarmonicForcingOnAFixedGroundIsDenHartogsOscillator) {
   // belt with friction=coulomb and forcing=harmonic at vb = 0: a constant kinetic level Fc = Fs
   // (vs = 0), no viscous term, m = k = 1 as the file's.

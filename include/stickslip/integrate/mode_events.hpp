@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
+#include <boost/math/tools/minima.hpp>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -71,9 +73,17 @@ class ModeEvents {
     double th = 2.0;
     for (int c = 0; c < n_; ++c) {
       const int s = surfaces.sign(std::size_t(c));
-      if (s == 0 || sign_of(g1[std::size_t(c)]) == s) continue;
-      const DenseOutput<dim>& dense = dense_of();
+      if (s == 0) continue;
       auto g = [&](const State& x) { return surfaces.value(x, std::size_t(c)); };
+      if (modes_.mode(c) == ContactMode::stick) {
+        const auto [lo, hi] = first_excess(dense_of(), g, s);
+        if (lo < hi) {
+          th = std::min(th, locate(dense_of(), g, lo, hi));
+          continue;
+        }
+      }
+      if (sign_of(g1[std::size_t(c)]) == s) continue;
+      const DenseOutput<dim>& dense = dense_of();
       const auto [lo, hi] = bracket(dense, g, s);
       th = std::min(th, lo == hi ? lo : locate(dense, g, lo, hi));
     }
@@ -159,6 +169,46 @@ class ModeEvents {
       return {0.0, 0.0};
     }
     return {0.0, 1.0};
+  }
+
+  /// The first crossing inside a step of a stuck contact's F_S - |F_req| (g, sign s while it
+  /// holds). The state of a stuck block hardly changes (Den Hartog's oscillator: not at all), so
+  /// its steps are long, and a forcing's peak inside one can lift |F_req| above F_S and back
+  /// (missed at the step's ends: the block was held past its bound by 0.1 % of F_S at eta =
+  /// 0.2), or above and back before the crossing at the step's end (the root finder on the whole
+  /// step found that last one). g on the dense output at theta = 0, 1/8, .., 1; at each local
+  /// minimum of those samples before the first one that crossed, s g is minimised on the two
+  /// intervals around it (Brent, boost::math::tools::brent_find_minima). The bracket (lo, hi) of
+  /// the first crossing, or (0, 0): none, or g is at its bound at the step's start (then the
+  /// caller's bracket of a crossing at the step's end applies).
+  template <class G>
+  std::pair<double, double> first_excess(const DenseOutput<dim>& dense, const G& g, int s) const {
+    constexpr int samples = 8;
+    State x(dense.r[0].size());
+    auto sg = [&](double th) {
+      dense.at_theta(th, x);
+      return s * g(x);
+    };
+    std::array<double, samples + 1> v{};
+    v[0] = s * g(dense.r[0]);
+    if (!(v[0] > 0)) return {0.0, 0.0};
+    int crossed = 0;
+    for (int j = 1; j <= samples && crossed == 0; ++j) {
+      v[std::size_t(j)] = sg(double(j) / samples);
+      if (!(v[std::size_t(j)] > 0)) crossed = j;
+    }
+    const int last = crossed > 0 ? crossed - 1 : samples;
+    for (int j = 0; j <= last; ++j) {
+      const bool below_left = j == 0 || v[std::size_t(j)] <= v[std::size_t(j - 1)];
+      const bool below_right = j == samples || v[std::size_t(j)] <= v[std::size_t(j + 1)];
+      if (!below_left || !below_right) continue;
+      const double a = double(std::max(j - 1, 0)) / samples, b = double(std::min(j + 1, samples)) / samples;
+      const auto [at, value] = boost::math::tools::brent_find_minima(sg, a, b, 40);
+      if (value > 0) continue;
+      return {at < double(j) / samples ? a : double(j) / samples, at};  // s g > 0 at its start
+    }
+    if (crossed > 0) return {double(crossed - 1) / samples, double(crossed) / samples};
+    return {0.0, 0.0};
   }
 
   bool fail_conflict(double t, const typename ContactModes<typename Sys::Model>::Choice& choice,
