@@ -432,9 +432,13 @@ TEST(ForcedCycles, TheSymmetricTwoStopResponsesHaveABranchPointWhereTheAsymmetri
   ASSERT_EQ(folds.size(), 1u);
   EXPECT_NEAR(bp[0]->point.param, folds[0]->point.param, 1e-4);
   EXPECT_NEAR(bp[0]->point.period, folds[0]->point.period, 1e-12);
-  // Stable below it, unstable above (up to P*, where the stops vanish).
+  // Stable below it, unstable above (up to P*, where the stops vanish; the located point there
+  // has the multipliers of the non-stop responses beyond it, its new sequence).
   for (const CyclePoint& pt : up.branch.points) {
-    if (pt.segments.empty()) continue;
+    const bool stops_vanished = std::any_of(pt.segments.begin(), pt.segments.end(), [&](const CycleSegment& g) {
+      return g.duration <= 1e-7 * pt.period;
+    });
+    if (pt.segments.empty() || stops_vanished) continue;
     if (pt.param < bp[0]->point.param - 1e-6) {
       EXPECT_TRUE(pt.stable) << "P = " << pt.param;
     } else if (pt.param > bp[0]->point.param + 1e-6) {
@@ -512,6 +516,33 @@ TEST(ForcedCycles, WithStaticEqualToKineticTheStopsStartAtTheClosedFormFriction)
   EXPECT_NEAR(end.min(0), c.x_min(), 1e-8);
 }
 
+// The shipped file (static level = kinetic = F, m = k = P = 1) at the low forcing frequency eta =
+// 0.2, where a stop can hold through the forcing's peak: its branch in F from the response a
+// simulation from rest reaches at F = 0.3, to `end`.
+CycleRun den_hartog_low_frequency_branch(double end) {
+  const Model m = models::load_model_file(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/den_hartog.toml");
+  SimulationStart s;
+  s.initial = Eigen::Vector3d(0, 0, 0);
+  s.t_end = 3000;
+  CycleOptions o;
+  o.param_end = end;
+  return cycles_from_simulation(m.defaults().with("eta", 0.2).with("F", 0.3), "F", s, o);
+}
+
+// The stops of the last forcing period of a simulation from rest at eta = 0.2 and friction F.
+int den_hartog_low_frequency_stops(double f) {
+  const Model m = models::load_model_file(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/den_hartog.toml");
+  IntegrateOptions io;
+  io.rtol = 1e-11;
+  const double t_end = 3000, period = 2 * kPi / 0.2;
+  const SimulationResult sim = simulate(m.defaults().with("eta", 0.2).with("F", f), Eigen::Vector3d(0, 0, 0), 0.0,
+                                        t_end, io, AttractorOptions{});
+  int stops = 0;
+  for (const ModeTransition& t : sim.integration.transitions)
+    if (t.to == ContactMode::stick && t.t > sim.integration.t - period) ++stops;
+  return stops;
+}
+
 TEST(ForcedSimulation, AStuckBlockIsNeverHeldBeyondItsBoundInsideALongStep) {
   // Stuck at x0, the mass needs the force P cos(eta t) - k x0 to stay; a stop through the
   // forcing's peak where that exceeds F must break away there, even when the integrator's step
@@ -537,6 +568,72 @@ TEST(ForcedSimulation, AStuckBlockIsNeverHeldBeyondItsBoundInsideALongStep) {
   }
   EXPECT_GT(stuck, 1000);
   EXPECT_LT(worst, 1e-9 * f);  // before: 4.2e-4 (held through the peak at x0 = 0.5734)
+}
+
+TEST(ForcedCycles, AStopSplitsWhereItsHoldingForceTouchesTheBoundAtTheForcingsPeak) {
+  // Up in F from the response with four stops (stick, slip, a short stop, slip, then the mirror
+  // image): the slip between the long stop and the short one shrinks like the square root of
+  // the distance to F* and vanishes there; beyond, the two stops are one, through the forcing's
+  // peak. An adding-sliding point (a slip excursion born inside a stick phase, read downwards).
+  // At F* the excursion has length 0 at the peak of P cos(eta t), where the force that holds
+  // the mass at its stop x0 is P - k x0 = F: so x0 = (P - F*) / k, the orbit's largest x.
+  const CycleRun run = den_hartog_low_frequency_branch(0.5);
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  ASSERT_EQ(run.branch.special.size(), 1u);
+  const CycleSpecialPoint& sp = run.branch.special[0];
+  EXPECT_EQ(sp.type, CycleEvent::adding_sliding);
+  EXPECT_TRUE(sp.refined);
+  const double f_star = sp.point.param;
+  EXPECT_NEAR(f_star, 0.4267440146, 1e-9);  // measured: 0.42674401464 (ntst 200)
+  EXPECT_NEAR(sp.point.max(0), 1.0 - f_star, 1e-10);  // measured: 2.3e-12
+  // Four stops a period below, two above, in the simulation (contact modes, every breakaway
+  // found inside its step): 0.12 s of slip at F* (1 - 1e-4).
+  EXPECT_EQ(den_hartog_low_frequency_stops(f_star * (1 - 1e-4)), 4);
+  EXPECT_EQ(den_hartog_low_frequency_stops(f_star * (1 + 1e-4)), 2);
+  for (const CyclePoint& pt : run.branch.points) {
+    if (pt.param < f_star * (1 - 1e-12)) {
+      EXPECT_EQ(pt.segments.size(), 8u) << "F = " << pt.param;
+    } else if (pt.param > f_star * (1 + 1e-12)) {
+      EXPECT_EQ(pt.segments.size(), 4u) << "F = " << pt.param;
+    }
+    EXPECT_TRUE(pt.stable) << "F = " << pt.param;
+  }
+}
+
+TEST(ForcedCycles, AStopBornAtAGrazeWithStaticEqualToKineticIsNoFold) {
+  // Down in F from the same response: the short stop (between two slips one way) shrinks like the
+  // square root of the distance and vanishes at a grazing-sliding point F_g; the algebraic system
+  // of the stop's side turns there (its duration goes on through 0), which is the change, not a
+  // fold of the responses: the branch goes on down with two stops a period.
+  const CycleRun run = den_hartog_low_frequency_branch(0.2);
+  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  ASSERT_EQ(run.branch.special.size(), 1u);
+  const CycleSpecialPoint& sp = run.branch.special[0];
+  EXPECT_EQ(sp.type, CycleEvent::grazing_sliding);
+  const double f_g = sp.point.param;
+  EXPECT_NEAR(f_g, 0.29798044882, 1e-9);  // measured: 0.297980448819
+  // The simulation: four stops a period above, two below. Its slips' v_r is checked for a zero at
+  // the ends of each step only, so a stop shorter than about 0.03 s (closer than 1e-3 to F_g)
+  // is missed; 5e-3 away it lasts 0.05 s.
+  EXPECT_EQ(den_hartog_low_frequency_stops(f_g * (1 + 5e-3)), 4);
+  EXPECT_EQ(den_hartog_low_frequency_stops(f_g * (1 - 5e-3)), 2);
+  // The short stop at the start (F = 0.3) lasts as long as the simulation's: 0.1351 s.
+  const Model m = models::load_model_file(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/den_hartog.toml");
+  IntegrateOptions io;
+  io.rtol = 1e-12;
+  const SimulationResult sim = simulate(m.defaults().with("eta", 0.2).with("F", 0.3), Eigen::Vector3d(0, 0, 0), 0.0,
+                                        3000.0, io, AttractorOptions{});
+  const auto& tr = sim.integration.transitions;
+  double shortest = 1e9;
+  for (std::size_t i = 0; i + 1 < tr.size(); ++i)
+    if (tr[i].to == ContactMode::stick && tr[i].t > sim.integration.t - 2 * kPi / 0.2)
+      shortest = std::min(shortest, tr[i + 1].t - tr[i].t);
+  double branch_shortest = 1e9;
+  for (const CycleSegment& g : run.branch.points.front().segments)
+    if (g.modes[0] == ContactMode::stick) branch_shortest = std::min(branch_shortest, g.duration);
+  EXPECT_NEAR(branch_shortest, shortest, 1e-9);  // measured: 3e-12 (0.13509290839 s)
+  EXPECT_NEAR(run.branch.points.back().param, 0.2, 1e-12);
+  EXPECT_EQ(run.branch.points.back().segments.size(), 4u);
 }
 
 TEST(ForcedCycles, TheBuiltInHarmonicForcingOnAFixedGroundIsDenHartogsOscillator) {

@@ -138,7 +138,7 @@ void setup(CLI::App& app) {
     if (hybrid) out.add_csv("segments.csv", st);
     // special_points.csv: one row per special point (type as the CycleEvent code: 0 fold, 1
     // period_doubling, 2 torus, 3 grazing, 4 grazing_sliding, 5 sequence_change, 6
-    // crossing_sliding, 7 branch_point; docs/cli.md).
+    // crossing_sliding, 7 branch_point, 8 adding_sliding, 9 switching_sliding; docs/cli.md).
     if (!br.special.empty()) {
       CsvTable sp;
       std::vector<double> type, value, sp_period, sp_amp, sp_minvr, sp_stable, refined;

@@ -305,7 +305,8 @@ def cycles_folder(folder):
     stick = cols[names.index("stick_time")] > 0 if "stick_time" in names else np.zeros(len(x), bool)
     reverses = cols[names.index("crossings")] > 0 if "crossings" in names else np.zeros(len(x), bool)
     markers = {"fold": "o", "period_doubling": "s", "torus": "^", "grazing": "D",
-               "grazing_sliding": "D", "sequence_change": "X", "crossing_sliding": "P", "branch_point": "*"}
+               "grazing_sliding": "D", "sequence_change": "X", "crossing_sliding": "P", "branch_point": "*",
+               "adding_sliding": "v", "switching_sliding": ">"}
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
         for ax, y, label in ((axes[0], amp, "amplitude of x (half peak-to-peak)"), (axes[1], period, "period")):

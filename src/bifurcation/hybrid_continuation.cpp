@@ -2,6 +2,7 @@
 // (corrector, sequence changes, events, mesh adaptation) and continue_hybrid
 // (include/stickslip/bifurcation/hybrid_cycles.hpp has the method; hybrid_system.hpp the system).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <complex>
@@ -71,12 +72,11 @@ class HybridPalc {
   // The parameter's end and the sequence checks between the current point x and the new y.
   std::optional<End> boundary(const Vec& x, const Vec& y, const Vec& ty, double h, bool) {
     (void)ty;
-    (void)h;
     const double ms = opt_.param_scale > 0 ? opt_.param_scale : 1.0;
     const double mu0 = x(sys_.imu()) * ms, mu1 = y(sys_.imu()) * ms;
     const HybridOrbit oy = sys_.unpack(y, ncol_);
     const SequenceCheck cy = check_sequence(su_, oy);
-    if (cy.value < 0) return sequence_change(x, y, cy);
+    if (cy.value < 0) return sequence_change(x, y, cy, h);
     auto crossed = [&](double v) { return std::isfinite(v) && (mu0 - v) * (mu1 - v) < 0; };
     std::optional<std::pair<double, End>> end;
     if (crossed(opt_.param_end)) end = {{opt_.param_end, CycleStatus::reached_end}};
@@ -109,15 +109,25 @@ class HybridPalc {
       sys_.adapt(x, {&t});
       t /= norm(t);
     }
+    tangent_ = t;
     return std::nullopt;
   }
   // A fold located past a change of the sequence (on the same step) is a point of the algebraic
   // system continued beyond its physical range (a negative duration, a slip against its sign):
   // no orbit, so no special point; the change ends the branch there (boundary()).
+  // A fold where a segment's duration is 0 (within the instant of 1e-6 of the period) is the
+  // change itself: a duration that vanishes like the square root of the parameter's distance (a
+  // stick phase born at a graze where the static level equals the kinetic one) continues
+  // algebraically through 0 to negative values, so the algebraic system turns there (Den
+  // Hartog's oscillator at eta = 0.2: the 'fold' 4e-12 from the grazing-sliding point).
   void event(std::size_t e, CyclePoint best, const Vec& best_y, std::size_t segment, bool refined) {
     if (best_y.size() > 0 ? check_sequence(su_, sys_.unpack(best_y, ncol_)).value < 0
                           : std::any_of(best.segments.begin(), best.segments.end(),
                                         [](const CycleSegment& g) { return g.duration < 0; }))
+      return;
+    if (e == 0 && std::any_of(best.segments.begin(), best.segments.end(), [&](const CycleSegment& g) {
+          return g.duration < 1e-6 * best.period;
+        }))
       return;
     if (e == 1) {
       // A fold on the same step is that multiplier through +1.
@@ -156,6 +166,7 @@ class HybridPalc {
     HybridOrbit orbit;
     CyclePoint point;
     SequenceCheck check;
+    bool switched = false;  // located on another measure than the one that failed at the step's end
   };
   Located locate(const Vec& x, const Vec& y, std::size_t q, double a, double b, double fa, double fb,
                  const SequenceCheck& cx) {
@@ -176,15 +187,26 @@ class HybridPalc {
     const double chord = norm(y - x);
     const Vec extra = ((y - x).array() * sys_.weights().array()).matrix() / chord;
     int side = 0;
+    Vec za = x;
     for (int it = 0; it < 60 && fa > 0 && fb < 0; ++it) {
       double c = b - fb * (b - a) / (fb - fa);
       if (!(c > a && c < b)) c = 0.5 * (a + b);
       // The trial: the point at arclength c L along the chord from x, corrected under that
       // arclength condition (a fixed-parameter solve would be singular where the branch is
       // vertical in mu, as on the canard next to the paper's grazing point).
-      Vec z = x + c * (y - x);
+      Vec z;
       int its = 0;
-      if (!sys_.newton(z, extra, x, c * chord, its, nullptr)) break;
+      bool ok = false;
+      for (int shrink = 0; shrink < 8 && !ok; ++shrink) {
+        z = x + c * (y - x);
+        ok = sys_.newton(z, extra, x, c * chord, its, nullptr);
+        if (!ok) {
+          z = za;
+          ok = sys_.newton(z, extra, x, c * chord, its, nullptr);
+        }
+        if (!ok) c = a + 0.5 * (c - a);
+      }
+      if (!ok) break;
       const HybridOrbit oz = sys_.unpack(z, ncol_);
       const SequenceCheck cc = check_sequence(su_, oz);
       const double fc = value_of(cc);
@@ -205,6 +227,7 @@ class HybridPalc {
       if (fc > 0) {
         a = c;
         fa = fc;
+        za = z;
         if (side == 1) fb *= 0.5;
         side = 1;
       } else {
@@ -222,8 +245,9 @@ class HybridPalc {
     return best;
   }
 
-  End sequence_change(const Vec& x, const Vec& y, const SequenceCheck& cy) {
-    const double ms = opt_.param_scale > 0 ? opt_.param_scale : 1.0;
+  // The change on the step from x to y: located on the measure that fails at y, then again on
+  // any measure already negative at the located point (it failed first).
+  Located locate_change(const Vec& x, const Vec& y, const SequenceCheck& cy) {
     const SequenceCheck cx = check_sequence(su_, sys_.unpack(x, ncol_));
     std::size_t q = cy.worst;
     double b = 1, fb = cy.value;
@@ -242,8 +266,113 @@ class HybridPalc {
           r = k;
       if (r == q || best.c <= 0) break;
       q = r;
+      best.switched = true;
       b = best.c;
       fb = best.check.values[r];
+    }
+    return best;
+  }
+
+  // Where segment k's duration vanishes, from x (the sequence holds there): the hybrid system
+  // solved at fixed durations of segment k with the parameter free (natural continuation in the
+  // duration, halving from x's down to d0 = 1e-3 of the period, then d0 / 2, d0 / 4, d0 / 8),
+  // every unknown extrapolated to duration 0 by the cubic through those four (Neville). Not a
+  // solve at duration 0: there the system is singular where the duration vanishes like the
+  // square root of the parameter's distance (a slip excursion inside a stick phase with the
+  // static level equal to the kinetic one), since a segment of length 0 whose end condition its
+  // start already meets (v_r = 0 at both ends) solves the system at every parameter, a second
+  // family through the change. The branch is smooth in the duration on either kind, so the
+  // cubic's error is of order d0^4 (1e-12 in F on Den Hartog's oscillator). Empty: a solve failed.
+  std::optional<Located> vanish(const Vec& x, int k) {
+    const int i = sys_.itheta(k);
+    if (!(x(i) > 0)) return std::nullopt;
+    const HybridOrbit ox = sys_.unpack(x, ncol_);
+    // d0 in the unknown's units (the durations are scaled by the system's time scale).
+    const double d0 = 1e-3 * ox.period() * x(i) / ox.segments[std::size_t(k)].duration;
+    Vec z = x, extra = Vec::Zero(x.size());
+    extra(i) = 1.0;
+    const Vec origin = Vec::Zero(x.size());
+    int its = 0;
+    auto solve_at = [&](double d) { return sys_.newton(z, extra, origin, d, its, nullptr); };
+    for (double d = 0.5 * x(i); d > d0; d *= 0.5)
+      if (!solve_at(d)) return std::nullopt;
+    constexpr int n = 4;
+    std::array<double, n> ds{};
+    std::array<Vec, n> zs;
+    for (int j = 0; j < n; ++j) {
+      ds[std::size_t(j)] = d0 / double(1 << j);
+      if (!solve_at(ds[std::size_t(j)])) return std::nullopt;
+      zs[std::size_t(j)] = z;
+    }
+    // Neville's scheme at 0 on the nodes ds.
+    for (int m = 1; m < n; ++m)
+      for (int j = 0; j + m < n; ++j)
+        zs[std::size_t(j)] = (ds[std::size_t(j + m)] * zs[std::size_t(j)] - ds[std::size_t(j)] * zs[std::size_t(j + 1)]) /
+                             (ds[std::size_t(j + m)] - ds[std::size_t(j)]);
+    Located l;
+    Vec at = zs[0];
+    at(i) = 0.0;
+    l.have = true;
+    l.orbit = sys_.unpack(at, ncol_);
+    l.point = measure(sys_, su_, l.orbit);
+    l.check = check_sequence(su_, l.orbit);
+    std::size_t q = 0;
+    while (q < l.check.duration_of.size() && l.check.duration_of[q] != k) ++q;
+    if (q == l.check.duration_of.size()) return std::nullopt;
+    l.value = std::abs(l.check.values[q]);
+    l.check.worst = q;
+    l.check.what = l.check.whats[q];
+    l.check.kind = l.check.kinds[q];
+    return l;
+  }
+
+  End sequence_change(const Vec& x, const Vec& y, const SequenceCheck& cy, double h) {
+    const double ms = opt_.param_scale > 0 ? opt_.param_scale : 1.0;
+    Located best = locate_change(x, y, cy);
+    // Not located (the trials do not converge, or jump between solutions), or located on another
+    // measure than the one that failed at y: the step went too far past the change for the chord
+    // to follow the branch. Where a segment's duration vanishes like the square root of the
+    // parameter's distance (a slip excursion inside a stick phase with the static level equal to
+    // the kinetic one: Den Hartog's oscillator at eta = 0.2 along F; the stick duration at a
+    // grazing with a continuous kinetic curve), the branch curves sharply into it, and a long
+    // step lands on another solution of the algebraic system (there a stick phase's duration
+    // failed, and the chord's trials crossed the slip's zero 1.4e-5 away from the point). Then
+    // shorter steps from x along its tangent: each one where the sequence still holds is a point
+    // of the branch (recorded; the march's events are not watched on them), the first that
+    // fails is located from the last that held.
+    Vec xc = x, tc = tangent_;
+    double step = 0.25 * h;
+    bool done = best.have && best.value <= 1e-6 && !best.switched;
+    for (int tries = 0; !done && tc.size() == xc.size() && tries < 24 && step > opt_.continuation.min_step;
+         ++tries) {
+      Vec yc = xc + step * tc, tyc;
+      int its = 0;
+      if (!correct(xc, tc, step, false, yc, tyc, its)) {
+        step *= 0.5;
+        continue;
+      }
+      tyc /= norm(tyc);
+      const SequenceCheck cc = check_sequence(su_, sys_.unpack(yc, ncol_));
+      if (cc.value >= 0) {
+        record(point(yc, tyc, step, its), yc);
+        xc = yc;
+        tc = tyc;
+        continue;
+      }
+      // A duration that fails: where it vanishes, from xc, if that is within this step (a
+      // duration failing at a point off the branch vanishes elsewhere along it, if at all).
+      const int k = cc.duration_of[cc.worst];
+      if (k >= 0) {
+        if (auto v = vanish(xc, k); v && norm(sys_.pack(v->orbit) - xc) <= 1.5 * step) {
+          best = std::move(*v);
+          done = true;
+          break;
+        }
+      }
+      Located l = locate_change(xc, yc, cc);
+      done = l.have && l.value <= 1e-6;
+      if (l.have && (done || !best.have || l.value < best.value)) best = std::move(l);
+      step *= 0.5;
     }
     const double mu1 = y(sys_.imu()) * ms;
     if (best.have) {
@@ -267,6 +396,9 @@ class HybridPalc {
   HybridBranch& out_;
   int ncol_;
   int since_adapt_ = 0;
+  Vec tangent_;  // the unit tangent at the current point (the march's)
+ public:
+  void start_tangent(const Vec& t) { tangent_ = t / norm(t); }
 };
 
 }  // namespace
@@ -301,6 +433,7 @@ HybridBranch continue_hybrid(const HybridSetup& su, const HybridOrbit& start, co
   if (direction == 0) direction = !std::isnan(opt.param_end) && opt.param_end < start.param ? -1.0 : 1.0;
   if (t(sys.imu()) * direction < 0) t = -t;
   HybridPalc problem(sys, su, opt, out, start.ncol);
+  problem.start_tangent(t);
   // The start is recorded: the march's first recorded point is the first step's.
   ContinuationStats stats;
   palc_continuation(problem, x, t, opt.continuation, stats);

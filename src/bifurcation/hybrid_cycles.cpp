@@ -62,12 +62,45 @@ int changed_contact(const HybridSegment& a, const HybridSegment& b) {
   return c;
 }
 
+HybridOrbit without_vanished(const HybridOrbit& o, double fraction, int time_state) {
+  const double period = o.period();
+  auto join = [&](const HybridSegment& a, const HybridSegment& b) {
+    HybridSegment j;
+    j.modes = a.modes;
+    j.duration = a.duration + b.duration;
+    const double fa = j.duration > 0 ? a.duration / j.duration : 0.5;
+    for (int i = 0; i < a.ntst(); ++i) j.mesh.push_back(fa * a.mesh[std::size_t(i)]);
+    for (const double m : b.mesh) j.mesh.push_back(fa + (1 - fa) * m);
+    const Eigen::Index take = Eigen::Index(a.ntst()) * o.ncol;
+    j.nodes.resize(a.nodes.rows(), take + b.nodes.cols());
+    j.nodes << a.nodes.leftCols(take), b.nodes;
+    return j;
+  };
+  HybridOrbit out = o;
+  out.segments.clear();
+  for (const HybridSegment& s : o.segments) {
+    if (s.duration <= fraction * period) continue;
+    if (!out.segments.empty() && out.segments.back().modes == s.modes)
+      out.segments.back() = join(out.segments.back(), s);
+    else
+      out.segments.push_back(s);
+  }
+  if (out.segments.size() >= 2 && out.segments.back().modes == out.segments.front().modes) {
+    HybridSegment last = out.segments.back();
+    if (time_state >= 0) last.nodes.row(time_state).array() -= period;
+    out.segments.front() = join(last, out.segments.front());
+    out.segments.pop_back();
+  }
+  return out;
+}
+
 using namespace hybrid_detail;
 
 SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
   SequenceCheck out;
   out.value = std::numeric_limits<double>::infinity();
-  auto consider = [&](double v, std::string what, CycleEvent kind, int after = -1, int contact = -1) {
+  auto consider = [&](double v, std::string what, CycleEvent kind, int after = -1, int contact = -1,
+                      int segment = -1) {
     if (v < out.value) {
       out.value = v;
       out.what = what;
@@ -79,6 +112,7 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
     out.kinds.push_back(kind);
     out.reversal_after.push_back(after);
     out.reversal_contact.push_back(contact);
+    out.duration_of.push_back(segment);
   };
   constexpr CycleEvent grazing = CycleEvent::grazing_sliding, other = CycleEvent::sequence_change;
   std::vector<double> p = su.base;
@@ -89,30 +123,46 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
   std::vector<double> force(static_cast<std::size_t>(nc));
   for (std::size_t k = 0; k < o.segments.size(); ++k) {
     const HybridSegment& s = o.segments[k];
-    bool any_stuck = false;
-    for (ContactMode m : s.modes) any_stuck = any_stuck || m == ContactMode::stick;
-    // A segment whose duration reaches 0 is a grazing-sliding point where it is one contact's
-    // stick phase inside the same motion of the others (the modes before and after it equal:
-    // slip, stick, slip); otherwise two events merge (two contacts change at one instant).
-    // A stick phase of one contact between its slips in opposite directions (slip s, stick,
-    // slip -s: a stop at a reversal) whose duration reaches 0 is a crossing-sliding point: the
-    // reversal crosses v_r = 0 without stopping beyond it.
+    // What a segment's vanishing duration is, from the modes around it (one contact c changes):
+    // its stick phase inside its slip (slip s, stick, slip s) a grazing-sliding point; its stop at
+    // its reversal (slip s, stick, slip -s) a crossing-sliding point (the reversal crosses v_r =
+    // 0 without stopping beyond it); its slip excursion inside its stick phase (stick, slip,
+    // stick) an adding-sliding point; its slip from a reversal to a stop (slip -s, slip s, stick)
+    // a switching-sliding point (the reversal lands in the stick region). Otherwise two events
+    // merge (several contacts change at one instant): a sequence change.
     const std::size_t nk = o.segments.size();
     const HybridSegment& before = o.segments[(k + nk - 1) % nk];
     const HybridSegment& after = o.segments[(k + 1) % nk];
     const bool inserted = nk >= 2 && before.modes == after.modes;
-    bool stop_at_reversal = nk >= 2 && !inserted;
-    for (std::size_t c = 0; stop_at_reversal && c < s.modes.size(); ++c) {
-      const bool reverses = s.modes[c] == ContactMode::stick && before.modes[c] != ContactMode::stick &&
-                            after.modes[c] == ContactMode(-int(before.modes[c]));
-      stop_at_reversal = reverses || (before.modes[c] == s.modes[c] && after.modes[c] == s.modes[c]);
-    }
+    int differs = 0, c_changed = -1;
+    bool stuck_inserted = false;
+    for (std::size_t c = 0; c < s.modes.size(); ++c)
+      if (s.modes[c] != before.modes[c] || s.modes[c] != after.modes[c]) {
+        ++differs;
+        c_changed = int(c);
+        stuck_inserted = stuck_inserted || (inserted && s.modes[c] == ContactMode::stick);
+      }
+    const ContactMode m_before = c_changed >= 0 ? before.modes[std::size_t(c_changed)] : ContactMode::stick;
+    const ContactMode m_here = c_changed >= 0 ? s.modes[std::size_t(c_changed)] : ContactMode::stick;
+    const ContactMode m_after = c_changed >= 0 ? after.modes[std::size_t(c_changed)] : ContactMode::stick;
+    const bool one = nk >= 2 && differs == 1;
+    const bool stop_at_reversal = one && m_here == ContactMode::stick && m_before != ContactMode::stick &&
+                                  m_after == ContactMode(-int(m_before));
+    const bool excursion = one && inserted && m_before == ContactMode::stick;
+    const bool switching = one && m_here != ContactMode::stick && m_before == ContactMode(-int(m_here)) &&
+                           m_after == ContactMode::stick;
+    const CycleEvent kind = stuck_inserted     ? grazing
+                            : stop_at_reversal ? CycleEvent::crossing_sliding
+                            : excursion        ? CycleEvent::adding_sliding
+                            : switching        ? CycleEvent::switching_sliding
+                                               : other;
     consider(s.duration / period,
-             inserted ? fmt::format("the duration of segment {}", k)
-             : stop_at_reversal
-                 ? fmt::format("the duration of segment {} (a stop at a slip reversal)", k)
-                 : fmt::format("the duration of segment {} (the events at its ends merge)", k),
-             any_stuck && inserted ? grazing : stop_at_reversal ? CycleEvent::crossing_sliding : other);
+             stuck_inserted     ? fmt::format("the duration of segment {}", k)
+             : stop_at_reversal ? fmt::format("the duration of segment {} (a stop at a slip reversal)", k)
+             : excursion        ? fmt::format("the duration of segment {} (a slip inside a stick phase)", k)
+             : switching        ? fmt::format("the duration of segment {} (a slip from a reversal to a stop)", k)
+                                : fmt::format("the duration of segment {} (the events at its ends merge)", k),
+             kind, -1, -1, int(k));
     su.field->set_modes(s.modes);
     // Inside the segment: slips keep their sign, stuck contacts their force below the bound. The
     // first and last mesh intervals are left out: a slip that starts at a breakaway where the
@@ -134,9 +184,10 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
           if (!forces_done) su.field->forces(w, force.data());
           forces_done = true;
           const double b = su.field->bound(c);
+          // Its zero: a slip excursion is born inside the stick phase (adding-sliding).
           consider((b - std::abs(force[std::size_t(c)])) / b,
                    fmt::format("contact {}'s force against its static bound inside segment {}", c, k),
-                   other);
+                   CycleEvent::adding_sliding);
         }
       }
     }

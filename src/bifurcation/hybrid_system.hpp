@@ -255,14 +255,22 @@ class HybridSystem {
     return false;
   }
 
-  /// Monodromy matrix, multipliers and the zero count at the unscaled orbit o.
+  /// Monodromy matrix, multipliers and the zero count at the unscaled orbit o. A segment of
+  /// duration 0 (below 1e-7 of the period: the located point of a change where it vanishes) is
+  /// left out with its two transitions, the saltation at the end of the segment before it taken
+  /// into the one after it (none where their modes are equal): the multipliers of the new
+  /// sequence, the limit from its side. Through the vanished segment the saltations divide by
+  /// the rate of an event function that is tangent there (v_r at a graze, the force at its
+  /// bound at a slip excursion's birth): 1.9e6 on Den Hartog's oscillator.
   void multipliers(const HybridOrbit& o, CyclePoint& pt) {
     set_param(o.param);
     Mat mono = Mat::Identity(n_, n_);
     Vec f(n_), fm(n_), fp(n_);
     Mat jac(n_, n_);
+    const double vanish = 1e-7 * o.period();
     for (int k = 0; k < S_; ++k) {
       const HybridSegment& s = o.segments[std::size_t(k)];
+      if (s.duration <= vanish) continue;
       su_.field->set_modes(s.modes);
       for (int j = 0; j < s.ntst(); ++j) {
         const double h = s.mesh[std::size_t(j + 1)] - s.mesh[std::size_t(j)];
@@ -283,10 +291,14 @@ class HybridSystem {
         const Mat sol = B.partialPivLu().solve(-C);
         mono = sol.bottomRows(n_) * mono;
       }
-      // Saltation at the end of segment k.
+      // Saltation at the end of segment k, into the next segment that has not vanished.
+      int next = (k + 1) % S_;
+      for (int skipped = 0; skipped < S_ && o.segments[std::size_t(next)].duration <= vanish; ++skipped)
+        next = (next + 1) % S_;
+      if (next != (k + 1) % S_ && o.segments[std::size_t(next)].modes == s.modes) continue;
       const Vec ue = s.nodes.col(s.nodes.cols() - 1);
       su_.field->field(ue.data(), fm.data());
-      su_.field->set_modes(o.segments[std::size_t((k + 1) % S_)].modes);
+      su_.field->set_modes(o.segments[std::size_t(next)].modes);
       su_.field->field(ue.data(), fp.data());
       su_.field->set_modes(s.modes);
       const Vec grad = event_gradient(k, ue);

@@ -33,6 +33,8 @@ const char* to_string(CycleEvent e) {
     case CycleEvent::sequence_change: return "sequence_change";
     case CycleEvent::crossing_sliding: return "crossing_sliding";
     case CycleEvent::branch_point: return "branch_point";
+    case CycleEvent::adding_sliding: return "adding_sliding";
+    case CycleEvent::switching_sliding: return "switching_sliding";
   }
   return "unknown";
 }

@@ -88,6 +88,13 @@ struct HybridOrbit {
 /// The contact whose mode changes from segment a to segment b; -1 if none or several do.
 int changed_contact(const HybridSegment& a, const HybridSegment& b);
 
+/// The orbit o without its segments of duration at most `fraction` of the period, neighbours of
+/// equal modes joined into one segment (their meshes and nodes concatenated: the new sequence at
+/// a change where a stick phase inside a slip, or a slip inside a stick phase, vanished). Where
+/// the last and the first segment join, the last one's row `time_state` (>= 0: a forced
+/// response's time) is shifted back by the period, so that it runs on into the first.
+HybridOrbit without_vanished(const HybridOrbit& o, double fraction, int time_state = -1);
+
 /// What the hybrid solver needs of a model at one parameter set.
 struct HybridSetup {
   ContactField* field = nullptr;  ///< the model's contact fields (not owned)
@@ -135,6 +142,8 @@ struct SequenceCheck {
   /// segment the reversal follows; -1 for the other measures.
   std::vector<int> reversal_after;
   std::vector<int> reversal_contact;  ///< the contact of each such measure (as reversal_after)
+  /// For each measure of a segment's duration, that segment; -1 for the other measures.
+  std::vector<int> duration_of;
   std::size_t worst = 0;  ///< the index of the smallest
 };
 /// The sequence check of the orbit o (see SequenceCheck).

@@ -36,10 +36,14 @@ enum class CycleStatus {
 /// The enumerator's name, e.g. "reached_end".
 const char* to_string(CycleStatus s);
 
-/// Hybrid cycles (hybrid_cycles.hpp): grazing_sliding, a stick segment is born or vanishes where
-/// the orbit touches v_r = 0; crossing_sliding, a crossing of v_r = 0 (a slip reversal) becomes a
-/// stick phase (the required force there reaches the static bound); sequence_change, another
-/// change of the segment sequence.
+/// Hybrid cycles (hybrid_cycles.hpp), the sliding bifurcations of di Bernardo, Kowalczyk and
+/// Nordmark (Physica D 170 (2002) 175) in friction terms: grazing_sliding, a stick segment is
+/// born or vanishes inside a slip where the orbit touches v_r = 0; crossing_sliding, a crossing
+/// of v_r = 0 (a slip reversal) becomes a stick phase (the required force there reaches the
+/// static bound); adding_sliding, a slip excursion is born or vanishes inside a stick phase
+/// (the required force touches the static bound inside it); switching_sliding, the slip between
+/// a reversal and a stop vanishes (the reversal lands in the stick region); sequence_change,
+/// another change of the segment sequence (several contacts at one instant).
 /// branch_point (hybrid cycles): a multiplier passes +1 without a fold, where another branch
 /// crosses (the march goes straight on along its own).
 enum class CycleEvent {
@@ -50,7 +54,9 @@ enum class CycleEvent {
   grazing_sliding,
   sequence_change,
   crossing_sliding,
-  branch_point
+  branch_point,
+  adding_sliding,
+  switching_sliding
 };
 /// The enumerator's name, e.g. "period_doubling".
 const char* to_string(CycleEvent e);
