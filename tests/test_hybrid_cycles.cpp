@@ -20,6 +20,7 @@
 
 #include "cli_run.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/bifurcation/hybrid_cycles.hpp"
 #include "stickslip/integrate/attractor.hpp"
 #include "stickslip/integrate/integrator.hpp"
 #include "stickslip/model/model_concept.hpp"
@@ -112,6 +113,52 @@ void expect_closed_form_branch(double sigma2) {
     EXPECT_EQ(pt.multipliers[1], std::complex<double>(0.0, 0.0));
     EXPECT_TRUE(pt.stable);
   }
+}
+
+TEST(HybridSequence, AVanishingSegmentIsNamedByTheModesAroundIt) {
+  // The sliding bifurcation a segment's duration 0 stands for, from its contact's modes before and
+  // after it (di Bernardo, Kowalczyk and Nordmark's four, in friction terms): a stick phase
+  // inside a slip, grazing-sliding; a stop at a reversal, crossing-sliding; a slip inside a stick
+  // phase, adding-sliding; a slip from a reversal to a stop, switching-sliding; a change of two
+  // contacts at once, a sequence change. Orbits of the belt block (one contact) and of a
+  // two-block chain, segment 1 of length 0 between segments of 1 s.
+  auto kind_of_vanished = [](const Model& m, std::vector<std::vector<ContactMode>> modes) {
+    const Parameters p = m.defaults();
+    const auto cf = p.model().impl().contact_field(p);
+    HybridSetup su;
+    su.field = cf.get();
+    su.base = p.values();
+    const Eigen::Index n = Eigen::Index(m.info().dim());
+    su.state_scale = Eigen::VectorXd::Ones(n);
+    HybridOrbit o;
+    o.ncol = 4;
+    for (std::size_t k = 0; k < modes.size(); ++k) {
+      HybridSegment g;
+      g.modes = modes[k];
+      g.duration = k == 1 ? 0.0 : 1.0;
+      g.mesh = {0.0, 0.5, 1.0};
+      g.nodes = Eigen::MatrixXd::Zero(n, 2 * o.ncol + 1);
+      o.segments.push_back(g);
+    }
+    const SequenceCheck c = check_sequence(su, o);
+    for (std::size_t q = 0; q < c.duration_of.size(); ++q)
+      if (c.duration_of[q] == 1) return c.kinds[q];
+    ADD_FAILURE() << "no measure of segment 1's duration";
+    return CycleEvent::fold;
+  };
+  constexpr ContactMode st = ContactMode::stick, up = ContactMode::slip_positive, dn = ContactMode::slip_negative;
+  const Model one = belt_coulomb();
+  EXPECT_EQ(kind_of_vanished(one, {{up}, {st}, {up}}), CycleEvent::grazing_sliding);
+  EXPECT_EQ(kind_of_vanished(one, {{dn}, {st}, {up}}), CycleEvent::crossing_sliding);
+  EXPECT_EQ(kind_of_vanished(one, {{st}, {up}, {st}}), CycleEvent::adding_sliding);
+  EXPECT_EQ(kind_of_vanished(one, {{dn}, {up}, {st}}), CycleEvent::switching_sliding);
+  const Model two = make_model("belt_chain", {{"friction", "coulomb"}, {"blocks", "2"}});
+  // One block's stop inside its slip while the other stays stuck: grazing-sliding.
+  EXPECT_EQ(kind_of_vanished(two, {{up, st}, {st, st}, {up, st}}), CycleEvent::grazing_sliding);
+  // One block's slip inside its stick phase while the other slips: adding-sliding.
+  EXPECT_EQ(kind_of_vanished(two, {{st, up}, {up, up}, {st, up}}), CycleEvent::adding_sliding);
+  // Both blocks change at the ends of segment 1: two events merge.
+  EXPECT_EQ(kind_of_vanished(two, {{up, up}, {st, st}, {up, up}}), CycleEvent::sequence_change);
 }
 
 TEST(HybridCycles, TheUndampedCoulombBlockMatchesItsClosedFormAlongABranchInVb) {

@@ -135,17 +135,16 @@ SequenceCheck check_sequence(const HybridSetup& su, const HybridOrbit& o) {
     const HybridSegment& after = o.segments[(k + 1) % nk];
     const bool inserted = nk >= 2 && before.modes == after.modes;
     int differs = 0, c_changed = -1;
-    bool stuck_inserted = false;
     for (std::size_t c = 0; c < s.modes.size(); ++c)
       if (s.modes[c] != before.modes[c] || s.modes[c] != after.modes[c]) {
         ++differs;
         c_changed = int(c);
-        stuck_inserted = stuck_inserted || (inserted && s.modes[c] == ContactMode::stick);
       }
     const ContactMode m_before = c_changed >= 0 ? before.modes[std::size_t(c_changed)] : ContactMode::stick;
     const ContactMode m_here = c_changed >= 0 ? s.modes[std::size_t(c_changed)] : ContactMode::stick;
     const ContactMode m_after = c_changed >= 0 ? after.modes[std::size_t(c_changed)] : ContactMode::stick;
     const bool one = nk >= 2 && differs == 1;
+    const bool stuck_inserted = one && inserted && m_here == ContactMode::stick;
     const bool stop_at_reversal = one && m_here == ContactMode::stick && m_before != ContactMode::stick &&
                                   m_after == ContactMode(-int(m_before));
     const bool excursion = one && inserted && m_before == ContactMode::stick;
