@@ -539,7 +539,8 @@ int den_hartog_low_frequency_stops(double f) {
                                         t_end, io, AttractorOptions{});
   int stops = 0;
   for (const ModeTransition& t : sim.integration.transitions)
-    if (t.to == ContactMode::stick && t.t > sim.integration.t - period) ++stops;
+    if (t.to == ContactMode::stick && t.t > sim.integration.t - 1.5 * period && t.t <= sim.integration.t - 0.5 * period)
+      ++stops;  // one period away from the run's end (where it may stop on a transition)
   return stops;
 }
 
@@ -612,11 +613,10 @@ TEST(ForcedCycles, AStopBornAtAGrazeWithStaticEqualToKineticIsNoFold) {
   EXPECT_EQ(sp.type, CycleEvent::grazing_sliding);
   const double f_g = sp.point.param;
   EXPECT_NEAR(f_g, 0.29798044882, 1e-9);  // measured: 0.297980448819
-  // The simulation: four stops a period above, two below. Its slips' v_r is checked for a zero at
-  // the ends of each step only, so a stop shorter than about 0.03 s (closer than 1e-3 to F_g)
-  // is missed; 5e-3 away it lasts 0.05 s.
-  EXPECT_EQ(den_hartog_low_frequency_stops(f_g * (1 + 5e-3)), 4);
-  EXPECT_EQ(den_hartog_low_frequency_stops(f_g * (1 - 5e-3)), 2);
+  // The simulation: four stops a period above, two below (1e-4 above F_g a stop lasts 0.016 s of
+  // the 31 s period, inside one step: the slip's v_r dips to 0 there, found inside the step).
+  EXPECT_EQ(den_hartog_low_frequency_stops(f_g * (1 + 1e-4)), 4);
+  EXPECT_EQ(den_hartog_low_frequency_stops(f_g * (1 - 1e-4)), 2);
   // The short stop at the start (F = 0.3) lasts as long as the simulation's: 0.1351 s.
   const Model m = models::load_model_file(std::string(STICKSLIP_SOURCE_DIR) + "/configs/models/den_hartog.toml");
   IntegrateOptions io;

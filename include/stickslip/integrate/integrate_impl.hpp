@@ -263,7 +263,7 @@ IntegrationResult integrate_system(const Sys& sys, const Vec<Sys::dim>& scales,
     bool mode_event = false;
     if constexpr (modal) {
       const double th_e = mode_events.earliest(
-          [&]() -> const DenseOutput<Dim>& { return dense_of(method); }, g1, surfaces);
+          [&]() -> const DenseOutput<Dim>& { return dense_of(method); }, g1, surfaces, w, f, result.w1, result.f1);
       if (th_e <= 1.0) {
         mode_event = true;
         if (th_e < 1.0) {

@@ -66,16 +66,18 @@ class ModeEvents {
   /// theta in [0, 1] of the earliest mode event of a step (located on its dense output as every
   /// event: the end on the far side of the crossing), or 2 if none; g1: the switching functions
   /// at the step's end; dense_of(): the step's dense output, asked for only when a function
-  /// changed sign (dop853 computes it on demand).
+  /// changed sign or may have crossed and come back inside (dop853 computes it on demand); (w0,
+  /// f0) and (w1, f1): the state and its rate at the step's start and end.
   template <class DenseOf>
   double earliest(const DenseOf& dense_of, const std::vector<double>& g1,
-                  const SwitchingSurfaces<Sys>& surfaces) const {
+                  const SwitchingSurfaces<Sys>& surfaces, const State& w0, const State& f0,
+                  const State& w1, const State& f1) const {
     double th = 2.0;
     for (int c = 0; c < n_; ++c) {
       const int s = surfaces.sign(std::size_t(c));
       if (s == 0) continue;
       auto g = [&](const State& x) { return surfaces.value(x, std::size_t(c)); };
-      if (modes_.mode(c) == ContactMode::stick) {
+      if (modes_.mode(c) == ContactMode::stick || dips(c, s, w0, f0, w1, f1)) {
         const auto [lo, hi] = first_excess(dense_of(), g, s);
         if (lo < hi) {
           th = std::min(th, locate(dense_of(), g, lo, hi));
@@ -171,8 +173,23 @@ class ModeEvents {
     return {0.0, 1.0};
   }
 
+  /// Whether a slipping contact's s v_r falls at the step's start and rises at its end with both
+  /// ends on its side: a minimum inside, which may reach 0 (a stop born at a graze of v_r = 0,
+  /// shorter than the step: missed at the ends). The rates from the states' (f0, f1), by a
+  /// central difference (v_r is linear in the state for the built-in contacts: exact).
+  bool dips(int c, int s, const State& w0, const State& f0, const State& w1, const State& f1) const {
+    auto sv = [&](const State& w) { return s * modes_.relative_velocity(w, c); };
+    if (!(sv(w0) > 0) || !(sv(w1) > 0)) return false;
+    auto rate = [&](const State& w, const State& f) {
+      const double e = 1e-6 / std::max(f.template lpNorm<Eigen::Infinity>(), 1e-300);
+      const State a = w + e * f, b = w - e * f;
+      return (sv(a) - sv(b)) / (2 * e);
+    };
+    return rate(w0, f0) < 0 && rate(w1, f1) > 0;
+  }
+
   /// The first crossing inside a step of a stuck contact's F_S - |F_req| (g, sign s while it
-  /// holds). The state of a stuck block hardly changes (Den Hartog's oscillator: not at all), so
+  /// holds), or of a slipping one's v_r that dips (dips()). The state of a stuck block hardly changes (Den Hartog's oscillator: not at all), so
   /// its steps are long, and a forcing's peak inside one can lift |F_req| above F_S and back
   /// (missed at the step's ends: the block was held past its bound by 0.1 % of F_S at eta =
   /// 0.2), or above and back before the crossing at the step's end (the root finder on the whole
