@@ -368,7 +368,21 @@ class HybridSystem {
       if (extra[i] != 0.0) trip.emplace_back(nv() - 1, i, extra[i]);
     Sparse a(nv(), nv());
     a.setFromTriplets(trip.begin(), trip.end());
-    lu_.compute(a);
+    a.makeCompressed();
+    // The symbolic analysis (COLAMD ordering, elimination tree) again only where the pattern
+    // changed: from one Newton iteration, step and locator trial to the next the matrix keeps its
+    // nonzeros (the same sequence and mesh), and the analysis was a fifth of the factorisation's
+    // time on the Coulomb belt's branch.
+    const bool same = analysed_ && std::size_t(a.nonZeros()) == pattern_inner_.size() &&
+                      std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, pattern_outer_.begin()) &&
+                      std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), pattern_inner_.begin());
+    if (!same) {
+      lu_.analyzePattern(a);
+      pattern_outer_.assign(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1);
+      pattern_inner_.assign(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros());
+      analysed_ = true;
+    }
+    lu_.factorize(a);
     return lu_.info() == Eigen::Success;
   }
 
@@ -386,6 +400,8 @@ class HybridSystem {
   double ts_ = 1, ms_ = 1;
   Vec weights_;
   Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> lu_;
+  bool analysed_ = false;                     // lu_ holds the analysis of the pattern below
+  std::vector<int> pattern_outer_, pattern_inner_;  // the analysed matrix's column starts and rows
 
  public:
   /// The last Newton failed with its residual at rounding level and its steps of order 1: the
