@@ -17,6 +17,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -544,6 +545,16 @@ int den_hartog_low_frequency_stops(double f) {
   return stops;
 }
 
+// The one special point of a branch that reached its end, of type `type` and refined.
+std::optional<CycleSpecialPoint> the_special_point(const CycleRun& run, CycleEvent type) {
+  EXPECT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
+  EXPECT_EQ(run.branch.special.size(), 1u);
+  if (run.branch.special.size() != 1) return std::nullopt;
+  EXPECT_EQ(run.branch.special[0].type, type);
+  EXPECT_TRUE(run.branch.special[0].refined);
+  return run.branch.special[0];
+}
+
 TEST(ForcedSimulation, AStuckBlockIsNeverHeldBeyondItsBoundInsideALongStep) {
   // Stuck at x0, the mass needs the force P cos(eta t) - k x0 to stay; a stop through the
   // forcing's peak where that exceeds F must break away there, even when the integrator's step
@@ -579,14 +590,11 @@ TEST(ForcedCycles, AStopSplitsWhereItsHoldingForceTouchesTheBoundAtTheForcingsPe
   // At F* the excursion has length 0 at the peak of P cos(eta t), where the force that holds
   // the mass at its stop x0 is P - k x0 = F: so x0 = (P - F*) / k, the orbit's largest x.
   const CycleRun run = den_hartog_low_frequency_branch(0.5);
-  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
-  ASSERT_EQ(run.branch.special.size(), 1u);
-  const CycleSpecialPoint& sp = run.branch.special[0];
-  EXPECT_EQ(sp.type, CycleEvent::adding_sliding);
-  EXPECT_TRUE(sp.refined);
-  const double f_star = sp.point.param;
+  const auto sp = the_special_point(run, CycleEvent::adding_sliding);
+  ASSERT_TRUE(sp);
+  const double f_star = sp->point.param;
   EXPECT_NEAR(f_star, 0.4267440146, 1e-9);  // measured: 0.42674401464 (ntst 200)
-  EXPECT_NEAR(sp.point.max(0), 1.0 - f_star, 1e-10);  // measured: 2.3e-12
+  EXPECT_NEAR(sp->point.max(0), 1.0 - f_star, 1e-10);  // measured: 2.3e-12
   // Four stops a period below, two above, in the simulation (contact modes, every breakaway
   // found inside its step): 0.12 s of slip at F* (1 - 1e-4).
   EXPECT_EQ(den_hartog_low_frequency_stops(f_star * (1 - 1e-4)), 4);
@@ -607,11 +615,9 @@ TEST(ForcedCycles, AStopBornAtAGrazeWithStaticEqualToKineticIsNoFold) {
   // of the stop's side turns there (its duration goes on through 0), which is the change, not a
   // fold of the responses: the branch goes on down with two stops a period.
   const CycleRun run = den_hartog_low_frequency_branch(0.2);
-  ASSERT_EQ(run.branch.status, CycleStatus::reached_end) << run.branch.message;
-  ASSERT_EQ(run.branch.special.size(), 1u);
-  const CycleSpecialPoint& sp = run.branch.special[0];
-  EXPECT_EQ(sp.type, CycleEvent::grazing_sliding);
-  const double f_g = sp.point.param;
+  const auto sp = the_special_point(run, CycleEvent::grazing_sliding);
+  ASSERT_TRUE(sp);
+  const double f_g = sp->point.param;
   EXPECT_NEAR(f_g, 0.29798044882, 1e-9);  // measured: 0.297980448819
   // The simulation: four stops a period above, two below (1e-4 above F_g a stop lasts 0.016 s of
   // the 31 s period, inside one step: the slip's v_r dips to 0 there, found inside the step).
