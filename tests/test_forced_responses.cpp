@@ -24,6 +24,7 @@
 #include "input_error.hpp"
 #include "stickslip/bifurcation/cycle_curve.hpp"
 #include "stickslip/bifurcation/cycles.hpp"
+#include "stickslip/bifurcation/hybrid_cycles.hpp"
 #include "stickslip/integrate/attractor.hpp"
 #include "stickslip/integrate/forced.hpp"
 #include "stickslip/model/model_concept.hpp"
@@ -437,7 +438,7 @@ TEST(ForcedCycles, TheSymmetricTwoStopResponsesHaveABranchPointWhereTheAsymmetri
   // has the multipliers of the non-stop responses beyond it, its new sequence).
   for (const CyclePoint& pt : up.branch.points) {
     const bool stops_vanished = std::any_of(pt.segments.begin(), pt.segments.end(), [&](const CycleSegment& g) {
-      return g.duration <= 1e-7 * pt.period;
+      return g.duration <= vanished_fraction * pt.period;
     });
     if (pt.segments.empty() || stops_vanished) continue;
     if (pt.param < bp[0]->point.param - 1e-6) {

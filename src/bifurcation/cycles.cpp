@@ -329,7 +329,7 @@ CycleBranch hybrid_branch(const Parameters& base, std::size_t which, const Hybri
   CycleBranch br = std::move(hb.branch);
   for (int change = 0; change < 8 && br.status == CycleStatus::sequence_change && !br.points.empty(); ++change) {
     const double period = hb.last_orbit.period();
-    HybridOrbit o = without_vanished(hb.last_orbit, 1e-7, su.time_state);
+    HybridOrbit o = without_vanished(hb.last_orbit, vanished_fraction, su.time_state);
     const bool sticks = std::any_of(o.segments.begin(), o.segments.end(), [](const HybridSegment& s) {
       return std::find(s.modes.begin(), s.modes.end(), ContactMode::stick) != s.modes.end();
     });

@@ -160,6 +160,12 @@ class HybridPalc {
   // between x and there. Not a secant on the smallest of all measures: that minimum can sit at
   // 3e-7 for most of the step (a slip's tangential start next to a vanishing stick phase on the
   // paper's canard) and the secant crawls.
+  // The check's measure q as the one the change is about (its worst, what and kind).
+  static void focus(SequenceCheck& c, std::size_t q) {
+    c.worst = q;
+    c.what = c.whats[q];
+    c.kind = c.kinds[q];
+  }
   struct Located {
     bool have = false;
     double c = 0, value = std::numeric_limits<double>::infinity();
@@ -237,11 +243,7 @@ class HybridPalc {
         side = -1;
       }
     }
-    if (best.have) {
-      best.check.worst = q;
-      best.check.what = best.check.whats[q];
-      best.check.kind = best.check.kinds[q];
-    }
+    if (best.have) focus(best.check, q);
     return best;
   }
 
@@ -320,9 +322,7 @@ class HybridPalc {
     while (q < l.check.duration_of.size() && l.check.duration_of[q] != k) ++q;
     if (q == l.check.duration_of.size()) return std::nullopt;
     l.value = std::abs(l.check.values[q]);
-    l.check.worst = q;
-    l.check.what = l.check.whats[q];
-    l.check.kind = l.check.kinds[q];
+    focus(l.check, q);
     return l;
   }
 

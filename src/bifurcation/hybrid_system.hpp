@@ -256,10 +256,10 @@ class HybridSystem {
   }
 
   /// Monodromy matrix, multipliers and the zero count at the unscaled orbit o. A segment of
-  /// duration 0 (below 1e-7 of the period: the located point of a change where it vanishes) is
-  /// left out with its two transitions, the saltation at the end of the segment before it taken
-  /// into the one after it (none where their modes are equal): the multipliers of the new
-  /// sequence, the limit from its side. Through the vanished segment the saltations divide by
+  /// duration 0 (vanished_fraction of the period or less: the located point of a change where it
+  /// vanishes) is left out with its two transitions, the saltation at the end of the segment
+  /// before it taken into the one after it (none where their modes are equal): the multipliers
+  /// of the new sequence, the limit from its side. Through the vanished segment the saltations divide by
   /// the rate of an event function that is tangent there (v_r at a graze, the force at its
   /// bound at a slip excursion's birth): 1.9e6 on Den Hartog's oscillator.
   void multipliers(const HybridOrbit& o, CyclePoint& pt) {
@@ -267,7 +267,7 @@ class HybridSystem {
     Mat mono = Mat::Identity(n_, n_);
     Vec f(n_), fm(n_), fp(n_);
     Mat jac(n_, n_);
-    const double vanish = 1e-7 * o.period();
+    const double vanish = vanished_fraction * o.period();
     for (int k = 0; k < S_; ++k) {
       const HybridSegment& s = o.segments[std::size_t(k)];
       if (s.duration <= vanish) continue;

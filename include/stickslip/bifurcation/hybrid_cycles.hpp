@@ -88,6 +88,10 @@ struct HybridOrbit {
 /// The contact whose mode changes from segment a to segment b; -1 if none or several do.
 int changed_contact(const HybridSegment& a, const HybridSegment& b);
 
+/// A segment of duration at most this fraction of the period has vanished: the located point of a
+/// sequence change, whose multipliers leave it out and whose new sequence is the orbit without it.
+inline constexpr double vanished_fraction = 1e-7;
+
 /// The orbit o without its segments of duration at most `fraction` of the period, neighbours of
 /// equal modes joined into one segment (their meshes and nodes concatenated: the new sequence at
 /// a change where a stick phase inside a slip, or a slip inside a stick phase, vanished). Where
